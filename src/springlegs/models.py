@@ -1,0 +1,152 @@
+"""Leg models: parameters, validation and the stiffness normalisation (spec §1).
+
+A :class:`LegModel` is built from the dimensionless reference stiffness
+``k_tilde`` (k~10%, eq. 19) and scaled so that its leg force at 10 % compression
+is ``k_tilde*m*g/l0 * 0.1*l0`` (eq. 17-19).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import equations as eq
+
+MODELS = ("slip", "constant", "jcurve")
+MODEL_IDS = {"slip": eq.SLIP, "constant": eq.CONSTANT, "jcurve": eq.JCURVE}
+
+#: defaults of the paper (§2.4): body mass [kg], gravity [m/s^2], rest leg length [m]
+MASS = 80.0
+GRAVITY = 9.81
+L0 = 1.0
+#: reference compression dl/l0 of the stiffness normalisation (eq. 17)
+REFERENCE_COMPRESSION = 0.1
+#: compression dl/l0 at which the J spring reaches l_max (eq. 14: 0.3*l0)
+J_FULL_COMPRESSION = 0.3
+#: compression dl/l0 beyond which a stance is a fall (§2.2.2, spec §2)
+MAX_COMPRESSION = 0.3
+#: default nominal knee angle [deg] when none is given for a two-segment leg
+BETA0_DEFAULT = 115.0
+
+
+def _finite(name: str, value, low=None, high=None, low_open=True, high_open=True) -> float:
+    """Return ``float(value)`` or raise ValueError naming ``name`` and the allowed range."""
+    lo_b = "(" if low_open else "["
+    hi_b = ")" if high_open else "]"
+    rng = f"{lo_b}{'-inf' if low is None else low}, {'inf' if high is None else high}{hi_b}"
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a finite number in {rng}, got {value!r}") from None
+    ok = math.isfinite(v)
+    if ok and low is not None:
+        ok = v > low if low_open else v >= low
+    if ok and high is not None:
+        ok = v < high if high_open else v <= high
+    if not ok:
+        raise ValueError(f"{name} must be a finite number in {rng}, got {value!r}")
+    return v
+
+
+def check_model_name(model: str) -> str:
+    """Return ``model`` if it is one of :data:`MODELS`, else raise ValueError."""
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+    return model
+
+
+@dataclass(frozen=True)
+class LegModel:
+    """One leg model with its normalised stiffness.
+
+    Parameters
+    ----------
+    model : {"slip", "constant", "jcurve"}
+    k_tilde : float
+        Dimensionless reference stiffness k~10% (eq. 19), >= 0.
+    beta0 : float
+        Nominal knee angle beta0 [deg] in (0, 180); ignored by ``slip``.
+    m, g, l0 : float
+        Mass [kg], gravity [m/s^2], rest leg length [m].
+    max_compression : float
+        Fall bound on dl/l0 during stance, in (0, 1).
+    """
+
+    model: str
+    k_tilde: float
+    beta0: float = BETA0_DEFAULT
+    m: float = MASS
+    g: float = GRAVITY
+    l0: float = L0
+    max_compression: float = MAX_COMPRESSION
+    reference_compression: float = REFERENCE_COMPRESSION
+    j_full_compression: float = J_FULL_COMPRESSION
+    # derived (set in __post_init__)
+    model_id: int = field(init=False)
+    L: float = field(init=False)
+    dbeta30: float = field(init=False)
+    stiffness: float = field(init=False)
+
+    def __post_init__(self):
+        check_model_name(self.model)
+        set_ = object.__setattr__
+        set_(self, "k_tilde", _finite("k_tilde", self.k_tilde, 0.0, None, low_open=False))
+        set_(self, "beta0", _finite("beta0", self.beta0, 0.0, 180.0))
+        set_(self, "m", _finite("m", self.m, 0.0))
+        set_(self, "g", _finite("g", self.g, 0.0))
+        set_(self, "l0", _finite("l0", self.l0, 0.0))
+        set_(self, "max_compression", _finite("max_compression", self.max_compression, 0.0, 1.0))
+        set_(self, "reference_compression",
+             _finite("reference_compression", self.reference_compression, 0.0, 1.0))
+        set_(self, "j_full_compression",
+             _finite("j_full_compression", self.j_full_compression, 0.0, 1.0))
+        set_(self, "model_id", MODEL_IDS[self.model])
+        b0 = math.radians(self.beta0)
+        set_(self, "L", eq.segment_length(self.l0, b0))
+        set_(self, "dbeta30", eq.flexion_at_compression(self.j_full_compression, self.l0, b0))
+        # eq. 17-19: F(0.1 l0) = k10 * 0.1 l0 with k10 = k_tilde m g / l0
+        # (stiffness is linear in k_tilde; computed as k_tilde * stiffness(k_tilde=1) so
+        # that grid kernels, which scale the unit stiffness, get bit-identical values)
+        target_1 = self.m * self.g / self.l0 * self.reference_compression * self.l0
+        unit = eq.leg_force(self.model_id, (1.0 - self.reference_compression) * self.l0, 1.0,
+                            self.l0, self.L, b0, self.dbeta30)
+        set_(self, "stiffness", self.k_tilde * (target_1 / unit))
+
+    @property
+    def beta0_rad(self) -> float:
+        return math.radians(self.beta0)
+
+    @property
+    def k10(self) -> float:
+        """Reference stiffness k10% = k_tilde*m*g/l0 [N/m] (eq. 19)."""
+        return self.k_tilde * self.m * self.g / self.l0
+
+    @property
+    def force_10(self) -> float:
+        """Leg force at the reference compression, F10% [N] (eq. 17)."""
+        return self.k10 * self.reference_compression * self.l0
+
+    def kernel_args(self) -> tuple:
+        """The leg as the plain arguments of the compiled kernels."""
+        return (self.model_id, self.stiffness, self.l0, self.L, self.beta0_rad, self.dbeta30,
+                self.m, self.g, self.max_compression)
+
+    def force(self, compression) -> np.ndarray | float:
+        """Virtual-leg force F_leg [N] at compression dl/l0 in [0, 1) (vectorised).
+
+        Raises ValueError for a compression outside [0, 1) or not finite.
+        """
+        x = np.asarray(compression, dtype=float)
+        if not np.all(np.isfinite(x)) or np.any(x < 0.0) or np.any(x >= 1.0):
+            raise ValueError(f"compression must be finite and in [0, 1), got {compression!r}")
+        l = (1.0 - x.ravel()) * self.l0
+        f = eq.leg_force_array(self.model_id, l, self.stiffness, self.l0, self.L,
+                               self.beta0_rad, self.dbeta30).reshape(x.shape)
+        return float(f) if f.ndim == 0 else f
+
+
+def leg(model: str, k_tilde: float, beta0: float | None = None, **kw) -> LegModel:
+    """Build a :class:`LegModel`; ``beta0=None`` takes the default (unused by slip)."""
+    return LegModel(model, k_tilde, BETA0_DEFAULT if beta0 is None else beta0, **kw)

@@ -1,0 +1,146 @@
+"""Python API over the kernels: one step, steps-to-fall for a point and a grid.
+
+Angles are in degrees, heights in m, speeds in m/s.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from . import _jit, kernels
+from .falls import Fall
+from .models import LegModel, _finite, leg
+
+#: defaults of the paper / spec §2-3
+MAX_STEPS = 50
+Y0 = 1.0
+
+
+@dataclass(frozen=True)
+class Integrator:
+    """Stance integrator settings (DOP853): relative and absolute tolerance."""
+
+    rtol: float = kernels.RTOL
+    atol: float = kernels.ATOL
+
+    def __post_init__(self):
+        _finite("rtol", self.rtol, 0.0, 1.0)
+        _finite("atol", self.atol, 0.0, 1.0)
+
+
+@dataclass(frozen=True)
+class Grid:
+    """The (k_tilde x alpha0) grid of a steps-to-fall map (spec §3).
+
+    ``n_k`` equidistant k_tilde from ``k_min`` to ``k_max`` and ``n_alpha``
+    equidistant alpha0 [deg] from ``alpha_min`` to ``alpha_max``.
+    """
+
+    k_min: float = 0.0
+    k_max: float = 50.0
+    n_k: int = 64
+    alpha_min: float = 30.0
+    alpha_max: float = 90.0
+    n_alpha: int = 64
+
+    def __post_init__(self):
+        for name in ("n_k", "n_alpha"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 2:
+                raise ValueError(f"{name} must be an integer >= 2, got {v!r}")
+        _finite("k_min", self.k_min, 0.0, None, low_open=False)
+        _finite("k_max", self.k_max, self.k_min, None)
+        _finite("alpha_min", self.alpha_min, 0.0, 90.0, high_open=False)
+        _finite("alpha_max", self.alpha_max, self.alpha_min, 90.0, high_open=False)
+
+    @property
+    def k_tilde(self) -> np.ndarray:
+        return np.linspace(self.k_min, self.k_max, self.n_k)
+
+    @property
+    def alpha0(self) -> np.ndarray:
+        return np.linspace(self.alpha_min, self.alpha_max, self.n_alpha)
+
+    @property
+    def d_alpha(self) -> float:
+        """Grid spacing of alpha0 [deg]."""
+        return (self.alpha_max - self.alpha_min) / (self.n_alpha - 1)
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class StepResult:
+    fall: Fall
+    y_apex: float
+    vx_apex: float
+
+
+@dataclass(frozen=True)
+class PointResult:
+    steps: int
+    fall: Fall
+    apex_heights: np.ndarray  # [m], length steps + 1 (first = y0)
+
+
+def _check_max_steps(max_steps) -> int:
+    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) \
+            or max_steps < 1:
+        raise ValueError(f"max_steps must be an integer >= 1, got {max_steps!r}")
+    return int(max_steps)
+
+
+def _check_alpha0(alpha0) -> float:
+    return _finite("alpha0", alpha0, 0.0, 90.0, high_open=False)
+
+
+def apex_step(model: LegModel, y_apex: float, vx: float, alpha0: float,
+              integrator: Integrator = Integrator()) -> StepResult:
+    """One apex-to-apex step (spec §2). alpha0 in degrees."""
+    y_apex = _finite("y_apex", y_apex, 0.0)
+    vx = _finite("vx", vx, 0.0)
+    a = math.radians(_check_alpha0(alpha0))
+    f, y, v = kernels.apex_step(y_apex, vx, a, *model.kernel_args(), integrator.rtol,
+                                integrator.atol)
+    return StepResult(Fall(f), y, v)
+
+
+def steps_to_fall(model: LegModel, v0: float, alpha0: float, max_steps: int = MAX_STEPS,
+                  y0: float = Y0, integrator: Integrator = Integrator(),
+                  early_exit: bool = True) -> PointResult:
+    """Steps-to-fall of one (k_tilde, alpha0) point at first-apex speed v0 [m/s]."""
+    v0 = _finite("v0", v0, 0.0)
+    y0 = _finite("y0", y0, 0.0)
+    max_steps = _check_max_steps(max_steps)
+    a = math.radians(_check_alpha0(alpha0))
+    apex = np.empty(max_steps + 1)
+    n, f = kernels.steps_to_fall(y0, v0, a, *model.kernel_args(), integrator.rtol,
+                                 integrator.atol, max_steps, early_exit, apex)
+    return PointResult(int(n), Fall(f), apex[: n + 1].copy())
+
+
+def grid_at_speed(model_name: str, beta0: float | None, v0: float, grid: Grid = Grid(),
+                  max_steps: int = MAX_STEPS, y0: float = Y0,
+                  integrator: Integrator = Integrator(), early_exit: bool = True,
+                  threads: int | None = None, **leg_kw) -> tuple[np.ndarray, np.ndarray]:
+    """Steps-to-fall over the (k_tilde x alpha0) grid at one v0 [m/s], parallel.
+
+    Returns ``(steps, fall)``, int16 / int8 arrays of shape (n_k, n_alpha).
+    """
+    v0 = _finite("v0", v0, 0.0)
+    y0 = _finite("y0", y0, 0.0)
+    max_steps = _check_max_steps(max_steps)
+    unit = leg(model_name, 1.0, beta0, **leg_kw)
+    args = unit.kernel_args()
+    steps = np.empty((grid.n_k, grid.n_alpha), dtype=np.int16)
+    fall = np.empty((grid.n_k, grid.n_alpha), dtype=np.int8)
+    if threads is not None:
+        _jit.set_threads(threads)
+    kernels.steps_to_fall_grid(y0, v0, np.radians(grid.alpha0), unit.stiffness, grid.k_tilde,
+                               args[0], *args[2:], integrator.rtol, integrator.atol,
+                               max_steps, early_exit, steps, fall)
+    return steps, fall
