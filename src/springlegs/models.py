@@ -105,18 +105,24 @@ class LegModel:
         set_(self, "model_id", MODEL_IDS[self.model])
         b0 = math.radians(self.beta0)
         set_(self, "L", eq.segment_length(self.l0, b0))
-        set_(self, "dbeta30", eq.flexion_at_compression(self.j_full_compression, self.l0, b0))
+        set_(self, "dbeta30", self.beta0_rad
+             - eq.knee_angle((1.0 - self.j_full_compression) * self.l0, self.L))
         # eq. 17-19: F(0.1 l0) = k10 * 0.1 l0 with k10 = k_tilde m g / l0
         # (stiffness is linear in k_tilde; computed as k_tilde * stiffness(k_tilde=1) so
         # that grid kernels, which scale the unit stiffness, get bit-identical values)
         target_1 = self.m * self.g / self.l0 * self.reference_compression * self.l0
         unit = eq.leg_force(self.model_id, (1.0 - self.reference_compression) * self.l0, 1.0,
-                            self.l0, self.L, b0, self.dbeta30)
+                            self.l0, self.L, self.beta0_rad, self.dbeta30)
         set_(self, "stiffness", self.k_tilde * (target_1 / unit))
 
     @property
     def beta0_rad(self) -> float:
-        return math.radians(self.beta0)
+        """beta0 [rad] as the geometry gives it back, 2*asin(l0/(2L)).
+
+        Equal to radians(beta0) up to rounding, but makes dbeta(l0) exactly 0,
+        so the leg force vanishes at the rest length.
+        """
+        return 2.0 * math.asin(self.l0 / (2.0 * self.L))
 
     @property
     def k10(self) -> float:

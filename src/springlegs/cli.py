@@ -1,0 +1,220 @@
+"""Command line: ``springlegs {point,force,returnmap,sweep}``.
+
+Every subcommand prints a readable summary by default and one JSON object with
+``--json``. Bad input exits with status 2 and one line naming the option.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from . import __version__
+from .models import MODELS
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, status 2, no usage dump or traceback
+        sys.stderr.write(f"springlegs: error: {message}\n")
+        sys.exit(2)
+
+
+def _number(kind, low=None, high=None, low_open=True, high_open=True, integer=False):
+    lo_b = "(" if low_open else "["
+    hi_b = ")" if high_open else "]"
+    rng = f"{lo_b}{'-inf' if low is None else low}, {'inf' if high is None else high}{hi_b}"
+
+    def parse(text):
+        try:
+            v = int(text) if integer else float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {kind} in {rng}, got {text!r}") from None
+        ok = math.isfinite(v)
+        if ok and low is not None:
+            ok = v > low if low_open else v >= low
+        if ok and high is not None:
+            ok = v < high if high_open else v <= high
+        if not ok:
+            raise argparse.ArgumentTypeError(f"expected {kind} in {rng}, got {text!r}")
+        return v
+
+    return parse
+
+
+_BETA0 = _number("an angle [deg]", 0.0, 180.0)
+_SPEED = _number("a speed [m/s]", 0.0)
+_KT = _number("a dimensionless stiffness", 0.0, low_open=False)
+_ALPHA = _number("an angle [deg]", 0.0, 90.0, high_open=False)
+_FRACTION = _number("a fraction", 0.0, 1.0)
+_TOL = _number("a tolerance", 0.0, 1.0)
+_STEPS = _number("an integer", 1, integer=True, low_open=False)
+_GRIDN = _number("an integer", 2, integer=True, low_open=False)
+_NONNEG = _number("a number", 0.0, low_open=False)
+_POS = _number("a number", 0.0)
+
+
+def _add_leg(p, k_tilde=True):
+    p.add_argument("--model", required=True, choices=MODELS, help="leg model")
+    p.add_argument("--beta0", type=_BETA0, default=None, metavar="DEG",
+                   help="nominal knee angle [deg] (two-segment legs; default 115; "
+                        "no effect on slip)")
+    if k_tilde:
+        p.add_argument("--k-tilde", type=_KT, required=True, metavar="K",
+                       help="dimensionless reference stiffness k~10%%")
+    p.add_argument("--max-compression", type=_FRACTION, default=0.3, metavar="X",
+                   help="fall bound on the compression dl/l0 (default 0.3)")
+
+
+def _add_integ(p):
+    p.add_argument("--rtol", type=_TOL, default=None, help="stance integrator rtol")
+    p.add_argument("--atol", type=_TOL, default=None, help="stance integrator atol")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = _Parser(prog="springlegs", description="SLIP and two-segment spring-leg running models")
+    ap.add_argument("--version", action="version", version=f"springlegs {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("point", help="steps-to-fall of one (k_tilde, alpha0) at v0")
+    _add_leg(p)
+    p.add_argument("--v0", type=_SPEED, required=True, metavar="M/S",
+                   help="horizontal speed at the first apex [m/s]")
+    p.add_argument("--alpha0", type=_ALPHA, required=True, metavar="DEG",
+                   help="angle of attack from the horizontal [deg]")
+    p.add_argument("--max-steps", type=_STEPS, default=50, help="steps counted (default 50)")
+    p.add_argument("--y0", type=_POS, default=1.0, metavar="M",
+                   help="first apex height [m] (default 1)")
+    _add_integ(p)
+
+    p = sub.add_parser("force", help="virtual-leg force at a compression dl/l0")
+    _add_leg(p)
+    p.add_argument("--compression", type=_number("a compression dl/l0", 0.0, 1.0,
+                                                 low_open=False), required=True, metavar="X")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    p = sub.add_parser("returnmap", help="apex return map at fixed energy and its fixed points")
+    _add_leg(p)
+    p.add_argument("--alpha0", type=_ALPHA, required=True, metavar="DEG")
+    e = p.add_mutually_exclusive_group(required=True)
+    e.add_argument("--v0", type=_SPEED, metavar="M/S", help="energy of an apex at 1 m with v0")
+    e.add_argument("--energy", type=_POS, metavar="J", help="total energy [J]")
+    p.add_argument("--n", type=_number("an integer", 3, integer=True, low_open=False),
+                   default=None, help="number of apex heights on the map")
+    p.add_argument("--y-min", type=_NONNEG, default=None, metavar="M")
+    p.add_argument("--y-max", type=_POS, default=None, metavar="M")
+    _add_integ(p)
+
+    p = sub.add_parser("sweep", help="steps-to-fall grids at several speeds -> zarr store")
+    _add_leg(p, k_tilde=False)
+    p.add_argument("--v0", type=_SPEED, nargs="+", required=True, metavar="V")
+    p.add_argument("--out", required=True, metavar="PATH.zarr", help="output zarr store")
+    p.add_argument("--n-k", type=_GRIDN, default=64, help="k_tilde grid points (64)")
+    p.add_argument("--n-alpha", type=_GRIDN, default=64, help="alpha0 grid points (64)")
+    p.add_argument("--k-min", type=_NONNEG, default=0.0)
+    p.add_argument("--k-max", type=_POS, default=50.0)
+    p.add_argument("--alpha-min", type=_ALPHA, default=30.0, metavar="DEG")
+    p.add_argument("--alpha-max", type=_ALPHA, default=90.0, metavar="DEG")
+    p.add_argument("--max-steps", type=_STEPS, default=50)
+    p.add_argument("--threads", type=_STEPS, default=None, help="numba threads (all cores)")
+    p.add_argument("--no-progress", action="store_true", help="never show a progress bar")
+    _add_integ(p)
+    return ap
+
+
+def _integrator(a):
+    from .simulate import Integrator
+
+    kw = {k: getattr(a, k) for k in ("rtol", "atol") if getattr(a, k, None) is not None}
+    return Integrator(**kw)
+
+
+def _cmd_point(a) -> dict:
+    from .models import leg
+    from .simulate import steps_to_fall
+
+    m = leg(a.model, a.k_tilde, a.beta0, max_compression=a.max_compression)
+    r = steps_to_fall(m, a.v0, a.alpha0, a.max_steps, a.y0, _integrator(a))
+    return {"steps": r.steps, "fall": None if r.fall == 0 else r.fall.name,
+            "apex_heights": [float(y) for y in r.apex_heights]}
+
+
+def _cmd_force(a) -> dict:
+    from .models import leg
+
+    m = leg(a.model, a.k_tilde, a.beta0, max_compression=a.max_compression)
+    return {"force": float(m.force(a.compression)), "force_10": m.force_10}
+
+
+def _cmd_returnmap(a) -> dict:
+    from .models import leg
+    from .returnmap import N_Y, energy_of, fall_counts, return_map
+
+    m = leg(a.model, a.k_tilde, a.beta0, max_compression=a.max_compression)
+    energy = a.energy if a.energy is not None else energy_of(m, a.v0)
+    rm = return_map(m, a.alpha0, energy, a.y_min, a.y_max, a.n or N_Y, _integrator(a))
+    return {"energy": energy, "alpha0": a.alpha0,
+            "y_range": [float(rm.y[0]), float(rm.y[-1])],
+            "fixed_points": [fp.as_dict() for fp in rm.fixed_points],
+            "falls": fall_counts(rm)}
+
+
+def _cmd_sweep(a) -> dict:
+    from .simulate import Grid
+    from .store import sweep, write_store
+
+    grid = Grid(a.k_min, a.k_max, a.n_k, a.alpha_min, a.alpha_max, a.n_alpha)
+    ds = sweep(a.model, a.beta0, a.v0, grid, a.max_steps, integrator=_integrator(a),
+               max_compression=a.max_compression, threads=a.threads,
+               progress=False if a.no_progress else None)
+    write_store(ds, a.out)
+    stable = (ds.steps == a.max_steps).sum(("k_tilde", "alpha0")).values
+    return {"out": a.out, "v0": [float(v) for v in ds.v0.values],
+            "stable_cells": [int(s) for s in stable]}
+
+
+def _human(cmd, r) -> str:
+    if cmd == "point":
+        fall = r["fall"] or "none (ran all steps)"
+        ys = ", ".join(f"{y:.4f}" for y in r["apex_heights"][:6])
+        more = " ..." if len(r["apex_heights"]) > 6 else ""
+        return f"steps: {r['steps']}\nfall: {fall}\napex heights [m]: {ys}{more}"
+    if cmd == "force":
+        return f"force: {r['force']:.6g} N  (F10% = {r['force_10']:.6g} N)"
+    if cmd == "returnmap":
+        lines = [f"energy: {r['energy']:.1f} J, alpha0: {r['alpha0']} deg, "
+                 f"y in [{r['y_range'][0]:.4f}, {r['y_range'][1]:.4f}] m"]
+        if not r["fixed_points"]:
+            lines.append("no fixed point in this range")
+        for fp in r["fixed_points"]:
+            lines.append(f"fixed point y* = {fp['y']:.6f} m, slope s = {fp['slope']:.4f}, "
+                         f"stable (|s|<1): {fp['stable']}, stable (paper, s<1): "
+                         f"{fp['stable_paper']}")
+        return "\n".join(lines)
+    return "\n".join([f"wrote {r['out']}"] + [f"v0 = {v:g} m/s: {s} stable cells"
+                                              for v, s in zip(r["v0"], r["stable_cells"],
+                                                              strict=True)])
+
+
+def main(argv=None) -> int:
+    ap = build_parser()
+    a = ap.parse_args(argv)
+    if getattr(a, "alpha_max", None) is not None and a.alpha_max <= a.alpha_min:
+        ap.error(f"argument --alpha-max: must be > --alpha-min ({a.alpha_min}), "
+                 f"got {a.alpha_max}")
+    if getattr(a, "k_max", None) is not None and a.k_max <= a.k_min:
+        ap.error(f"argument --k-max: must be > --k-min ({a.k_min}), got {a.k_max}")
+    cmd = {"point": _cmd_point, "force": _cmd_force, "returnmap": _cmd_returnmap,
+           "sweep": _cmd_sweep}[a.command]
+    try:
+        r = cmd(a)
+    except ValueError as e:  # library validation (names the parameter)
+        ap.error(str(e))
+    print(json.dumps(r) if getattr(a, "json", False) else _human(a.command, r))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

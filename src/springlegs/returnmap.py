@@ -1,0 +1,119 @@
+"""Apex return maps at fixed energy and their fixed points (spec §5, paper eq. 16)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from . import kernels
+from .falls import Fall
+from .models import LegModel, _finite
+from .simulate import Y0, Integrator, _check_alpha0
+
+
+def energy_of(model: LegModel, v0: float, y0: float = Y0) -> float:
+    """Total energy E = m*v0^2/2 + m*g*y0 [J] of an apex (paper eq. 2)."""
+    return 0.5 * model.m * v0 * v0 + model.m * model.g * y0
+
+
+@dataclass(frozen=True)
+class FixedPoint:
+    y: float  #: apex height y* [m]
+    slope: float  #: s = dy_{i+1}/dy_i at y* (eq. 16)
+    stable: bool  #: |s| < 1 (the correct reading)
+    stable_paper: bool  #: s < 1 (the paper's reading, §2.3)
+
+    def as_dict(self) -> dict:
+        return {"y": self.y, "slope": self.slope, "stable": self.stable,
+                "stable_paper": self.stable_paper}
+
+
+@dataclass(frozen=True)
+class ReturnMap:
+    energy: float  #: [J]
+    alpha0: float  #: [deg]
+    y: np.ndarray  #: apex heights y_i [m]
+    y_next: np.ndarray  #: y_{i+1} [m], NaN where the step falls
+    fall: np.ndarray  #: fall code per y_i
+    fixed_points: list[FixedPoint] = field(default_factory=list)
+
+
+def _next_apex(model: LegModel, energy: float, y: float, alpha0_rad: float,
+               integ: Integrator) -> float:
+    v2 = 2.0 * (energy / model.m - model.g * y)
+    if v2 <= 0.0:
+        return math.nan
+    f, yn, _ = kernels.apex_step(y, math.sqrt(v2), alpha0_rad, *model.kernel_args(),
+                                 integ.rtol, integ.atol)
+    return yn if f == 0 else math.nan
+
+
+def _slope(model, energy, y, a, integ, h0=1e-3, tol=1e-7) -> float:
+    """Converged central finite difference of the map at y (halving h, Richardson)."""
+    prev = math.nan
+    h = h0
+    for _ in range(12):
+        fp = _next_apex(model, energy, y + h, a, integ)
+        fm = _next_apex(model, energy, y - h, a, integ)
+        d = (fp - fm) / (2.0 * h)
+        if math.isfinite(prev) and math.isfinite(d) and abs(d - prev) < tol * max(1.0, abs(d)):
+            return d + (d - prev) / 3.0  # Richardson for the O(h^2) error
+        prev = d
+        h *= 0.5
+    return prev
+
+
+#: default span of the apex heights above the touchdown height [l0] and number of points
+Y_SPAN = 1.5
+N_Y = 600
+
+
+def return_map(model: LegModel, alpha0: float, energy: float, y_min: float | None = None,
+               y_max: float | None = None, n: int = N_Y,
+               integrator: Integrator = Integrator()) -> ReturnMap:
+    """Return map y_{i+1}(y_i) on ``n`` apex heights and its fixed points.
+
+    Defaults: y from the touchdown height y_td = l0*sin(alpha0) to
+    y_td + Y_SPAN*l0 (at most E/(m g), where all energy is potential). Fixed
+    points are bracketed on the grid and refined with brentq (xtol 1e-12 m);
+    slopes by a converged finite difference.
+    """
+    energy = _finite("energy", energy, 0.0)
+    a_deg = _check_alpha0(alpha0)
+    a = math.radians(a_deg)
+    if not isinstance(n, (int, np.integer)) or n < 3:
+        raise ValueError(f"n must be an integer >= 3, got {n!r}")
+    y_top = energy / (model.m * model.g)
+    lo = model.l0 * math.sin(a) if y_min is None else _finite("y_min", y_min, 0.0)
+    if y_max is None:
+        hi = min(y_top * (1.0 - 1e-9), lo + Y_SPAN * model.l0)
+    else:
+        hi = _finite("y_max", y_max, lo)
+    ys = np.linspace(lo, hi, n)
+    y_next = np.empty(n)
+    fall = np.empty(n, dtype=np.int8)
+    kernels.return_map_kernel(energy, ys, a, *model.kernel_args(), integrator.rtol,
+                              integrator.atol, y_next, fall)
+    g = y_next - ys
+    fps = []
+    for i in range(n - 1):
+        if not (np.isfinite(g[i]) and np.isfinite(g[i + 1])):
+            continue
+        if g[i] == 0.0 or g[i] * g[i + 1] < 0.0:
+            if g[i] == 0.0:
+                ystar = float(ys[i])
+            else:
+                ystar = brentq(lambda y: _next_apex(model, energy, y, a, integrator) - y,
+                               ys[i], ys[i + 1], xtol=1e-12, rtol=1e-14)
+            s = _slope(model, energy, ystar, a, integrator)
+            fps.append(FixedPoint(float(ystar), float(s), bool(abs(s) < 1.0), bool(s < 1.0)))
+    return ReturnMap(energy, a_deg, ys, y_next, fall, fps)
+
+
+def fall_counts(rm: ReturnMap) -> dict[str, int]:
+    """How many y_i of the map fall, by reason name."""
+    codes, counts = np.unique(rm.fall, return_counts=True)
+    return {Fall(int(c)).name: int(k) for c, k in zip(codes, counts, strict=True) if c != 0}

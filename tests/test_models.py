@@ -1,0 +1,97 @@
+"""Leg models: normalisation (eq. 17-19), the J polynomial (Table 1), validation."""
+
+import math
+
+import numpy as np
+import pytest
+from reference import TABLE1, RefLeg
+
+import springlegs as sl
+from springlegs import equations as eq
+
+BETA0S = (115.0, 140.0, 165.0)
+
+
+@pytest.mark.parametrize("model", sl.MODELS)
+@pytest.mark.parametrize("beta0", BETA0S)
+@pytest.mark.parametrize("k_tilde", [0.5, 18.25, 41.2698])
+def test_force_at_ten_percent_is_normalised(model, beta0, k_tilde):
+    m = sl.leg(model, k_tilde, beta0)
+    expected = k_tilde * m.m * m.g * 0.1  # k~ m g / l0 * 0.1 l0 with l0 = 1
+    assert m.force(0.1) == pytest.approx(expected, rel=1e-13)
+    assert m.force(0.0) == 0.0
+
+
+def test_j_polynomial_passes_table1():
+    for x, p in TABLE1:
+        assert eq.j_curve(x) == pytest.approx(p, abs=1e-15)
+
+
+def test_j_polynomial_matches_eq8_coefficients():
+    # eq. 8 with F_max = l_max = 1: a4..a1 = -16/25, 48/25, -11/25, 4/25
+    xs = np.linspace(-0.5, 1.5, 9)
+    expected = np.polyval(np.array([-16, 48, -11, 4, 0]) / 25.0, xs)
+    got = np.array([eq.j_curve(x) for x in xs])
+    np.testing.assert_allclose(got, expected, rtol=1e-14, atol=1e-15)
+
+
+@pytest.mark.parametrize("model", ["constant", "jcurve"])
+@pytest.mark.parametrize("beta0", BETA0S)
+def test_two_segment_force_matches_independent_formula(model, beta0):
+    m = sl.leg(model, 20.0, beta0)
+    ref = RefLeg(model, 20.0, beta0)
+    for x in np.linspace(0.0, 0.35, 15):
+        assert m.force(x) == pytest.approx(ref.force(1.0 - x), rel=1e-11, abs=1e-9)
+
+
+def test_flexion_at_30_percent_is_eq14():
+    b0 = math.radians(115.0)
+    L = eq.segment_length(1.0, b0)
+    eq14 = b0 - math.acos((2 * L**2 - 0.7**2) / (2 * L**2))
+    assert eq.flexion_at_compression(0.3, 1.0, b0) == pytest.approx(eq14, rel=1e-14)
+
+
+def test_force_is_vectorised():
+    m = sl.leg("jcurve", 10.0, 140.0)
+    xs = np.linspace(0, 0.3, 7).reshape(7, 1)
+    f = m.force(xs)
+    assert f.shape == (7, 1)
+    assert f[3, 0] == pytest.approx(m.force(float(xs[3, 0])), rel=1e-15)
+    assert np.all(np.diff(f[:, 0]) > 0)
+
+
+def test_slip_ignores_beta0():
+    assert sl.leg("slip", 10, 115).force(0.2) == sl.leg("slip", 10, 165).force(0.2)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(model="walk", k_tilde=1.0), "model"),
+        (dict(model="slip", k_tilde=-1.0), "k_tilde"),
+        (dict(model="slip", k_tilde=math.nan), "k_tilde"),
+        (dict(model="slip", k_tilde=math.inf), "k_tilde"),
+        (dict(model="jcurve", k_tilde=1.0, beta0=0.0), "beta0"),
+        (dict(model="jcurve", k_tilde=1.0, beta0=180.0), "beta0"),
+        (dict(model="jcurve", k_tilde=1.0, beta0=-5.0), "beta0"),
+        (dict(model="jcurve", k_tilde=1.0, max_compression=1.0), "max_compression"),
+    ],
+)
+def test_bad_parameters_raise_naming_the_parameter(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        sl.LegModel(**kwargs)
+
+
+@pytest.mark.parametrize("x", [-0.01, 1.0, 1.5, math.nan])
+def test_bad_compression_raises(x):
+    with pytest.raises(ValueError, match="compression"):
+        sl.leg("jcurve", 10.0, 115.0).force(x)
+
+
+def test_q1_ordering_smoke():
+    # Fig. 4 / Q1: below 10 % compression the J leg is softer than slip and the constant leg
+    for b in BETA0S:
+        j, c, s = (sl.leg(n, 10.0, b) for n in ("jcurve", "constant", "slip"))
+        assert j.force(0.05) < s.force(0.05)
+        assert j.force(0.05) < c.force(0.05)
+        assert j.force(0.25) > s.force(0.25)

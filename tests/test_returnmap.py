@@ -1,0 +1,68 @@
+"""Apex return maps (spec §5): fixed points, slopes, symmetry of the periodic stance."""
+
+import math
+
+import numpy as np
+import pytest
+
+import springlegs as sl
+from springlegs import kernels
+from springlegs.returnmap import _next_apex, energy_of, return_map
+
+FIG7A = dict(alpha0=50.0, energy=34424.8)
+
+
+def test_energy_of_fig7a_speed():
+    # spec §2: at 29 m/s and 1 m the energy is 34424.8 J
+    assert energy_of(sl.leg("jcurve", 18.75, 115), 29.0) == pytest.approx(34424.8, abs=0.05)
+
+
+@pytest.mark.parametrize("beta0", [115.0, 140.0])
+def test_fixed_point_is_a_fixed_point(beta0):
+    m = sl.leg("jcurve", 18.75, beta0)
+    rm = return_map(m, **FIG7A)
+    assert rm.fixed_points
+    a = math.radians(50.0)
+    integ = sl.Integrator()
+    for fp in rm.fixed_points:
+        assert _next_apex(m, FIG7A["energy"], fp.y, a, integ) == pytest.approx(fp.y, abs=1e-10)
+        # slope against a plain central difference
+        h = 1e-5
+        d = (_next_apex(m, FIG7A["energy"], fp.y + h, a, integ)
+             - _next_apex(m, FIG7A["energy"], fp.y - h, a, integ)) / (2 * h)
+        assert fp.slope == pytest.approx(d, abs=1e-4)
+        assert fp.stable == (abs(fp.slope) < 1)
+        assert fp.stable_paper == (fp.slope < 1)
+
+
+def test_periodic_stance_is_symmetric():
+    m = sl.leg("jcurve", 18.75, 115.0)
+    fp = return_map(m, **FIG7A).fixed_points[0]
+    a = math.radians(50.0)
+    vx = math.sqrt(2 * (FIG7A["energy"] / m.m - m.g * fp.y))
+    vy = -math.sqrt(2 * m.g * (fp.y - math.sin(a)))
+    f, x, y, vxl, vyl, _ = kernels.stance(-math.cos(a), math.sin(a), vx, vy, *m.kernel_args(),
+                                          1e-11, 1e-12)
+    assert f == 0
+    # mirror image of the touchdown: x -> -x, vy -> -vy
+    assert x == pytest.approx(math.cos(a), abs=1e-8)
+    assert y == pytest.approx(math.sin(a), abs=1e-8)
+    assert vxl == pytest.approx(vx, abs=1e-7)
+    assert vyl == pytest.approx(-vy, abs=1e-7)
+
+
+def test_map_nan_where_it_falls_and_counts():
+    m = sl.leg("jcurve", 23.8, 115.0)
+    rm = return_map(m, 47.0, energy_of(m, 29.0), y_max=1.2, n=50)
+    bad = rm.fall != 0
+    assert bad.any() and (~bad).any()
+    assert np.all(np.isnan(rm.y_next[bad]))
+    assert np.all(np.isfinite(rm.y_next[~bad]))
+
+
+def test_return_map_rejects_bad_input():
+    m = sl.leg("jcurve", 20.0, 115.0)
+    with pytest.raises(ValueError, match="energy"):
+        return_map(m, 50.0, -1.0)
+    with pytest.raises(ValueError, match="alpha0"):
+        return_map(m, 95.0, 3e4)
