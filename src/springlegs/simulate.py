@@ -131,16 +131,27 @@ def grid_at_speed(model_name: str, beta0: float | None, v0: float, grid: Grid = 
 
     Returns ``(steps, fall)``, int16 / int8 arrays of shape (n_k, n_alpha).
     """
+    return cells_at_speed(model_name, beta0, v0, grid.k_tilde, grid.alpha0, max_steps, y0,
+                          integrator, early_exit, threads, **leg_kw)
+
+
+def cells_at_speed(model_name: str, beta0: float | None, v0: float, k_tilde, alpha0,
+                   max_steps: int = MAX_STEPS, y0: float = Y0,
+                   integrator: Integrator = Integrator(), early_exit: bool = True,
+                   threads: int | None = None, **leg_kw) -> tuple[np.ndarray, np.ndarray]:
+    """Steps-to-fall on the outer product of the values ``k_tilde`` x ``alpha0`` [deg]."""
     v0 = _finite("v0", v0, 0.0)
     y0 = _finite("y0", y0, 0.0)
     max_steps = _check_max_steps(max_steps)
+    k_tilde = np.ascontiguousarray(k_tilde, dtype=float)
+    alpha0 = np.ascontiguousarray(alpha0, dtype=float)
     unit = leg(model_name, 1.0, beta0, **leg_kw)
     args = unit.kernel_args()
-    steps = np.empty((grid.n_k, grid.n_alpha), dtype=np.int16)
-    fall = np.empty((grid.n_k, grid.n_alpha), dtype=np.int8)
+    steps = np.empty((k_tilde.size, alpha0.size), dtype=np.int16)
+    fall = np.empty((k_tilde.size, alpha0.size), dtype=np.int8)
     if threads is not None:
         _jit.set_threads(threads)
-    kernels.steps_to_fall_grid(y0, v0, np.radians(grid.alpha0), unit.stiffness, grid.k_tilde,
+    kernels.steps_to_fall_grid(y0, v0, np.radians(alpha0), unit.stiffness, k_tilde,
                                args[0], *args[2:], integrator.rtol, integrator.atol,
                                max_steps, early_exit, steps, fall)
     return steps, fall

@@ -15,6 +15,7 @@ import os
 import shutil
 import subprocess
 import sys
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -153,7 +154,10 @@ def read_store(path: str | os.PathLike) -> xr.Dataset:
     if not path.exists():
         raise StoreError(f"{path}: no such store")
     try:
-        ds = xr.open_zarr(path, consolidated=False).load()
+        with warnings.catch_warnings():
+            # Snakemake marks directory outputs with this file; it is not part of the store
+            warnings.filterwarnings("ignore", message=".*snakemake_timestamp")
+            ds = xr.open_zarr(path, consolidated=False).load()
     except Exception as e:  # noqa: BLE001 - any reader failure means a damaged store
         raise StoreError(f"{path}: not a readable zarr store ({type(e).__name__}: {e})") from None
     for var, dims in REQUIRED_VARS.items():

@@ -1,0 +1,25 @@
+# A small study that runs the same DAG in seconds (tests). Same keys as config.yaml.
+configurations:
+  slip:         {model: slip}
+  constant-115: {model: constant, beta0: 115}
+  constant-165: {model: constant, beta0: 165}
+  jcurve-115:   {model: jcurve, beta0: 115}
+  jcurve-165:   {model: jcurve, beta0: 165}
+speeds: {start: 5, stop: 9, step: 2}
+speeds_per_job: 2
+grid: {k_min: 0, k_max: 50, n_k: 8, alpha_min: 30, alpha_max: 90, n_alpha: 8}
+max_steps: 10
+y0: 1.0
+max_compression: 0.3
+integrator: {rtol: 1.0e-10, atol: 1.0e-12}
+returnmaps:
+  fig7a: {model: jcurve, beta0: [115, 140], k_tilde: 18.75, alpha0: [50], energy: 34424.8}
+  fig7b: {model: jcurve, beta0: [115], k_tilde: 23.8, alpha0: [47], v0: [29]}
+  fig8:  {model: jcurve, beta0: [115], k_tilde: 40, alpha0: [50], v0: [29]}
+  fig7b-bound-0.35: {model: jcurve, beta0: [115], k_tilde: 23.8, alpha0: [47], v0: [29],
+                     max_compression: 0.35}
+returnmap_points: 40
+returnmap_span: 1.0
+variants:
+  rtol-1e-9: {kind: noise, integrator: {rtol: 1.0e-9, atol: 1.0e-10}}
+claims_registry: paper_checks/claims.yaml

@@ -1,0 +1,174 @@
+# The published values being checked: the only numbers typed in from the paper.
+# Each claim: what it says, where, how it is measured (kind), the published value
+# per configuration, the rounding of the printed number, and the reason for the
+# tolerance. The tolerance used is rounding + the largest change of the measured
+# value across the `noise` variants of the config (a measured sensitivity).
+C1:
+  claim: "speed range at k~10% = 41.2698, jcurve beta0 = 115 deg"
+  where: "§3.3, Fig. 5a"
+  kind: speed_range
+  k_tilde: 41.2698
+  published: {jcurve-115: [5, 76]}
+  paper_sweep: [5, 92]  # §2.4: the paper swept 5 to 92 m/s
+  units: m/s
+  rounding: 0
+  reason: "speeds are whole m/s and 41.2698 is grid row 52, so an exact match is expected"
+C2:
+  claim: "speed range at k~10% = 41.2698, SLIP"
+  where: "§3.3, Fig. 5a"
+  kind: speed_range
+  k_tilde: 41.2698
+  published: {slip: [5, 27]}
+  paper_sweep: [5, 92]  # §2.4: the paper swept 5 to 92 m/s
+  units: m/s
+  rounding: 0
+  reason: "speeds are whole m/s and 41.2698 is grid row 52, so an exact match is expected"
+C3:
+  claim: "speed range at k~10% = 41.2698, constant knee spring beta0 = 115 deg"
+  where: "§3.3, Fig. 5a"
+  kind: speed_range
+  k_tilde: 41.2698
+  published: {constant-115: [5, 19]}
+  paper_sweep: [5, 92]  # §2.4: the paper swept 5 to 92 m/s
+  units: m/s
+  rounding: 0
+  reason: "speeds are whole m/s and 41.2698 is grid row 52, so an exact match is expected"
+C4:
+  claim: "highest stable speed of the jcurve leg, beta0 = 115 / 165 deg"
+  where: "§2.4"
+  kind: highest_speed
+  published: {jcurve-115: 92, jcurve-165: 40}
+  units: m/s
+  rounding: 0
+  reason: "whole m/s; 92 m/s is also the top of the paper's sweep (a censored maximum)"
+C5:
+  claim: "lowest stable speed of the jcurve leg, beta0 = 115 deg"
+  where: "§2.4"
+  kind: lowest_speed
+  published: {jcurve-115: 5}
+  units: m/s
+  rounding: 0
+  reason: "whole m/s"
+C6:
+  claim: "alpha1, alpha2 at 29 m/s (jcurve 115, SLIP, constant 115)"
+  where: "§3.3, Fig. 5b"
+  kind: alpha_widths
+  v0: 29
+  published: {jcurve-115: [11.43, 7.62], slip: [3.8, 3.8], constant-115: [0, 0]}
+  units: deg
+  rounding: {jcurve-115: 0.005, slip: 0.05, constant-115: 0.005}
+  reason: "printed with two decimals (SLIP's 3.8 with one); one grid cell is 0.952 deg"
+C7:
+  claim: "alpha1, alpha2 at 40 m/s (jcurve 115, jcurve 165)"
+  where: "§3.3, Fig. 5b"
+  kind: alpha_widths
+  v0: 40
+  published: {jcurve-115: [9.52, 7.62], jcurve-165: [0.95, 0.95]}
+  units: deg
+  rounding: 0.005
+  reason: "printed with two decimals; one grid cell is 0.952 deg"
+C8:
+  claim: "stable cells at 29 m/s (jcurve 115, SLIP, constant 115)"
+  where: "§3.3, Fig. 5c, Fig. 6"
+  kind: stable_cells
+  v0: 29
+  published: {jcurve-115: 247, slip: 16, constant-115: 0}
+  units: cells
+  rounding: 0
+  reason: "a count of grid cells; integration details may move a few cells near the border"
+C9:
+  claim: "stable cells at 36 m/s (jcurve 115, jcurve 165)"
+  where: "§3.3, Fig. 5c, Fig. 6"
+  kind: stable_cells
+  v0: 36
+  published: {jcurve-115: 205, jcurve-165: 10}
+  units: cells
+  rounding: 0
+  reason: "a count of grid cells; integration details may move a few cells near the border"
+C10:
+  claim: "minimum k~10% at 29 m/s (jcurve 115, SLIP, constant 115: none)"
+  where: "§4 (Running at High Speed)"
+  kind: minimum_k_tilde
+  v0: 29
+  published: {jcurve-115: 18.25, slip: 44.44, constant-115: null}
+  units: "1"
+  rounding: 0.005
+  reason: "grid values 23 and 56 (18.254, 44.444) printed with two decimals; null means no stable cell"
+Q1:
+  claim: "Fig. 4: below 10 % compression the jcurve force is below SLIP and constant, above from 10 to 30 %; beta0 ordering in each subinterval (§3.1 and §3.2 disagree: both tested)"
+  where: "§3.1, §3.2, Fig. 4"
+  kind: force_ordering
+  beta0: [115, 140, 165]
+  published: true
+  rounding: 0
+  reason: "a yes/no statement on curves computed in closed form"
+Q2:
+  claim: "at 5-10 m/s jcurve 115 has the smallest stable region of the three models"
+  where: "§3.3, Fig. 5c"
+  kind: smallest_region
+  speeds: [5, 10]
+  configurations: [jcurve-115, slip, constant-115]
+  published: true
+  rounding: 0
+  reason: "a yes/no statement on counts at every whole speed in the interval"
+Q3:
+  claim: "at 17 m/s and above, jcurve 115 has the largest stable region"
+  where: "§3.3, Fig. 5c"
+  kind: largest_region
+  speeds: [17, 40]
+  configurations: [jcurve-115, slip, constant-115]
+  published: true
+  rounding: 0
+  reason: "yes/no at every whole speed from 17 to 40 m/s (the paper: 17 to 40/92 m/s)"
+Q4:
+  claim: "at every speed from 7 to 40 m/s the jcurve minimum k~ is below the other two models'"
+  where: "§3.3"
+  kind: lowest_k_min
+  speeds: [7, 40]
+  configurations: [jcurve-115, slip, constant-115]
+  published: true
+  rounding: 0
+  reason: "yes/no at every whole speed; a model with no stable cell has no minimum, which counts as higher"
+Q5:
+  claim: "at 25-40 m/s jcurve 115 has the widest alpha1 and alpha2"
+  where: "§3.3, Fig. 5b"
+  kind: widest_alpha
+  speeds: [25, 40]
+  configurations: [jcurve-115, slip, constant-115]
+  published: true
+  rounding: 0
+  reason: "yes/no at every whole speed (ties count as widest)"
+Q6:
+  claim: "at high speed a smaller beta0 gives a larger stable region (36 m/s, 205 vs 10)"
+  where: "§3.3"
+  kind: smaller_beta0_larger_region
+  v0: 36
+  configurations: [jcurve-115, jcurve-165]
+  published: true
+  rounding: 0
+  reason: "a yes/no statement on two counts"
+Q7:
+  claim: "Fig. 7a (E = 34424.8 J, alpha0 = 50 deg, k~ = 18.75): fixed points exist for beta0 115/140/165; smaller beta0 gives a higher fixed point"
+  where: "§3.4, Fig. 7a"
+  kind: returnmap_fig7a
+  returnmap: fig7a
+  published: true
+  rounding: 0
+  reason: "a yes/no statement on fixed points located to 1e-12 m"
+Q8:
+  claim: "Fig. 7b (alpha0 = 47 deg, k~ = 23.8, beta0 = 115): fixed points at several speeds (29, 31 m/s); lower speed gives a higher fixed point"
+  where: "§3.4, Fig. 7b"
+  kind: returnmap_fig7b
+  returnmap: fig7b
+  explorations: [fig7b-bound-0.35]
+  published: true
+  rounding: 0
+  reason: "a yes/no statement on fixed points located to 1e-12 m"
+Q9:
+  claim: "Fig. 8 (v0 = 29 m/s, k~ = 40, beta0 = 115): the fixed point and y_i+1 fall as alpha0 rises"
+  where: "§4, Fig. 8"
+  kind: returnmap_fig8
+  returnmap: fig8
+  published: true
+  rounding: 0
+  reason: "a yes/no statement on fixed points located to 1e-12 m"

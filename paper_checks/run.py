@@ -1,0 +1,62 @@
+"""Entry points of the check rules: write checks.json, replication.md and walltime.md."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+from springlegs.pipeline.config import load_yaml
+from springlegs.store import config_hash, read_store
+
+from .report import evaluate, write_report
+
+PROVENANCE_KEYS = ("springlegs_version", "git_commit", "python_version", "numpy_version",
+                   "numba_version", "xarray_version", "zarr_version")
+
+
+def reading_notes(config: dict) -> list[str]:
+    """The readings of the paper this run used, each with the knob that sets it."""
+    i = config["integrator"]
+    return [
+        f"Over-compression is a fall: dl/l0 > `max_compression` = {config['max_compression']}"
+        " during stance ends the run (paper §2.2.2 read as a failure bound).",
+        "The J spring reaches l_max at 30 % compression (eq. 14; `LegModel.j_full_compression`)"
+        " and every leg is normalised at 10 % compression (eq. 17-19; "
+        "`LegModel.reference_compression`).",
+        f"A cell is stable when it completes `max_steps` = {config['max_steps']} apex-to-apex "
+        "steps; the apex-above-touchdown condition is checked at the start of each step.",
+        "alpha1/alpha2 are counts of grid cells times the alpha0 spacing (spec §4).",
+        f"Stance integration: DOP853 with rtol = {i['rtol']:g}, atol = {i['atol']:g}, lift-off "
+        "refined to 1e-13 l0 (`integrator`).",
+        "Return-map fixed points are labelled stable both by |s| < 1 (correct) and by the "
+        "paper's s < 1; the report's Q7-Q9 details give both.",
+    ]
+
+
+def check_claims(config, registry_path, results, variant_paths, figures, stores, out_checks,
+                 out_report) -> dict:
+    registry = load_yaml(registry_path)
+    variants = [json.loads(Path(p).read_text()) for p in variant_paths]
+    checks = evaluate(config, registry, results, variants)
+    attrs = read_store(stores[0]).attrs
+    prov = {k: attrs.get(k, "unknown") for k in PROVENANCE_KEYS}
+    prov["config_hash"] = config_hash(config)
+    write_report(checks, prov, figures, out_checks, out_report, reading_notes(config))
+    return checks
+
+
+def walltime_report(bench_dir, out) -> None:
+    """Sum the Snakemake benchmark files per rule into a small table (not byte-stable)."""
+    per_rule = {}
+    for p in sorted(Path(bench_dir).rglob("*.tsv")):
+        rule = p.relative_to(bench_dir).parts[0]
+        with open(p, newline="") as fh:
+            rows = list(csv.DictReader(fh, delimiter="\t"))
+        if rows:
+            n, t = per_rule.get(rule, (0, 0.0))
+            per_rule[rule] = (n + 1, t + float(rows[0]["s"]))
+    lines = ["# Wall time of the last run, per rule (Snakemake benchmark files)", "",
+             "| rule | jobs | wall time summed over jobs [s] |", "|---|---|---|"]
+    lines += [f"| {r} | {n} | {t:.1f} |" for r, (n, t) in sorted(per_rule.items())]
+    Path(out).write_text("\n".join(lines) + "\n")

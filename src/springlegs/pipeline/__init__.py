@@ -1,0 +1,1 @@
+"""Pipeline helpers called by the Snakemake rules (config, jobs, figures)."""

@@ -1,0 +1,202 @@
+"""The paper's figures from stored results only (Agg backend, deterministic PDFs)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .. import metrics  # noqa: E402
+from ..store import read_store  # noqa: E402
+
+STYLE = {
+    "font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "legend.fontsize": 7,
+    "xtick.labelsize": 7, "ytick.labelsize": 7, "lines.linewidth": 1.2, "figure.dpi": 150,
+    "pdf.fonttype": 42, "axes.grid": True, "grid.alpha": 0.3,
+}
+#: one colour per configuration / beta0, used by every figure
+COLORS = {"slip": "black", "constant-115": "tab:red", "constant-165": "tab:purple",
+          "jcurve-115": "tab:red", "jcurve-165": "tab:purple", 115.0: "tab:red",
+          140.0: "tab:green", 165.0: "tab:purple"}
+LINESTYLE = {"slip": ":", "constant-115": "--", "constant-165": "--", "jcurve-115": "-",
+             "jcurve-165": "-"}
+LABEL = {"slip": "SLIP", "constant-115": "constant, β0 = 115°",
+         "constant-165": "constant, β0 = 165°", "jcurve-115": "J-curve, β0 = 115°",
+         "jcurve-165": "J-curve, β0 = 165°"}
+
+
+def _save(fig, out: str | Path) -> None:
+    """Save a PDF with no creation date (byte-identical reruns)."""
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, format="pdf", metadata={"CreationDate": None, "ModDate": None,
+                                              "Producer": "springlegs", "Creator": "springlegs"})
+    plt.close(fig)
+
+
+def _style(name):
+    return dict(color=COLORS.get(name, "gray"), ls=LINESTYLE.get(name, "-"),
+                label=LABEL.get(name, name))
+
+
+def plot_fig4(forces_csv: str, out: str) -> None:
+    """Fig. 4: normalised force-compression curves, beta0 115/140/165 and SLIP."""
+    plt.rcParams.update(STYLE)
+    f = metrics.read_csv(forces_csv)
+    x = np.array([r["compression"] for r in f])
+    fig, ax = plt.subplots(figsize=(4.2, 3.2))
+    ax.plot(x, [r["slip-115"] for r in f], color="black", ls=":", label="SLIP")
+    for b in (115, 140, 165):
+        c = COLORS[float(b)]
+        ax.plot(x, [r[f"jcurve-{b}"] for r in f], color=c, ls="-", label=f"J-curve, β0 = {b}°")
+        ax.plot(x, [r[f"constant-{b}"] for r in f], color=c, ls="--",
+                label=f"constant, β0 = {b}°")
+    ax.axvline(0.1, color="0.5", lw=0.6)
+    ax.set_xlabel("virtual-leg compression Δl/l0 [1]")
+    ax.set_ylabel("normalised leg force F_leg/F10% [1]")
+    ax.set_title("Fig. 4  normalised force–compression relationships")
+    ax.legend(ncol=2, loc="upper left")
+    _save(fig, out)
+
+
+def plot_fig5(per_speed: dict, per_k: dict, out: str) -> None:
+    """Fig. 5: (a) speed range vs k_tilde, (b) alpha1/alpha2 vs speed, (c) stable cells."""
+    plt.rcParams.update(STYLE)
+    fig, axs = plt.subplots(1, 3, figsize=(10.5, 3.4))
+    for name, path in per_k.items():
+        rows = metrics.read_csv(path)
+        k = np.array([r["k_tilde"] for r in rows])
+        lo = np.array([r["v_low"] for r in rows], dtype=float)
+        hi = np.array([r["v_high"] for r in rows], dtype=float)
+        st = _style(name)
+        axs[0].plot(k, hi, **st)
+        axs[0].plot(k, lo, color=st["color"], ls=st["ls"], lw=0.8)
+        axs[0].fill_between(k, lo, hi, color=st["color"], alpha=0.08)
+    axs[0].set_xlabel(r"dimensionless reference stiffness $\tilde{k}_{10\%}$ [1]")
+    axs[0].set_ylabel("stable speed range v0 [m/s] (upper: thick, lower: thin)")
+    axs[0].set_title("(a) speed range of stable running")
+    for name, path in per_speed.items():
+        rows = metrics.read_csv(path)
+        v = [r["v0"] for r in rows]
+        st = _style(name)
+        axs[1].plot(v, [r["alpha1_deg"] for r in rows], **st)
+        axs[1].plot(v, [r["alpha2_deg"] for r in rows], color=st["color"], ls=st["ls"],
+                    lw=0.6, marker=".", ms=2)
+        axs[2].plot(v, [r["stable_cells"] for r in rows], **st)
+    axs[1].set_xlabel("speed v0 [m/s]")
+    axs[1].set_ylabel("α1 (line), α2 (dots) [deg]")
+    axs[1].set_title("(b) tolerated range of the angle of attack")
+    axs[2].set_xlabel("speed v0 [m/s]")
+    axs[2].set_ylabel("stable cells (50 steps) of the 64×64 grid")
+    axs[2].set_title("(c) size of the stable region")
+    axs[0].legend(loc="upper left")
+    fig.tight_layout()
+    _save(fig, out)
+
+
+#: the twelve maps of Fig. 6, row by row (the caption's layout)
+FIG6_PANELS = [("jcurve-115", 7.0), ("jcurve-115", 29.0), ("jcurve-115", 36.0),
+               ("jcurve-165", 7.0), ("jcurve-165", 29.0), ("jcurve-165", 36.0),
+               ("constant-115", 7.0), ("constant-115", 29.0), ("slip", 7.0),
+               ("constant-165", 7.0), ("constant-165", 29.0), ("slip", 29.0)]
+
+
+def plot_fig6(stores: dict, out: str) -> None:
+    """Fig. 6: steps-to-fall maps over (alpha0, k_tilde) at 7, 29 and 36 m/s."""
+    plt.rcParams.update(STYLE)
+    ds = {n: read_store(p) for n, p in stores.items()}
+    fig, axs = plt.subplots(4, 3, figsize=(8.5, 10), sharex=True, sharey=True)
+    im = None
+    for ax, (name, v) in zip(axs.ravel(), FIG6_PANELS, strict=True):
+        if name not in ds or v not in ds[name].v0.values:
+            ax.text(0.5, 0.5, f"{name}\n{v:g} m/s not swept", ha="center", va="center",
+                    transform=ax.transAxes)
+            continue
+        d = ds[name]
+        s = d.steps.sel(v0=v).values
+        a, k = d.alpha0.values, d.k_tilde.values
+        da, dk = (a[1] - a[0]) / 2, (k[1] - k[0]) / 2
+        im = ax.imshow(s, origin="lower", aspect="auto", cmap="viridis", vmin=0,
+                       vmax=int(d.attrs["max_steps"]),
+                       extent=(a[0] - da, a[-1] + da, k[0] - dk, k[-1] + dk),
+                       interpolation="nearest")
+        n = int((s == int(d.attrs["max_steps"])).sum())
+        ax.set_title(f"{LABEL.get(name, name)}, v0 = {v:g} m/s: {n} stable", fontsize=7)
+        ax.grid(False)
+    for ax in axs[-1]:
+        ax.set_xlabel("angle of attack α0 [deg]")
+    for ax in axs[:, 0]:
+        ax.set_ylabel(r"$\tilde{k}_{10\%}$ [1]")
+    fig.tight_layout(rect=(0, 0, 0.92, 1))
+    if im is not None:
+        cax = fig.add_axes((0.93, 0.3, 0.015, 0.4))
+        fig.colorbar(im, cax=cax, label="steps to fall (max = stable)")
+    _save(fig, out)
+
+
+_SYMBOL = {"beta0": "β0", "v0": "v0", "alpha0": "α0"}
+
+
+def _plot_map(ax, doc, label_key, unit, title):
+    ys_all = []
+    cmap = plt.get_cmap("viridis")
+    curves = doc["curves"]
+    for i, c in enumerate(curves):
+        y = np.array(c["y"])
+        yn = np.array([np.nan if v is None else v for v in c["y_next"]])
+        color = COLORS.get(c["beta0"], cmap(i / max(1, len(curves) - 1))) \
+            if label_key == "beta0" else cmap(i / max(1, len(curves) - 1))
+        ax.plot(y, yn, color=color, label=f"{_SYMBOL[label_key]} = {c[label_key]:g} {unit}")
+        for fp in c["fixed_points"]:
+            ax.plot(fp["y"], fp["y"], "o", ms=4, mfc=color if fp["stable"] else "white",
+                    mec=color)
+        ys_all.append(y[np.isfinite(yn)])
+    ys = np.concatenate(ys_all) if ys_all else np.array([0.7, 1.5])
+    if ys.size:
+        lo, hi = float(ys.min()), float(ys.max())
+        ax.plot([lo, hi], [lo, hi], color="0.4", lw=0.7, ls="--", label="y_i+1 = y_i")
+        ax.set_xlim(lo - 0.02, hi + 0.02)
+    ax.set_xlabel("apex height y_apex,i [m]")
+    ax.set_ylabel("next apex height y_apex,i+1 [m]")
+    ax.set_title(title)
+    ax.legend(loc="best")
+
+
+def plot_fig7(rm_a: str, rm_b: str, out: str, rm_extra: str | None = None) -> None:
+    """Fig. 7: return maps (a) by beta0 at fixed E, (b) by speed; (c) exploration."""
+    plt.rcParams.update(STYLE)
+    docs = [json.loads(Path(p).read_text()) for p in (rm_a, rm_b)]
+    n = 3 if rm_extra else 2
+    fig, axs = plt.subplots(1, n, figsize=(3.6 * n, 3.4))
+    a = docs[0]["curves"][0]
+    _plot_map(axs[0], docs[0], "beta0", "°",
+              f"(a) E = {a['energy']:.1f} J, α0 = {a['alpha0']:g}°, k~ = {a['k_tilde']:g}")
+    b = docs[1]["curves"][0]
+    _plot_map(axs[1], docs[1], "v0", "m/s",
+              f"(b) α0 = {b['alpha0']:g}°, k~ = {b['k_tilde']:g}, β0 = {b['beta0']:g}°")
+    if rm_extra:
+        d = json.loads(Path(rm_extra).read_text())
+        c = d["curves"][0]
+        _plot_map(axs[2], d, "v0", "m/s", f"(c) as (b), max compression {c['max_compression']:g}"
+                                          " (exploration)")
+    fig.text(0.01, 0.01, "filled marker: stable fixed point (|s| < 1); open: unstable",
+             fontsize=6)
+    fig.tight_layout()
+    _save(fig, out)
+
+
+def plot_fig8(rm: str, out: str) -> None:
+    """Fig. 8: return maps at several angles of attack."""
+    plt.rcParams.update(STYLE)
+    d = json.loads(Path(rm).read_text())
+    c = d["curves"][0]
+    fig, ax = plt.subplots(figsize=(4.2, 3.4))
+    _plot_map(ax, d, "alpha0", "°",
+              f"Fig. 8  v0 = {c['v0']:g} m/s, k~ = {c['k_tilde']:g}, β0 = {c['beta0']:g}°")
+    fig.tight_layout()
+    _save(fig, out)

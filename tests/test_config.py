@@ -1,0 +1,107 @@
+"""Config validation: every bad value stops the run with a message naming the key."""
+
+import copy
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from springlegs.pipeline.config import ConfigError, chunks, speeds, validate
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+from paper_checks.claims import RegistryError, check_registry  # noqa: E402
+
+BASE = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+REGISTRY = yaml.safe_load((ROOT / "paper_checks" / "claims.yaml").read_text())
+
+
+def _with(path, value):
+    c = copy.deepcopy(BASE)
+    d = c
+    for k in path[:-1]:
+        d = d[k]
+    if value is _DELETE:
+        del d[path[-1]]
+    else:
+        d[path[-1]] = value
+    return c
+
+
+_DELETE = object()
+
+CASES = [
+    (("colour",), "red", "colour"),
+    (("grid", "n_q"), 3, "n_q"),
+    (("max_steps",), "fifty", "max_steps"),
+    (("configurations", "jcurve-115", "model"), "kangaroo", "model"),
+    (("configurations", "jcurve-115", "beta0"), 180, "beta0"),
+    (("configurations", "jcurve-115", "beta0"), 0, "beta0"),
+    (("configurations", "jcurve-115", "beta0"), _DELETE, "beta0"),
+    (("speeds", "start"), 0, "speeds.start"),
+    (("speeds", "stop"), -4, "speeds.stop"),
+    (("speeds", "stop"), math.inf, "speeds.stop"),
+    (("speeds", "start"), math.nan, "speeds.start"),
+    (("grid", "n_k"), 1, "grid.n_k"),
+    (("grid", "n_alpha"), 1, "grid.n_alpha"),
+    (("grid", "k_max"), -1, "grid.k_max"),
+    (("grid", "alpha_max"), 20, "grid.alpha_max"),
+    (("max_steps",), 0, "max_steps"),
+    (("max_compression",), 1.0, "max_compression"),
+    (("max_compression",), 0, "max_compression"),
+    (("speeds_per_job",), 0, "speeds_per_job"),
+    (("integrator", "rtol"), 0, "integrator.rtol"),
+]
+
+
+@pytest.mark.parametrize("path,value,key", CASES)
+def test_bad_config_names_the_key(path, value, key):
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
+        validate(_with(path, value), root=ROOT)
+
+
+def test_default_and_smoke_configs_are_valid():
+    validate(copy.deepcopy(BASE), root=ROOT)
+    check_registry(REGISTRY, BASE)
+    smoke = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())
+    validate(smoke, root=ROOT)
+    check_registry(REGISTRY, smoke)
+
+
+def test_speeds_and_chunks():
+    s = speeds(BASE)
+    assert s[0] == 1.0 and s[-1] == 92.0 and len(s) == 92
+    ch = chunks(BASE)
+    assert sum(ch, []) == s and all(len(c) <= BASE["speeds_per_job"] for c in ch)
+
+
+@pytest.mark.parametrize("mutate,match", [
+    (lambda r: r.update({"C11": r["C1"]}), "C11"),
+    (lambda r: r["C1"]["published"].update({"jcurve-999": [1, 2]}), "jcurve-999"),
+    (lambda r: r["Q2"]["configurations"].append("walker"), "walker"),
+    (lambda r: r["Q7"].update({"returnmap": "fig99"}), "fig99"),
+    (lambda r: r["C1"].update({"kind": "vibes"}), "vibes"),
+    (lambda r: r["C8"].pop("published"), "published"),
+])
+def test_bad_registry_names_the_entry(mutate, match):
+    reg = copy.deepcopy(REGISTRY)
+    mutate(reg)
+    with pytest.raises(RegistryError, match=match):
+        check_registry(reg, BASE)
+
+
+@pytest.mark.parametrize("path,value,key", [CASES[0], CASES[4], CASES[11], CASES[18]])
+def test_snakemake_dry_run_stops_before_any_job(tmp_path, path, value, key):
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text(yaml.safe_dump(_with(path, value)))
+    r = subprocess.run([sys.executable, "-m", "snakemake", "-n", "-s", str(ROOT / "Snakefile"),
+                        "-d", str(tmp_path), "--configfile", str(cfg)],
+                       capture_output=True, text=True, timeout=120)
+    out = r.stdout + r.stderr
+    assert r.returncode != 0
+    assert "invalid configuration" in out and key.split(".")[-1] in out
+    assert "Traceback" not in out
+    assert not (tmp_path / "results").exists()

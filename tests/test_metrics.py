@@ -1,0 +1,68 @@
+"""Metrics of spec §4 on small hand-made grids whose answers are known."""
+
+import math
+
+import numpy as np
+import xarray as xr
+
+from springlegs import metrics
+
+
+def _ds(stable, v0, k, a, max_steps=50):
+    steps = np.where(stable, max_steps, 3).astype(np.int16)
+    return xr.Dataset({"steps": (("v0", "k_tilde", "alpha0"), steps)},
+                      coords={"v0": v0, "k_tilde": k, "alpha0": a},
+                      attrs={"max_steps": max_steps})
+
+
+def test_alpha_widths_count_cells_not_extent():
+    st = np.zeros((4, 6), bool)
+    st[1, [0, 1]] = True   # row 1: 2 cells
+    st[2, [4]] = True      # row 2: 1 cell, a separate column
+    a1c, a2c, a1, a2 = metrics.alpha_widths(st, 0.5)
+    assert (a1c, a2c) == (3, 2)  # columns 0, 1, 4; widest row has 2
+    assert (a1, a2) == (1.5, 1.0)
+
+
+def test_alpha_widths_empty():
+    assert metrics.alpha_widths(np.zeros((3, 3), bool), 1.0) == (0, 0, 0.0, 0.0)
+
+
+def test_minimum_k_tilde():
+    st = np.zeros((4, 3), bool)
+    st[2, 1] = st[3, 0] = True
+    assert metrics.minimum_k_tilde(st, np.array([0.0, 1.0, 2.5, 4.0])) == (2, 2.5)
+    i, v = metrics.minimum_k_tilde(np.zeros((4, 3), bool), np.arange(4.0))
+    assert i == -1 and math.isnan(v)
+
+
+def test_speed_range_and_contiguity():
+    v = np.array([1.0, 2.0, 3.0, 4.0, 5.0])
+    row = np.zeros((5, 3), bool)
+    row[[1, 2, 4], 0] = True
+    assert metrics.speed_range(row, v) == (2.0, 5.0, False, 3)
+    row[3, 2] = True
+    assert metrics.speed_range(row, v) == (2.0, 5.0, True, 4)
+    lo, hi, c, n = metrics.speed_range(np.zeros((5, 3), bool), v)
+    assert math.isnan(lo) and math.isnan(hi) and n == 0
+
+
+def test_per_speed_and_per_k_on_a_dataset(tmp_path):
+    st = np.zeros((3, 4, 5), bool)
+    st[0, 3, 1:4] = True     # v=5: 3 cells in row 3
+    st[1, 2, 2] = True       # v=6: one cell in row 2
+    st[1, 3, 0] = True
+    ds = _ds(st, [5.0, 6.0, 7.0], [0.0, 1.0, 2.0, 3.0], [30.0, 45.0, 60.0, 75.0, 90.0])
+    rows = metrics.per_speed(ds)
+    assert [r["stable_cells"] for r in rows] == [3, 2, 0]
+    assert rows[0]["alpha1_deg"] == 3 * 15.0 and rows[0]["alpha2_deg"] == 3 * 15.0
+    assert rows[1]["alpha1_cells"] == 2 and rows[1]["alpha2_cells"] == 1
+    assert rows[1]["k_min"] == 2.0 and rows[2]["k_min_index"] == -1
+    per_k = metrics.per_k_tilde(ds)
+    assert (per_k[3]["v_low"], per_k[3]["v_high"], per_k[3]["n_speeds"]) == (5.0, 6.0, 2)
+    assert per_k[2]["v_low"] == per_k[2]["v_high"] == 6.0
+    assert math.isnan(per_k[0]["v_low"])
+    p = metrics.write_csv(rows, tmp_path / "m.csv")
+    back = metrics.read_csv(p)
+    assert back[1]["k_min"] == 2.0 and math.isnan(back[2]["k_min"])
+    assert back[0]["stable_cells"] == 3

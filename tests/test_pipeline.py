@@ -1,0 +1,71 @@
+"""The smoke study through the real ``snakemake`` command, end to end (config/smoke.yaml)."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+ROOT = Path(__file__).resolve().parents[1]
+SMOKE = ROOT / "config" / "smoke.yaml"
+
+
+def snakemake(workdir, *extra, check=True):
+    cmd = [sys.executable, "-m", "snakemake", "-j2", "-s", str(ROOT / "Snakefile"), "-d",
+           str(workdir), "--configfile", str(SMOKE), *extra]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    if check:
+        assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    return r
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory):
+    wd = tmp_path_factory.mktemp("smoke")
+    snakemake(wd)
+    return wd
+
+
+def test_every_output_exists(smoke_run):
+    res = smoke_run / "results"
+    names = ["slip", "constant-115", "constant-165", "jcurve-115", "jcurve-165"]
+    for n in names:
+        assert (res / "sweeps" / f"{n}.zarr").is_dir()
+        assert (res / "metrics" / f"{n}_per_speed.csv").is_file()
+    for f in ("fig4", "fig5", "fig6", "fig7", "fig8"):
+        assert (res / "figures" / f"{f}.pdf").read_bytes()[:5] == b"%PDF-"
+    for f in ("checks.json", "replication.md", "walltime.md"):
+        assert (res / "report" / f).is_file()
+
+
+def test_merged_store_matches_library(smoke_run):
+    import springlegs as sl
+
+    ds = xr.open_zarr(smoke_run / "results" / "sweeps" / "jcurve-115.zarr", consolidated=False)
+    assert list(ds.v0.values) == [5.0, 7.0, 9.0]
+    assert ds.attrs["git_commit"] and ds.attrs["config_hash"] != "none"
+    for key in ("springlegs_version", "numba_version", "numpy_version", "zarr_version"):
+        assert key in ds.attrs
+    steps, fall = sl.grid_at_speed("jcurve", 115.0, 7.0, sl.Grid(0, 50, 8, 30, 90, 8),
+                                   max_steps=10, integrator=sl.Integrator(1e-10, 1e-12))
+    np.testing.assert_array_equal(ds.steps.sel(v0=7.0).values, steps)
+    np.testing.assert_array_equal(ds.fall.sel(v0=7.0).values, fall)
+
+
+def test_report_lists_every_claim(smoke_run):
+    checks = json.loads((smoke_run / "results" / "report" / "checks.json").read_text())
+    ids = set(checks["claims"])
+    assert ids == {f"C{i}" for i in range(1, 11)} | {f"Q{i}" for i in range(1, 10)}
+    for c in checks["claims"].values():
+        assert c["verdict"] in ("reproduced", "reproduced within tolerance", "not reproduced",
+                                "not evaluated")
+    md = (smoke_run / "results" / "report" / "replication.md").read_text()
+    assert "Figure 9" in md and "| C8 |" in md
+
+
+def test_rerun_does_nothing(smoke_run):
+    r = snakemake(smoke_run, "-n")
+    assert "Nothing to be done" in r.stdout + r.stderr

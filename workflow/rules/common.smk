@@ -1,0 +1,93 @@
+# Helpers shared by the rules: config validation, paths, parameter functions.
+import json
+import sys
+from pathlib import Path
+
+from snakemake.exceptions import WorkflowError
+
+sys.path.insert(0, workflow.basedir)  # paper_checks lives at the top level
+
+from springlegs.pipeline import config as study  # noqa: E402
+from paper_checks.claims import check_registry  # noqa: E402
+
+try:
+    study.validate(config, root=workflow.basedir)
+    REGISTRY_PATH = str(Path(workflow.basedir) / config["claims_registry"])
+    REGISTRY = study.load_yaml(REGISTRY_PATH)
+    check_registry(REGISTRY, config)
+except ValueError as err:
+    raise WorkflowError(f"invalid configuration: {err}") from None
+
+wildcard_constraints:
+    name="[a-z][a-z0-9-]*",
+    chunk="c[0-9]+",
+    rm="[a-z0-9][a-z0-9.-]*",
+    variant="[a-z0-9][a-z0-9.+-]*",
+    fig="fig[0-9]+",
+
+
+NAMES = list(config["configurations"])
+CHUNKS = {n: study.chunks(config) for n in NAMES}
+RETURNMAPS = list(config["returnmaps"])
+VARIANTS = list(config["variants"])
+
+# The library code a sweep depends on: changing it reruns the sweeps.
+CORE_SOURCES = sorted(
+    str(p)
+    for p in Path(workflow.basedir, "src", "springlegs").glob("*.py")
+    if p.name not in ("cli.py", "metrics.py", "returnmap.py")
+)
+
+PATHS = {
+    "chunk": "results/sweeps/chunks/{name}/{chunk}.zarr",
+    "sweep": "results/sweeps/{name}.zarr",
+    "per_speed": "results/metrics/{name}_per_speed.csv",
+    "per_k": "results/metrics/{name}_per_k.csv",
+    "forces": "results/metrics/fig4_forces.csv",
+    "returnmap": "results/returnmaps/{rm}.json",
+    "variant": "results/variants/{variant}.json",
+    "figure": "results/figures/{fig}.pdf",
+    "checks": "results/report/checks.json",
+    "report": "results/report/replication.md",
+    "walltime": "results/report/walltime.md",
+}
+FIGURES = ["fig4", "fig5", "fig6", "fig7", "fig8"]
+
+
+def chunk_ids(name):
+    return [f"c{i:03d}" for i in range(len(CHUNKS[name]))]
+
+
+def chunk_speeds(wildcards):
+    return CHUNKS[wildcards.name][int(wildcards.chunk[1:])]
+
+
+def sweep_params(wildcards):
+    return study.sweep_params(config, wildcards.name)
+
+
+def chunks_of(wildcards):
+    return expand(PATHS["chunk"], name=wildcards.name, chunk=chunk_ids(wildcards.name))
+
+
+def returnmap_spec(wildcards):
+    return config["returnmaps"][wildcards.rm]
+
+
+def variant_spec(wildcards):
+    return config["variants"][wildcards.variant]
+
+
+def all_of(key, **kw):
+    return expand(PATHS[key], **kw)
+
+
+def final_targets():
+    return [
+        *all_of("sweep", name=NAMES),
+        *all_of("per_speed", name=NAMES),
+        *all_of("figure", fig=FIGURES),
+        PATHS["checks"],
+        PATHS["report"],
+        PATHS["walltime"],
+    ]

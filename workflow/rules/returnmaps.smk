@@ -1,0 +1,18 @@
+# Stage 3: apex return maps of Fig. 7 and 8.
+
+
+rule compute_returnmap:
+    input:
+        CORE_SOURCES,
+    output:
+        PATHS["returnmap"],
+    params:
+        spec=returnmap_spec,
+        n_points=config["returnmap_points"],
+        span=config["returnmap_span"],
+    log:
+        "results/logs/compute_returnmap/{rm}.log",
+    benchmark:
+        "results/benchmarks/rules/compute_returnmap/{rm}.tsv"
+    script:
+        "../scripts/compute_returnmap.py"

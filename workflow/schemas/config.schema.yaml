@@ -1,0 +1,133 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: Configuration of the replication study (config/config.yaml).
+type: object
+additionalProperties: false
+required: [configurations, speeds, speeds_per_job, grid, max_steps, y0, max_compression,
+           integrator, returnmaps, returnmap_points, returnmap_span, variants, claims_registry]
+$defs:
+  model:
+    description: leg model
+    enum: [slip, constant, jcurve]
+  beta0:
+    description: nominal knee angle beta0 [deg], in (0, 180)
+    type: number
+    exclusiveMinimum: 0
+    exclusiveMaximum: 180
+  fraction:
+    description: compression dl/l0 [1], in (0, 1)
+    type: number
+    exclusiveMinimum: 0
+    exclusiveMaximum: 1
+  speed:
+    description: horizontal speed at the first apex v0 [m/s], > 0
+    type: number
+    exclusiveMinimum: 0
+  integrator:
+    description: stance integrator (DOP853) tolerances
+    type: object
+    additionalProperties: false
+    required: [rtol, atol]
+    properties:
+      rtol: {description: "relative tolerance [1], in (0, 1)", type: number,
+             exclusiveMinimum: 0, exclusiveMaximum: 1}
+      atol: {description: "absolute tolerance [m, m/s], in (0, 1)", type: number,
+             exclusiveMinimum: 0, exclusiveMaximum: 1}
+properties:
+  configurations:
+    description: the sweeps, name -> leg; names are used in paths and in the claims registry
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[a-z][a-z0-9-]*$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [model]
+      properties:
+        model: {$ref: "#/$defs/model"}
+        beta0: {$ref: "#/$defs/beta0"}
+        max_compression: {$ref: "#/$defs/fraction",
+                          description: "fall bound on dl/l0 for this configuration [1], in (0, 1)"}
+  speeds:
+    description: first-apex speeds v0 [m/s] from start to stop (included) in steps of step
+    type: object
+    additionalProperties: false
+    required: [start, stop, step]
+    properties:
+      start: {$ref: "#/$defs/speed"}
+      stop: {$ref: "#/$defs/speed"}
+      step: {$ref: "#/$defs/speed"}
+  speeds_per_job:
+    description: number of speeds one sweep job computes [1], >= 1
+    type: integer
+    minimum: 1
+  grid:
+    description: the (k_tilde x alpha0) grid of every steps-to-fall map
+    type: object
+    additionalProperties: false
+    required: [k_min, k_max, n_k, alpha_min, alpha_max, n_alpha]
+    properties:
+      k_min: {description: "lowest dimensionless stiffness k_tilde [1], >= 0", type: number, minimum: 0}
+      k_max: {description: "highest k_tilde [1], > k_min", type: number, exclusiveMinimum: 0}
+      n_k: {description: "number of k_tilde values [1], >= 2", type: integer, minimum: 2}
+      alpha_min: {description: "lowest angle of attack alpha0 [deg], in (0, 90]", type: number,
+                  exclusiveMinimum: 0, maximum: 90}
+      alpha_max: {description: "highest alpha0 [deg], in (alpha_min, 90]", type: number,
+                  exclusiveMinimum: 0, maximum: 90}
+      n_alpha: {description: "number of alpha0 values [1], >= 2", type: integer, minimum: 2}
+  max_steps:
+    description: steps counted before a cell is called stable [1], >= 1
+    type: integer
+    minimum: 1
+  y0:
+    description: first apex height [m], > 0
+    type: number
+    exclusiveMinimum: 0
+  max_compression: {$ref: "#/$defs/fraction",
+                    description: "fall bound on the virtual-leg compression dl/l0 [1], in (0, 1)"}
+  integrator: {$ref: "#/$defs/integrator"}
+  returnmaps:
+    description: apex return maps, name -> parameters (one curve per beta0 x alpha0 x speed)
+    type: object
+    propertyNames: {pattern: "^[a-z0-9][a-z0-9.-]*$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [model, beta0, k_tilde, alpha0]
+      oneOf: [{required: [energy]}, {required: [v0]}]
+      properties:
+        model: {$ref: "#/$defs/model"}
+        beta0: {description: "nominal knee angles [deg]", type: array, minItems: 1,
+                items: {$ref: "#/$defs/beta0"}}
+        k_tilde: {description: "dimensionless reference stiffness [1], >= 0", type: number,
+                  minimum: 0}
+        alpha0: {description: "angles of attack [deg], in (0, 90]", type: array, minItems: 1,
+                 items: {type: number, exclusiveMinimum: 0, maximum: 90}}
+        energy: {description: "total energy E [J], > 0", type: number, exclusiveMinimum: 0}
+        v0: {description: "speeds at a 1 m apex that fix E [m/s]", type: array, minItems: 1,
+             items: {$ref: "#/$defs/speed"}}
+        max_compression: {$ref: "#/$defs/fraction",
+                          description: "fall bound on dl/l0 for this map [1], in (0, 1)"}
+  returnmap_points:
+    description: number of apex heights on each return map [1], >= 3
+    type: integer
+    minimum: 3
+  returnmap_span:
+    description: apex heights from y_td to y_td + span*l0 [l0], > 0
+    type: number
+    exclusiveMinimum: 0
+  variants:
+    description: "claims recomputed with one knob moved: kind noise sets tolerances, kind reading explores deviations"
+    type: object
+    propertyNames: {pattern: "^[a-z0-9][a-z0-9.+-]*$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [kind]
+      properties:
+        kind: {description: "noise (tolerance) or reading (exploration)", enum: [noise, reading]}
+        max_compression: {$ref: "#/$defs/fraction"}
+        integrator: {$ref: "#/$defs/integrator"}
+  claims_registry:
+    description: path of the registry of published claims (YAML), relative to the repository
+    type: string
+    minLength: 1

@@ -1,0 +1,16 @@
+"""Shared glue of the rule scripts: log redirection and the repository on sys.path.
+
+Snakemake puts this folder on ``sys.path`` of every script it runs.
+"""
+
+import sys
+from pathlib import Path
+
+
+def setup(snakemake):
+    """Send stderr to the rule's log (if any) and make ``paper_checks`` importable."""
+    root = str(Path(snakemake.scriptdir).resolve().parents[1])
+    if root not in sys.path:
+        sys.path.insert(0, root)
+    if snakemake.log:
+        sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the job

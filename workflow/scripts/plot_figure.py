@@ -1,0 +1,25 @@
+"""Glue of a Snakemake rule (see workflow/rules); the work is in the library."""
+
+from _common import setup
+
+setup(snakemake)  # noqa: F821
+from springlegs.pipeline import figures  # noqa: E402
+
+sm = snakemake  # noqa: F821
+out = sm.output[0]
+rule = sm.rule
+if rule == "plot_fig4":
+    figures.plot_fig4(sm.input.forces, out)
+elif rule == "plot_fig5":
+    names = sm.params.names
+    figures.plot_fig5(dict(zip(names, sm.input.per_speed, strict=True)),
+                      dict(zip(names, sm.input.per_k, strict=True)), out)
+elif rule == "plot_fig6":
+    figures.plot_fig6(dict(zip(sm.params.names, sm.input.stores, strict=True)), out)
+elif rule == "plot_fig7":
+    extra = list(sm.input.extra)
+    figures.plot_fig7(sm.input.a[0], sm.input.b[0], out, extra[0] if extra else None)
+elif rule == "plot_fig8":
+    figures.plot_fig8(sm.input.rm[0], out)
+else:
+    raise ValueError(f"plot_figure.py does not know rule {rule!r}")
