@@ -139,3 +139,42 @@ def test_early_exit_gives_identical_full_grid():
         b = sl.grid_at_speed(model, beta0, 29.0, early_exit=False)
         np.testing.assert_array_equal(a[0], b[0])
         np.testing.assert_array_equal(a[1], b[1])
+
+
+def test_generated_dop853_step_is_up_to_date():
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location("gen", root / "tools" / "gen_dop853_step.py")
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)
+    assert (root / "src" / "springlegs" / "_dop853_step.py").read_text() == gen.generate()
+
+
+def test_unrolled_step_matches_tableau_step():
+    """The generated step equals a plain Butcher-tableau implementation of DOP853."""
+    from springlegs import _dop853_tableau as tab
+
+    m = sl.leg("jcurve", 30.0, 115.0)
+    args = m.kernel_args()[:-1]
+    s0 = np.array([-0.6, 0.8, 20.0, -1.2])
+    f = lambda s: np.array(kernels.stance_rhs(*s, *args))  # noqa: E731
+    h = 2e-3
+    K = [f(s0)]
+    for i in range(1, tab.N_STAGES):
+        K.append(f(s0 + h * sum(tab.A[i, j] * K[j] for j in range(i))))
+    y1 = s0 + h * sum(tab.B[j] * K[j] for j in range(tab.N_STAGES))
+    got = kernels.dop853_step(*s0, *K[0][2:], h, *args, 1e-11, 1e-12)
+    np.testing.assert_allclose(got[:4], y1, rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(got[4:6], f(y1)[2:], rtol=1e-13)
+
+
+def test_fall_reason_does_not_depend_on_step_boundaries():
+    """Regression: when over-compression and reversal fell in one integrator step, the
+    reason depended on the order of the checks (and so on the tolerance). Now the earliest
+    crossing decides: jcurve 165 at 5 m/s gives the same grid at rtol 1e-11 and 1e-12."""
+    a = sl.grid_at_speed("jcurve", 165, 5.0, integrator=sl.Integrator(1e-11, 1e-12))
+    b = sl.grid_at_speed("jcurve", 165, 5.0, integrator=sl.Integrator(1e-12, 1e-13))
+    np.testing.assert_array_equal(a[1], b[1])
+    np.testing.assert_array_equal(a[0], b[0])

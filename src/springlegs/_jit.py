@@ -45,3 +45,21 @@ def set_threads(n: int | None) -> int:
         n = numba.config.NUMBA_NUM_THREADS
     numba.set_num_threads(int(n))
     return numba.get_num_threads()
+
+
+class dynamic_schedule:  # noqa: N801 - used as a context manager
+    """Hand out parallel loop iterations ``chunk`` at a time (dynamic scheduling)."""
+
+    def __init__(self, chunk: int = 1):
+        self.chunk = chunk
+
+    def __enter__(self):
+        if not NO_JIT:
+            self.prev = numba.get_parallel_chunksize()
+            numba.set_parallel_chunksize(self.chunk)
+        return self
+
+    def __exit__(self, *exc):
+        if not NO_JIT:
+            numba.set_parallel_chunksize(self.prev)
+        return False

@@ -7,7 +7,8 @@ Everything here works on plain floats and arrays. A leg is passed as the tuple
 
 Stance (spec §1): the foot is a frictionless pivot at the origin and
 ``m*a = F_leg(l)*r/l - m*g*y_hat``. It is integrated with an embedded
-Dormand-Prince 8(5,3) pair (DOP853, adaptive step). Events inside a step are
+Dormand-Prince 8(5,3) pair (DOP853, adaptive step; the step itself is
+generated straight-line code, ``_dop853_step.py``). Events inside a step are
 refined by Newton iterations on *real* integrator steps from the start of the
 step (no interpolant), so the lift-off state is as accurate as the integration:
 
@@ -23,15 +24,11 @@ import math
 import numpy as np
 
 from . import _dop853_tableau as tab
+from ._dop853_step import dop853_step
 from ._jit import jit, jit_parallel, prange
 from .equations import leg_force
 from .falls import Fall
 
-_A = tab.A
-_B = tab.B
-_E3 = tab.E3
-_E5 = tab.E5
-_NS = tab.N_STAGES
 _SAFETY = tab.SAFETY
 _MIN_FACTOR = tab.MIN_FACTOR
 _MAX_FACTOR = tab.MAX_FACTOR
@@ -65,57 +62,25 @@ def stance_rhs(x, y, vx, vy, model, stiffness, l0, L, beta0, dbeta30, m, g):
 
 
 @jit
-def _dop853_step(s0, h, K, out, model, stiffness, l0, L, beta0, dbeta30, m, g, rtol, atol):
-    """One DOP853 step of size h from state s0 (K[0] must hold f(s0)).
-
-    Writes the new state into ``out`` and f(out) into K[12]; returns the
-    scaled error norm (< 1 means acceptable).
-    """
-    tmp = np.empty(4)
-    for s in range(1, _NS):
-        for i in range(4):
-            acc = 0.0
-            for j in range(s):
-                acc += _A[s, j] * K[j, i]
-            tmp[i] = s0[i] + h * acc
-        K[s, 0], K[s, 1], K[s, 2], K[s, 3] = stance_rhs(
-            tmp[0], tmp[1], tmp[2], tmp[3], model, stiffness, l0, L, beta0, dbeta30, m, g)
-    for i in range(4):
-        acc = 0.0
-        for j in range(_NS):
-            acc += _B[j] * K[j, i]
-        out[i] = s0[i] + h * acc
-    K[_NS, 0], K[_NS, 1], K[_NS, 2], K[_NS, 3] = stance_rhs(
-        out[0], out[1], out[2], out[3], model, stiffness, l0, L, beta0, dbeta30, m, g)
-    e5 = 0.0
-    e3 = 0.0
-    for i in range(4):
-        sc = atol + rtol * max(abs(s0[i]), abs(out[i]))
-        a5 = 0.0
-        a3 = 0.0
-        for j in range(_NS + 1):
-            a5 += _E5[j] * K[j, i]
-            a3 += _E3[j] * K[j, i]
-        e5 += (a5 / sc) ** 2
-        e3 += (a3 / sc) ** 2
-    if e5 == 0.0 and e3 == 0.0:
-        return 0.0
-    return abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * 4.0)
-
-
-@jit
-def _radial(s):
-    """Leg length l [m] and its rate l' [m/s] of a stance state."""
-    l = math.sqrt(s[0] * s[0] + s[1] * s[1])
-    return l, (s[0] * s[2] + s[1] * s[3]) / l
-
-
-@jit
-def _radial_accel(s, f):
-    """l'' [m/s^2] of state s with derivative f."""
-    l, ld = _radial(s)
-    v2 = s[2] * s[2] + s[3] * s[3]
-    return (v2 - ld * ld) / l + (s[0] * f[2] + s[1] * f[3]) / l
+def _hermite_root(ga, da, gb, db, h):
+    """Root in [0, h] of the cubic Hermite interpolant of g (values ga < 0 <= gb, slopes da, db)."""
+    s = h * (-ga) / (gb - ga)  # secant start
+    for _ in range(6):
+        t = s / h
+        h00 = (1 + 2 * t) * (1 - t) ** 2
+        h10 = t * (1 - t) ** 2
+        h01 = t * t * (3 - 2 * t)
+        h11 = t * t * (t - 1)
+        val = h00 * ga + h10 * h * da + h01 * gb + h11 * h * db
+        d00 = 6 * t * t - 6 * t
+        d10 = 3 * t * t - 4 * t + 1
+        d01 = -d00
+        d11 = 3 * t * t - 2 * t
+        der = (d00 * ga + d01 * gb) / h + d10 * da + d11 * db
+        if der == 0.0:
+            break
+        s = min(max(s - val / der, 0.0), h)
+    return s
 
 
 @jit
@@ -126,93 +91,94 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
     Returns ``(fall, x, y, vx, vy, t)``: the fall code (0: lift-off reached)
     and the state [m, m/s] and time [s] at lift-off (or where the fall was seen).
     """
-    K = np.empty((_NS + 1, 4))
-    Kt = np.empty((_NS + 1, 4))
-    sa = np.empty(4)
-    sb = np.empty(4)
-    st = np.empty(4)
-    sa[0] = x0
-    sa[1] = y0
-    sa[2] = vx0
-    sa[3] = vy0
     l_bound = (1.0 - max_compression) * l0
-    fa = np.empty(4)
-    fa[0], fa[1], fa[2], fa[3] = stance_rhs(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0,
-                                            dbeta30, m, g)
-    speed = math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)
-    h = 0.01 * l0 / speed
+    xa, ya, ua, wa = x0, y0, vx0, vy0
+    _, _, pa, qa = stance_rhs(xa, ya, ua, wa, model, stiffness, l0, L, beta0, dbeta30, m, g)
+    h = 0.01 * l0 / math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)
     t = 0.0
-    la, lda = _radial(sa)
+    la = math.sqrt(xa * xa + ya * ya)
+    lda = (xa * ua + ya * wa) / la
     compressed = False
     rejected = False
     n_acc = 0
     while True:
         if n_acc >= MAX_STANCE_STEPS or h < 1e-14:
-            return _F_INTEG, sa[0], sa[1], sa[2], sa[3], t
-        K[0, :] = fa
-        err = _dop853_step(sa, h, K, sb, model, stiffness, l0, L, beta0, dbeta30, m, g,
-                           rtol, atol)
+            return _F_INTEG, xa, ya, ua, wa, t
+        xb, yb, ub, wb, pb, qb, err = dop853_step(xa, ya, ua, wa, pa, qa, h, model, stiffness,
+                                                  l0, L, beta0, dbeta30, m, g, rtol, atol)
         if err >= 1.0 or not math.isfinite(err):
             fac = _SAFETY * err ** _ERR_EXP if math.isfinite(err) else _MIN_FACTOR
             h *= max(_MIN_FACTOR, fac)
             rejected = True
             continue
         n_acc += 1
-        lb, ldb = _radial(sb)
+        lb = math.sqrt(xb * xb + yb * yb)
+        ldb = (xb * ub + yb * wb) / lb
         if lb < l0:
             compressed = True
-        # --- maximum compression inside [a, b]: l' crosses 0 from below ------------
+        # --- events inside (a, b]: the earliest one in time decides -------------------
+        # each candidate's crossing time comes from the cubic Hermite interpolant of its
+        # event function on the step, so the outcome does not depend on the order of checks
+        t_ev = math.inf
+        ev = _F_NONE
         if lb < l_bound:
-            return _F_COMP, sb[0], sb[1], sb[2], sb[3], t + h
-        if lda < 0.0 <= ldb and la + lda * h < l_bound:
-            # the minimum may dip below the bound: Newton on l'(s) = 0 with real steps
+            t_ev = _hermite_root(l_bound - la, -lda, l_bound - lb, -ldb, h)
+            ev = _F_COMP
+        elif lda < 0.0 <= ldb and la + lda * h < l_bound:
+            # the minimum may dip below the bound (l is convex there, so l_min >= l_a + l'_a h):
+            # Newton on l'(s) = 0 with real integrator steps from the start of the step
             sm = h * (-lda) / (ldb - lda)
             for _it in range(8):
-                Kt[0, :] = fa
-                _dop853_step(sa, sm, Kt, st, model, stiffness, l0, L, beta0, dbeta30, m, g,
-                             rtol, atol)
-                lm, ldm = _radial(st)
-                ldd = _radial_accel(st, Kt[_NS])
+                xm, ym, um, wm, pm, qm, _e = dop853_step(xa, ya, ua, wa, pa, qa, sm, model,
+                                                         stiffness, l0, L, beta0, dbeta30, m,
+                                                         g, rtol, atol)
+                lm = math.sqrt(xm * xm + ym * ym)
+                ldm = (xm * um + ym * wm) / lm
+                ldd = (um * um + wm * wm - ldm * ldm) / lm + (xm * pm + ym * qm) / lm
                 ds = -ldm / ldd
                 sm = min(max(sm + ds, 0.0), h)
                 if abs(ds) <= 1e-15 * (t + h):
                     break
-            Kt[0, :] = fa
-            _dop853_step(sa, sm, Kt, st, model, stiffness, l0, L, beta0, dbeta30, m, g,
-                         rtol, atol)
-            lm, ldm = _radial(st)
+            xm, ym, um, wm, pm, qm, _e = dop853_step(xa, ya, ua, wa, pa, qa, sm, model,
+                                                     stiffness, l0, L, beta0, dbeta30, m, g,
+                                                     rtol, atol)
+            lm = math.sqrt(xm * xm + ym * ym)
             if lm < l_bound:
-                return _F_COMP, st[0], st[1], st[2], st[3], t + sm
-        # --- lift-off inside [a, b]: l crosses l0 from below ------------------------
+                t_ev = _hermite_root(l_bound - la, -lda, l_bound - lm, 0.0, sm)
+                ev = _F_COMP
+        if ub <= 0.0:
+            tv = _hermite_root(-ua, -pa, -ub, -pb, h)
+            if tv < t_ev:
+                t_ev = tv
+                ev = _F_VX
+        if yb <= 0.0:
+            ty = _hermite_root(-ya, -wa, -yb, -wb, h)
+            if ty < t_ev:
+                t_ev = ty
+                ev = _F_GROUND
         if lb >= l0:
             if not compressed or la >= l0:
                 # the leg extends at once: no stance, so no upward push (alpha0 = 90 deg)
-                return _F_NOFLY, sa[0], sa[1], sa[2], sa[3], t
-            ga = la - l0
-            gb = lb - l0
-            sl = h * (-ga) / (gb - ga)
-            for _it in range(12):
-                Kt[0, :] = fa
-                _dop853_step(sa, sl, Kt, st, model, stiffness, l0, L, beta0, dbeta30, m, g,
-                             rtol, atol)
-                lt, ldt = _radial(st)
-                gt = lt - l0
-                if abs(gt) <= LIFTOFF_TOL * l0:
-                    break
-                sl = min(max(sl - gt / ldt, 0.0), h)
-            if st[2] <= 0.0:
-                return _F_VX, st[0], st[1], st[2], st[3], t + sl
-            if st[1] <= 0.0:
-                return _F_GROUND, st[0], st[1], st[2], st[3], t + sl
-            return _F_NONE, st[0], st[1], st[2], st[3], t + sl
-        if sb[2] <= 0.0:
-            return _F_VX, sb[0], sb[1], sb[2], sb[3], t + h
-        if sb[1] <= 0.0:
-            return _F_GROUND, sb[0], sb[1], sb[2], sb[3], t + h
+                return _F_NOFLY, xa, ya, ua, wa, t
+            t_lo = _hermite_root(la - l0, lda, lb - l0, ldb, h)
+            if t_lo < t_ev:
+                # lift-off first: Newton on l - l0 with real steps from the Hermite root
+                sl = t_lo
+                for _it in range(12):
+                    xt, yt, ut, wt, _p, _q, _e = dop853_step(xa, ya, ua, wa, pa, qa, sl, model,
+                                                             stiffness, l0, L, beta0, dbeta30,
+                                                             m, g, rtol, atol)
+                    lt = math.sqrt(xt * xt + yt * yt)
+                    gt = lt - l0
+                    if abs(gt) <= LIFTOFF_TOL * l0:
+                        break
+                    sl = min(max(sl - gt / ((xt * ut + yt * wt) / lt), 0.0), h)
+                return _F_NONE, xt, yt, ut, wt, t + sl
+        if ev != _F_NONE:
+            return ev, xb, yb, ub, wb, t + t_ev
         # --- accept ------------------------------------------------------------------
         t += h
-        sa[:] = sb
-        fa[:] = K[_NS]
+        xa, ya, ua, wa, pa, qa = xb, yb, ub, wb, pb, qb
         la = lb
         lda = ldb
         if err == 0.0:
@@ -282,26 +248,30 @@ def steps_to_fall(y0, v0, alpha0, model, stiffness, l0, L, beta0, dbeta30, m, g,
 
 
 @jit_parallel
-def steps_to_fall_grid(y0, v0, alpha0s, stiff_per_k, k_tildes, model, l0, L, beta0, dbeta30,
+def steps_to_fall_grid(y0, v0s, alpha0s, stiff_per_k, k_tildes, model, l0, L, beta0, dbeta30,
                        m, g, max_compression, rtol, atol, max_steps, early_exit,
                        steps_out, fall_out):
-    """Steps-to-fall on a (k_tilde x alpha0) grid at one v0, parallel over cells.
+    """Steps-to-fall on a (v0 x k_tilde x alpha0) grid, parallel over all cells.
 
     ``stiff_per_k`` is the model stiffness at k_tilde = 1 (normalisation is
-    linear in k_tilde); alpha0s in radians. Writes ``steps_out[i, j]`` and
-    ``fall_out[i, j]`` for k_tildes[i], alpha0s[j].
+    linear in k_tilde); alpha0s in radians. Writes ``steps_out[v, i, j]`` and
+    ``fall_out[v, i, j]`` for v0s[v], k_tildes[i], alpha0s[j]. Cells cost from
+    one to thousands of stance phases, so call with a small parallel chunk size
+    (``_jit.dynamic_schedule``) for dynamic scheduling.
     """
+    nv = v0s.shape[0]
     nk = k_tildes.shape[0]
     na = alpha0s.shape[0]
     empty = np.empty(0)
-    for c in prange(nk * na):
-        i = c // na
+    for c in prange(nv * nk * na):
+        v = c // (nk * na)
+        i = (c // na) % nk
         j = c % na
-        n, f = steps_to_fall(y0, v0, alpha0s[j], model, stiff_per_k * k_tildes[i], l0, L, beta0,
-                             dbeta30, m, g, max_compression, rtol, atol, max_steps, early_exit,
-                             empty)
-        steps_out[i, j] = n
-        fall_out[i, j] = f
+        n, f = steps_to_fall(y0, v0s[v], alpha0s[j], model, stiff_per_k * k_tildes[i], l0, L,
+                             beta0, dbeta30, m, g, max_compression, rtol, atol, max_steps,
+                             early_exit, empty)
+        steps_out[v, i, j] = n
+        fall_out[v, i, j] = f
 
 
 @jit_parallel

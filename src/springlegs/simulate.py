@@ -131,8 +131,9 @@ def grid_at_speed(model_name: str, beta0: float | None, v0: float, grid: Grid = 
 
     Returns ``(steps, fall)``, int16 / int8 arrays of shape (n_k, n_alpha).
     """
-    return cells_at_speed(model_name, beta0, v0, grid.k_tilde, grid.alpha0, max_steps, y0,
-                          integrator, early_exit, threads, **leg_kw)
+    steps, fall = cells_at_speeds(model_name, beta0, [v0], grid.k_tilde, grid.alpha0,
+                                  max_steps, y0, integrator, early_exit, threads, **leg_kw)
+    return steps[0], fall[0]
 
 
 def cells_at_speed(model_name: str, beta0: float | None, v0: float, k_tilde, alpha0,
@@ -140,18 +141,34 @@ def cells_at_speed(model_name: str, beta0: float | None, v0: float, k_tilde, alp
                    integrator: Integrator = Integrator(), early_exit: bool = True,
                    threads: int | None = None, **leg_kw) -> tuple[np.ndarray, np.ndarray]:
     """Steps-to-fall on the outer product of the values ``k_tilde`` x ``alpha0`` [deg]."""
-    v0 = _finite("v0", v0, 0.0)
+    steps, fall = cells_at_speeds(model_name, beta0, [v0], k_tilde, alpha0, max_steps, y0,
+                                  integrator, early_exit, threads, **leg_kw)
+    return steps[0], fall[0]
+
+
+def cells_at_speeds(model_name: str, beta0: float | None, v0s, k_tilde, alpha0,
+                    max_steps: int = MAX_STEPS, y0: float = Y0,
+                    integrator: Integrator = Integrator(), early_exit: bool = True,
+                    threads: int | None = None, **leg_kw) -> tuple[np.ndarray, np.ndarray]:
+    """Steps-to-fall on speeds [m/s] x ``k_tilde`` x ``alpha0`` [deg], one parallel call.
+
+    Returns ``(steps, fall)``, int16 / int8 arrays of shape (n_v0, n_k, n_alpha).
+    """
+    v0s = np.ascontiguousarray([_finite("v0", v, 0.0) for v in np.atleast_1d(v0s)],
+                               dtype=float)
     y0 = _finite("y0", y0, 0.0)
     max_steps = _check_max_steps(max_steps)
     k_tilde = np.ascontiguousarray(k_tilde, dtype=float)
     alpha0 = np.ascontiguousarray(alpha0, dtype=float)
     unit = leg(model_name, 1.0, beta0, **leg_kw)
     args = unit.kernel_args()
-    steps = np.empty((k_tilde.size, alpha0.size), dtype=np.int16)
-    fall = np.empty((k_tilde.size, alpha0.size), dtype=np.int8)
+    shape = (v0s.size, k_tilde.size, alpha0.size)
+    steps = np.empty(shape, dtype=np.int16)
+    fall = np.empty(shape, dtype=np.int8)
     if threads is not None:
         _jit.set_threads(threads)
-    kernels.steps_to_fall_grid(y0, v0, np.radians(alpha0), unit.stiffness, k_tilde,
-                               args[0], *args[2:], integrator.rtol, integrator.atol,
-                               max_steps, early_exit, steps, fall)
+    with _jit.dynamic_schedule(1):
+        kernels.steps_to_fall_grid(y0, v0s, np.radians(alpha0), unit.stiffness, k_tilde,
+                                   args[0], *args[2:], integrator.rtol, integrator.atol,
+                                   max_steps, early_exit, steps, fall)
     return steps, fall

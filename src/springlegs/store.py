@@ -24,7 +24,7 @@ import xarray as xr
 
 from .falls import FALL_NAMES
 from .models import check_model_name, leg
-from .simulate import MAX_STEPS, Y0, Grid, Integrator, _check_max_steps, grid_at_speed
+from .simulate import MAX_STEPS, Y0, Grid, Integrator, _check_max_steps, cells_at_speeds
 
 REQUIRED_VARS = {"steps": ("v0", "k_tilde", "alpha0"), "fall": ("v0", "k_tilde", "alpha0")}
 
@@ -88,14 +88,23 @@ def sweep(model: str, beta0: float | None, v0s: Sequence[float], grid: Grid = Gr
     fall = np.empty((v0s.size, grid.n_k, grid.n_alpha), dtype=np.int8)
     if progress is None:
         progress = sys.stderr.isatty()
-    it = range(v0s.size)
+    # one parallel call per batch of speeds: large batches balance the load, small ones
+    # let a progress bar move
+    batch = 4 if progress else v0s.size
+    starts = range(0, v0s.size, batch)
     if progress:
         from tqdm import tqdm
 
-        it = tqdm(it, desc=f"sweep {model}", unit="speed", file=sys.stderr)
-    for i in it:
-        steps[i], fall[i] = grid_at_speed(model, beta0, float(v0s[i]), grid, max_steps, y0,
-                                          integrator, early_exit, threads, **leg_kw)
+        bar = tqdm(total=v0s.size, desc=f"sweep {model}", unit="speed", file=sys.stderr)
+    for a in starts:
+        sl = slice(a, a + batch)
+        steps[sl], fall[sl] = cells_at_speeds(model, beta0, v0s[sl], grid.k_tilde, grid.alpha0,
+                                              max_steps, y0, integrator, early_exit, threads,
+                                              **leg_kw)
+        if progress:
+            bar.update(len(v0s[sl]))
+    if progress:
+        bar.close()
     attrs = {
         "model": model,
         "beta0": float(unit.beta0) if model != "slip" else None,
