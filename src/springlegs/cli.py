@@ -120,6 +120,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-steps", type=_STEPS, default=50)
     p.add_argument("--threads", type=_STEPS, default=None, help="numba threads (all cores)")
     p.add_argument("--no-progress", action="store_true", help="never show a progress bar")
+    p.add_argument("--no-early-exit", action="store_true",
+                   help="run every step even when the apex height has converged")
     _add_integ(p)
     return ap
 
@@ -168,7 +170,7 @@ def _cmd_sweep(a) -> dict:
     grid = Grid(a.k_min, a.k_max, a.n_k, a.alpha_min, a.alpha_max, a.n_alpha)
     ds = sweep(a.model, a.beta0, a.v0, grid, a.max_steps, integrator=_integrator(a),
                max_compression=a.max_compression, threads=a.threads,
-               progress=False if a.no_progress else None)
+               progress=False if a.no_progress else None, early_exit=not a.no_early_exit)
     write_store(ds, a.out)
     stable = (ds.steps == a.max_steps).sum(("k_tilde", "alpha0")).values
     return {"out": a.out, "v0": [float(v) for v in ds.v0.values],

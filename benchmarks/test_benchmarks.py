@@ -1,0 +1,110 @@
+"""Benchmarks (pytest-benchmark). Run:
+
+    .venv/bin/python -m pytest benchmarks --benchmark-json results/benchmarks/bench.json
+    .venv/bin/python benchmarks/report.py        # table, scaling plot, BENCHMARKS.md
+
+Each benchmark stores in ``extra_info`` the number of stance phases a plain
+implementation needs for its work (successful steps + the failing stance), so
+that throughputs and the speed-up over the scipy reference come from one run.
+"""
+
+import math
+import resource
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+from reference import RefLeg, ref_steps_to_fall
+
+import springlegs as sl
+from springlegs import kernels
+from springlegs.simulate import cells_at_speeds
+
+GRID = sl.Grid()
+APEX = int(sl.Fall.APEX_BELOW_TOUCHDOWN)
+
+
+def stance_phases(steps, fall) -> int:
+    """Stance phases a plain method integrates: each step, plus the stance that failed."""
+    steps = np.asarray(steps, dtype=np.int64)
+    fall = np.asarray(fall)
+    return int(steps.sum() + ((fall != 0) & (fall != APEX)).sum())
+
+
+# a fixed sample of the jcurve-115 grid at 29 m/s: every 97th cell (42 cells)
+SAMPLE = [(i // 64, i % 64) for i in range(0, 4096, 97)]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def compiled():
+    cells_at_speeds("jcurve", 115.0, [29.0], GRID.k_tilde[:2], GRID.alpha0[:2])
+
+
+def test_one_stance_phase(benchmark):
+    m = sl.leg("jcurve", 30.0, 115.0)
+    a = math.radians(50.0)
+    args = (-math.cos(a), math.sin(a), 29.0, -1.0, *m.kernel_args(), kernels.RTOL, kernels.ATOL)
+    r = benchmark(kernels.stance, *args)
+    assert r[0] == 0
+    benchmark.extra_info["stance_phases"] = 1
+
+
+def test_one_grid_64x64(benchmark):
+    s, f = benchmark(sl.grid_at_speed, "jcurve", 115.0, 29.0)
+    benchmark.extra_info["stance_phases"] = stance_phases(s, f)
+    benchmark.extra_info["cells"] = int(s.size)
+
+
+@pytest.mark.parametrize("n", [64, 128, 256])
+def test_grid_scaling(benchmark, n):
+    g = sl.Grid(n_k=n, n_alpha=n)
+    s, f = benchmark.pedantic(sl.grid_at_speed, ("jcurve", 115.0, 29.0, g), rounds=1,
+                              iterations=1)
+    benchmark.extra_info["cells"] = n * n
+    benchmark.extra_info["stance_phases"] = stance_phases(s, f)
+
+
+def _cli_sweep(out, early_exit=True):
+    cmd = [sys.executable, "-m", "springlegs.cli", "sweep", "--model", "jcurve", "--beta0",
+           "115", "--v0", *[str(v) for v in range(5, 93)], "--out", str(out), "--no-progress"]
+    if not early_exit:
+        cmd.append("--no-early-exit")
+    subprocess.run(cmd, check=True, capture_output=True)
+
+
+@pytest.mark.parametrize("early_exit", [True, False], ids=["early-exit", "no-early-exit"])
+def test_full_jcurve115_sweep_whole_process(benchmark, early_exit):
+    """`springlegs sweep`, jcurve 115, 5..92 m/s, 64x64, as a separate process."""
+    with tempfile.TemporaryDirectory() as d:
+        out = Path(d) / "s.zarr"
+        benchmark.pedantic(_cli_sweep, (out, early_exit), rounds=1, iterations=1)
+        ds = xr.open_zarr(out, consolidated=False)
+        benchmark.extra_info["stance_phases"] = stance_phases(ds.steps.values, ds.fall.values)
+        benchmark.extra_info["cells"] = int(ds.steps.size)
+    # peak resident memory of the largest child process so far [MB]
+    benchmark.extra_info["peak_rss_mb"] = resource.getrusage(
+        resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+
+
+def _reference_sample():
+    steps, falls = [], []
+    for i, j in SAMPLE:
+        n, f, _ = ref_steps_to_fall(RefLeg("jcurve", GRID.k_tilde[i], 115.0), 29.0,
+                                    GRID.alpha0[j], rtol=1e-9, atol=1e-10)
+        steps.append(n)
+        falls.append(f)
+    return steps, falls
+
+
+def test_scipy_reference_sample(benchmark):
+    """The straightforward solve_ivp implementation (DOP853, rtol 1e-9, events)."""
+    steps, falls = benchmark.pedantic(_reference_sample, rounds=1, iterations=1)
+    benchmark.extra_info["stance_phases"] = stance_phases(steps, falls)
+    # the same steps-to-fall as the compiled kernel on this sample
+    s, f = sl.grid_at_speed("jcurve", 115.0, 29.0)
+    assert steps == [int(s[i, j]) for i, j in SAMPLE]
+    assert falls == [int(f[i, j]) for i, j in SAMPLE]
