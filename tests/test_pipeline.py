@@ -7,7 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import xarray as xr
+
+from springlegs.store import read_store
 
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = ROOT / "config" / "smoke.yaml"
@@ -44,7 +45,7 @@ def test_every_output_exists(smoke_run):
 def test_merged_store_matches_library(smoke_run):
     import springlegs as sl
 
-    ds = xr.open_zarr(smoke_run / "results" / "sweeps" / "jcurve-115.zarr", consolidated=False)
+    ds = read_store(smoke_run / "results" / "sweeps" / "jcurve-115.zarr")
     assert list(ds.v0.values) == [5.0, 7.0, 9.0]
     assert ds.attrs["git_commit"] and ds.attrs["config_hash"] != "none"
     for key in ("springlegs_version", "numba_version", "numpy_version", "zarr_version"):
