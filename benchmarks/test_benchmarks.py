@@ -108,3 +108,21 @@ def test_scipy_reference_sample(benchmark):
     s, f = sl.grid_at_speed("jcurve", 115.0, 29.0)
     assert steps == [int(s[i, j]) for i, j in SAMPLE]
     assert falls == [int(f[i, j]) for i, j in SAMPLE]
+
+
+def _whole_study():
+    total = 0
+    v = np.arange(1.0, 93.0)
+    for model, beta0 in (("slip", None), ("constant", 115.0), ("constant", 165.0),
+                         ("jcurve", 115.0), ("jcurve", 165.0)):
+        s, f = cells_at_speeds(model, beta0, v, GRID.k_tilde, GRID.alpha0)
+        total += stance_phases(s, f)
+    return total
+
+
+def test_whole_default_study_in_process(benchmark):
+    """All five configurations, 1..92 m/s, 64x64, in this process (JIT excluded)."""
+    for model in ("slip", "constant"):  # compile the other model branches' callers too
+        cells_at_speeds(model, 115.0, [29.0], GRID.k_tilde[:2], GRID.alpha0[:2])
+    n = benchmark.pedantic(_whole_study, rounds=1, iterations=1)
+    benchmark.extra_info["stance_phases"] = n

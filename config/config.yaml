@@ -9,7 +9,7 @@ configurations:            # one steps-to-fall sweep each: name -> leg
   jcurve-165:   {model: jcurve, beta0: 165}
 
 speeds: {start: 1, stop: 92, step: 1}   # v0 [m/s], whole m/s, stop included
-speeds_per_job: 23                      # speeds one sweep job computes
+speeds_per_job: 46                      # speeds one sweep job computes (interleaved)
 
 grid:                                   # spec §3: 64 x 64
   k_min: 0

@@ -134,8 +134,8 @@ def write_report(checks: dict, provenance: dict, figures: list[str], out_json, o
            | {k: c[k] for k in c if k not in ("claim", "published", "measured", "tolerance",
                                                   "verdict")}
            for cid, c in checks.items()}
-    out_json.write_text(json.dumps({"provenance": provenance, "claims": doc}, indent=1,
-                                   sort_keys=False, default=_json_default) + "\n")
+    out_json.write_text(json.dumps(doc, indent=1, default=_json_default) + "\n")
+    provenance_path(out_json).write_text(json.dumps(provenance, indent=1) + "\n")
     counts = {v: sum(c["verdict"] == v for c in checks.values()) for v in VERDICT_ORDER}
     lines = ["# Replication report", "",
              "Paper: *Influence of \"J\"-Curve Spring Stiffness on Running Speeds of Segmented "
@@ -173,24 +173,35 @@ def _json_default(o):
     raise TypeError(type(o))
 
 
+def provenance_path(checks_json) -> Path:
+    """provenance.json beside checks.json (versions, commit, config hash)."""
+    return Path(checks_json).with_name("provenance.json")
+
+
+def load_checks(checks_json) -> tuple[dict, dict]:
+    """(claims, provenance) of a written report."""
+    return (json.loads(Path(checks_json).read_text()),
+            json.loads(provenance_path(checks_json).read_text()))
+
+
 def verify(checks_json, baseline_json) -> list[str]:
     """Compare measured values with the pinned baseline of the same config; list the drifts."""
-    cur = json.loads(Path(checks_json).read_text())
+    claims, prov = load_checks(checks_json)
     base = json.loads(Path(baseline_json).read_text())
-    if cur["provenance"]["config_hash"] != base["config_hash"]:
+    if prov["config_hash"] != base["config_hash"]:
         return []
     drifts = []
     for cid, m in base["measured"].items():
-        got = cur["claims"].get(cid, {}).get("measured")
+        got = claims.get(cid, {}).get("measured")
         if json.dumps(got, sort_keys=True) != json.dumps(m, sort_keys=True):
             drifts.append(f"{cid}: baseline {json.dumps(m)} -> measured {json.dumps(got)}")
     return drifts
 
 
 def make_baseline(checks_json, baseline_json) -> None:
-    cur = json.loads(Path(checks_json).read_text())
-    doc = {"config_hash": cur["provenance"]["config_hash"],
-           "measured": {cid: c["measured"] for cid, c in cur["claims"].items()}}
+    claims, prov = load_checks(checks_json)
+    doc = {"config_hash": prov["config_hash"],
+           "measured": {cid: c["measured"] for cid, c in claims.items()}}
     Path(baseline_json).write_text(json.dumps(doc, indent=1, sort_keys=True) + "\n")
 
 
@@ -200,13 +211,13 @@ README_END = "<!-- results-table:end -->"
 
 def readme_table(checks_json, readme, write: bool) -> bool:
     """Put the current verdict table between the README markers (or check that it is there)."""
-    cur = json.loads(Path(checks_json).read_text())
+    claims, prov = load_checks(checks_json)
     rows = ["| id | claim | published | measured | verdict |", "|---|---|---|---|---|"]
-    for cid, c in cur["claims"].items():
+    for cid, c in claims.items():
         full = _claim_row(cid, {**c, "units": c.get("units", "")})
         cells = full.split(" | ")
         rows.append(" | ".join(cells[:4] + cells[5:]))
-    table = "\n".join([README_BEGIN, f"(config hash `{cur['provenance']['config_hash']}`)", "",
+    table = "\n".join([README_BEGIN, f"(config hash `{prov['config_hash']}`)", "",
                        *rows, README_END])
     text = Path(readme).read_text()
     a, b = text.find(README_BEGIN), text.find(README_END)

@@ -46,11 +46,15 @@ def check_claims(config, registry_path, results, variant_paths, figures, stores,
     return checks
 
 
-def walltime_report(bench_dir, out) -> None:
+def walltime_report(bench_files, out) -> None:
     """Sum the Snakemake benchmark files per rule into a small table (not byte-stable)."""
     per_rule = {}
-    for p in sorted(Path(bench_dir).rglob("*.tsv")):
-        rule = p.relative_to(bench_dir).parts[0]
+    for p in map(Path, bench_files):
+        if not p.is_file():
+            continue
+        rule = p.parts[-2] if p.parent.name in ("merge_sweep", "compute_metrics",
+                                                "compute_returnmap", "compute_variant") \
+            else p.parts[-3]
         with open(p, newline="") as fh:
             rows = list(csv.DictReader(fh, delimiter="\t"))
         if rows:

@@ -75,7 +75,8 @@ def test_speeds_and_chunks():
     s = speeds(BASE)
     assert s[0] == 1.0 and s[-1] == 92.0 and len(s) == 92
     ch = chunks(BASE)
-    assert sum(ch, []) == s and all(len(c) <= BASE["speeds_per_job"] for c in ch)
+    assert sorted(sum(ch, [])) == s and all(len(c) <= BASE["speeds_per_job"] for c in ch)
+    assert len({len(c) for c in ch}) == 1  # balanced jobs
 
 
 @pytest.mark.parametrize("mutate,match", [

@@ -38,7 +38,7 @@ def test_every_output_exists(smoke_run):
         assert (res / "metrics" / f"{n}_per_speed.csv").is_file()
     for f in ("fig4", "fig5", "fig6", "fig7", "fig8"):
         assert (res / "figures" / f"{f}.pdf").read_bytes()[:5] == b"%PDF-"
-    for f in ("checks.json", "replication.md", "walltime.md"):
+    for f in ("checks.json", "provenance.json", "replication.md", "walltime.md"):
         assert (res / "report" / f).is_file()
 
 
@@ -58,9 +58,10 @@ def test_merged_store_matches_library(smoke_run):
 
 def test_report_lists_every_claim(smoke_run):
     checks = json.loads((smoke_run / "results" / "report" / "checks.json").read_text())
-    ids = set(checks["claims"])
+    ids = set(checks)
     assert ids == {f"C{i}" for i in range(1, 11)} | {f"Q{i}" for i in range(1, 10)}
-    for c in checks["claims"].values():
+    for c in checks.values():
+        assert {"claim", "published", "measured", "tolerance", "verdict"} <= set(c)
         assert c["verdict"] in ("reproduced", "reproduced within tolerance", "not reproduced",
                                 "not evaluated")
     md = (smoke_run / "results" / "report" / "replication.md").read_text()

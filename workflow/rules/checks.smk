@@ -31,6 +31,7 @@ rule check_claims:
         registry=REGISTRY_PATH,
     output:
         checks=PATHS["checks"],
+        provenance=PATHS["provenance"],
         report=PATHS["report"],
     params:
         study=config,
@@ -46,6 +47,6 @@ rule report_walltime:
     output:
         PATHS["walltime"],
     params:
-        benchmarks="results/benchmarks/rules",
+        benchmarks=benchmark_files(),
     script:
         "../scripts/report_walltime.py"

@@ -48,6 +48,7 @@ PATHS = {
     "variant": "results/variants/{variant}.json",
     "figure": "results/figures/{fig}.pdf",
     "checks": "results/report/checks.json",
+    "provenance": "results/report/provenance.json",
     "report": "results/report/replication.md",
     "walltime": "results/report/walltime.md",
 }
@@ -80,6 +81,17 @@ def variant_spec(wildcards):
 
 def all_of(key, **kw):
     return expand(PATHS[key], **kw)
+
+
+def benchmark_files():
+    """The benchmark files of this DAG's timed jobs (stale ones of other configs excluded)."""
+    b = "results/benchmarks/rules"
+    files = [f"{b}/sweep_chunk/{n}/{c}.tsv" for n in NAMES for c in chunk_ids(n)]
+    files += [f"{b}/merge_sweep/{n}.tsv" for n in NAMES]
+    files += [f"{b}/compute_metrics/{n}.tsv" for n in NAMES]
+    files += [f"{b}/compute_returnmap/{r}.tsv" for r in RETURNMAPS]
+    files += [f"{b}/compute_variant/{v}.tsv" for v in VARIANTS]
+    return files
 
 
 def final_targets():

@@ -89,10 +89,14 @@ def speeds(config: dict) -> list[float]:
 
 
 def chunks(config: dict) -> list[list[float]]:
-    """Speeds split into jobs of ``speeds_per_job``."""
+    """Speeds split into jobs of at most ``speeds_per_job``, interleaved.
+
+    Job i takes every n-th speed from the i-th, so that slow (low) and fast (high)
+    speeds mix and the jobs cost about the same.
+    """
     v = speeds(config)
-    n = config["speeds_per_job"]
-    return [v[i: i + n] for i in range(0, len(v), n)]
+    n = -(-len(v) // config["speeds_per_job"])  # number of jobs
+    return [v[i::n] for i in range(n)]
 
 
 def sweep_params(config: dict, name: str) -> dict:
