@@ -34,7 +34,7 @@ def generate() -> str:
          "import math",
          "",
          "from ._jit import jit",
-         "from .equations import leg_force",
+         "from .equations import leg_accel_factor",
          "",
          "",
          "@jit",
@@ -60,7 +60,7 @@ def generate() -> str:
               f"    u_{s} = u0 + h * ({_lin(a, ps)})",
               f"    w_{s} = w0 + h * ({_lin(a, qs)})",
               "    ls = math.sqrt(xs * xs + ys * ys)",
-              "    fs = leg_force(model, ls, stiffness, l0, L, beta0, dbeta30) / (m * ls)",
+              "    fs = leg_accel_factor(model, ls, stiffness, l0, L, beta0, dbeta30, m)",
               f"    p_{s} = fs * xs",
               f"    q_{s} = fs * ys - g"]
     b = tab.B
@@ -69,7 +69,7 @@ def generate() -> str:
           f"    u_{n} = u0 + h * ({_lin(b, [f'p_{j}' for j in range(n)])})",
           f"    w_{n} = w0 + h * ({_lin(b, [f'q_{j}' for j in range(n)])})",
           "    l1 = math.sqrt(x1 * x1 + y1 * y1)",
-          "    f1 = leg_force(model, l1, stiffness, l0, L, beta0, dbeta30) / (m * l1)",
+          "    f1 = leg_accel_factor(model, l1, stiffness, l0, L, beta0, dbeta30, m)",
           f"    p_{n} = f1 * x1",
           f"    q_{n} = f1 * y1 - g"]
     e5 = 0.0

@@ -76,6 +76,25 @@ def leg_force(model: int, l: float, stiffness: float, l0: float, L: float,
 
 
 @jit
+def leg_accel_factor(model: int, l: float, stiffness: float, l0: float, L: float,
+                     beta0: float, dbeta_ref: float, m: float) -> float:
+    """F_leg(l)/(m*l) [1/s^2]: the stance acceleration is this times r (eq. 4, 9, 10).
+
+    Same law as :func:`leg_force`, arranged with one division (the hot path of the
+    integrator): for the two-segment legs F/(m l) = tau/(m L cos(beta/2) l).
+    """
+    if model == SLIP:
+        return stiffness * (l0 - l) / (m * l)
+    half = l * (0.5 / L)
+    dbeta = beta0 - 2.0 * math.asin(half)
+    if model == CONSTANT:
+        tau = stiffness * dbeta
+    else:
+        tau = stiffness * j_curve(dbeta * (1.0 / dbeta_ref))
+    return tau / ((m * L) * math.sqrt(1.0 - half * half) * l)
+
+
+@jit
 def leg_force_array(model: int, l: np.ndarray, stiffness: float, l0: float, L: float,
                     beta0: float, dbeta_ref: float) -> np.ndarray:
     """``leg_force`` over an array of leg lengths [m] -> forces [N]."""

@@ -26,7 +26,7 @@ import numpy as np
 from . import _dop853_tableau as tab
 from ._dop853_step import dop853_step
 from ._jit import jit, jit_parallel, prange
-from .equations import leg_force
+from .equations import leg_accel_factor
 from .falls import Fall
 
 _SAFETY = tab.SAFETY
@@ -41,6 +41,8 @@ ATOL = 1e-12
 MAX_STANCE_STEPS = 20000
 #: lift-off located to |l - l0| <= LIFTOFF_TOL*l0
 LIFTOFF_TOL = 1e-13
+#: first trial step of a stance: H0_FACTOR * l0 / |v| [s]
+H0_FACTOR = 0.03
 #: early exit: apex heights repeating within this [m] count as a converged run
 EARLY_EXIT_TOL = 1e-12
 
@@ -57,7 +59,7 @@ _F_INTEG = int(Fall.INTEGRATION_FAILURE)
 def stance_rhs(x, y, vx, vy, model, stiffness, l0, L, beta0, dbeta30, m, g):
     """Time derivative of the stance state (x, y, vx, vy) [m, m/s] relative to the foot."""
     l = math.sqrt(x * x + y * y)
-    s = leg_force(model, l, stiffness, l0, L, beta0, dbeta30) / (m * l)
+    s = leg_accel_factor(model, l, stiffness, l0, L, beta0, dbeta30, m)
     return vx, vy, s * x, s * y - g
 
 
@@ -94,7 +96,7 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
     l_bound = (1.0 - max_compression) * l0
     xa, ya, ua, wa = x0, y0, vx0, vy0
     _, _, pa, qa = stance_rhs(xa, ya, ua, wa, model, stiffness, l0, L, beta0, dbeta30, m, g)
-    h = 0.01 * l0 / math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)
+    h = H0_FACTOR * l0 / math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)
     t = 0.0
     la = math.sqrt(xa * xa + ya * ya)
     lda = (xa * ua + ya * wa) / la
@@ -162,17 +164,33 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
                 return _F_NOFLY, xa, ya, ua, wa, t
             t_lo = _hermite_root(la - l0, lda, lb - l0, ldb, h)
             if t_lo < t_ev:
-                # lift-off first: Newton on l - l0 with real steps from the Hermite root
+                # lift-off first: one real step to the Hermite root, then Newton corrections
+                # of the remaining tiny interval d by a second-order Taylor step (its error,
+                # ~ d^3 * jerk, is far below the integration error); a real step again only
+                # if the Hermite root was poor
                 sl = t_lo
+                xt, yt, ut, wt, pt, qt, _e = dop853_step(xa, ya, ua, wa, pa, qa, sl, model,
+                                                         stiffness, l0, L, beta0, dbeta30, m,
+                                                         g, rtol, atol)
                 for _it in range(12):
-                    xt, yt, ut, wt, _p, _q, _e = dop853_step(xa, ya, ua, wa, pa, qa, sl, model,
-                                                             stiffness, l0, L, beta0, dbeta30,
-                                                             m, g, rtol, atol)
                     lt = math.sqrt(xt * xt + yt * yt)
                     gt = lt - l0
                     if abs(gt) <= LIFTOFF_TOL * l0:
                         break
-                    sl = min(max(sl - gt / ((xt * ut + yt * wt) / lt), 0.0), h)
+                    d = -gt / ((xt * ut + yt * wt) / lt)
+                    if abs(d) <= 1e-6 * h:
+                        xt += d * ut + 0.5 * d * d * pt
+                        yt += d * wt + 0.5 * d * d * qt
+                        ut += d * pt
+                        wt += d * qt
+                        sl += d
+                        _, _, pt, qt = stance_rhs(xt, yt, ut, wt, model, stiffness, l0, L,
+                                                  beta0, dbeta30, m, g)
+                    else:
+                        sl = min(max(sl + d, 0.0), h)
+                        xt, yt, ut, wt, pt, qt, _e = dop853_step(xa, ya, ua, wa, pa, qa, sl,
+                                                                 model, stiffness, l0, L, beta0,
+                                                                 dbeta30, m, g, rtol, atol)
                 return _F_NONE, xt, yt, ut, wt, t + sl
         if ev != _F_NONE:
             return ev, xb, yb, ub, wb, t + t_ev
