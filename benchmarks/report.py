@@ -21,7 +21,7 @@ def load(path):
     doc = json.loads(Path(path).read_text())
     rows = {}
     for b in doc["benchmarks"]:
-        t = b["stats"]["min"] if b["stats"]["rounds"] > 1 else b["stats"]["mean"]
+        t = b["stats"]["min"]  # the least disturbed round
         rows[b["name"]] = {"seconds": t, **b.get("extra_info", {})}
     return doc, rows
 

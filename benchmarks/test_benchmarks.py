@@ -102,7 +102,7 @@ def _reference_sample():
 
 def test_scipy_reference_sample(benchmark):
     """The straightforward solve_ivp implementation (DOP853, rtol 1e-9, events)."""
-    steps, falls = benchmark.pedantic(_reference_sample, rounds=1, iterations=1)
+    steps, falls = benchmark.pedantic(_reference_sample, rounds=3, iterations=1)
     benchmark.extra_info["stance_phases"] = stance_phases(steps, falls)
     # the same steps-to-fall as the compiled kernel on this sample
     s, f = sl.grid_at_speed("jcurve", 115.0, 29.0)
