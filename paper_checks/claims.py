@@ -239,13 +239,19 @@ def _fixed(curve):
     return max(fps, key=lambda fp: fp["y"]) if fps else None
 
 
-def q_returnmap_fig7a(p, e):
-    rm = p.returnmap(e["returnmap"])
-    curves = sorted(rm["curves"], key=lambda c: c["beta0"])
-    fps = [(_fixed(c), c["beta0"]) for c in curves]
+def _fixed_points_by(rm, key):
+    """Curves sorted by ``key``, their fixed points, whether every curve has one and whether
+    the fixed point falls strictly as ``key`` rises."""
+    curves = sorted(rm["curves"], key=lambda c: c[key])
+    fps = [(_fixed(c), c[key]) for c in curves]
     exist = all(fp is not None for fp, _ in fps)
-    ordered = exist and all(fps[i][0]["y"] > fps[i + 1][0]["y"] for i in range(len(fps) - 1))
-    det = {f"beta0={b:g}": (None if fp is None else fp) for fp, b in fps}
+    falling = exist and all(fps[i][0]["y"] > fps[i + 1][0]["y"] for i in range(len(fps) - 1))
+    return curves, fps, exist, falling
+
+
+def q_returnmap_fig7a(p, e):
+    _, fps, exist, ordered = _fixed_points_by(p.returnmap(e["returnmap"]), "beta0")
+    det = {f"beta0={b:g}": fp for fp, b in fps}
     det["all curves have a fixed point"] = exist
     det["smaller beta0, higher fixed point"] = ordered
     return exist and ordered, det
@@ -253,11 +259,8 @@ def q_returnmap_fig7a(p, e):
 
 def q_returnmap_fig7b(p, e):
     rm = p.returnmap(e["returnmap"])
-    curves = sorted(rm["curves"], key=lambda c: c["v0"])
-    fps = [(_fixed(c), c["v0"]) for c in curves]
-    exist = all(fp is not None for fp, _ in fps)
-    ordered = exist and all(fps[i][0]["y"] > fps[i + 1][0]["y"] for i in range(len(fps) - 1))
-    det = {f"v0={v:g}": (None if fp is None else fp) for fp, v in fps}
+    curves, fps, exist, ordered = _fixed_points_by(rm, "v0")
+    det = {f"v0={v:g}": fp for fp, v in fps}
     for c in curves:
         ok = [y for y, yn in zip(c["y"], c["y_next"], strict=True) if yn is not None]
         det[f"v0={c['v0']:g} defined on y"] = [min(ok), max(ok)] if ok else None

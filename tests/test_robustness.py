@@ -203,26 +203,24 @@ def test_rerun_and_change_one_configuration(run_j2, tmp_path):
         ln for ln in text.splitlines() if "output:" in ln)
 
 
-def test_changing_library_source_reruns_sweeps(run_j2):
-    wd, cfg = run_j2
-    src = wd / "repo" / "src" / "springlegs" / "kernels.py"
+def _jobs_after_editing(wd, cfg, rel):
+    """Dry-run job counts with one source file of the workflow copy changed."""
+    src = wd / "repo" / "src" / "springlegs" / rel
     original = src.read_text()
     try:
-        src.write_text(original + "\n# a change of the kernel source\n")
-        jobs, _ = _dry_jobs(wd, cfg)
+        src.write_text(original + "\n# a change\n")
+        return _dry_jobs(wd, cfg)[0]
     finally:
         src.write_text(original)
+
+
+def test_changing_library_source_reruns_sweeps(run_j2):
+    wd, cfg = run_j2
+    jobs = _jobs_after_editing(wd, cfg, "kernels.py")
     assert jobs.get("sweep_chunk", 0) == sum(
         len(range(0, 3, SMOKE["speeds_per_job"])) for _ in SMOKE["configurations"])
     # figure code is not a sweep input: changing it reruns no sweep
-    fig = wd / "repo" / "src" / "springlegs" / "pipeline" / "figures.py"
-    original = fig.read_text()
-    try:
-        fig.write_text(original + "\n# a change of the figure code\n")
-        jobs, _ = _dry_jobs(wd, cfg)
-    finally:
-        fig.write_text(original)
-    assert jobs.get("sweep_chunk", 0) == 0
+    assert _jobs_after_editing(wd, cfg, "pipeline/figures.py").get("sweep_chunk", 0) == 0
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])

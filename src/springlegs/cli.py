@@ -8,11 +8,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 
 from . import __version__
-from .models import MODELS
+from .models import MODELS, in_interval, interval_text
 
 
 class _Parser(argparse.ArgumentParser):
@@ -22,21 +21,14 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _number(kind, low=None, high=None, low_open=True, high_open=True, integer=False):
-    lo_b = "(" if low_open else "["
-    hi_b = ")" if high_open else "]"
-    rng = f"{lo_b}{'-inf' if low is None else low}, {'inf' if high is None else high}{hi_b}"
+    rng = interval_text(low, high, low_open, high_open)
 
     def parse(text):
         try:
             v = int(text) if integer else float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected {kind} in {rng}, got {text!r}") from None
-        ok = math.isfinite(v)
-        if ok and low is not None:
-            ok = v > low if low_open else v >= low
-        if ok and high is not None:
-            ok = v < high if high_open else v <= high
-        if not ok:
+        if not in_interval(v, low, high, low_open, high_open):
             raise argparse.ArgumentTypeError(f"expected {kind} in {rng}, got {text!r}")
         return v
 

@@ -31,21 +31,31 @@ MAX_COMPRESSION = 0.3
 BETA0_DEFAULT = 115.0
 
 
-def _finite(name: str, value, low=None, high=None, low_open=True, high_open=True) -> float:
-    """Return ``float(value)`` or raise ValueError naming ``name`` and the allowed range."""
+def interval_text(low=None, high=None, low_open=True, high_open=True) -> str:
+    """An interval as text, e.g. '(0, 180)' or '[0, inf)'."""
     lo_b = "(" if low_open else "["
     hi_b = ")" if high_open else "]"
-    rng = f"{lo_b}{'-inf' if low is None else low}, {'inf' if high is None else high}{hi_b}"
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite number in {rng}, got {value!r}") from None
+    return f"{lo_b}{'-inf' if low is None else low}, {'inf' if high is None else high}{hi_b}"
+
+
+def in_interval(v: float, low=None, high=None, low_open=True, high_open=True) -> bool:
+    """``v`` is finite and inside the interval."""
     ok = math.isfinite(v)
     if ok and low is not None:
         ok = v > low if low_open else v >= low
     if ok and high is not None:
         ok = v < high if high_open else v <= high
-    if not ok:
+    return ok
+
+
+def _finite(name: str, value, low=None, high=None, low_open=True, high_open=True) -> float:
+    """Return ``float(value)`` or raise ValueError naming ``name`` and the allowed range."""
+    rng = interval_text(low, high, low_open, high_open)
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a finite number in {rng}, got {value!r}") from None
+    if not in_interval(v, low, high, low_open, high_open):
         raise ValueError(f"{name} must be a finite number in {rng}, got {value!r}")
     return v
 
