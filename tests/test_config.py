@@ -94,15 +94,28 @@ def test_bad_registry_names_the_entry(mutate, match):
         check_registry(reg, BASE)
 
 
-@pytest.mark.parametrize("path,value,key", [CASES[0], CASES[4], CASES[11], CASES[18]])
+@pytest.mark.parametrize("path,value,key", CASES)
 def test_snakemake_dry_run_stops_before_any_job(tmp_path, path, value, key):
     cfg = tmp_path / "bad.yaml"
     cfg.write_text(yaml.safe_dump(_with(path, value)))
+    _assert_snakemake_refuses(tmp_path, cfg, key.split(".")[-1])
+
+
+def test_snakemake_refuses_a_bad_registry(tmp_path):
+    reg = copy.deepcopy(REGISTRY)
+    reg["C1"]["published"] = {"jcurve-999": [5, 76]}
+    (tmp_path / "claims.yaml").write_text(yaml.safe_dump(reg))
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text(yaml.safe_dump(_with(("claims_registry",), str(tmp_path / "claims.yaml"))))
+    _assert_snakemake_refuses(tmp_path, cfg, "jcurve-999")
+
+
+def _assert_snakemake_refuses(tmp_path, cfg, key):
     r = subprocess.run([sys.executable, "-m", "snakemake", "-n", "-s", str(ROOT / "Snakefile"),
                         "-d", str(tmp_path), "--configfile", str(cfg)],
                        capture_output=True, text=True, timeout=120)
     out = r.stdout + r.stderr
     assert r.returncode != 0
-    assert "invalid configuration" in out and key.split(".")[-1] in out
+    assert "invalid configuration" in out and key in out
     assert "Traceback" not in out
     assert not (tmp_path / "results").exists()
