@@ -49,6 +49,7 @@ CASES = [
     (("grid", "n_alpha"), 1, "grid.n_alpha"),
     (("grid", "k_max"), -1, "grid.k_max"),
     (("grid", "alpha_max"), 20, "grid.alpha_max"),
+    (("grid", "k_min"), 60, "grid.k_max"),  # reversed bounds: k_min 60 > k_max 50
     (("max_steps",), 0, "max_steps"),
     (("max_compression",), 1.0, "max_compression"),
     (("max_compression",), 0, "max_compression"),
