@@ -8,13 +8,19 @@ Everything here works on plain floats and arrays. A leg is passed as the tuple
 Stance (spec §1): the foot is a frictionless pivot at the origin and
 ``m*a = F_leg(l)*r/l - m*g*y_hat``. It is integrated with an embedded
 Dormand-Prince 8(5,3) pair (DOP853, adaptive step; the step itself is
-generated straight-line code, ``_dop853_step.py``). Events inside a step are
-refined by Newton iterations on *real* integrator steps from the start of the
-step (no interpolant), so the lift-off state is as accurate as the integration:
+generated straight-line code, ``_dop853_step.py``).
 
-* lift-off: l(t) = l0 with l' > 0, refined until |l - l0| <= 1e-13*l0;
-* maximum compression: l'(t) = 0 from below; refined only when the minimum can
-  lie beyond the bound (l is convex at its minimum, so l_min >= l_a - |l'_a|*h).
+Events inside an accepted step [a, b] (spec §2 falls and lift-off) each get a
+crossing time from the cubic Hermite interpolant of their event function on the
+step; the earliest decides, so the outcome never depends on the order of checks:
+
+* over-compression: l < (1 - max_compression)*l0 at b, or a minimum of l inside
+  the step below the bound (located by Newton on l' = 0 with real integrator
+  steps, only when it can lie beyond the bound: l is convex at its minimum, so
+  l_min >= l_a + l'_a*h);
+* horizontal reversal (vx <= 0) and ground contact (y <= 0);
+* lift-off, l = l0 with l' > 0: one real step to the Hermite root, then Newton
+  corrections (second-order Taylor steps) until |l - l0| <= 1e-13*l0.
 """
 
 from __future__ import annotations
