@@ -2,7 +2,7 @@
 
 import math
 
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import springlegs as sl
@@ -40,20 +40,19 @@ def test_successful_step_conserves_energy_and_clears_touchdown_height(model, b, 
 
 @settings(max_examples=30, deadline=None)
 @given(models, beta0s, k_tildes, alphas, speeds)
-def test_stance_is_time_reversible(model, b, k, a, v):
-    """Reversing the lift-off velocity and integrating again returns to touchdown."""
+def test_stance_is_reversible(model, b, k, a, v):
+    """Time reversal mirrored in x: starting from the mirrored lift-off state
+    (-x, y, vx, -vy), the stance ends at the mirrored touchdown (cos a, sin a, v, -vy0)."""
     m = sl.leg(model, k, b, max_compression=0.9)
     ar = math.radians(a)
-    vy = -math.sqrt(2 * m.g * (1.0 - math.sin(ar)))
-    f, x, y, vx, vyl, _ = kernels.stance(-math.cos(ar), math.sin(ar), v, vy, *m.kernel_args(),
-                                         1e-11, 1e-12)
-    if f != 0 or vyl <= 0:
-        return
-    f2, x2, y2, vx2, vy2, _ = kernels.stance(x, y, -vx, -vyl, *m.kernel_args(), 1e-11, 1e-12)
-    if f2 != 0:
-        return
-    assert abs(x2 + math.cos(ar)) < 1e-7 and abs(y2 - math.sin(ar)) < 1e-7
-    assert abs(-vx2 - v) < 1e-6 * max(1, v) and abs(-vy2 - vy) < 1e-6 * max(1, v)
+    vy0 = -math.sqrt(2 * m.g * (1.0 - math.sin(ar)))
+    f, x, y, vx, vyl, _ = kernels.stance(-math.cos(ar), math.sin(ar), v, vy0,
+                                         *m.kernel_args(), 1e-11, 1e-12)
+    assume(f == 0 and vyl > 0)
+    f2, x2, y2, vx2, vy2, _ = kernels.stance(-x, y, vx, -vyl, *m.kernel_args(), 1e-11, 1e-12)
+    assert f2 == 0
+    assert abs(x2 - math.cos(ar)) < 1e-7 and abs(y2 - math.sin(ar)) < 1e-7
+    assert abs(vx2 - v) < 1e-6 * max(1, v) and abs(vy2 + vy0) < 1e-6 * max(1, v)
 
 
 @given(st.one_of(st.floats(max_value=-1e-12), st.just(math.nan), st.just(math.inf)))
