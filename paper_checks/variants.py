@@ -27,7 +27,7 @@ def _near(values, allowed):
     return sorted(x for x in out if x in allowed)
 
 
-def probe_speeds(entry: dict, metrics_dir: Path, allowed: list[float], k_tilde) -> dict:
+def probe_speeds(entry: dict, metrics_dir: Path, allowed: list[float]) -> dict:
     """Speeds per configuration that decide the claim, from the base metrics."""
     allowed = [float(v) for v in allowed]
     probes = {}
@@ -58,7 +58,7 @@ def run_variant(name: str, variant: dict, config: dict, registry: dict, metrics_
     for cid, e in registry.items():
         if e["kind"] not in QUANTITATIVE:
             continue
-        probes = probe_speeds(e, Path(metrics_dir), allowed, grid.k_tilde)
+        probes = probe_speeds(e, Path(metrics_dir), allowed)
         r = measure(base.with_speeds(probes), cid, e)
         r["probed_speeds"] = probes
         claims[cid] = r
