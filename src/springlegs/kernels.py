@@ -70,6 +70,13 @@ def stance_rhs(x, y, vx, vy, model, stiffness, l0, L, beta0, dbeta30, m, g):
 
 
 @jit
+def _leg_length_rate(x, y, u, w):
+    """Leg length l [m] and its rate l' [m/s] of a stance state (x, y, vx, vy)."""
+    l = math.sqrt(x * x + y * y)
+    return l, (x * u + y * w) / l
+
+
+@jit
 def _hermite_root(ga, da, gb, db, h):
     """Root in [0, h] of the cubic Hermite interpolant of g (values ga < 0 <= gb, slopes da, db)."""
     s = h * (-ga) / (gb - ga)  # secant start
@@ -104,8 +111,7 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
     _, _, pa, qa = stance_rhs(xa, ya, ua, wa, model, stiffness, l0, L, beta0, dbeta30, m, g)
     h = H0_FACTOR * l0 / math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)
     t = 0.0
-    la = math.sqrt(xa * xa + ya * ya)
-    lda = (xa * ua + ya * wa) / la
+    la, lda = _leg_length_rate(xa, ya, ua, wa)
     compressed = False
     rejected = False
     n_acc = 0
@@ -120,8 +126,7 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
             rejected = True
             continue
         n_acc += 1
-        lb = math.sqrt(xb * xb + yb * yb)
-        ldb = (xb * ub + yb * wb) / lb
+        lb, ldb = _leg_length_rate(xb, yb, ub, wb)
         if lb < l0:
             compressed = True
         # --- events inside (a, b]: the earliest one in time decides -------------------
@@ -140,8 +145,7 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
                 xm, ym, um, wm, pm, qm, _e = dop853_step(xa, ya, ua, wa, pa, qa, sm, model,
                                                          stiffness, l0, L, beta0, dbeta30, m,
                                                          g, rtol, atol)
-                lm = math.sqrt(xm * xm + ym * ym)
-                ldm = (xm * um + ym * wm) / lm
+                lm, ldm = _leg_length_rate(xm, ym, um, wm)
                 ldd = (um * um + wm * wm - ldm * ldm) / lm + (xm * pm + ym * qm) / lm
                 ds = -ldm / ldd
                 sm = min(max(sm + ds, 0.0), h)
@@ -179,11 +183,11 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
                                                          stiffness, l0, L, beta0, dbeta30, m,
                                                          g, rtol, atol)
                 for _it in range(12):
-                    lt = math.sqrt(xt * xt + yt * yt)
+                    lt, ldt = _leg_length_rate(xt, yt, ut, wt)
                     gt = lt - l0
                     if abs(gt) <= LIFTOFF_TOL * l0:
                         break
-                    d = -gt / ((xt * ut + yt * wt) / lt)
+                    d = -gt / ldt
                     if abs(d) <= 1e-6 * h:
                         xt += d * ut + 0.5 * d * d * pt
                         yt += d * wt + 0.5 * d * d * qt

@@ -73,11 +73,11 @@ N_Y = 600
 
 def return_map(model: LegModel, alpha0: float, energy: float, y_min: float | None = None,
                y_max: float | None = None, n: int = N_Y,
-               integrator: Integrator = Integrator()) -> ReturnMap:
+               integrator: Integrator = Integrator(), span: float = Y_SPAN) -> ReturnMap:
     """Return map y_{i+1}(y_i) on ``n`` apex heights and its fixed points.
 
     Defaults: y from the touchdown height y_td = l0*sin(alpha0) to
-    y_td + Y_SPAN*l0 (at most E/(m g), where all energy is potential). Fixed
+    y_td + span*l0 (at most E/(m g), where all energy is potential). Fixed
     points are bracketed on the grid and refined with brentq (xtol 1e-12 m);
     slopes by a converged finite difference.
     """
@@ -89,7 +89,7 @@ def return_map(model: LegModel, alpha0: float, energy: float, y_min: float | Non
     y_top = energy / (model.m * model.g)
     lo = model.l0 * math.sin(a) if y_min is None else _finite("y_min", y_min, 0.0)
     if y_max is None:
-        hi = min(y_top * (1.0 - 1e-9), lo + Y_SPAN * model.l0)
+        hi = min(y_top * (1.0 - 1e-9), lo + _finite("span", span, 0.0) * model.l0)
     else:
         hi = _finite("y_max", y_max, lo)
     ys = np.linspace(lo, hi, n)

@@ -14,7 +14,7 @@ import numpy as np
 
 from .. import metrics
 from ..models import leg
-from ..returnmap import energy_of, return_map
+from ..returnmap import energy_of, fall_counts, return_map
 from ..simulate import Grid, Integrator
 from ..store import config_hash, merge_stores, provenance, read_store, sweep, write_store
 
@@ -61,8 +61,6 @@ def _clean(a):
 
 def returnmap_job(name: str, spec: dict, n_points: int, span: float, out: str) -> None:
     """All curves of one return-map figure (each beta0 x alpha0 x speed) and fixed points."""
-    from .. import returnmap as rmod
-
     curves = []
     energies = [("energy", spec["energy"])] if "energy" in spec else \
         [("v0", v) for v in spec["v0"]]
@@ -73,9 +71,7 @@ def returnmap_job(name: str, spec: dict, n_points: int, span: float, out: str) -
         for a in spec["alpha0"]:
             for kind, val in energies:
                 e = val if kind == "energy" else energy_of(m, val)
-                y_td = m.l0 * math.sin(math.radians(a))
-                rm = return_map(m, a, e, y_td, min(e / (m.m * m.g) * (1 - 1e-9),
-                                                   y_td + span * m.l0), n_points)
+                rm = return_map(m, a, e, n=n_points, span=span)
                 curves.append({
                     "beta0": float(b), "alpha0": float(a), "energy": float(e),
                     "v0": float(val) if kind == "v0" else math.sqrt(2 * (e / m.m - m.g)),
@@ -83,7 +79,7 @@ def returnmap_job(name: str, spec: dict, n_points: int, span: float, out: str) -
                     "y": [float(y) for y in rm.y], "y_next": _clean([float(y) for y in rm.y_next]),
                     "fall": [int(f) for f in rm.fall],
                     "fixed_points": [fp.as_dict() for fp in rm.fixed_points],
-                    "falls": rmod.fall_counts(rm)})
+                    "falls": fall_counts(rm)})
     doc = {"name": name, "spec": spec, "curves": curves, **{"provenance": provenance(
         config_hash({"spec": spec, "n": n_points, "span": span}))}}
     Path(out).parent.mkdir(parents=True, exist_ok=True)
