@@ -2,7 +2,6 @@
 
 import copy
 import math
-import subprocess
 import sys
 from pathlib import Path
 
@@ -14,6 +13,7 @@ from springlegs.pipeline.config import ConfigError, chunks, speeds, validate
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 from paper_checks.claims import RegistryError, check_registry  # noqa: E402
+from workflow import snakemake  # noqa: E402
 
 BASE = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 REGISTRY = yaml.safe_load((ROOT / "paper_checks" / "claims.yaml").read_text())
@@ -112,9 +112,7 @@ def test_snakemake_refuses_a_bad_registry(tmp_path):
 
 
 def _assert_snakemake_refuses(tmp_path, cfg, key):
-    r = subprocess.run([sys.executable, "-m", "snakemake", "-n", "-s", str(ROOT / "Snakefile"),
-                        "-d", str(tmp_path), "--configfile", str(cfg)],
-                       capture_output=True, text=True, timeout=120)
+    r = snakemake(tmp_path, cfg, "-n", check=False)
     out = r.stdout + r.stderr
     assert r.returncode != 0
     assert "invalid configuration" in out and key in out

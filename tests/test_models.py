@@ -95,3 +95,15 @@ def test_q1_ordering_smoke():
         assert j.force(0.05) < s.force(0.05)
         assert j.force(0.05) < c.force(0.05)
         assert j.force(0.25) > s.force(0.25)
+
+
+@pytest.mark.parametrize("model", sl.MODELS)
+@pytest.mark.parametrize("beta0", BETA0S)
+def test_hot_path_force_is_the_same_law(model, beta0):
+    """The kernels' F/(m l) (one division) equals leg_force/(m l) (eq. 4, 10)."""
+    m = sl.leg(model, 20.0, beta0)
+    a = m.kernel_args()
+    for l in np.linspace(0.65, 1.0, 15):
+        ref = eq.leg_force(a[0], l, *a[1:6]) / (m.m * l)
+        got = eq.leg_accel_factor(a[0], l, *a[1:6], m.m)
+        assert got == pytest.approx(ref, rel=1e-14, abs=1e-12)

@@ -1,32 +1,26 @@
 """The smoke study through the real ``snakemake`` command, end to end (config/smoke.yaml)."""
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from springlegs.store import read_store
+from workflow import snakemake
 
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = ROOT / "config" / "smoke.yaml"
 
 
-def snakemake(workdir, *extra, check=True):
-    cmd = [sys.executable, "-m", "snakemake", "-j2", "-s", str(ROOT / "Snakefile"), "-d",
-           str(workdir), "--configfile", str(SMOKE), *extra]
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-    if check:
-        assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
-    return r
+def run(workdir, *extra):
+    return snakemake(workdir, SMOKE, "-j2", *extra)
 
 
 @pytest.fixture(scope="module")
 def smoke_run(tmp_path_factory):
     wd = tmp_path_factory.mktemp("smoke")
-    snakemake(wd)
+    run(wd)
     return wd
 
 
@@ -69,5 +63,5 @@ def test_report_lists_every_claim(smoke_run):
 
 
 def test_rerun_does_nothing(smoke_run):
-    r = snakemake(smoke_run, "-n")
+    r = run(smoke_run, "-n")
     assert "Nothing to be done" in r.stdout + r.stderr

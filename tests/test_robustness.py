@@ -16,6 +16,7 @@ import yaml
 import springlegs as sl
 from springlegs import store
 from springlegs.simulate import cells_at_speeds
+from workflow import snakemake
 
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())
@@ -27,18 +28,6 @@ def write_config(path, **changes):
         cfg[k] = v
     path.write_text(yaml.safe_dump(cfg))
     return cfg
-
-
-def snakemake(workdir, config, *extra, check=True, snakefile=ROOT / "Snakefile", **popen):
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(snakefile), "-d",
-           str(workdir), "--configfile", str(config), *extra]
-    if popen:
-        return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                **popen)
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
-    if check:
-        assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
-    return r
 
 
 def expected_grids(cfg, name):
