@@ -73,3 +73,16 @@ def test_bad_beta0_always_raises(b):
         assert "beta0" in str(e)
     else:
         raise AssertionError("no ValueError")
+
+
+@given(st.integers(min_value=1, max_value=20000))
+@settings(max_examples=200, deadline=None)
+def test_scrambled_cell_order_is_a_permutation(n):
+    stride = kernels.scramble_stride(n)
+    assert sorted((c * stride) % n for c in range(n)) == list(range(n))
+
+
+def test_scrambled_order_with_a_multiple_of_the_first_prime():
+    n = 1000003 * 3
+    stride = kernels.scramble_stride(n)
+    assert stride != 1000003 and math.gcd(stride, n) == 1

@@ -168,6 +168,15 @@ def test_unrolled_step_matches_tableau_step():
     got = kernels.dop853_step(*s0, *K[0][2:], h, *args, 1e-11, 1e-12)
     np.testing.assert_allclose(got[:4], y1, rtol=1e-14, atol=1e-15)
     np.testing.assert_allclose(got[4:6], f(y1)[2:], rtol=1e-13)
+    # error norm of scipy's DOP853: each component scaled by atol + rtol*max(|start|, |end|)
+    rtol, atol = 1e-11, 1e-12
+    K.append(f(y1))
+    sc = atol + rtol * np.maximum(np.abs(s0), np.abs(y1))
+    e5 = sum(tab.E5[j] * K[j] for j in range(tab.N_STAGES + 1)) / sc
+    e3 = sum(tab.E3[j] * K[j] for j in range(tab.N_STAGES + 1)) / sc
+    n5, n3 = np.sum(e5 ** 2), np.sum(e3 ** 2)
+    err = h * n5 / np.sqrt((n5 + 0.01 * n3) * 4.0)
+    assert got[6] == pytest.approx(err, rel=1e-9)
 
 
 def test_fall_reason_does_not_depend_on_step_boundaries():

@@ -8,19 +8,29 @@ Everything here works on plain floats and arrays. A leg is passed as the tuple
 Stance (spec §1): the foot is a frictionless pivot at the origin and
 ``m*a = F_leg(l)*r/l - m*g*y_hat``. It is integrated with an embedded
 Dormand-Prince 8(5,3) pair (DOP853, adaptive step; the step itself is
-generated straight-line code, ``_dop853_step.py``).
+generated straight-line code, ``_dop853_step.py``). Step sizes come from a
+predictive (Gustafsson) controller, which follows the steadily shrinking steps
+as a knee leg straightens towards lift-off without a rejection every other step,
+and are at most H_MAX_FACTOR*l0/|v|, so that a stance is never one step (with no
+leg force the error estimate is zero).
 
 Events inside an accepted step [a, b] (spec §2 falls and lift-off) each get a
 crossing time from the cubic Hermite interpolant of their event function on the
-step; the earliest decides, so the outcome never depends on the order of checks:
+step; when two or more are candidates, each time is refined on the real solution
+(safeguarded Newton, every iterate a real integrator step from a). The earliest
+decides, so the outcome depends neither on the order of the checks nor on the
+interpolation error:
 
 * over-compression: l < (1 - max_compression)*l0 at b, or a minimum of l inside
   the step below the bound (located by Newton on l' = 0 with real integrator
   steps, only when it can lie beyond the bound: l is convex at its minimum, so
   l_min >= l_a + l'_a*h);
-* horizontal reversal (vx <= 0) and ground contact (y <= 0);
-* lift-off, l = l0 with l' > 0: one real step to the Hermite root, then Newton
-  corrections (second-order Taylor steps) until |l - l0| <= 1e-13*l0.
+* horizontal reversal (vx <= 0 at b, or at lift-off: beyond l0 the extended leg
+  law would turn vx positive again by the end of the step) and ground contact (y <= 0);
+* lift-off, l = l0 with l' > 0: one real step to the root, then Newton
+  corrections (second-order Taylor steps) until |l - l0| <= 1e-13*l0. A first step
+  that ends extended either had l' >= 0 at touchdown (no stance: no upward push) or
+  holds the whole compression, and is then retried smaller.
 """
 
 from __future__ import annotations
@@ -49,6 +59,8 @@ MAX_STANCE_STEPS = 20000
 LIFTOFF_TOL = 1e-13
 #: first trial step of a stance: H0_FACTOR * l0 / |v| [s]
 H0_FACTOR = 0.03
+#: largest stance step: H_MAX_FACTOR * l0 / |v| [s] (a stance is never one step)
+H_MAX_FACTOR = 0.3
 #: early exit: apex heights repeating within this [m] count as a converged run
 EARLY_EXIT_TOL = 1e-12
 
@@ -99,6 +111,51 @@ def _hermite_root(ga, da, gb, db, h):
 
 
 @jit
+def _event_value(ev, x, y, u, w, p, q, l0, l_bound):
+    """Event function g and its time derivative at a stance state; g crosses 0 upwards.
+
+    ev: _F_COMP (l_bound - l), _F_VX (-vx), _F_GROUND (-y), _F_NONE: lift-off (l - l0).
+    """
+    if ev == _F_VX:
+        return -u, -p
+    if ev == _F_GROUND:
+        return -y, -w
+    l, ld = _leg_length_rate(x, y, u, w)
+    if ev == _F_COMP:
+        return l_bound - l, -ld
+    return l - l0, ld
+
+
+@jit
+def _refine_crossing(ev, s, hi, tol, xa, ya, ua, wa, pa, qa, model, stiffness, l0, L, beta0,
+                     dbeta30, m, g, l_bound, rtol, atol):
+    """Crossing time in (0, hi] of an event function (g(0) < 0 <= g(hi)) on the real solution.
+
+    Safeguarded Newton from the estimate ``s``: each iterate is a real integrator step
+    of that size from the step start; bisection whenever Newton leaves the bracket.
+    """
+    lo = 0.0
+    for _it in range(60):
+        x, y, u, w, p, q, _e = dop853_step(xa, ya, ua, wa, pa, qa, s, model, stiffness, l0,
+                                           L, beta0, dbeta30, m, g, rtol, atol)
+        gv, dg = _event_value(ev, x, y, u, w, p, q, l0, l_bound)
+        if gv >= 0.0:
+            hi = s
+        else:
+            lo = s
+        if hi - lo <= tol:
+            break
+        sn = s - gv / dg if dg != 0.0 else -1.0
+        if not lo < sn < hi:
+            sn = 0.5 * (lo + hi)
+        if abs(sn - s) <= tol:
+            s = sn
+            break
+        s = sn
+    return s
+
+
+@jit
 def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_compression,
            rtol, atol):
     """Integrate one stance from touchdown (l = l0) to lift-off (spec §2).
@@ -109,11 +166,14 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
     l_bound = (1.0 - max_compression) * l0
     xa, ya, ua, wa = x0, y0, vx0, vy0
     _, _, pa, qa = stance_rhs(xa, ya, ua, wa, model, stiffness, l0, L, beta0, dbeta30, m, g)
+    h_max = H_MAX_FACTOR * l0 / math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)
     h = H0_FACTOR * l0 / math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)
     t = 0.0
     la, lda = _leg_length_rate(xa, ya, ua, wa)
     compressed = False
     rejected = False
+    h_prev = 0.0
+    err_prev = 1.0
     n_acc = 0
     while True:
         if n_acc >= MAX_STANCE_STEPS or h < 1e-14:
@@ -131,12 +191,13 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
             compressed = True
         # --- events inside (a, b]: the earliest one in time decides -------------------
         # each candidate's crossing time comes from the cubic Hermite interpolant of its
-        # event function on the step, so the outcome does not depend on the order of checks
-        t_ev = math.inf
-        ev = _F_NONE
+        # event function on the step; when two or more are candidates, each time is refined
+        # on the real solution (_refine_crossing), so the outcome depends neither on the
+        # order of checks nor on the interpolation error
+        t_comp = math.inf
+        s_comp = h  # the bracket end of the over-compression crossing
         if lb < l_bound:
-            t_ev = _hermite_root(l_bound - la, -lda, l_bound - lb, -ldb, h)
-            ev = _F_COMP
+            t_comp = _hermite_root(l_bound - la, -lda, l_bound - lb, -ldb, h)
         elif lda < 0.0 <= ldb and la + lda * h < l_bound:
             # the minimum may dip below the bound (l is convex there, so l_min >= l_a + l'_a h):
             # Newton on l'(s) = 0 with real integrator steps from the start of the step
@@ -156,53 +217,85 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
                                                      rtol, atol)
             lm = math.sqrt(xm * xm + ym * ym)
             if lm < l_bound:
-                t_ev = _hermite_root(l_bound - la, -lda, l_bound - lm, 0.0, sm)
-                ev = _F_COMP
-        if ub <= 0.0:
-            tv = _hermite_root(-ua, -pa, -ub, -pb, h)
-            if tv < t_ev:
-                t_ev = tv
-                ev = _F_VX
-        if yb <= 0.0:
-            ty = _hermite_root(-ya, -wa, -yb, -wb, h)
-            if ty < t_ev:
-                t_ev = ty
-                ev = _F_GROUND
+                t_comp = _hermite_root(l_bound - la, -lda, l_bound - lm, 0.0, sm)
+                s_comp = sm
+        t_vx = _hermite_root(-ua, -pa, -ub, -pb, h) if ub <= 0.0 else math.inf
+        t_gr = _hermite_root(-ya, -wa, -yb, -wb, h) if yb <= 0.0 else math.inf
+        t_lo = math.inf
         if lb >= l0:
-            if not compressed or la >= l0:
-                # the leg extends at once: no stance, so no upward push (alpha0 = 90 deg)
-                return _F_NOFLY, xa, ya, ua, wa, t
+            if not compressed:
+                # first step ends extended. With l' >= 0 at touchdown (or a dip no deeper
+                # than the lift-off tolerance, l_min >= l_a + l'_a h) the leg extends at
+                # once: no stance, no upward push. Otherwise the whole compression lies
+                # inside this step: resolve it with a smaller one.
+                if -lda * h <= LIFTOFF_TOL * l0:
+                    return _F_NOFLY, xa, ya, ua, wa, t
+                n_acc -= 1
+                h *= 0.25
+                continue
             t_lo = _hermite_root(la - l0, lda, lb - l0, ldb, h)
-            if t_lo < t_ev:
-                # lift-off first: one real step to the Hermite root, then Newton corrections
-                # of the remaining tiny interval d by a second-order Taylor step (its error,
-                # ~ d^3 * jerk, is far below the integration error); a real step again only
-                # if the Hermite root was poor
-                sl = t_lo
-                xt, yt, ut, wt, pt, qt, _e = dop853_step(xa, ya, ua, wa, pa, qa, sl, model,
-                                                         stiffness, l0, L, beta0, dbeta30, m,
-                                                         g, rtol, atol)
-                for _it in range(12):
-                    lt, ldt = _leg_length_rate(xt, yt, ut, wt)
-                    gt = lt - l0
-                    if abs(gt) <= LIFTOFF_TOL * l0:
-                        break
-                    d = -gt / ldt
-                    if abs(d) <= 1e-6 * h:
-                        xt += d * ut + 0.5 * d * d * pt
-                        yt += d * wt + 0.5 * d * d * qt
-                        ut += d * pt
-                        wt += d * qt
-                        sl += d
-                        _, _, pt, qt = stance_rhs(xt, yt, ut, wt, model, stiffness, l0, L,
-                                                  beta0, dbeta30, m, g)
-                    else:
-                        sl = min(max(sl + d, 0.0), h)
-                        xt, yt, ut, wt, pt, qt, _e = dop853_step(xa, ya, ua, wa, pa, qa, sl,
-                                                                 model, stiffness, l0, L, beta0,
-                                                                 dbeta30, m, g, rtol, atol)
-                return _F_NONE, xt, yt, ut, wt, t + sl
-        if ev != _F_NONE:
+        n_ev = ((t_comp < math.inf) + (t_vx < math.inf) + (t_gr < math.inf)
+                + (t_lo < math.inf))
+        if n_ev >= 2:
+            tol = 1e-15 * (t + h)
+            if t_comp < math.inf:
+                t_comp = _refine_crossing(_F_COMP, t_comp, s_comp, tol, xa, ya, ua, wa, pa, qa,
+                                          model, stiffness, l0, L, beta0, dbeta30, m, g,
+                                          l_bound, rtol, atol)
+            if t_vx < math.inf:
+                t_vx = _refine_crossing(_F_VX, t_vx, h, tol, xa, ya, ua, wa, pa, qa, model,
+                                        stiffness, l0, L, beta0, dbeta30, m, g, l_bound,
+                                        rtol, atol)
+            if t_gr < math.inf:
+                t_gr = _refine_crossing(_F_GROUND, t_gr, h, tol, xa, ya, ua, wa, pa, qa,
+                                        model, stiffness, l0, L, beta0, dbeta30, m, g,
+                                        l_bound, rtol, atol)
+            if t_lo < math.inf:
+                t_lo = _refine_crossing(_F_NONE, t_lo, h, tol, xa, ya, ua, wa, pa, qa,
+                                        model, stiffness, l0, L, beta0, dbeta30, m, g,
+                                        l_bound, rtol, atol)
+        t_ev = t_comp
+        ev = _F_COMP
+        if t_vx < t_ev:
+            t_ev = t_vx
+            ev = _F_VX
+        if t_gr < t_ev:
+            t_ev = t_gr
+            ev = _F_GROUND
+        if t_lo < t_ev:
+            # lift-off first: one real step to the (Hermite or refined) root, then Newton
+            # corrections of the remaining tiny interval d by a second-order Taylor step (its
+            # error, ~ d^3 * jerk, is far below the integration error); a real step again
+            # only if the root was poor
+            sl = t_lo
+            xt, yt, ut, wt, pt, qt, _e = dop853_step(xa, ya, ua, wa, pa, qa, sl, model,
+                                                     stiffness, l0, L, beta0, dbeta30, m,
+                                                     g, rtol, atol)
+            for _it in range(12):
+                lt, ldt = _leg_length_rate(xt, yt, ut, wt)
+                gt = lt - l0
+                if abs(gt) <= LIFTOFF_TOL * l0:
+                    break
+                d = -gt / ldt
+                if abs(d) <= 1e-6 * h:
+                    xt += d * ut + 0.5 * d * d * pt
+                    yt += d * wt + 0.5 * d * d * qt
+                    ut += d * pt
+                    wt += d * qt
+                    sl += d
+                    _, _, pt, qt = stance_rhs(xt, yt, ut, wt, model, stiffness, l0, L,
+                                              beta0, dbeta30, m, g)
+                else:
+                    sl = min(max(sl + d, 0.0), h)
+                    xt, yt, ut, wt, pt, qt, _e = dop853_step(xa, ya, ua, wa, pa, qa, sl,
+                                                             model, stiffness, l0, L, beta0,
+                                                             dbeta30, m, g, rtol, atol)
+            if ut <= 0.0:
+                # vx crossed zero before lift-off (beyond l0 the extended law would raise
+                # it again, hiding the crossing from the step end)
+                return _F_VX, xt, yt, ut, wt, t + _hermite_root(-ua, -pa, -ut, -pt, sl)
+            return _F_NONE, xt, yt, ut, wt, t + sl
+        if t_ev < math.inf:
             return ev, xb, yb, ub, wb, t + t_ev
         # --- accept ------------------------------------------------------------------
         t += h
@@ -213,10 +306,16 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
             fac = _MAX_FACTOR
         else:
             fac = min(_MAX_FACTOR, _SAFETY * err ** _ERR_EXP)
+        err_c = max(err, 1e-2)
+        if h_prev > 0.0:
+            fac = min(fac, _SAFETY * err_c ** _ERR_EXP * (h / h_prev)
+                      * (err_prev / err_c) ** (-_ERR_EXP))
+        h_prev = h
+        err_prev = err_c
         if rejected:
             fac = min(1.0, fac)
         rejected = False
-        h *= fac
+        h = min(h * max(_MIN_FACTOR, fac), h_max)
 
 
 @jit
@@ -275,6 +374,23 @@ def steps_to_fall(y0, v0, alpha0, model, stiffness, l0, L, beta0, dbeta30, m, g,
     return max_steps, _F_NONE
 
 
+@jit
+def scramble_stride(n):
+    """A stride coprime to n (a prime near 1e6, or 1): c -> (c*stride) % n permutes 0..n-1.
+
+    Neighbouring cells cost alike (whole regions of a grid fall at once or survive), so
+    visiting cells in this scrambled order gives every thread's contiguous share of the
+    parallel loop about the same work, whatever the threading layer's schedule.
+    """
+    for cand in (1000003, 999983, 999979, 999961):
+        a, b = cand, n
+        while b:
+            a, b = b, a % b
+        if a == 1:
+            return cand
+    return 1
+
+
 @jit_parallel
 def steps_to_fall_grid(y0, v0s, alpha0s, stiff_per_k, k_tildes, model, l0, L, beta0, dbeta30,
                        m, g, max_compression, rtol, atol, max_steps, early_exit,
@@ -284,14 +400,17 @@ def steps_to_fall_grid(y0, v0s, alpha0s, stiff_per_k, k_tildes, model, l0, L, be
     ``stiff_per_k`` is the model stiffness at k_tilde = 1 (normalisation is
     linear in k_tilde); alpha0s in radians. Writes ``steps_out[v, i, j]`` and
     ``fall_out[v, i, j]`` for v0s[v], k_tildes[i], alpha0s[j]. Cells cost from
-    one to thousands of stance phases, so call with a small parallel chunk size
-    (``_jit.dynamic_schedule``) for dynamic scheduling.
+    one to thousands of stance phases; they are visited in a scrambled order
+    (:func:`scramble_stride`) so that the threads' shares are balanced.
     """
     nv = v0s.shape[0]
     nk = k_tildes.shape[0]
     na = alpha0s.shape[0]
     empty = np.empty(0)
-    for c in prange(nv * nk * na):
+    ncell = nv * nk * na
+    stride = scramble_stride(ncell)
+    for cc in prange(ncell):
+        c = (cc * stride) % ncell
         v = c // (nk * na)
         i = (c // na) % nk
         j = c % na

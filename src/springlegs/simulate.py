@@ -16,8 +16,6 @@ from .models import LegModel, _finite, leg
 
 #: defaults of the paper / spec §2-3
 MAX_STEPS = 50
-#: cells handed to a thread at a time (dynamic scheduling; cells differ in cost a lot)
-CHUNK = 32
 Y0 = 1.0
 
 
@@ -169,8 +167,7 @@ def cells_at_speeds(model_name: str, beta0: float | None, v0s, k_tilde, alpha0,
     fall = np.empty(shape, dtype=np.int8)
     if threads is not None:
         _jit.set_threads(threads)
-    with _jit.dynamic_schedule(CHUNK):
-        kernels.steps_to_fall_grid(y0, v0s, np.radians(alpha0), unit.stiffness, k_tilde,
-                                   args[0], *args[2:], integrator.rtol, integrator.atol,
-                                   max_steps, early_exit, steps, fall)
+    kernels.steps_to_fall_grid(y0, v0s, np.radians(alpha0), unit.stiffness, k_tilde,
+                               args[0], *args[2:], integrator.rtol, integrator.atol,
+                               max_steps, early_exit, steps, fall)
     return steps, fall
