@@ -99,11 +99,21 @@ def test_q1_ordering_smoke():
 
 @pytest.mark.parametrize("model", sl.MODELS)
 @pytest.mark.parametrize("beta0", BETA0S)
-def test_hot_path_force_is_the_same_law(model, beta0):
-    """The kernels' F/(m l) (one division) equals leg_force/(m l) (eq. 4, 10)."""
+def test_stance_derivatives_are_the_same_law(model, beta0):
+    """The kernels' stance derivatives, with the flexion carried as a state, equal
+    leg_force*r/(m l) - g when the flexion is the geometric one (eq. 4, 10, 13), and
+    the flexion rate is d/dt(beta0 - 2 asin(l/(2L)))."""
     m = sl.leg(model, 20.0, beta0)
-    a = m.kernel_args()
+    model_id, stiffness, l0, L, b0, db30, mass, g, _ = m.kernel_args()
+    phi, u, w = 1.1, 3.0, -2.0  # leg direction [rad], velocity [m/s]
     for l in np.linspace(0.65, 1.0, 15):
-        ref = eq.leg_force(a[0], l, *a[1:6]) / (m.m * l)
-        got = eq.leg_accel_factor(a[0], l, *a[1:6], m.m)
-        assert got == pytest.approx(ref, rel=1e-14, abs=1e-12)
+        x, y = l * math.cos(phi), l * math.sin(phi)
+        dbeta = b0 - 2.0 * math.asin(l / (2.0 * L)) if model != "slip" else 0.0
+        ax, ay, rate = eq.stance_derivs(x, y, u, w, dbeta, model_id, stiffness, l0, L, db30,
+                                        mass, g)
+        f = eq.leg_force(model_id, l, stiffness, l0, L, b0, db30) / (mass * l)
+        assert ax == pytest.approx(f * x, rel=1e-13, abs=1e-12)
+        assert ay == pytest.approx(f * y - g, rel=1e-13, abs=1e-12)
+        ldot = (x * u + y * w) / l
+        want = 0.0 if model == "slip" else -ldot / (L * math.sqrt(1.0 - (l / (2.0 * L)) ** 2))
+        assert rate == pytest.approx(want, rel=1e-13, abs=1e-15)

@@ -153,30 +153,34 @@ def test_generated_dop853_step_is_up_to_date():
 
 
 def test_unrolled_step_matches_tableau_step():
-    """The generated step equals a plain Butcher-tableau implementation of DOP853."""
+    """The generated step equals a plain Butcher-tableau implementation of DOP853,
+    error norm included."""
     from springlegs import _dop853_tableau as tab
 
     m = sl.leg("jcurve", 30.0, 115.0)
-    args = m.kernel_args()[:-1]
-    s0 = np.array([-0.6, 0.8, 20.0, -1.2])
-    f = lambda s: np.array(kernels.stance_rhs(*s, *args))  # noqa: E731
+    model_id, stiffness, l0, L, _b0, db30, mass, g, _ = m.kernel_args()
+    leg_args = (model_id, stiffness, l0, L, db30, mass, g)
+    s0 = np.array([-0.6, 0.8, 20.0, -1.2, 0.0])
+    f = lambda s: np.array(kernels.stance_rhs(*s, *leg_args))  # noqa: E731
     h = 2e-3
     K = [f(s0)]
     for i in range(1, tab.N_STAGES):
         K.append(f(s0 + h * sum(tab.A[i, j] * K[j] for j in range(i))))
     y1 = s0 + h * sum(tab.B[j] * K[j] for j in range(tab.N_STAGES))
-    got = kernels.dop853_step(*s0, *K[0][2:], h, *args, 1e-11, 1e-12)
-    np.testing.assert_allclose(got[:4], y1, rtol=1e-14, atol=1e-15)
-    np.testing.assert_allclose(got[4:6], f(y1)[2:], rtol=1e-13)
-    # error norm of scipy's DOP853: each component scaled by atol + rtol*max(|start|, |end|)
     rtol, atol = 1e-11, 1e-12
+    got = kernels.dop853_step(*s0[:5], *K[0][2:], h, *leg_args, rtol, atol)
+    np.testing.assert_allclose(got[:5], y1, rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(got[5:8], f(y1)[2:], rtol=1e-13)
+    # scipy's DOP853 norm: each component scaled by atol + rtol*max(|start|, |end|), the
+    # flexion by atol + rtol*(1 rad); root mean square over the five components
     K.append(f(y1))
     sc = atol + rtol * np.maximum(np.abs(s0), np.abs(y1))
+    sc[4] = atol + rtol
     e5 = sum(tab.E5[j] * K[j] for j in range(tab.N_STAGES + 1)) / sc
     e3 = sum(tab.E3[j] * K[j] for j in range(tab.N_STAGES + 1)) / sc
     n5, n3 = np.sum(e5 ** 2), np.sum(e3 ** 2)
-    err = h * n5 / np.sqrt((n5 + 0.01 * n3) * 4.0)
-    assert got[6] == pytest.approx(err, rel=1e-9)
+    err = h * n5 / np.sqrt((n5 + 0.01 * n3) * 5.0)
+    assert got[8] == pytest.approx(err, rel=1e-9)
 
 
 def test_fall_reason_does_not_depend_on_step_boundaries():

@@ -11,6 +11,10 @@ Leg models (spec §1):
 
 and for both two-segment legs the virtual-leg force from the knee torque by
 virtual work, F = tau*l/(L^2*sin(beta)) = tau/(L*cos(beta/2))   (eq. 10).
+
+``leg_force`` is the law as a function of the leg length (normalisation, Fig. 4);
+``stance_derivs`` is the same law on the integrator's state, where the knee legs
+carry their flexion dbeta as a fifth variable (no asin in the hot path).
 """
 
 from __future__ import annotations
@@ -76,22 +80,31 @@ def leg_force(model: int, l: float, stiffness: float, l0: float, L: float,
 
 
 @jit
-def leg_accel_factor(model: int, l: float, stiffness: float, l0: float, L: float,
-                     beta0: float, dbeta_ref: float, m: float) -> float:
-    """F_leg(l)/(m*l) [1/s^2]: the stance acceleration is this times r (eq. 4, 9, 10).
+def stance_derivs(x: float, y: float, u: float, w: float, dbeta: float, model: int,
+                  stiffness: float, l0: float, L: float, dbeta_ref: float, m: float,
+                  g: float) -> tuple[float, float, float]:
+    """Stance accelerations (ax, ay) [m/s^2] and knee flexion rate dbeta' [rad/s].
 
-    Same law as :func:`leg_force`, arranged with one division (the hot path of the
-    integrator): for the two-segment legs F/(m l) = tau/(m L cos(beta/2) l).
+    The mass at (x, y) [m] relative to the foot, velocity (u, w) [m/s]:
+    a = F_leg/(m l) * r - g y_hat (eq. 4, 9, 10). The knee legs carry their flexion
+    dbeta = beta0 - beta [rad] as a state, dbeta' = -l'/(L cos(beta/2)) (from
+    l = 2 L sin(beta/2), eq. 13), so that no asin is needed; the force is then
+    F = tau(dbeta)/(L cos(beta/2)), cos(beta/2) = sqrt(1 - l^2/(4 L^2)). Same law as
+    :func:`leg_force` when dbeta is the geometric flexion. SLIP: dbeta' = 0.
     """
+    r2 = x * x + y * y
+    l = math.sqrt(r2)
     if model == SLIP:
-        return stiffness * (l0 - l) / (m * l)
-    half = l * (0.5 / L)
-    dbeta = beta0 - 2.0 * math.asin(half)
+        s = stiffness * (l0 - l) / (m * l)
+        return s * x, s * y - g, 0.0
+    c = math.sqrt(1.0 - r2 * (0.25 / (L * L)))
+    inv = 1.0 / (l * c)
     if model == CONSTANT:
         tau = stiffness * dbeta
     else:
         tau = stiffness * j_curve(dbeta * (1.0 / dbeta_ref))
-    return tau / ((m * L) * math.sqrt(1.0 - half * half) * l)
+    s = tau * inv * (1.0 / (m * L))
+    return s * x, s * y - g, -(x * u + y * w) * inv * (1.0 / L)
 
 
 @jit

@@ -6,7 +6,10 @@ Everything here works on plain floats and arrays. A leg is passed as the tuple
     model, stiffness, l0, L, beta0, dbeta30, m, g, max_compression
 
 Stance (spec §1): the foot is a frictionless pivot at the origin and
-``m*a = F_leg(l)*r/l - m*g*y_hat``. It is integrated with an embedded
+``m*a = F_leg(l)*r/l - m*g*y_hat``. The state is (x, y, vx, vy, dbeta): the knee
+legs carry their flexion dbeta (0 at touchdown, dbeta' = -l'/(L cos(beta/2)),
+``equations.stance_derivs``), which spares an asin per force evaluation (SLIP:
+dbeta' = 0). It is integrated with an embedded
 Dormand-Prince 8(5,3) pair (DOP853, adaptive step; the step itself is
 generated straight-line code, ``_dop853_step.py``). Step sizes come from a
 predictive (Gustafsson) controller, which follows the steadily shrinking steps
@@ -42,7 +45,7 @@ import numpy as np
 from . import _dop853_tableau as tab
 from ._dop853_step import dop853_step
 from ._jit import jit, jit_parallel, prange
-from .equations import leg_accel_factor
+from .equations import stance_derivs
 from .falls import Fall
 
 _SAFETY = tab.SAFETY
@@ -74,11 +77,10 @@ _F_INTEG = int(Fall.INTEGRATION_FAILURE)
 
 
 @jit
-def stance_rhs(x, y, vx, vy, model, stiffness, l0, L, beta0, dbeta30, m, g):
-    """Time derivative of the stance state (x, y, vx, vy) [m, m/s] relative to the foot."""
-    l = math.sqrt(x * x + y * y)
-    s = leg_accel_factor(model, l, stiffness, l0, L, beta0, dbeta30, m)
-    return vx, vy, s * x, s * y - g
+def stance_rhs(x, y, vx, vy, dbeta, model, stiffness, l0, L, dbeta30, m, g):
+    """Time derivative of the stance state (x, y, vx, vy, dbeta) [m, m/s, rad]."""
+    ax, ay, db = stance_derivs(x, y, vx, vy, dbeta, model, stiffness, l0, L, dbeta30, m, g)
+    return vx, vy, ax, ay, db
 
 
 @jit
@@ -127,7 +129,7 @@ def _event_value(ev, x, y, u, w, p, q, l0, l_bound):
 
 
 @jit
-def _refine_crossing(ev, s, hi, tol, xa, ya, ua, wa, pa, qa, model, stiffness, l0, L, beta0,
+def _refine_crossing(ev, s, hi, tol, xa, ya, ua, wa, ba, pa, qa, ra, model, stiffness, l0, L,
                      dbeta30, m, g, l_bound, rtol, atol):
     """Crossing time in (0, hi] of an event function (g(0) < 0 <= g(hi)) on the real solution.
 
@@ -136,8 +138,8 @@ def _refine_crossing(ev, s, hi, tol, xa, ya, ua, wa, pa, qa, model, stiffness, l
     """
     lo = 0.0
     for _it in range(60):
-        x, y, u, w, p, q, _e = dop853_step(xa, ya, ua, wa, pa, qa, s, model, stiffness, l0,
-                                           L, beta0, dbeta30, m, g, rtol, atol)
+        x, y, u, w, _b, p, q, _r, _e = dop853_step(
+            xa, ya, ua, wa, ba, pa, qa, ra, s, model, stiffness, l0, L, dbeta30, m, g, rtol, atol)
         gv, dg = _event_value(ev, x, y, u, w, p, q, l0, l_bound)
         if gv >= 0.0:
             hi = s
@@ -165,7 +167,8 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
     """
     l_bound = (1.0 - max_compression) * l0
     xa, ya, ua, wa = x0, y0, vx0, vy0
-    _, _, pa, qa = stance_rhs(xa, ya, ua, wa, model, stiffness, l0, L, beta0, dbeta30, m, g)
+    ba = 0.0  # knee flexion at touchdown (l = l0)
+    _, _, pa, qa, ra = stance_rhs(xa, ya, ua, wa, ba, model, stiffness, l0, L, dbeta30, m, g)
     h_max = H_MAX_FACTOR * l0 / math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)
     h = H0_FACTOR * l0 / math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)
     t = 0.0
@@ -178,8 +181,8 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
     while True:
         if n_acc >= MAX_STANCE_STEPS or h < 1e-14:
             return _F_INTEG, xa, ya, ua, wa, t
-        xb, yb, ub, wb, pb, qb, err = dop853_step(xa, ya, ua, wa, pa, qa, h, model, stiffness,
-                                                  l0, L, beta0, dbeta30, m, g, rtol, atol)
+        xb, yb, ub, wb, bb, pb, qb, rb, err = dop853_step(
+            xa, ya, ua, wa, ba, pa, qa, ra, h, model, stiffness, l0, L, dbeta30, m, g, rtol, atol)
         if err >= 1.0 or not math.isfinite(err):
             fac = _SAFETY * err ** _ERR_EXP if math.isfinite(err) else _MIN_FACTOR
             h *= max(_MIN_FACTOR, fac)
@@ -203,18 +206,18 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
             # Newton on l'(s) = 0 with real integrator steps from the start of the step
             sm = h * (-lda) / (ldb - lda)
             for _it in range(8):
-                xm, ym, um, wm, pm, qm, _e = dop853_step(xa, ya, ua, wa, pa, qa, sm, model,
-                                                         stiffness, l0, L, beta0, dbeta30, m,
-                                                         g, rtol, atol)
+                xm, ym, um, wm, bm, pm, qm, rm, _e = dop853_step(
+                    xa, ya, ua, wa, ba, pa, qa, ra, sm, model,
+                    stiffness, l0, L, dbeta30, m, g, rtol, atol)
                 lm, ldm = _leg_length_rate(xm, ym, um, wm)
                 ldd = (um * um + wm * wm - ldm * ldm) / lm + (xm * pm + ym * qm) / lm
                 ds = -ldm / ldd
                 sm = min(max(sm + ds, 0.0), h)
                 if abs(ds) <= 1e-15 * (t + h):
                     break
-            xm, ym, um, wm, pm, qm, _e = dop853_step(xa, ya, ua, wa, pa, qa, sm, model,
-                                                     stiffness, l0, L, beta0, dbeta30, m, g,
-                                                     rtol, atol)
+            xm, ym, um, wm, bm, pm, qm, rm, _e = dop853_step(
+                xa, ya, ua, wa, ba, pa, qa, ra, sm, model,
+                stiffness, l0, L, dbeta30, m, g, rtol, atol)
             lm = math.sqrt(xm * xm + ym * ym)
             if lm < l_bound:
                 t_comp = _hermite_root(l_bound - la, -lda, l_bound - lm, 0.0, sm)
@@ -239,21 +242,21 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
         if n_ev >= 2:
             tol = 1e-15 * (t + h)
             if t_comp < math.inf:
-                t_comp = _refine_crossing(_F_COMP, t_comp, s_comp, tol, xa, ya, ua, wa, pa, qa,
-                                          model, stiffness, l0, L, beta0, dbeta30, m, g,
+                t_comp = _refine_crossing(_F_COMP, t_comp, s_comp, tol, xa, ya, ua, wa, ba, pa,
+                                          qa, ra, model, stiffness, l0, L, dbeta30, m, g,
                                           l_bound, rtol, atol)
             if t_vx < math.inf:
-                t_vx = _refine_crossing(_F_VX, t_vx, h, tol, xa, ya, ua, wa, pa, qa, model,
-                                        stiffness, l0, L, beta0, dbeta30, m, g, l_bound,
-                                        rtol, atol)
+                t_vx = _refine_crossing(_F_VX, t_vx, h, tol, xa, ya, ua, wa, ba, pa, qa, ra,
+                                        model, stiffness, l0, L, dbeta30, m, g, l_bound, rtol,
+                                        atol)
             if t_gr < math.inf:
-                t_gr = _refine_crossing(_F_GROUND, t_gr, h, tol, xa, ya, ua, wa, pa, qa,
-                                        model, stiffness, l0, L, beta0, dbeta30, m, g,
-                                        l_bound, rtol, atol)
+                t_gr = _refine_crossing(_F_GROUND, t_gr, h, tol, xa, ya, ua, wa, ba, pa, qa, ra,
+                                        model, stiffness, l0, L, dbeta30, m, g, l_bound, rtol,
+                                        atol)
             if t_lo < math.inf:
-                t_lo = _refine_crossing(_F_NONE, t_lo, h, tol, xa, ya, ua, wa, pa, qa,
-                                        model, stiffness, l0, L, beta0, dbeta30, m, g,
-                                        l_bound, rtol, atol)
+                t_lo = _refine_crossing(_F_NONE, t_lo, h, tol, xa, ya, ua, wa, ba, pa, qa, ra,
+                                        model, stiffness, l0, L, dbeta30, m, g, l_bound, rtol,
+                                        atol)
         t_ev = t_comp
         ev = _F_COMP
         if t_vx < t_ev:
@@ -268,9 +271,9 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
             # error, ~ d^3 * jerk, is far below the integration error); a real step again
             # only if the root was poor
             sl = t_lo
-            xt, yt, ut, wt, pt, qt, _e = dop853_step(xa, ya, ua, wa, pa, qa, sl, model,
-                                                     stiffness, l0, L, beta0, dbeta30, m,
-                                                     g, rtol, atol)
+            xt, yt, ut, wt, bt, pt, qt, rt, _e = dop853_step(
+                xa, ya, ua, wa, ba, pa, qa, ra, sl, model,
+                stiffness, l0, L, dbeta30, m, g, rtol, atol)
             for _it in range(12):
                 lt, ldt = _leg_length_rate(xt, yt, ut, wt)
                 gt = lt - l0
@@ -282,14 +285,15 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
                     yt += d * wt + 0.5 * d * d * qt
                     ut += d * pt
                     wt += d * qt
+                    bt += d * rt
                     sl += d
-                    _, _, pt, qt = stance_rhs(xt, yt, ut, wt, model, stiffness, l0, L,
-                                              beta0, dbeta30, m, g)
+                    _, _, pt, qt, rt = stance_rhs(xt, yt, ut, wt, bt, model, stiffness, l0, L,
+                                                  dbeta30, m, g)
                 else:
                     sl = min(max(sl + d, 0.0), h)
-                    xt, yt, ut, wt, pt, qt, _e = dop853_step(xa, ya, ua, wa, pa, qa, sl,
-                                                             model, stiffness, l0, L, beta0,
-                                                             dbeta30, m, g, rtol, atol)
+                    xt, yt, ut, wt, bt, pt, qt, rt, _e = dop853_step(
+                        xa, ya, ua, wa, ba, pa, qa, ra, sl, model,
+                        stiffness, l0, L, dbeta30, m, g, rtol, atol)
             if ut <= 0.0:
                 # vx crossed zero before lift-off (beyond l0 the extended law would raise
                 # it again, hiding the crossing from the step end)
@@ -299,7 +303,7 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
             return ev, xb, yb, ub, wb, t + t_ev
         # --- accept ------------------------------------------------------------------
         t += h
-        xa, ya, ua, wa, pa, qa = xb, yb, ub, wb, pb, qb
+        xa, ya, ua, wa, ba, pa, qa, ra = xb, yb, ub, wb, bb, pb, qb, rb
         la = lb
         lda = ldb
         if err == 0.0:
