@@ -234,3 +234,23 @@ def test_interrupted_run_resumes_to_identical_results(tmp_path, sig):
         snakemake(tmp_path, cfg, "--unlock")  # a crash leaves Snakemake's lock behind
     snakemake(tmp_path, cfg, "-j2", "-q", "--rerun-incomplete", "--until", "merge_sweep")
     assert_sweeps_match_library(tmp_path, c)
+
+
+def test_kernel_cache_is_keyed_on_every_package_module(tmp_path):
+    """numba checks a cached function only against its own file; the cache directory is
+    named after all the package's modules, so editing the generated step (called from
+    kernels.py) cannot reuse stale machine code."""
+    from springlegs import _jit
+    from springlegs import kernels as k
+
+    if _jit.NO_JIT:
+        pytest.skip("kernels not compiled")
+    pkg = Path(_jit.__file__).parent
+    for f in pkg.glob("*.py"):
+        shutil.copy(f, tmp_path / f.name)
+    d0 = _jit.source_digest(tmp_path)
+    assert d0 == _jit.source_digest(pkg) and _jit.CACHE_DIR.name == f"numba-{d0}"
+    with open(tmp_path / "_dop853_step.py", "a") as fh:
+        fh.write("# edited\n")
+    assert _jit.source_digest(tmp_path) != d0
+    assert str(k.stance._cache._cache_path).startswith(str(_jit.CACHE_DIR))

@@ -27,10 +27,10 @@ _OPTIONS = dict(cache=True, fastmath=False, nogil=True, error_model="numpy")
 _PKG = Path(__file__).resolve().parent
 
 
-def source_digest() -> str:
-    """Digest [hex, 16 chars] of the package's top-level modules (names and bytes)."""
+def source_digest(pkg: Path = _PKG) -> str:
+    """Digest [hex, 16 chars] of a package's top-level modules (names and bytes)."""
     h = hashlib.sha256()
-    for f in sorted(_PKG.glob("*.py")):
+    for f in sorted(pkg.glob("*.py")):
         h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
     return h.hexdigest()[:16]
 
