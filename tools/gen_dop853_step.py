@@ -57,26 +57,20 @@ def generate() -> str:
          "    p_0 = ax0",
          "    q_0 = ay0",
          "    r_0 = db0"]
+    def advance(coeffs, k, x, y, u, w, b, i):
+        """Lines of the state x0 + h*sum(coeffs[j]*k_j) over the first k stages, named
+        x, y, u, w, b, and its derivatives (p_i, q_i, r_i) there."""
+        terms = {c: _lin(coeffs, [f"{c}_{j}" for j in range(k)]) for c in "uwpqr"}
+        return [f"    {x} = x0 + h * ({terms['u']})",
+                f"    {y} = y0 + h * ({terms['w']})",
+                f"    {u} = u0 + h * ({terms['p']})",
+                f"    {w} = w0 + h * ({terms['q']})",
+                f"    {b} = b0 + h * ({terms['r']})",
+                f"    p_{i}, q_{i}, r_{i} = " + call.format(f"{x}, {y}, {u}, {w}, {b}")]
+
     for s in range(1, n):
-        a = tab.A[s, :s]
-        us = [f"u_{j}" for j in range(s)]
-        ws = [f"w_{j}" for j in range(s)]
-        ps = [f"p_{j}" for j in range(s)]
-        qs = [f"q_{j}" for j in range(s)]
-        rs = [f"r_{j}" for j in range(s)]
-        L += [f"    xs = x0 + h * ({_lin(a, us)})",
-              f"    ys = y0 + h * ({_lin(a, ws)})",
-              f"    u_{s} = u0 + h * ({_lin(a, ps)})",
-              f"    w_{s} = w0 + h * ({_lin(a, qs)})",
-              f"    bs = b0 + h * ({_lin(a, rs)})",
-              f"    p_{s}, q_{s}, r_{s} = " + call.format(f"xs, ys, u_{s}, w_{s}, bs")]
-    b = tab.B
-    L += [f"    x1 = x0 + h * ({_lin(b, [f'u_{j}' for j in range(n)])})",
-          f"    y1 = y0 + h * ({_lin(b, [f'w_{j}' for j in range(n)])})",
-          f"    u_{n} = u0 + h * ({_lin(b, [f'p_{j}' for j in range(n)])})",
-          f"    w_{n} = w0 + h * ({_lin(b, [f'q_{j}' for j in range(n)])})",
-          f"    b1 = b0 + h * ({_lin(b, [f'r_{j}' for j in range(n)])})",
-          f"    p_{n}, q_{n}, r_{n} = " + call.format(f"x1, y1, u_{n}, w_{n}, b1")]
+        L += advance(tab.A[s, :s], s, "xs", "ys", f"u_{s}", f"w_{s}", "bs", s)
+    L += advance(tab.B, n, "x1", "y1", f"u_{n}", f"w_{n}", "b1", n)
     L += ["    e5 = 0.0", "    e3 = 0.0"]
     comps = [("x0", "x1", "u"), ("y0", "y1", "w"), ("u0", f"u_{n}", "p"),
              ("w0", f"w_{n}", "q"), ("b0", "b1", "r")]

@@ -169,8 +169,9 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
     xa, ya, ua, wa = x0, y0, vx0, vy0
     ba = 0.0  # knee flexion at touchdown (l = l0)
     _, _, pa, qa, ra = stance_rhs(xa, ya, ua, wa, ba, model, stiffness, l0, L, dbeta30, m, g)
-    h_max = H_MAX_FACTOR * l0 / math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)
-    h = H0_FACTOR * l0 / math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)
+    speed = math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)  # [m/s]
+    h_max = H_MAX_FACTOR * l0 / speed
+    h = H0_FACTOR * l0 / speed
     t = 0.0
     la, lda = _leg_length_rate(xa, ya, ua, wa)
     compressed = False
