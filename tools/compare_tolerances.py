@@ -1,11 +1,13 @@
-"""Whole default study at two integrator tolerances: how many grid cells differ.
+"""A config's whole study at two integrator tolerances: how many grid cells differ.
 
     python tools/compare_tolerances.py            # default rtol against rtol 1e-13
-    python tools/compare_tolerances.py --rtol 1e-10 --against 1e-13
+    python tools/compare_tolerances.py --rtol 1e-10 --against 1e-12 --config config/smoke.yaml
 
-Runs the five configurations of config/config.yaml's study (1-92 m/s, 64x64) in process
-(about 10 s per tolerance at the default, 20 s at 1e-13, on 2 cores) and prints the cells
-whose steps or fall reason differ, per configuration. atol is rtol/10 throughout.
+Runs every configuration of the config (default config/config.yaml: five configurations,
+1-92 m/s, 64x64) in process with its own grid, speeds, max_steps, y0 and max_compression,
+changing only the integrator (about 10 s per tolerance at the default, 20 s at 1e-13, on
+2 cores). Prints the cells whose steps or fall reason differ, per configuration; atol is
+rtol/10 throughout. Exit status 1 if any cell differs.
 """
 
 from __future__ import annotations
@@ -15,35 +17,46 @@ import sys
 
 import numpy as np
 
-import springlegs as sl
 from springlegs import kernels
-from springlegs.simulate import cells_at_speeds
-
-CONFIGS = [("slip", None), ("constant", 115.0), ("constant", 165.0), ("jcurve", 115.0),
-           ("jcurve", 165.0)]
+from springlegs.pipeline import config as cfg
+from springlegs.simulate import Grid, Integrator, cells_at_speeds
 
 
-def study(rtol: float) -> tuple[np.ndarray, np.ndarray]:
-    g = sl.Grid()
-    speeds = np.arange(1.0, 93.0)
-    out = [cells_at_speeds(m, b, speeds, g.k_tilde, g.alpha0,
-                           integrator=sl.Integrator(rtol, rtol / 10)) for m, b in CONFIGS]
-    return np.array([s for s, _ in out]), np.array([f for _, f in out])
+def study(config: dict, rtol: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Steps and fall reasons of every configuration at rtol (atol = rtol/10)."""
+    speeds = cfg.speeds(config)
+    out = {}
+    for name in config["configurations"]:
+        p = cfg.sweep_params(config, name)
+        g = Grid(**p["grid"])
+        out[name] = cells_at_speeds(p["model"], p["beta0"], speeds, g.k_tilde, g.alpha0,
+                                    p["max_steps"], p["y0"], Integrator(rtol, rtol / 10),
+                                    max_compression=p["max_compression"])
+    return out
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--config", default="config/config.yaml")
     ap.add_argument("--rtol", type=float, default=kernels.RTOL)
     ap.add_argument("--against", type=float, default=1e-13)
     a = ap.parse_args(argv)
-    s1, f1 = study(a.rtol)
-    s2, f2 = study(a.against)
-    diff = (s1 != s2) | (f1 != f2)
-    print(f"rtol {a.rtol:g} against {a.against:g}: {int(diff.sum())} of {diff.size} cells "
-          f"differ (steps {int((s1 != s2).sum())}, fall reason {int((f1 != f2).sum())})")
-    for (m, b), d in zip(CONFIGS, diff, strict=True):
-        print(f"  {m}{'' if b is None else f'-{b:g}'}: {int(d.sum())}")
-    return 1 if diff.any() else 0
+    config = cfg.validate(cfg.load_yaml(a.config))
+    one, two = study(config, a.rtol), study(config, a.against)
+    n_steps = n_fall = n_cells = total = 0
+    lines = []
+    for name, (s1, f1) in one.items():
+        s2, f2 = two[name]
+        d = (s1 != s2) | (f1 != f2)
+        n_steps += int((s1 != s2).sum())
+        n_fall += int((f1 != f2).sum())
+        n_cells += int(d.sum())
+        total += d.size
+        lines.append(f"  {name}: {int(d.sum())}")
+    print(f"rtol {a.rtol:g} against {a.against:g}: {n_cells} of {total} cells differ "
+          f"(steps {n_steps}, fall reason {n_fall})")
+    print("\n".join(lines))
+    return 1 if n_cells else 0
 
 
 if __name__ == "__main__":
