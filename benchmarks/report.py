@@ -1,6 +1,6 @@
 """Summarise a pytest-benchmark JSON: throughputs, the speed-up over scipy, scaling plot.
 
-    python benchmarks/report.py [results/benchmarks/bench.json] [--write-md BENCHMARKS.md]
+python benchmarks/report.py [results/benchmarks/bench.json] [--write-md BENCHMARKS.md]
 """
 
 from __future__ import annotations
@@ -32,9 +32,16 @@ def summarise(rows):
     ref_tp = ref["stance_phases"] / ref["seconds"]
     for name, r in rows.items():
         tp = r["stance_phases"] / r["seconds"]
-        out.append({"benchmark": name, "seconds": r["seconds"],
-                    "stance_phases": r["stance_phases"], "stances_per_s": tp,
-                    "speedup_vs_scipy": tp / ref_tp, "peak_rss_mb": r.get("peak_rss_mb")})
+        out.append(
+            {
+                "benchmark": name,
+                "seconds": r["seconds"],
+                "stance_phases": r["stance_phases"],
+                "stances_per_s": tp,
+                "speedup_vs_scipy": tp / ref_tp,
+                "peak_rss_mb": r.get("peak_rss_mb"),
+            }
+        )
     return out
 
 
@@ -44,8 +51,9 @@ def scaling_plot(rows, out):
     secs = [rows[f"test_grid_scaling[{n}]"]["seconds"] for n in ns]
     fig, ax = plt.subplots(figsize=(4, 3.2))
     ax.loglog(cells, secs, "o-", label="measured (jcurve 115, 29 m/s)")
-    ax.loglog(cells, [secs[0] * c / cells[0] for c in cells], "--", color="0.5",
-              label="linear in cells")
+    ax.loglog(
+        cells, [secs[0] * c / cells[0] for c in cells], "--", color="0.5", label="linear in cells"
+    )
     ax.set_xlabel("grid cells (k~ x alpha0)")
     ax.set_ylabel("wall time [s]")
     ax.set_title("cost of one steps-to-fall grid")
@@ -57,15 +65,21 @@ def scaling_plot(rows, out):
 
 def markdown(doc, summary):
     m = doc["machine_info"]
-    lines = [f"Machine: {m.get('cpu', {}).get('brand_raw', platform.processor())}, "
-             f"{os.cpu_count()} cores, Python {m.get('python_version')}; "
-             f"run {doc.get('datetime', '')[:19]}.", "",
-             "| benchmark | wall time [s] | stance phases | stances/s | × scipy reference | "
-             "peak RSS [MB] |", "|---|---|---|---|---|---|"]
+    lines = [
+        f"Machine: {m.get('cpu', {}).get('brand_raw', platform.processor())}, "
+        f"{os.cpu_count()} cores, Python {m.get('python_version')}; "
+        f"run {doc.get('datetime', '')[:19]}.",
+        "",
+        "| benchmark | wall time [s] | stance phases | stances/s | × scipy reference | "
+        "peak RSS [MB] |",
+        "|---|---|---|---|---|---|",
+    ]
     for r in summary:
         rss = "" if r["peak_rss_mb"] is None else f"{r['peak_rss_mb']:.0f}"
-        lines.append(f"| {r['benchmark']} | {r['seconds']:.4g} | {r['stance_phases']} | "
-                     f"{r['stances_per_s']:.3g} | {r['speedup_vs_scipy']:.0f} | {rss} |")
+        lines.append(
+            f"| {r['benchmark']} | {r['seconds']:.4g} | {r['stance_phases']} | "
+            f"{r['stances_per_s']:.3g} | {r['speedup_vs_scipy']:.0f} | {rss} |"
+        )
     return "\n".join(lines) + "\n"
 
 

@@ -62,15 +62,27 @@ def test_one_grid_64x64(benchmark):
 @pytest.mark.parametrize("n", [64, 128, 256])
 def test_grid_scaling(benchmark, n):
     g = sl.Grid(n_k=n, n_alpha=n)
-    s, f = benchmark.pedantic(sl.grid_at_speed, ("jcurve", 115.0, 29.0, g), rounds=1,
-                              iterations=1)
+    s, f = benchmark.pedantic(sl.grid_at_speed, ("jcurve", 115.0, 29.0, g), rounds=1, iterations=1)
     benchmark.extra_info["cells"] = n * n
     benchmark.extra_info["stance_phases"] = stance_phases(s, f)
 
 
 def _cli_sweep(out, early_exit=True):
-    cmd = [sys.executable, "-m", "springlegs.cli", "sweep", "--model", "jcurve", "--beta0",
-           "115", "--v0", *[str(v) for v in range(5, 93)], "--out", str(out), "--no-progress"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "springlegs.cli",
+        "sweep",
+        "--model",
+        "jcurve",
+        "--beta0",
+        "115",
+        "--v0",
+        *[str(v) for v in range(5, 93)],
+        "--out",
+        str(out),
+        "--no-progress",
+    ]
     if not early_exit:
         cmd.append("--no-early-exit")
     subprocess.run(cmd, check=True, capture_output=True)
@@ -86,15 +98,17 @@ def test_full_jcurve115_sweep_whole_process(benchmark, early_exit):
         benchmark.extra_info["stance_phases"] = stance_phases(ds.steps.values, ds.fall.values)
         benchmark.extra_info["cells"] = int(ds.steps.size)
     # peak resident memory of the largest child process so far [MB]
-    benchmark.extra_info["peak_rss_mb"] = resource.getrusage(
-        resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    benchmark.extra_info["peak_rss_mb"] = (
+        resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    )
 
 
 def _reference_sample():
     steps, falls = [], []
     for i, j in SAMPLE:
-        n, f, _ = ref_steps_to_fall(RefLeg("jcurve", GRID.k_tilde[i], 115.0), 29.0,
-                                    GRID.alpha0[j], rtol=1e-9, atol=1e-10)
+        n, f, _ = ref_steps_to_fall(
+            RefLeg("jcurve", GRID.k_tilde[i], 115.0), 29.0, GRID.alpha0[j], rtol=1e-9, atol=1e-10
+        )
         steps.append(n)
         falls.append(f)
     return steps, falls
@@ -113,8 +127,13 @@ def test_scipy_reference_sample(benchmark):
 def _whole_study():
     total = 0
     v = np.arange(1.0, 93.0)
-    for model, beta0 in (("slip", None), ("constant", 115.0), ("constant", 165.0),
-                         ("jcurve", 115.0), ("jcurve", 165.0)):
+    for model, beta0 in (
+        ("slip", None),
+        ("constant", 115.0),
+        ("constant", 165.0),
+        ("jcurve", 115.0),
+        ("jcurve", 165.0),
+    ):
         s, f = cells_at_speeds(model, beta0, v, GRID.k_tilde, GRID.alpha0)
         total += stance_phases(s, f)
     return total

@@ -13,10 +13,13 @@ BASELINE = "paper_checks/baseline.json"
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="paper_checks")
-    ap.add_argument("command", choices=["verify", "update-baseline", "readme", "readme-check"],
-                    help="verify: fail on drift against the baseline; update-baseline: pin the "
-                         "current measured values; readme: copy the claims table into README.md;"
-                         " readme-check: fail if README.md's table is not the current one")
+    ap.add_argument(
+        "command",
+        choices=["verify", "update-baseline", "readme", "readme-check"],
+        help="verify: fail on drift against the baseline; update-baseline: pin the "
+        "current measured values; readme: copy the claims table into README.md;"
+        " readme-check: fail if README.md's table is not the current one",
+    )
     ap.add_argument("--checks", default="results/report/checks.json")
     ap.add_argument("--baseline", default=BASELINE)
     a = ap.parse_args(argv)
@@ -27,16 +30,21 @@ def main(argv=None) -> int:
     if a.command in ("readme", "readme-check"):
         ok = readme_table(a.checks, "README.md", write=a.command == "readme")
         if not ok:
-            print("paper_checks: README.md's result table differs from the report; run "
-                  "`python -m paper_checks readme` and commit it", file=sys.stderr)
+            print(
+                "paper_checks: README.md's result table differs from the report; run "
+                "`python -m paper_checks readme` and commit it",
+                file=sys.stderr,
+            )
         return 0 if ok else 1
     drifts = verify(a.checks, a.baseline)
     for d in drifts:
         print(f"DRIFT {d}", file=sys.stderr)
     if drifts:
-        print(f"paper_checks: {len(drifts)} measured value(s) changed against {a.baseline}; "
-              "if intended, run `python -m paper_checks update-baseline` and commit it",
-              file=sys.stderr)
+        print(
+            f"paper_checks: {len(drifts)} measured value(s) changed against {a.baseline}; "
+            "if intended, run `python -m paper_checks update-baseline` and commit it",
+            file=sys.stderr,
+        )
         return 1
     print("paper_checks: measured values match the baseline (or the config differs from it)")
     return 0

@@ -17,11 +17,25 @@ from springlegs import metrics
 CLAIM_IDS = tuple(f"C{i}" for i in range(1, 11)) + tuple(f"Q{i}" for i in range(1, 10))
 
 #: kinds whose value is a number per configuration (get a tolerance from the noise variants)
-QUANTITATIVE = ("speed_range", "highest_speed", "lowest_speed", "alpha_widths", "stable_cells",
-                "minimum_k_tilde")
-QUALITATIVE = ("force_ordering", "smallest_region", "largest_region", "lowest_k_min",
-               "widest_alpha", "smaller_beta0_larger_region", "returnmap_fig7a",
-               "returnmap_fig7b", "returnmap_fig8")
+QUANTITATIVE = (
+    "speed_range",
+    "highest_speed",
+    "lowest_speed",
+    "alpha_widths",
+    "stable_cells",
+    "minimum_k_tilde",
+)
+QUALITATIVE = (
+    "force_ordering",
+    "smallest_region",
+    "largest_region",
+    "lowest_k_min",
+    "widest_alpha",
+    "smaller_beta0_larger_region",
+    "returnmap_fig7a",
+    "returnmap_fig7b",
+    "returnmap_fig8",
+)
 KINDS = QUANTITATIVE + QUALITATIVE
 
 
@@ -36,28 +50,34 @@ class NotEvaluated(Exception):
 def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str]) -> None:
     """Raise RegistryError unless entry ``cid`` is well formed and refers to known things."""
     if cid not in CLAIM_IDS:
-        raise RegistryError(f"claims registry: unknown claim id {cid!r}; known: "
-                            f"{', '.join(CLAIM_IDS)}")
+        raise RegistryError(
+            f"claims registry: unknown claim id {cid!r}; known: {', '.join(CLAIM_IDS)}"
+        )
     if not isinstance(e, dict):
         raise RegistryError(f"claims registry {cid}: expected a mapping")
     for key in ("claim", "where", "kind", "published", "rounding", "reason"):
         if key not in e:
             raise RegistryError(f"claims registry {cid}: missing key {key!r}")
     if e["kind"] not in KINDS:
-        raise RegistryError(f"claims registry {cid}.kind: {e['kind']!r} is not one of "
-                            f"{', '.join(KINDS)}")
+        raise RegistryError(
+            f"claims registry {cid}.kind: {e['kind']!r} is not one of {', '.join(KINDS)}"
+        )
     names = list(e["published"]) if isinstance(e["published"], dict) else []
     names += list(e.get("configurations", []))
     for n in names:
         if n not in configurations:
-            raise RegistryError(f"claims registry {cid}: configuration {n!r} does not exist; "
-                                f"configured: {', '.join(sorted(configurations))}")
+            raise RegistryError(
+                f"claims registry {cid}: configuration {n!r} does not exist; "
+                f"configured: {', '.join(sorted(configurations))}"
+            )
     if e["kind"] in QUANTITATIVE and not isinstance(e["published"], dict):
         raise RegistryError(f"claims registry {cid}.published: expected configuration -> value")
     for rm in ([e["returnmap"]] if "returnmap" in e else []) + list(e.get("explorations", [])):
         if rm not in returnmaps:
-            raise RegistryError(f"claims registry {cid}: return map {rm!r} is not configured "
-                                f"({', '.join(sorted(returnmaps))})")
+            raise RegistryError(
+                f"claims registry {cid}: return map {rm!r} is not configured "
+                f"({', '.join(sorted(returnmaps))})"
+            )
 
 
 def check_registry(registry, config: dict) -> None:
@@ -84,8 +104,15 @@ def _per_speed(p, name, v0) -> dict:
     st = p.stable(name, v0)
     a1c, a2c, a1, a2 = metrics.alpha_widths(st, p.d_alpha())
     ki, kv = metrics.minimum_k_tilde(st, p.k_tilde())
-    return {"stable_cells": int(st.sum()), "alpha1": a1, "alpha2": a2, "alpha1_cells": a1c,
-            "alpha2_cells": a2c, "k_min": None if ki < 0 else kv, "k_min_index": ki}
+    return {
+        "stable_cells": int(st.sum()),
+        "alpha1": a1,
+        "alpha2": a2,
+        "alpha1_cells": a1c,
+        "alpha2_cells": a2c,
+        "k_min": None if ki < 0 else kv,
+        "k_min_index": ki,
+    }
 
 
 def _speeds_in(p, names, lo, hi) -> list[float]:
@@ -105,8 +132,12 @@ def m_speed_range(p, e, name):
     st = np.stack([p.stable(name, x, rows=[j])[0] for x in v])  # (v0, alpha0)
     lo, hi, contiguous, n = metrics.speed_range(st, v)
     val = None if n == 0 else [lo, hi]
-    det = {"k_index": j, "k_tilde": float(p.k_tilde()[j]), "contiguous": contiguous,
-           "speeds_swept": [float(v[0]), float(v[-1])]}
+    det = {
+        "k_index": j,
+        "k_tilde": float(p.k_tilde()[j]),
+        "contiguous": contiguous,
+        "speeds_swept": [float(v[0]), float(v[-1])],
+    }
     if "paper_sweep" in e:
         # the published range was measured on the paper's sweep: compare on the same speeds
         a, b = e["paper_sweep"]
@@ -118,8 +149,10 @@ def m_speed_range(p, e, name):
         val = None if n2 == 0 else [lo2, hi2]
         det["paper's sweep [m/s]"] = [a, b]
         if full != val:
-            det["note"] = (f"over this run's whole sweep ({v[0]:g}-{v[-1]:g} m/s) the range is "
-                           f"{'none' if full is None else f'{full[0]:g}-{full[1]:g}'} m/s")
+            det["note"] = (
+                f"over this run's whole sweep ({v[0]:g}-{v[-1]:g} m/s) the range is "
+                f"{'none' if full is None else f'{full[0]:g}-{full[1]:g}'} m/s"
+            )
     return val, det
 
 
@@ -167,18 +200,24 @@ def _compare_models(p, e, key, better):
         vals = {n: _per_speed(p, n, v) for n in names}
         if not better(vals[names[0]], [vals[n] for n in names[1:]]):
             fails.append({"v0": v, **{n: [vals[n][k] for k in key] for n in names}})
-    return not fails, {"compared": names, "speeds": [lo, hi], "counterexamples": fails[:10],
-                       "n_counterexamples": len(fails)}
+    return not fails, {
+        "compared": names,
+        "speeds": [lo, hi],
+        "counterexamples": fails[:10],
+        "n_counterexamples": len(fails),
+    }
 
 
 def q_smallest_region(p, e):
-    return _compare_models(p, e, ["stable_cells"], lambda a, bs: all(
-        a["stable_cells"] < b["stable_cells"] for b in bs))
+    return _compare_models(
+        p, e, ["stable_cells"], lambda a, bs: all(a["stable_cells"] < b["stable_cells"] for b in bs)
+    )
 
 
 def q_largest_region(p, e):
-    return _compare_models(p, e, ["stable_cells"], lambda a, bs: all(
-        a["stable_cells"] > b["stable_cells"] for b in bs))
+    return _compare_models(
+        p, e, ["stable_cells"], lambda a, bs: all(a["stable_cells"] > b["stable_cells"] for b in bs)
+    )
 
 
 def q_lowest_k_min(p, e):
@@ -187,20 +226,24 @@ def q_lowest_k_min(p, e):
     def km(r):
         return inf if r["k_min"] is None else r["k_min"]
 
-    return _compare_models(p, e, ["k_min"], lambda a, bs: km(a) < inf and all(
-        km(a) < km(b) for b in bs))
+    return _compare_models(
+        p, e, ["k_min"], lambda a, bs: km(a) < inf and all(km(a) < km(b) for b in bs)
+    )
 
 
 def q_widest_alpha(p, e):
-    return _compare_models(p, e, ["alpha1", "alpha2"], lambda a, bs: all(
-        a["alpha1"] >= b["alpha1"] and a["alpha2"] >= b["alpha2"] for b in bs))
+    return _compare_models(
+        p,
+        e,
+        ["alpha1", "alpha2"],
+        lambda a, bs: all(a["alpha1"] >= b["alpha1"] and a["alpha2"] >= b["alpha2"] for b in bs),
+    )
 
 
 def q_smaller_beta0_larger_region(p, e):
     a, b = e["configurations"]
     ra, rb = _per_speed(p, a, e["v0"]), _per_speed(p, b, e["v0"])
-    return ra["stable_cells"] > rb["stable_cells"], {a: ra["stable_cells"],
-                                                     b: rb["stable_cells"]}
+    return ra["stable_cells"] > rb["stable_cells"], {a: ra["stable_cells"], b: rb["stable_cells"]}
 
 
 def q_force_ordering(p, e):
@@ -210,6 +253,7 @@ def q_force_ordering(p, e):
     hi = (x > 0.1) & (x <= 0.3)
     out = {}
     ok = True
+
     def where(mask):
         return None if not mask.any() else [float(x[mask].min()), float(x[mask].max())]
 
@@ -220,8 +264,7 @@ def q_force_ordering(p, e):
         out[f"beta0={b:g}: jcurve below slip and constant for dl/l0 < 0.1"] = below
         if not below:
             out[f"beta0={b:g}: dl/l0 where jcurve >= slip (below 0.1)"] = where(lo & (j >= s))
-            out[f"beta0={b:g}: dl/l0 where jcurve >= constant (below 0.1)"] = where(
-                lo & (j >= c))
+            out[f"beta0={b:g}: dl/l0 where jcurve >= constant (below 0.1)"] = where(lo & (j >= c))
         out[f"beta0={b:g}: jcurve above slip and constant for 0.1 < dl/l0 <= 0.3"] = above
         ok = ok and below and above
     js = [np.asarray(f[f"jcurve-{b:g}"]) for b in sorted(e["beta0"])]
@@ -270,8 +313,9 @@ def q_returnmap_fig7b(p, e):
     for name in e.get("explorations", []):  # other readings: reported, never the verdict
         x = p.returnmap(name)
         for c in sorted(x["curves"], key=lambda c: c["v0"]):
-            det[f"exploration {name} (max_compression {c['max_compression']:g}): "
-                f"v0={c['v0']:g}"] = _fixed(c)
+            det[
+                f"exploration {name} (max_compression {c['max_compression']:g}): v0={c['v0']:g}"
+            ] = _fixed(c)
     return exist and ordered, det
 
 
@@ -280,8 +324,9 @@ def q_returnmap_fig8(p, e):
     curves = sorted(rm["curves"], key=lambda c: c["alpha0"])
     fps = [(_fixed(c), c["alpha0"]) for c in curves]
     with_fp = [(fp, a) for fp, a in fps if fp is not None]
-    fp_falls = len(with_fp) >= 2 and all(with_fp[i][0]["y"] > with_fp[i + 1][0]["y"]
-                                         for i in range(len(with_fp) - 1))
+    fp_falls = len(with_fp) >= 2 and all(
+        with_fp[i][0]["y"] > with_fp[i + 1][0]["y"] for i in range(len(with_fp) - 1)
+    )
     # y_{i+1} falls with alpha0 at every y_i where consecutive curves are both defined
     map_falls = True
     for c1, c2 in zip(curves[:-1], curves[1:], strict=True):
@@ -296,15 +341,25 @@ def q_returnmap_fig8(p, e):
     return fp_falls and map_falls, det
 
 
-QUANT_FUNCS = {"speed_range": m_speed_range, "highest_speed": m_highest_speed,
-               "lowest_speed": m_lowest_speed, "alpha_widths": m_alpha_widths,
-               "stable_cells": m_stable_cells, "minimum_k_tilde": m_minimum_k_tilde}
-QUAL_FUNCS = {"force_ordering": q_force_ordering, "smallest_region": q_smallest_region,
-              "largest_region": q_largest_region, "lowest_k_min": q_lowest_k_min,
-              "widest_alpha": q_widest_alpha,
-              "smaller_beta0_larger_region": q_smaller_beta0_larger_region,
-              "returnmap_fig7a": q_returnmap_fig7a, "returnmap_fig7b": q_returnmap_fig7b,
-              "returnmap_fig8": q_returnmap_fig8}
+QUANT_FUNCS = {
+    "speed_range": m_speed_range,
+    "highest_speed": m_highest_speed,
+    "lowest_speed": m_lowest_speed,
+    "alpha_widths": m_alpha_widths,
+    "stable_cells": m_stable_cells,
+    "minimum_k_tilde": m_minimum_k_tilde,
+}
+QUAL_FUNCS = {
+    "force_ordering": q_force_ordering,
+    "smallest_region": q_smallest_region,
+    "largest_region": q_largest_region,
+    "lowest_k_min": q_lowest_k_min,
+    "widest_alpha": q_widest_alpha,
+    "smaller_beta0_larger_region": q_smaller_beta0_larger_region,
+    "returnmap_fig7a": q_returnmap_fig7a,
+    "returnmap_fig7b": q_returnmap_fig7b,
+    "returnmap_fig8": q_returnmap_fig8,
+}
 
 
 def measure(p, cid: str, e: dict) -> dict:

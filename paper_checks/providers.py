@@ -80,9 +80,16 @@ class ComputeProvider:
             p = self.params[name]
             integ = {**p["integrator"], **self.variant.get("integrator", {})}
             steps, _ = cells_at_speed(
-                p["model"], p["beta0"], float(v0), self._k[missing], self._a, p["max_steps"],
-                p["y0"], Integrator(integ["rtol"], integ["atol"]),
-                max_compression=self.variant.get("max_compression", p["max_compression"]))
+                p["model"],
+                p["beta0"],
+                float(v0),
+                self._k[missing],
+                self._a,
+                p["max_steps"],
+                p["y0"],
+                Integrator(integ["rtol"], integ["atol"]),
+                max_compression=self.variant.get("max_compression", p["max_compression"]),
+            )
             for r, j in enumerate(missing):
                 self._cache[(name, float(v0), j)] = steps[r] == p["max_steps"]
         return np.stack([self._cache[(name, float(v0), j)] for j in rows])

@@ -11,9 +11,11 @@ from .providers import ResultsProvider
 
 VERDICT_ORDER = ["reproduced", "reproduced within tolerance", "not reproduced", "not evaluated"]
 
-FIGURE_9 = ("Figure 9 (virtual-leg force of the KOLT quadruped's leg) is not reproducible: it "
-            "needs seven leg parameters of Schmiedeler and Waldron's design [32] that this "
-            "paper does not give, and none are invented here.")
+FIGURE_9 = (
+    "Figure 9 (virtual-leg force of the KOLT quadruped's leg) is not reproducible: it "
+    "needs seven leg parameters of Schmiedeler and Waldron's design [32] that this "
+    "paper does not give, and none are invented here."
+)
 
 
 def _fmt(v, units="") -> str:
@@ -40,9 +42,15 @@ def evaluate(config: dict, registry: dict, results: str | Path, variant_docs: li
     checks = {}
     for cid, e in registry.items():
         m = measure(provider, cid, e)
-        rec = {"claim": e["claim"], "where": e["where"], "kind": e["kind"],
-               "published": e["published"], "measured": m["measured"],
-               "units": e.get("units", ""), "details": m["details"]}
+        rec = {
+            "claim": e["claim"],
+            "where": e["where"],
+            "kind": e["kind"],
+            "published": e["published"],
+            "measured": m["measured"],
+            "units": e.get("units", ""),
+            "details": m["details"],
+        }
         if "not_evaluated" in m:
             rec.update(tolerance=None, verdict="not evaluated", why=m["not_evaluated"])
             checks[cid] = rec
@@ -57,8 +65,9 @@ def evaluate(config: dict, registry: dict, results: str | Path, variant_docs: li
                     if vm.get("measured") is not None:
                         s = max(s, difference(vm["measured"].get(name), meas))
                 sens[name] = s
-                rounding = float(e["rounding"][name] if isinstance(e["rounding"], dict)
-                                 else e["rounding"])
+                rounding = float(
+                    e["rounding"][name] if isinstance(e["rounding"], dict) else e["rounding"]
+                )
                 tol[name] = rounding + s
                 diff = difference(meas, pub)
                 if diff <= rounding + 1e-9:
@@ -71,9 +80,13 @@ def evaluate(config: dict, registry: dict, results: str | Path, variant_docs: li
             rec["noise_sensitivity"] = sens
             rec["verdict_per_configuration"] = verdicts
             rec["verdict"] = max(verdicts.values(), key=VERDICT_ORDER.index)
-            rec["readings"] = {d["variant"]: {"knobs": d["knobs"],
-                                              "measured": d["claims"].get(cid, {}).get("measured")}
-                               for d in readings}
+            rec["readings"] = {
+                d["variant"]: {
+                    "knobs": d["knobs"],
+                    "measured": d["claims"].get(cid, {}).get("measured"),
+                }
+                for d in readings
+            }
             rec["noise_variants"] = [d["variant"] for d in noise]
         else:
             rec["tolerance"] = None
@@ -86,10 +99,16 @@ def _claim_row(cid, c) -> str:
     u = c["units"]
     if isinstance(c["published"], dict):
         pub = "; ".join(f"{n}: {_fmt(v, u)}" for n, v in c["published"].items())
-        meas = "—" if c["measured"] is None else "; ".join(
-            f"{n}: {_fmt(v, u)}" for n, v in c["measured"].items())
-        tol = "—" if c["tolerance"] is None else "; ".join(
-            f"±{_fmt(t)}" for t in c["tolerance"].values())
+        meas = (
+            "—"
+            if c["measured"] is None
+            else "; ".join(f"{n}: {_fmt(v, u)}" for n, v in c["measured"].items())
+        )
+        tol = (
+            "—"
+            if c["tolerance"] is None
+            else "; ".join(f"±{_fmt(t)}" for t in c["tolerance"].values())
+        )
     else:
         pub, meas, tol = _fmt(c["published"]), _fmt(c["measured"]), "—"
     unit = f" [{u}]" if u and u != "1" else ""
@@ -106,17 +125,18 @@ def _deviation(cid, c) -> list[str]:
             meas = c["measured"][n]
             det = c["details"].get(n, {})
             extra = f" ({', '.join(f'{k} {_fmt(v)}' for k, v in det.items())})" if det else ""
-            out.append(f"- {n}: published {_fmt(pub, u)}, measured {_fmt(meas, u)}{extra}; "
-                       f"{c['verdict_per_configuration'][n]} (tolerance ±{_fmt(c['tolerance'][n])}"
-                       f", of which noise sensitivity {_fmt(c['noise_sensitivity'][n])} from "
-                       f"{', '.join(c['noise_variants']) or 'no variant'}).")
+            out.append(
+                f"- {n}: published {_fmt(pub, u)}, measured {_fmt(meas, u)}{extra}; "
+                f"{c['verdict_per_configuration'][n]} (tolerance ±{_fmt(c['tolerance'][n])}"
+                f", of which noise sensitivity {_fmt(c['noise_sensitivity'][n])} from "
+                f"{', '.join(c['noise_variants']) or 'no variant'})."
+            )
         if c.get("readings"):
             out.append("- Other readings tried (not used for the tolerance):")
             for v, r in c["readings"].items():
                 knobs = ", ".join(f"{k} = {json.dumps(x)}" for k, x in r["knobs"].items())
                 mv = r["measured"]
-                mtxt = "—" if mv is None else "; ".join(f"{n}: {_fmt(x, u)}"
-                                                        for n, x in mv.items())
+                mtxt = "—" if mv is None else "; ".join(f"{n}: {_fmt(x, u)}" for n, x in mv.items())
                 out.append(f"  - `{v}` ({knobs}): {mtxt}")
     else:
         for k, v in c["details"].items():
@@ -125,34 +145,51 @@ def _deviation(cid, c) -> list[str]:
     return out
 
 
-def write_report(checks: dict, provenance: dict, figures: list[str], out_json, out_md,
-                 notes: list[str]) -> None:
+def write_report(
+    checks: dict, provenance: dict, figures: list[str], out_json, out_md, notes: list[str]
+) -> None:
     """Write checks.json and replication.md (no wall-clock time: byte-identical reruns)."""
     out_json, out_md = Path(out_json), Path(out_md)
     out_json.parent.mkdir(parents=True, exist_ok=True)
-    doc = {cid: {k: c[k] for k in ("claim", "published", "measured", "tolerance", "verdict")}
-           | {k: c[k] for k in c if k not in ("claim", "published", "measured", "tolerance",
-                                                  "verdict")}
-           for cid, c in checks.items()}
+    doc = {
+        cid: {k: c[k] for k in ("claim", "published", "measured", "tolerance", "verdict")}
+        | {
+            k: c[k]
+            for k in c
+            if k not in ("claim", "published", "measured", "tolerance", "verdict")
+        }
+        for cid, c in checks.items()
+    }
     out_json.write_text(json.dumps(doc, indent=1, default=_json_default) + "\n")
     provenance_path(out_json).write_text(json.dumps(provenance, indent=1) + "\n")
     counts = {v: sum(c["verdict"] == v for c in checks.values()) for v in VERDICT_ORDER}
-    lines = ["# Replication report", "",
-             "Paper: *Influence of \"J\"-Curve Spring Stiffness on Running Speeds of Segmented "
-             "Legs during High-Speed Locomotion*. Claims and readings: "
-             "`REPLICATION_SPEC.md` §6; published values: `paper_checks/claims.yaml`. Every "
-             "measured value below is computed from `results/`.", "",
-             "**Summary:** " + ", ".join(f"{n} {v}" for v, n in counts.items() if n) + ".", "",
-             "| id | claim | published | measured | tolerance | verdict |",
-             "|---|---|---|---|---|---|"]
+    lines = [
+        "# Replication report",
+        "",
+        'Paper: *Influence of "J"-Curve Spring Stiffness on Running Speeds of Segmented '
+        "Legs during High-Speed Locomotion*. Claims and readings: "
+        "`REPLICATION_SPEC.md` §6; published values: `paper_checks/claims.yaml`. Every "
+        "measured value below is computed from `results/`.",
+        "",
+        "**Summary:** " + ", ".join(f"{n} {v}" for v, n in counts.items() if n) + ".",
+        "",
+        "| id | claim | published | measured | tolerance | verdict |",
+        "|---|---|---|---|---|---|",
+    ]
     lines += [_claim_row(cid, c) for cid, c in checks.items()]
-    lines += ["", "Tolerance = the printed rounding of the published number + the largest change "
-              "of the measured value when a knob moves within numerical noise (config "
-              "`variants` of kind `noise`).", "",
-              "## Deviations, details and what was tried", ""]
+    lines += [
+        "",
+        "Tolerance = the printed rounding of the published number + the largest change "
+        "of the measured value when a knob moves within numerical noise (config "
+        "`variants` of kind `noise`).",
+        "",
+        "## Deviations, details and what was tried",
+        "",
+    ]
     for cid, c in checks.items():
         noted = isinstance(c["details"], dict) and any(
-            isinstance(d, dict) and "note" in d for d in c["details"].values())
+            isinstance(d, dict) and "note" in d for d in c["details"].values()
+        )
         if c["verdict"] != "reproduced" or c["kind"] not in QUANTITATIVE or noted:
             lines += _deviation(cid, c)
     lines += ["## Notes on the readings", ""] + [f"- {n}" for n in notes] + [""]
@@ -160,8 +197,11 @@ def write_report(checks: dict, provenance: dict, figures: list[str], out_json, o
     lines += [f"- [{Path(f).name}](../figures/{Path(f).name})" for f in figures] + [""]
     lines += ["## Environment", ""]
     lines += [f"- {k}: `{v}`" for k, v in provenance.items()]
-    lines += ["- wall time: see `walltime.md` beside this file (kept out of this file so that "
-              "reruns are byte-identical)", ""]
+    lines += [
+        "- wall time: see `walltime.md` beside this file (kept out of this file so that "
+        "reruns are byte-identical)",
+        "",
+    ]
     out_md.write_text("\n".join(lines))
 
 
@@ -180,8 +220,10 @@ def provenance_path(checks_json) -> Path:
 
 def load_checks(checks_json) -> tuple[dict, dict]:
     """(claims, provenance) of a written report."""
-    return (json.loads(Path(checks_json).read_text()),
-            json.loads(provenance_path(checks_json).read_text()))
+    return (
+        json.loads(Path(checks_json).read_text()),
+        json.loads(provenance_path(checks_json).read_text()),
+    )
 
 
 def verify(checks_json, baseline_json) -> list[str]:
@@ -200,8 +242,10 @@ def verify(checks_json, baseline_json) -> list[str]:
 
 def make_baseline(checks_json, baseline_json) -> None:
     claims, prov = load_checks(checks_json)
-    doc = {"config_hash": prov["config_hash"],
-           "measured": {cid: c["measured"] for cid, c in claims.items()}}
+    doc = {
+        "config_hash": prov["config_hash"],
+        "measured": {cid: c["measured"] for cid, c in claims.items()},
+    }
     Path(baseline_json).write_text(json.dumps(doc, indent=1, sort_keys=True) + "\n")
 
 
@@ -217,13 +261,14 @@ def readme_table(checks_json, readme, write: bool) -> bool:
         full = _claim_row(cid, {**c, "units": c.get("units", "")})
         cells = full.split(" | ")
         rows.append(" | ".join(cells[:4] + cells[5:]))
-    table = "\n".join([README_BEGIN, f"(config hash `{prov['config_hash']}`)", "",
-                       *rows, README_END])
+    table = "\n".join(
+        [README_BEGIN, f"(config hash `{prov['config_hash']}`)", "", *rows, README_END]
+    )
     text = Path(readme).read_text()
     a, b = text.find(README_BEGIN), text.find(README_END)
     if a < 0 or b < 0:
         raise ValueError(f"{readme}: the results-table markers are missing")
-    new = text[:a] + table + text[b + len(README_END):]
+    new = text[:a] + table + text[b + len(README_END) :]
     if write:
         Path(readme).write_text(new)
         return True

@@ -11,8 +11,15 @@ from springlegs.store import config_hash, read_store
 
 from .report import evaluate, write_report
 
-PROVENANCE_KEYS = ("springlegs_version", "git_commit", "python_version", "numpy_version",
-                   "numba_version", "xarray_version", "zarr_version")
+PROVENANCE_KEYS = (
+    "springlegs_version",
+    "git_commit",
+    "python_version",
+    "numpy_version",
+    "numba_version",
+    "xarray_version",
+    "zarr_version",
+)
 
 
 def reading_notes(config: dict) -> list[str]:
@@ -34,8 +41,9 @@ def reading_notes(config: dict) -> list[str]:
     ]
 
 
-def check_claims(config, registry_path, results, variant_paths, figures, stores, out_checks,
-                 out_report) -> dict:
+def check_claims(
+    config, registry_path, results, variant_paths, figures, stores, out_checks, out_report
+) -> dict:
     registry = load_yaml(registry_path)
     variants = [json.loads(Path(p).read_text()) for p in variant_paths]
     checks = evaluate(config, registry, results, variants)
@@ -52,15 +60,22 @@ def walltime_report(bench_files, out) -> None:
     for p in map(Path, bench_files):
         if not p.is_file():
             continue
-        rule = p.parts[-2] if p.parent.name in ("merge_sweep", "compute_metrics",
-                                                "compute_returnmap", "compute_variant") \
+        rule = (
+            p.parts[-2]
+            if p.parent.name
+            in ("merge_sweep", "compute_metrics", "compute_returnmap", "compute_variant")
             else p.parts[-3]
+        )
         with open(p, newline="") as fh:
             rows = list(csv.DictReader(fh, delimiter="\t"))
         if rows:
             n, t = per_rule.get(rule, (0, 0.0))
             per_rule[rule] = (n + 1, t + float(rows[0]["s"]))
-    lines = ["# Wall time of the last run, per rule (Snakemake benchmark files)", "",
-             "| rule | jobs | wall time summed over jobs [s] |", "|---|---|---|"]
+    lines = [
+        "# Wall time of the last run, per rule (Snakemake benchmark files)",
+        "",
+        "| rule | jobs | wall time summed over jobs [s] |",
+        "|---|---|---|",
+    ]
     lines += [f"| {r} | {n} | {t:.1f} |" for r, (n, t) in sorted(per_rule.items())]
     Path(out).write_text("\n".join(lines) + "\n")

@@ -62,8 +62,12 @@ def run_variant(name: str, variant: dict, config: dict, registry: dict, metrics_
         r = measure(base.with_speeds(probes), cid, e)
         r["probed_speeds"] = probes
         claims[cid] = r
-    doc = {"variant": name, "kind": variant["kind"],
-           "knobs": {k: v for k, v in variant.items() if k != "kind"}, "claims": claims}
+    doc = {
+        "variant": name,
+        "kind": variant["kind"],
+        "knobs": {k: v for k, v in variant.items() if k != "kind"},
+        "claims": claims,
+    }
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     Path(out).write_text(json.dumps(doc, indent=1, sort_keys=True) + "\n")
     return doc

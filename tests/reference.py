@@ -66,27 +66,31 @@ def ref_step(leg: RefLeg, y_apex, vx, alpha0_deg, rtol=1e-10, atol=1e-12):
 
     def liftoff(t, s):
         return math.hypot(s[0], s[1]) - L0
+
     liftoff.terminal, liftoff.direction = True, 1
 
     def too_short(t, s):
         return math.hypot(s[0], s[1]) - (1 - leg.max_compression) * L0
+
     too_short.terminal, too_short.direction = True, -1
 
     def radial(t, s):  # l' = 0 from below: maximum compression (checked after)
         return s[0] * s[2] + s[1] * s[3]
+
     radial.terminal, radial.direction = False, 1
 
     def reverse(t, s):
         return s[2]
+
     reverse.terminal, reverse.direction = True, -1
 
     def ground(t, s):
         return s[1]
+
     ground.terminal, ground.direction = True, -1
 
     events = [liftoff, too_short, radial, reverse, ground]
-    sol = solve_ivp(rhs, (0.0, 10.0), s0, method="DOP853", rtol=rtol, atol=atol,
-                    events=events)
+    sol = solve_ivp(rhs, (0.0, 10.0), s0, method="DOP853", rtol=rtol, atol=atol, events=events)
     # the earliest terminal event; a compression minimum below the bound counts too
     cand = []
     for name, idx in (("liftoff", 0), ("compression", 1), ("vx", 3), ("ground", 4)):

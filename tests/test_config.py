@@ -80,14 +80,17 @@ def test_speeds_and_chunks():
     assert len({len(c) for c in ch}) == 1  # balanced jobs
 
 
-@pytest.mark.parametrize("mutate,match", [
-    (lambda r: r.update({"C11": r["C1"]}), "C11"),
-    (lambda r: r["C1"]["published"].update({"jcurve-999": [1, 2]}), "jcurve-999"),
-    (lambda r: r["Q2"]["configurations"].append("walker"), "walker"),
-    (lambda r: r["Q7"].update({"returnmap": "fig99"}), "fig99"),
-    (lambda r: r["C1"].update({"kind": "vibes"}), "vibes"),
-    (lambda r: r["C8"].pop("published"), "published"),
-])
+@pytest.mark.parametrize(
+    "mutate,match",
+    [
+        (lambda r: r.update({"C11": r["C1"]}), "C11"),
+        (lambda r: r["C1"]["published"].update({"jcurve-999": [1, 2]}), "jcurve-999"),
+        (lambda r: r["Q2"]["configurations"].append("walker"), "walker"),
+        (lambda r: r["Q7"].update({"returnmap": "fig99"}), "fig99"),
+        (lambda r: r["C1"].update({"kind": "vibes"}), "vibes"),
+        (lambda r: r["C8"].pop("published"), "published"),
+    ],
+)
 def test_bad_registry_names_the_entry(mutate, match):
     reg = copy.deepcopy(REGISTRY)
     mutate(reg)

@@ -42,8 +42,9 @@ def _ballistic_first_event(v0, alpha0_deg, bound=0.7):
     below = np.nonzero(vals < bound * bound)[0]
     if below.size:
         k = below[0]
-        times[sl.Fall.OVER_COMPRESSION] = brentq(lambda t: r2(t) - bound * bound,
-                                                 ts[k - 1] if k else 1e-12, ts[k])
+        times[sl.Fall.OVER_COMPRESSION] = brentq(
+            lambda t: r2(t) - bound * bound, ts[k - 1] if k else 1e-12, ts[k]
+        )
     above = np.nonzero(vals >= 1.0)[0]
     if above.size:
         k = above[0]
@@ -60,9 +61,15 @@ def test_zero_stiffness_falls_match_the_closed_form(v0):
     want, got = [], []
     for a0 in GRID.alpha0[:-1]:  # 90 deg: touchdown at the apex, covered elsewhere
         a = math.radians(a0)
-        f, *_ = kernels.stance(-math.cos(a), math.sin(a), v0,
-                               -math.sqrt(2.0 * G * (1.0 - math.sin(a))),
-                               *m.kernel_args(), kernels.RTOL, kernels.ATOL)
+        f, *_ = kernels.stance(
+            -math.cos(a),
+            math.sin(a),
+            v0,
+            -math.sqrt(2.0 * G * (1.0 - math.sin(a))),
+            *m.kernel_args(),
+            kernels.RTOL,
+            kernels.ATOL,
+        )
         r = sl.apex_step(m, 1.0, v0, a0)
         got.append(int(f) if f else int(r.fall))
         want.append(int(_ballistic_first_event(v0, a0)))
@@ -72,13 +79,22 @@ def test_zero_stiffness_falls_match_the_closed_form(v0):
 # cells whose outcome changed between integrator tolerances before the events were
 # refined: (model, beta0, v0, k index, alpha0 index)
 HARD_CELLS = [
-    ("slip", 115, 1.0, 48, 45), ("slip", 115, 2.0, 24, 35), ("slip", 115, 3.0, 26, 17),
-    ("slip", 115, 3.0, 56, 40), ("slip", 115, 5.0, 55, 19), ("slip", 115, 6.0, 54, 15),
-    ("constant", 115, 2.0, 61, 45), ("constant", 115, 4.0, 44, 12),
-    ("constant", 115, 4.0, 46, 8), ("constant", 115, 5.0, 54, 38),
-    ("jcurve", 115, 2.0, 18, 43), ("jcurve", 115, 3.0, 57, 29),
-    ("jcurve", 165, 3.0, 23, 17), ("jcurve", 165, 4.0, 29, 36),
-    ("jcurve", 165, 4.0, 34, 7), ("jcurve", 165, 5.0, 40, 37),
+    ("slip", 115, 1.0, 48, 45),
+    ("slip", 115, 2.0, 24, 35),
+    ("slip", 115, 3.0, 26, 17),
+    ("slip", 115, 3.0, 56, 40),
+    ("slip", 115, 5.0, 55, 19),
+    ("slip", 115, 6.0, 54, 15),
+    ("constant", 115, 2.0, 61, 45),
+    ("constant", 115, 4.0, 44, 12),
+    ("constant", 115, 4.0, 46, 8),
+    ("constant", 115, 5.0, 54, 38),
+    ("jcurve", 115, 2.0, 18, 43),
+    ("jcurve", 115, 3.0, 57, 29),
+    ("jcurve", 165, 3.0, 23, 17),
+    ("jcurve", 165, 4.0, 29, 36),
+    ("jcurve", 165, 4.0, 34, 7),
+    ("jcurve", 165, 5.0, 40, 37),
 ]
 
 
@@ -87,8 +103,9 @@ def test_hard_cells_match_tight_reference(model, beta0, v0, i, j):
     kt, a0 = GRID.k_tilde[i], GRID.alpha0[j]
     n, fall, _ = ref_steps_to_fall(RefLeg(model, kt, beta0), v0, a0, rtol=1e-13, atol=1e-14)
     for rtol in (1e-10, kernels.RTOL, 1e-12):
-        got = sl.steps_to_fall(sl.leg(model, kt, beta0), v0, a0,
-                               integrator=sl.Integrator(rtol, rtol / 10))
+        got = sl.steps_to_fall(
+            sl.leg(model, kt, beta0), v0, a0, integrator=sl.Integrator(rtol, rtol / 10)
+        )
         assert (got.steps, int(got.fall)) == (n, fall), rtol
 
 
@@ -101,14 +118,17 @@ def test_reversal_hidden_by_the_liftoff_step_is_a_fall():
         assert r.fall == sl.Fall.HORIZONTAL_REVERSAL, rtol
 
 
-@pytest.mark.parametrize("model,beta0", [("slip", None), ("constant", 115), ("constant", 165),
-                                         ("jcurve", 115), ("jcurve", 165)])
+@pytest.mark.parametrize(
+    "model,beta0",
+    [("slip", None), ("constant", 115), ("constant", 165), ("jcurve", 115), ("jcurve", 165)],
+)
 def test_low_speed_grids_equal_the_tight_tolerance_grids(model, beta0):
     """Whole 64x64 grids at the speeds where falls crowd together (1-6 m/s) and at two
     paper speeds: the default integrator gives exactly the cells of rtol 1e-13."""
     speeds = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 29.0, 36.0]
     a = sl.simulate.cells_at_speeds(model, beta0, speeds, GRID.k_tilde, GRID.alpha0)
-    b = sl.simulate.cells_at_speeds(model, beta0, speeds, GRID.k_tilde, GRID.alpha0,
-                                    integrator=sl.Integrator(1e-13, 1e-14))
+    b = sl.simulate.cells_at_speeds(
+        model, beta0, speeds, GRID.k_tilde, GRID.alpha0, integrator=sl.Integrator(1e-13, 1e-14)
+    )
     np.testing.assert_array_equal(a[1], b[1])
     np.testing.assert_array_equal(a[0], b[0])

@@ -10,15 +10,17 @@ from springlegs import metrics
 
 def _ds(stable, v0, k, a, max_steps=50):
     steps = np.where(stable, max_steps, 3).astype(np.int16)
-    return xr.Dataset({"steps": (("v0", "k_tilde", "alpha0"), steps)},
-                      coords={"v0": v0, "k_tilde": k, "alpha0": a},
-                      attrs={"max_steps": max_steps})
+    return xr.Dataset(
+        {"steps": (("v0", "k_tilde", "alpha0"), steps)},
+        coords={"v0": v0, "k_tilde": k, "alpha0": a},
+        attrs={"max_steps": max_steps},
+    )
 
 
 def test_alpha_widths_count_cells_not_extent():
     st = np.zeros((4, 6), bool)
-    st[1, [0, 1]] = True   # row 1: 2 cells
-    st[2, [4]] = True      # row 2: 1 cell, a separate column
+    st[1, [0, 1]] = True  # row 1: 2 cells
+    st[2, [4]] = True  # row 2: 1 cell, a separate column
     a1c, a2c, a1, a2 = metrics.alpha_widths(st, 0.5)
     assert (a1c, a2c) == (3, 2)  # columns 0, 1, 4; widest row has 2
     assert (a1, a2) == (1.5, 1.0)
@@ -49,8 +51,8 @@ def test_speed_range_and_contiguity():
 
 def test_per_speed_and_per_k_on_a_dataset(tmp_path):
     st = np.zeros((3, 4, 5), bool)
-    st[0, 3, 1:4] = True     # v=5: 3 cells in row 3
-    st[1, 2, 2] = True       # v=6: one cell in row 2
+    st[0, 3, 1:4] = True  # v=5: 3 cells in row 3
+    st[1, 2, 2] = True  # v=6: one cell in row 2
     st[1, 3, 0] = True
     ds = _ds(st, [5.0, 6.0, 7.0], [0.0, 1.0, 2.0, 3.0], [30.0, 45.0, 60.0, 75.0, 90.0])
     rows = metrics.per_speed(ds)

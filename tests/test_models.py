@@ -109,8 +109,9 @@ def test_stance_derivatives_are_the_same_law(model, beta0):
     for l in np.linspace(0.65, 1.0, 15):
         x, y = l * math.cos(phi), l * math.sin(phi)
         dbeta = b0 - 2.0 * math.asin(l / (2.0 * L)) if model != "slip" else 0.0
-        ax, ay, rate = eq.stance_derivs(x, y, u, w, dbeta, model_id, stiffness, l0, L, db30,
-                                        mass, g)
+        ax, ay, rate = eq.stance_derivs(
+            x, y, u, w, dbeta, model_id, stiffness, l0, L, db30, mass, g
+        )
         f = eq.leg_force(model_id, l, stiffness, l0, L, b0, db30) / (mass * l)
         assert ax == pytest.approx(f * x, rel=1e-13, abs=1e-12)
         assert ay == pytest.approx(f * y - g, rel=1e-13, abs=1e-12)

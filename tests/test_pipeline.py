@@ -44,8 +44,14 @@ def test_merged_store_matches_library(smoke_run):
     assert ds.attrs["git_commit"] and ds.attrs["config_hash"] != "none"
     for key in ("springlegs_version", "numba_version", "numpy_version", "zarr_version"):
         assert key in ds.attrs
-    steps, fall = sl.grid_at_speed("jcurve", 115.0, 7.0, sl.Grid(0, 50, 8, 30, 90, 8),
-                                   max_steps=10, integrator=sl.Integrator(1e-10, 1e-12))
+    steps, fall = sl.grid_at_speed(
+        "jcurve",
+        115.0,
+        7.0,
+        sl.Grid(0, 50, 8, 30, 90, 8),
+        max_steps=10,
+        integrator=sl.Integrator(1e-10, 1e-12),
+    )
     np.testing.assert_array_equal(ds.steps.sel(v0=7.0).values, steps)
     np.testing.assert_array_equal(ds.fall.sel(v0=7.0).values, fall)
 
@@ -56,8 +62,12 @@ def test_report_lists_every_claim(smoke_run):
     assert ids == {f"C{i}" for i in range(1, 11)} | {f"Q{i}" for i in range(1, 10)}
     for c in checks.values():
         assert {"claim", "published", "measured", "tolerance", "verdict"} <= set(c)
-        assert c["verdict"] in ("reproduced", "reproduced within tolerance", "not reproduced",
-                                "not evaluated")
+        assert c["verdict"] in (
+            "reproduced",
+            "reproduced within tolerance",
+            "not reproduced",
+            "not evaluated",
+        )
     md = (smoke_run / "results" / "report" / "replication.md").read_text()
     assert "Figure 9" in md and "| C8 |" in md
 

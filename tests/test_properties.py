@@ -31,7 +31,7 @@ def test_successful_step_conserves_energy_and_clears_touchdown_height(model, b, 
     r = sl.apex_step(m, 1.0, v, a)
     if r.fall == 0:
         e0 = 0.5 * v * v + m.g
-        e1 = 0.5 * r.vx_apex ** 2 + m.g * r.y_apex
+        e1 = 0.5 * r.vx_apex**2 + m.g * r.y_apex
         assert abs(e1 - e0) <= 1e-9 * e0
         assert r.vx_apex > 0
     else:
@@ -46,8 +46,9 @@ def test_stance_is_reversible(model, b, k, a, v):
     m = sl.leg(model, k, b, max_compression=0.9)
     ar = math.radians(a)
     vy0 = -math.sqrt(2 * m.g * (1.0 - math.sin(ar)))
-    f, x, y, vx, vyl, _ = kernels.stance(-math.cos(ar), math.sin(ar), v, vy0,
-                                         *m.kernel_args(), 1e-11, 1e-12)
+    f, x, y, vx, vyl, _ = kernels.stance(
+        -math.cos(ar), math.sin(ar), v, vy0, *m.kernel_args(), 1e-11, 1e-12
+    )
     assume(f == 0 and vyl > 0)
     f2, x2, y2, vx2, vy2, _ = kernels.stance(-x, y, vx, -vyl, *m.kernel_args(), 1e-11, 1e-12)
     assert f2 == 0

@@ -28,8 +28,10 @@ def test_fixed_point_is_a_fixed_point(beta0):
         assert _next_apex(m, FIG7A["energy"], fp.y, a, integ) == pytest.approx(fp.y, abs=1e-10)
         # slope against a plain central difference
         h = 1e-5
-        d = (_next_apex(m, FIG7A["energy"], fp.y + h, a, integ)
-             - _next_apex(m, FIG7A["energy"], fp.y - h, a, integ)) / (2 * h)
+        d = (
+            _next_apex(m, FIG7A["energy"], fp.y + h, a, integ)
+            - _next_apex(m, FIG7A["energy"], fp.y - h, a, integ)
+        ) / (2 * h)
         assert fp.slope == pytest.approx(d, abs=1e-4)
         assert fp.stable == (abs(fp.slope) < 1)
         assert fp.stable_paper == (fp.slope < 1)
@@ -41,8 +43,9 @@ def test_periodic_stance_is_symmetric():
     a = math.radians(50.0)
     vx = math.sqrt(2 * (FIG7A["energy"] / m.m - m.g * fp.y))
     vy = -math.sqrt(2 * m.g * (fp.y - math.sin(a)))
-    f, x, y, vxl, vyl, _ = kernels.stance(-math.cos(a), math.sin(a), vx, vy, *m.kernel_args(),
-                                          1e-11, 1e-12)
+    f, x, y, vxl, vyl, _ = kernels.stance(
+        -math.cos(a), math.sin(a), vx, vy, *m.kernel_args(), 1e-11, 1e-12
+    )
     assert f == 0
     # mirror image of the touchdown: x -> -x, vy -> -vy
     assert x == pytest.approx(math.cos(a), abs=1e-8)

@@ -35,9 +35,17 @@ def expected_grids(cfg, name):
     g = sl.Grid(**cfg["grid"])
     s = cfg["speeds"]
     v = np.arange(s["start"], s["stop"] + 1e-9, s["step"])
-    return cells_at_speeds(c["model"], c.get("beta0"), v, g.k_tilde, g.alpha0,
-                           cfg["max_steps"], cfg["y0"], sl.Integrator(**cfg["integrator"]),
-                           max_compression=c.get("max_compression", cfg["max_compression"]))
+    return cells_at_speeds(
+        c["model"],
+        c.get("beta0"),
+        v,
+        g.k_tilde,
+        g.alpha0,
+        cfg["max_steps"],
+        cfg["y0"],
+        sl.Integrator(**cfg["integrator"]),
+        max_compression=c.get("max_compression", cfg["max_compression"]),
+    )
 
 
 def assert_sweeps_match_library(workdir, cfg):
@@ -73,19 +81,35 @@ def test_store_killed_mid_write_is_never_complete(tmp_path, monkeypatch):
 
 def test_sweep_process_killed_leaves_no_store(tmp_path):
     out = tmp_path / "big.zarr"
-    p = subprocess.Popen([sys.executable, "-m", "springlegs.cli", "sweep", "--model", "jcurve",
-                          "--v0", *map(str, range(5, 60)), "--out", str(out)],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    p = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "springlegs.cli",
+            "sweep",
+            "--model",
+            "jcurve",
+            "--v0",
+            *map(str, range(5, 60)),
+            "--out",
+            str(out),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     time.sleep(3.0)
     p.kill()
     p.wait()
     assert not out.exists()
 
 
-@pytest.mark.parametrize("damage, message", [
-    (lambda p: None, "no such store"),
-    (lambda p: p.mkdir(), "not a readable zarr store"),
-])
+@pytest.mark.parametrize(
+    "damage, message",
+    [
+        (lambda p: None, "no such store"),
+        (lambda p: p.mkdir(), "not a readable zarr store"),
+    ],
+)
 def test_missing_or_empty_store_names_the_file(tmp_path, damage, message):
     path = tmp_path / "x.zarr"
     damage(path)
@@ -124,8 +148,13 @@ def run_j2(tmp_path_factory):
     """The smoke study run with -j2 from a copy of the workflow (so its sources can change)."""
     wd = tmp_path_factory.mktemp("j2")
     repo = wd / "repo"
-    shutil.copytree(ROOT, repo, ignore=shutil.ignore_patterns(
-        ".venv", ".git", "results", ".snakemake", "__pycache__", "*.egg-info", ".*cache"))
+    shutil.copytree(
+        ROOT,
+        repo,
+        ignore=shutil.ignore_patterns(
+            ".venv", ".git", "results", ".snakemake", "__pycache__", "*.egg-info", ".*cache"
+        ),
+    )
     cfg = wd / "smoke.yaml"
     write_config(cfg)
     snakemake(wd, cfg, "-j2", "-q", snakefile=repo / "Snakefile")
@@ -145,9 +174,13 @@ def test_j1_and_j2_and_job_size_give_identical_results(run_j2, tmp_path):
         np.testing.assert_array_equal(a.steps.values, b.steps.values)
         np.testing.assert_array_equal(a.fall.values, b.fall.values)
     # byte-identical figures, report and metrics between the two runs from scratch
-    for rel in ["report/replication.md", "report/checks.json", *[f"figures/fig{i}.pdf"
-                                                                  for i in range(4, 9)],
-                "metrics/jcurve-115_per_speed.csv", "returnmaps/fig7a.json"]:
+    for rel in [
+        "report/replication.md",
+        "report/checks.json",
+        *[f"figures/fig{i}.pdf" for i in range(4, 9)],
+        "metrics/jcurve-115_per_speed.csv",
+        "returnmaps/fig7a.json",
+    ]:
         assert (wd1 / "results" / rel).read_bytes() == (wd2 / "results" / rel).read_bytes(), rel
     # another job size: one speed per job
     wd3 = tmp_path / "size1"
@@ -185,11 +218,13 @@ def test_rerun_and_change_one_configuration(run_j2, tmp_path):
     changed.write_text(yaml.safe_dump(c))
     r = snakemake(wd, changed, "-n", snakefile=wd / "repo" / "Snakefile")
     text = r.stdout + r.stderr
-    chunk_jobs = [ln for ln in text.splitlines() if "results/sweeps/chunks/" in ln
-                  and "output:" in ln]
+    chunk_jobs = [
+        ln for ln in text.splitlines() if "results/sweeps/chunks/" in ln and "output:" in ln
+    ]
     assert chunk_jobs and all("/slip/" in ln for ln in chunk_jobs), chunk_jobs
     assert "results/sweeps/jcurve-115.zarr" not in "\n".join(
-        ln for ln in text.splitlines() if "output:" in ln)
+        ln for ln in text.splitlines() if "output:" in ln
+    )
 
 
 def _jobs_after_editing(wd, cfg, rel):
@@ -207,7 +242,8 @@ def test_changing_library_source_reruns_sweeps(run_j2):
     wd, cfg = run_j2
     jobs = _jobs_after_editing(wd, cfg, "kernels.py")
     assert jobs.get("sweep_chunk", 0) == sum(
-        len(range(0, 3, SMOKE["speeds_per_job"])) for _ in SMOKE["configurations"])
+        len(range(0, 3, SMOKE["speeds_per_job"])) for _ in SMOKE["configurations"]
+    )
     # figure code is not a sweep input: changing it reruns no sweep
     assert _jobs_after_editing(wd, cfg, "pipeline/figures.py").get("sweep_chunk", 0) == 0
 
@@ -215,9 +251,13 @@ def test_changing_library_source_reruns_sweeps(run_j2):
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
 def test_interrupted_run_resumes_to_identical_results(tmp_path, sig):
     cfg = tmp_path / "slow.yaml"
-    c = write_config(cfg, grid={**SMOKE["grid"], "n_k": 24, "n_alpha": 24},
-                     speeds={"start": 5, "stop": 29, "step": 6}, speeds_per_job=1,
-                     max_steps=50)
+    c = write_config(
+        cfg,
+        grid={**SMOKE["grid"], "n_k": 24, "n_alpha": 24},
+        speeds={"start": 5, "stop": 29, "step": 6},
+        speeds_per_job=1,
+        max_steps=50,
+    )
     p = snakemake(tmp_path, cfg, "-j2", start_new_session=True)
     chunks = tmp_path / "results" / "sweeps" / "chunks"
     deadline = time.time() + 120

@@ -14,18 +14,38 @@ GRID = sl.Grid()
 # (model, beta0, v0, k index, alpha0 index) on the paper's 64x64 grid: cells that
 # survive 50 steps, that fall after 1-49 steps, and that fall at once, for every model.
 POINTS = [
-    ("slip", 115, 7.0, 40, 37), ("slip", 115, 7.0, 42, 36), ("slip", 115, 7.0, 31, 29),
-    ("slip", 115, 7.0, 36, 33), ("slip", 115, 7.0, 39, 34), ("slip", 115, 29.0, 63, 20),
-    ("slip", 115, 29.0, 61, 22), ("slip", 115, 29.0, 56, 20), ("slip", 115, 29.0, 25, 63),
-    ("constant", 115, 7.0, 30, 27), ("constant", 115, 7.0, 59, 34), ("constant", 115, 7.0, 45, 33),
-    ("constant", 115, 7.0, 50, 46), ("constant", 165, 12.0, 58, 24),
-    ("constant", 165, 12.0, 54, 24), ("constant", 165, 12.0, 23, 6),
-    ("constant", 115, 15.0, 43, 23), ("jcurve", 115, 29.0, 61, 22),
-    ("jcurve", 115, 29.0, 36, 22), ("jcurve", 115, 29.0, 57, 21), ("jcurve", 115, 29.0, 3, 46),
-    ("jcurve", 165, 36.0, 62, 19), ("jcurve", 165, 36.0, 60, 20), ("jcurve", 165, 36.0, 46, 13),
-    ("jcurve", 115, 5.0, 62, 44), ("jcurve", 115, 5.0, 26, 39), ("jcurve", 115, 5.0, 25, 17),
-    ("jcurve", 115, 10.0, 24, 30), ("jcurve", 115, 10.0, 27, 31), ("jcurve", 115, 60.0, 49, 18),
-    ("jcurve", 115, 60.0, 39, 7), ("jcurve", 115, 60.0, 28, 38),
+    ("slip", 115, 7.0, 40, 37),
+    ("slip", 115, 7.0, 42, 36),
+    ("slip", 115, 7.0, 31, 29),
+    ("slip", 115, 7.0, 36, 33),
+    ("slip", 115, 7.0, 39, 34),
+    ("slip", 115, 29.0, 63, 20),
+    ("slip", 115, 29.0, 61, 22),
+    ("slip", 115, 29.0, 56, 20),
+    ("slip", 115, 29.0, 25, 63),
+    ("constant", 115, 7.0, 30, 27),
+    ("constant", 115, 7.0, 59, 34),
+    ("constant", 115, 7.0, 45, 33),
+    ("constant", 115, 7.0, 50, 46),
+    ("constant", 165, 12.0, 58, 24),
+    ("constant", 165, 12.0, 54, 24),
+    ("constant", 165, 12.0, 23, 6),
+    ("constant", 115, 15.0, 43, 23),
+    ("jcurve", 115, 29.0, 61, 22),
+    ("jcurve", 115, 29.0, 36, 22),
+    ("jcurve", 115, 29.0, 57, 21),
+    ("jcurve", 115, 29.0, 3, 46),
+    ("jcurve", 165, 36.0, 62, 19),
+    ("jcurve", 165, 36.0, 60, 20),
+    ("jcurve", 165, 36.0, 46, 13),
+    ("jcurve", 115, 5.0, 62, 44),
+    ("jcurve", 115, 5.0, 26, 39),
+    ("jcurve", 115, 5.0, 25, 17),
+    ("jcurve", 115, 10.0, 24, 30),
+    ("jcurve", 115, 10.0, 27, 31),
+    ("jcurve", 115, 60.0, 49, 18),
+    ("jcurve", 115, 60.0, 39, 7),
+    ("jcurve", 115, 60.0, 28, 38),
 ]
 
 
@@ -50,9 +70,10 @@ def test_reference_sample_covers_survivors_and_delayed_falls():
     assert (steps >= 8).sum() - (steps == 50).sum() >= 4  # falls after a long transient
 
 
-@pytest.mark.parametrize("model,beta0,v0,i,j", [("slip", 115, 7.0, 40, 37),
-                                                ("constant", 115, 7.0, 30, 27),
-                                                ("jcurve", 165, 36.0, 62, 19)])
+@pytest.mark.parametrize(
+    "model,beta0,v0,i,j",
+    [("slip", 115, 7.0, 40, 37), ("constant", 115, 7.0, 30, 27), ("jcurve", 165, 36.0, 62, 19)],
+)
 def test_energy_is_conserved_apex_to_apex(model, beta0, v0, i, j):
     m = sl.leg(model, GRID.k_tilde[i], beta0)
     e = lambda y, v: 0.5 * m.m * v * v + m.m * m.g * y  # noqa: E731
@@ -111,8 +132,9 @@ def test_one_step_matches_reference_state():
     assert r.vx_apex == pytest.approx(vx, abs=1e-10)
 
 
-@pytest.mark.parametrize("model,beta0,v0", [("jcurve", 115, 29.0), ("slip", 115, 7.0),
-                                            ("constant", 165, 12.0)])
+@pytest.mark.parametrize(
+    "model,beta0,v0", [("jcurve", 115, 29.0), ("slip", 115, 7.0), ("constant", 165, 12.0)]
+)
 def test_grid_equals_point_function_cell_by_cell(model, beta0, v0):
     g = sl.Grid(k_min=10, k_max=50, n_k=12, alpha_min=40, alpha_max=70, n_alpha=12)
     steps, fall = sl.grid_at_speed(model, beta0, v0, g)
@@ -178,7 +200,7 @@ def test_unrolled_step_matches_tableau_step():
     sc[4] = atol + rtol
     e5 = sum(tab.E5[j] * K[j] for j in range(tab.N_STAGES + 1)) / sc
     e3 = sum(tab.E3[j] * K[j] for j in range(tab.N_STAGES + 1)) / sc
-    n5, n3 = np.sum(e5 ** 2), np.sum(e3 ** 2)
+    n5, n3 = np.sum(e5**2), np.sum(e3**2)
     err = h * n5 / np.sqrt((n5 + 0.01 * n3) * 5.0)
     assert got[8] == pytest.approx(err, rel=1e-9)
 

@@ -29,9 +29,17 @@ def study(config: dict, rtol: float) -> dict[str, tuple[np.ndarray, np.ndarray]]
     for name in config["configurations"]:
         p = cfg.sweep_params(config, name)
         g = Grid(**p["grid"])
-        out[name] = cells_at_speeds(p["model"], p["beta0"], speeds, g.k_tilde, g.alpha0,
-                                    p["max_steps"], p["y0"], Integrator(rtol, rtol / 10),
-                                    max_compression=p["max_compression"])
+        out[name] = cells_at_speeds(
+            p["model"],
+            p["beta0"],
+            speeds,
+            g.k_tilde,
+            g.alpha0,
+            p["max_steps"],
+            p["y0"],
+            Integrator(rtol, rtol / 10),
+            max_compression=p["max_compression"],
+        )
     return out
 
 
@@ -53,8 +61,10 @@ def main(argv=None) -> int:
         n_cells += int(d.sum())
         total += d.size
         lines.append(f"  {name}: {int(d.sum())}")
-    print(f"rtol {a.rtol:g} against {a.against:g}: {n_cells} of {total} cells differ "
-          f"(steps {n_steps}, fall reason {n_fall})")
+    print(
+        f"rtol {a.rtol:g} against {a.against:g}: {n_cells} of {total} cells differ "
+        f"(steps {n_steps}, fall reason {n_fall})"
+    )
     print("\n".join(lines))
     return 1 if n_cells else 0
 

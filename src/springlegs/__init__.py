@@ -12,6 +12,16 @@ from .simulate import Grid, Integrator, apex_step, grid_at_speed, steps_to_fall
 __version__ = "0.1.0"
 
 __all__ = [
-    "FALL_NAMES", "Fall", "fall_name", "MODELS", "LegModel", "leg", "Grid", "Integrator",
-    "apex_step", "grid_at_speed", "steps_to_fall", "__version__",
+    "FALL_NAMES",
+    "Fall",
+    "fall_name",
+    "MODELS",
+    "LegModel",
+    "leg",
+    "Grid",
+    "Integrator",
+    "apex_step",
+    "grid_at_speed",
+    "steps_to_fall",
+    "__version__",
 ]

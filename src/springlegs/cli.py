@@ -49,14 +49,28 @@ _POS = _number("a number", 0.0)
 
 def _add_leg(p, k_tilde=True):
     p.add_argument("--model", required=True, choices=MODELS, help="leg model")
-    p.add_argument("--beta0", type=_BETA0, default=None, metavar="DEG",
-                   help="nominal knee angle [deg] (two-segment legs; default 115; "
-                        "no effect on slip)")
+    p.add_argument(
+        "--beta0",
+        type=_BETA0,
+        default=None,
+        metavar="DEG",
+        help="nominal knee angle [deg] (two-segment legs; default 115; no effect on slip)",
+    )
     if k_tilde:
-        p.add_argument("--k-tilde", type=_KT, required=True, metavar="K",
-                       help="dimensionless reference stiffness k~10%%")
-    p.add_argument("--max-compression", type=_FRACTION, default=0.3, metavar="X",
-                   help="fall bound on the compression dl/l0 (default 0.3)")
+        p.add_argument(
+            "--k-tilde",
+            type=_KT,
+            required=True,
+            metavar="K",
+            help="dimensionless reference stiffness k~10%%",
+        )
+    p.add_argument(
+        "--max-compression",
+        type=_FRACTION,
+        default=0.3,
+        metavar="X",
+        help="fall bound on the compression dl/l0 (default 0.3)",
+    )
 
 
 def _add_integ(p):
@@ -72,19 +86,34 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("point", help="steps-to-fall of one (k_tilde, alpha0) at v0")
     _add_leg(p)
-    p.add_argument("--v0", type=_SPEED, required=True, metavar="M/S",
-                   help="horizontal speed at the first apex [m/s]")
-    p.add_argument("--alpha0", type=_ALPHA, required=True, metavar="DEG",
-                   help="angle of attack from the horizontal [deg]")
+    p.add_argument(
+        "--v0",
+        type=_SPEED,
+        required=True,
+        metavar="M/S",
+        help="horizontal speed at the first apex [m/s]",
+    )
+    p.add_argument(
+        "--alpha0",
+        type=_ALPHA,
+        required=True,
+        metavar="DEG",
+        help="angle of attack from the horizontal [deg]",
+    )
     p.add_argument("--max-steps", type=_STEPS, default=50, help="steps counted (default 50)")
-    p.add_argument("--y0", type=_POS, default=1.0, metavar="M",
-                   help="first apex height [m] (default 1)")
+    p.add_argument(
+        "--y0", type=_POS, default=1.0, metavar="M", help="first apex height [m] (default 1)"
+    )
     _add_integ(p)
 
     p = sub.add_parser("force", help="virtual-leg force at a compression dl/l0")
     _add_leg(p)
-    p.add_argument("--compression", type=_number("a compression dl/l0", 0.0, 1.0,
-                                                 low_open=False), required=True, metavar="X")
+    p.add_argument(
+        "--compression",
+        type=_number("a compression dl/l0", 0.0, 1.0, low_open=False),
+        required=True,
+        metavar="X",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("returnmap", help="apex return map at fixed energy and its fixed points")
@@ -93,8 +122,12 @@ def build_parser() -> argparse.ArgumentParser:
     e = p.add_mutually_exclusive_group(required=True)
     e.add_argument("--v0", type=_SPEED, metavar="M/S", help="energy of an apex at 1 m with v0")
     e.add_argument("--energy", type=_POS, metavar="J", help="total energy [J]")
-    p.add_argument("--n", type=_number("an integer", 3, integer=True, low_open=False),
-                   default=None, help="number of apex heights on the map")
+    p.add_argument(
+        "--n",
+        type=_number("an integer", 3, integer=True, low_open=False),
+        default=None,
+        help="number of apex heights on the map",
+    )
     p.add_argument("--y-min", type=_NONNEG, default=None, metavar="M")
     p.add_argument("--y-max", type=_POS, default=None, metavar="M")
     _add_integ(p)
@@ -112,8 +145,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-steps", type=_STEPS, default=50)
     p.add_argument("--threads", type=_STEPS, default=None, help="numba threads (all cores)")
     p.add_argument("--no-progress", action="store_true", help="never show a progress bar")
-    p.add_argument("--no-early-exit", action="store_true",
-                   help="run every step even when the apex height has converged")
+    p.add_argument(
+        "--no-early-exit",
+        action="store_true",
+        help="run every step even when the apex height has converged",
+    )
     _add_integ(p)
     return ap
 
@@ -131,8 +167,11 @@ def _cmd_point(a) -> dict:
 
     m = leg(a.model, a.k_tilde, a.beta0, max_compression=a.max_compression)
     r = steps_to_fall(m, a.v0, a.alpha0, a.max_steps, a.y0, _integrator(a))
-    return {"steps": r.steps, "fall": None if r.fall == 0 else r.fall.name,
-            "apex_heights": [float(y) for y in r.apex_heights]}
+    return {
+        "steps": r.steps,
+        "fall": None if r.fall == 0 else r.fall.name,
+        "apex_heights": [float(y) for y in r.apex_heights],
+    }
 
 
 def _cmd_force(a) -> dict:
@@ -149,10 +188,13 @@ def _cmd_returnmap(a) -> dict:
     m = leg(a.model, a.k_tilde, a.beta0, max_compression=a.max_compression)
     energy = a.energy if a.energy is not None else energy_of(m, a.v0)
     rm = return_map(m, a.alpha0, energy, a.y_min, a.y_max, a.n or N_Y, _integrator(a))
-    return {"energy": energy, "alpha0": a.alpha0,
-            "y_range": [float(rm.y[0]), float(rm.y[-1])],
-            "fixed_points": [fp.as_dict() for fp in rm.fixed_points],
-            "falls": fall_counts(rm)}
+    return {
+        "energy": energy,
+        "alpha0": a.alpha0,
+        "y_range": [float(rm.y[0]), float(rm.y[-1])],
+        "fixed_points": [fp.as_dict() for fp in rm.fixed_points],
+        "falls": fall_counts(rm),
+    }
 
 
 def _cmd_sweep(a) -> dict:
@@ -160,13 +202,25 @@ def _cmd_sweep(a) -> dict:
     from .store import sweep, write_store
 
     grid = Grid(a.k_min, a.k_max, a.n_k, a.alpha_min, a.alpha_max, a.n_alpha)
-    ds = sweep(a.model, a.beta0, a.v0, grid, a.max_steps, integrator=_integrator(a),
-               max_compression=a.max_compression, threads=a.threads,
-               progress=False if a.no_progress else None, early_exit=not a.no_early_exit)
+    ds = sweep(
+        a.model,
+        a.beta0,
+        a.v0,
+        grid,
+        a.max_steps,
+        integrator=_integrator(a),
+        max_compression=a.max_compression,
+        threads=a.threads,
+        progress=False if a.no_progress else None,
+        early_exit=not a.no_early_exit,
+    )
     write_store(ds, a.out)
     stable = (ds.steps == a.max_steps).sum(("k_tilde", "alpha0")).values
-    return {"out": a.out, "v0": [float(v) for v in ds.v0.values],
-            "stable_cells": [int(s) for s in stable]}
+    return {
+        "out": a.out,
+        "v0": [float(v) for v in ds.v0.values],
+        "stable_cells": [int(s) for s in stable],
+    }
 
 
 def _human(cmd, r) -> str:
@@ -178,30 +232,41 @@ def _human(cmd, r) -> str:
     if cmd == "force":
         return f"force: {r['force']:.6g} N  (F10% = {r['force_10']:.6g} N)"
     if cmd == "returnmap":
-        lines = [f"energy: {r['energy']:.1f} J, alpha0: {r['alpha0']} deg, "
-                 f"y in [{r['y_range'][0]:.4f}, {r['y_range'][1]:.4f}] m"]
+        lines = [
+            f"energy: {r['energy']:.1f} J, alpha0: {r['alpha0']} deg, "
+            f"y in [{r['y_range'][0]:.4f}, {r['y_range'][1]:.4f}] m"
+        ]
         if not r["fixed_points"]:
             lines.append("no fixed point in this range")
         for fp in r["fixed_points"]:
-            lines.append(f"fixed point y* = {fp['y']:.6f} m, slope s = {fp['slope']:.4f}, "
-                         f"stable (|s|<1): {fp['stable']}, stable (paper, s<1): "
-                         f"{fp['stable_paper']}")
+            lines.append(
+                f"fixed point y* = {fp['y']:.6f} m, slope s = {fp['slope']:.4f}, "
+                f"stable (|s|<1): {fp['stable']}, stable (paper, s<1): "
+                f"{fp['stable_paper']}"
+            )
         return "\n".join(lines)
-    return "\n".join([f"wrote {r['out']}"] + [f"v0 = {v:g} m/s: {s} stable cells"
-                                              for v, s in zip(r["v0"], r["stable_cells"],
-                                                              strict=True)])
+    return "\n".join(
+        [f"wrote {r['out']}"]
+        + [
+            f"v0 = {v:g} m/s: {s} stable cells"
+            for v, s in zip(r["v0"], r["stable_cells"], strict=True)
+        ]
+    )
 
 
 def main(argv=None) -> int:
     ap = build_parser()
     a = ap.parse_args(argv)
     if getattr(a, "alpha_max", None) is not None and a.alpha_max <= a.alpha_min:
-        ap.error(f"argument --alpha-max: must be > --alpha-min ({a.alpha_min}), "
-                 f"got {a.alpha_max}")
+        ap.error(f"argument --alpha-max: must be > --alpha-min ({a.alpha_min}), got {a.alpha_max}")
     if getattr(a, "k_max", None) is not None and a.k_max <= a.k_min:
         ap.error(f"argument --k-max: must be > --k-min ({a.k_min}), got {a.k_max}")
-    cmd = {"point": _cmd_point, "force": _cmd_force, "returnmap": _cmd_returnmap,
-           "sweep": _cmd_sweep}[a.command]
+    cmd = {
+        "point": _cmd_point,
+        "force": _cmd_force,
+        "returnmap": _cmd_returnmap,
+        "sweep": _cmd_sweep,
+    }[a.command]
     try:
         r = cmd(a)
     except ValueError as e:  # library validation (names the parameter)

@@ -59,8 +59,9 @@ def flexion_at_compression(compression: float, l0: float, beta0: float) -> float
 
 
 @jit
-def leg_force(model: int, l: float, stiffness: float, l0: float, L: float,
-              beta0: float, dbeta_ref: float) -> float:
+def leg_force(
+    model: int, l: float, stiffness: float, l0: float, L: float, beta0: float, dbeta_ref: float
+) -> float:
     """Virtual-leg force F_leg(l) [N] along foot->mass (eq. 4, 6, 10).
 
     ``stiffness`` is k [N/m] (SLIP), c [N m/rad] (CONSTANT) or T = F_max*R [N m]
@@ -80,9 +81,20 @@ def leg_force(model: int, l: float, stiffness: float, l0: float, L: float,
 
 
 @jit
-def stance_derivs(x: float, y: float, u: float, w: float, dbeta: float, model: int,
-                  stiffness: float, l0: float, L: float, dbeta_ref: float, m: float,
-                  g: float) -> tuple[float, float, float]:
+def stance_derivs(
+    x: float,
+    y: float,
+    u: float,
+    w: float,
+    dbeta: float,
+    model: int,
+    stiffness: float,
+    l0: float,
+    L: float,
+    dbeta_ref: float,
+    m: float,
+    g: float,
+) -> tuple[float, float, float]:
     """Stance accelerations (ax, ay) [m/s^2] and knee flexion rate dbeta' [rad/s].
 
     The mass at (x, y) [m] relative to the foot, velocity (u, w) [m/s]:
@@ -108,8 +120,9 @@ def stance_derivs(x: float, y: float, u: float, w: float, dbeta: float, model: i
 
 
 @jit
-def leg_force_array(model: int, l: np.ndarray, stiffness: float, l0: float, L: float,
-                    beta0: float, dbeta_ref: float) -> np.ndarray:
+def leg_force_array(
+    model: int, l: np.ndarray, stiffness: float, l0: float, L: float, beta0: float, dbeta_ref: float
+) -> np.ndarray:
     """``leg_force`` over an array of leg lengths [m] -> forces [N]."""
     out = np.empty(l.shape[0])
     for i in range(l.shape[0]):

@@ -129,8 +129,30 @@ def _event_value(ev, x, y, u, w, p, q, l0, l_bound):
 
 
 @jit
-def _refine_crossing(ev, s, hi, tol, xa, ya, ua, wa, ba, pa, qa, ra, model, stiffness, l0, L,
-                     dbeta30, m, g, l_bound, rtol, atol):
+def _refine_crossing(
+    ev,
+    s,
+    hi,
+    tol,
+    xa,
+    ya,
+    ua,
+    wa,
+    ba,
+    pa,
+    qa,
+    ra,
+    model,
+    stiffness,
+    l0,
+    L,
+    dbeta30,
+    m,
+    g,
+    l_bound,
+    rtol,
+    atol,
+):
     """Crossing time in (0, hi] of an event function (g(0) < 0 <= g(hi)) on the real solution.
 
     Safeguarded Newton from the estimate ``s``: each iterate is a real integrator step
@@ -139,7 +161,8 @@ def _refine_crossing(ev, s, hi, tol, xa, ya, ua, wa, ba, pa, qa, ra, model, stif
     lo = 0.0
     for _it in range(60):
         x, y, u, w, _b, p, q, _r, _e = dop853_step(
-            xa, ya, ua, wa, ba, pa, qa, ra, s, model, stiffness, l0, L, dbeta30, m, g, rtol, atol)
+            xa, ya, ua, wa, ba, pa, qa, ra, s, model, stiffness, l0, L, dbeta30, m, g, rtol, atol
+        )
         gv, dg = _event_value(ev, x, y, u, w, p, q, l0, l_bound)
         if gv >= 0.0:
             hi = s
@@ -158,8 +181,9 @@ def _refine_crossing(ev, s, hi, tol, xa, ya, ua, wa, ba, pa, qa, ra, model, stif
 
 
 @jit
-def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_compression,
-           rtol, atol):
+def stance(
+    x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_compression, rtol, atol
+):
     """Integrate one stance from touchdown (l = l0) to lift-off (spec §2).
 
     Returns ``(fall, x, y, vx, vy, t)``: the fall code (0: lift-off reached)
@@ -183,9 +207,10 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
         if n_acc >= MAX_STANCE_STEPS or h < 1e-14:
             return _F_INTEG, xa, ya, ua, wa, t
         xb, yb, ub, wb, bb, pb, qb, rb, err = dop853_step(
-            xa, ya, ua, wa, ba, pa, qa, ra, h, model, stiffness, l0, L, dbeta30, m, g, rtol, atol)
+            xa, ya, ua, wa, ba, pa, qa, ra, h, model, stiffness, l0, L, dbeta30, m, g, rtol, atol
+        )
         if err >= 1.0 or not math.isfinite(err):
-            fac = _SAFETY * err ** _ERR_EXP if math.isfinite(err) else _MIN_FACTOR
+            fac = _SAFETY * err**_ERR_EXP if math.isfinite(err) else _MIN_FACTOR
             h *= max(_MIN_FACTOR, fac)
             rejected = True
             continue
@@ -208,8 +233,25 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
             sm = h * (-lda) / (ldb - lda)
             for _it in range(8):
                 xm, ym, um, wm, bm, pm, qm, rm, _e = dop853_step(
-                    xa, ya, ua, wa, ba, pa, qa, ra, sm, model,
-                    stiffness, l0, L, dbeta30, m, g, rtol, atol)
+                    xa,
+                    ya,
+                    ua,
+                    wa,
+                    ba,
+                    pa,
+                    qa,
+                    ra,
+                    sm,
+                    model,
+                    stiffness,
+                    l0,
+                    L,
+                    dbeta30,
+                    m,
+                    g,
+                    rtol,
+                    atol,
+                )
                 lm, ldm = _leg_length_rate(xm, ym, um, wm)
                 ldd = (um * um + wm * wm - ldm * ldm) / lm + (xm * pm + ym * qm) / lm
                 ds = -ldm / ldd
@@ -217,8 +259,25 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
                 if abs(ds) <= 1e-15 * (t + h):
                     break
             xm, ym, um, wm, bm, pm, qm, rm, _e = dop853_step(
-                xa, ya, ua, wa, ba, pa, qa, ra, sm, model,
-                stiffness, l0, L, dbeta30, m, g, rtol, atol)
+                xa,
+                ya,
+                ua,
+                wa,
+                ba,
+                pa,
+                qa,
+                ra,
+                sm,
+                model,
+                stiffness,
+                l0,
+                L,
+                dbeta30,
+                m,
+                g,
+                rtol,
+                atol,
+            )
             lm = math.sqrt(xm * xm + ym * ym)
             if lm < l_bound:
                 t_comp = _hermite_root(l_bound - la, -lda, l_bound - lm, 0.0, sm)
@@ -238,26 +297,109 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
                 h *= 0.25
                 continue
             t_lo = _hermite_root(la - l0, lda, lb - l0, ldb, h)
-        n_ev = ((t_comp < math.inf) + (t_vx < math.inf) + (t_gr < math.inf)
-                + (t_lo < math.inf))
+        n_ev = (t_comp < math.inf) + (t_vx < math.inf) + (t_gr < math.inf) + (t_lo < math.inf)
         if n_ev >= 2:
             tol = 1e-15 * (t + h)
             if t_comp < math.inf:
-                t_comp = _refine_crossing(_F_COMP, t_comp, s_comp, tol, xa, ya, ua, wa, ba, pa,
-                                          qa, ra, model, stiffness, l0, L, dbeta30, m, g,
-                                          l_bound, rtol, atol)
+                t_comp = _refine_crossing(
+                    _F_COMP,
+                    t_comp,
+                    s_comp,
+                    tol,
+                    xa,
+                    ya,
+                    ua,
+                    wa,
+                    ba,
+                    pa,
+                    qa,
+                    ra,
+                    model,
+                    stiffness,
+                    l0,
+                    L,
+                    dbeta30,
+                    m,
+                    g,
+                    l_bound,
+                    rtol,
+                    atol,
+                )
             if t_vx < math.inf:
-                t_vx = _refine_crossing(_F_VX, t_vx, h, tol, xa, ya, ua, wa, ba, pa, qa, ra,
-                                        model, stiffness, l0, L, dbeta30, m, g, l_bound, rtol,
-                                        atol)
+                t_vx = _refine_crossing(
+                    _F_VX,
+                    t_vx,
+                    h,
+                    tol,
+                    xa,
+                    ya,
+                    ua,
+                    wa,
+                    ba,
+                    pa,
+                    qa,
+                    ra,
+                    model,
+                    stiffness,
+                    l0,
+                    L,
+                    dbeta30,
+                    m,
+                    g,
+                    l_bound,
+                    rtol,
+                    atol,
+                )
             if t_gr < math.inf:
-                t_gr = _refine_crossing(_F_GROUND, t_gr, h, tol, xa, ya, ua, wa, ba, pa, qa, ra,
-                                        model, stiffness, l0, L, dbeta30, m, g, l_bound, rtol,
-                                        atol)
+                t_gr = _refine_crossing(
+                    _F_GROUND,
+                    t_gr,
+                    h,
+                    tol,
+                    xa,
+                    ya,
+                    ua,
+                    wa,
+                    ba,
+                    pa,
+                    qa,
+                    ra,
+                    model,
+                    stiffness,
+                    l0,
+                    L,
+                    dbeta30,
+                    m,
+                    g,
+                    l_bound,
+                    rtol,
+                    atol,
+                )
             if t_lo < math.inf:
-                t_lo = _refine_crossing(_F_NONE, t_lo, h, tol, xa, ya, ua, wa, ba, pa, qa, ra,
-                                        model, stiffness, l0, L, dbeta30, m, g, l_bound, rtol,
-                                        atol)
+                t_lo = _refine_crossing(
+                    _F_NONE,
+                    t_lo,
+                    h,
+                    tol,
+                    xa,
+                    ya,
+                    ua,
+                    wa,
+                    ba,
+                    pa,
+                    qa,
+                    ra,
+                    model,
+                    stiffness,
+                    l0,
+                    L,
+                    dbeta30,
+                    m,
+                    g,
+                    l_bound,
+                    rtol,
+                    atol,
+                )
         t_ev = t_comp
         ev = _F_COMP
         if t_vx < t_ev:
@@ -273,8 +415,25 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
             # only if the root was poor
             sl = t_lo
             xt, yt, ut, wt, bt, pt, qt, rt, _e = dop853_step(
-                xa, ya, ua, wa, ba, pa, qa, ra, sl, model,
-                stiffness, l0, L, dbeta30, m, g, rtol, atol)
+                xa,
+                ya,
+                ua,
+                wa,
+                ba,
+                pa,
+                qa,
+                ra,
+                sl,
+                model,
+                stiffness,
+                l0,
+                L,
+                dbeta30,
+                m,
+                g,
+                rtol,
+                atol,
+            )
             for _it in range(12):
                 lt, ldt = _leg_length_rate(xt, yt, ut, wt)
                 gt = lt - l0
@@ -288,13 +447,31 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
                     wt += d * qt
                     bt += d * rt
                     sl += d
-                    _, _, pt, qt, rt = stance_rhs(xt, yt, ut, wt, bt, model, stiffness, l0, L,
-                                                  dbeta30, m, g)
+                    _, _, pt, qt, rt = stance_rhs(
+                        xt, yt, ut, wt, bt, model, stiffness, l0, L, dbeta30, m, g
+                    )
                 else:
                     sl = min(max(sl + d, 0.0), h)
                     xt, yt, ut, wt, bt, pt, qt, rt, _e = dop853_step(
-                        xa, ya, ua, wa, ba, pa, qa, ra, sl, model,
-                        stiffness, l0, L, dbeta30, m, g, rtol, atol)
+                        xa,
+                        ya,
+                        ua,
+                        wa,
+                        ba,
+                        pa,
+                        qa,
+                        ra,
+                        sl,
+                        model,
+                        stiffness,
+                        l0,
+                        L,
+                        dbeta30,
+                        m,
+                        g,
+                        rtol,
+                        atol,
+                    )
             if ut <= 0.0:
                 # vx crossed zero before lift-off (beyond l0 the extended law would raise
                 # it again, hiding the crossing from the step end)
@@ -310,11 +487,12 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
         if err == 0.0:
             fac = _MAX_FACTOR
         else:
-            fac = min(_MAX_FACTOR, _SAFETY * err ** _ERR_EXP)
+            fac = min(_MAX_FACTOR, _SAFETY * err**_ERR_EXP)
         err_c = max(err, 1e-2)
         if h_prev > 0.0:
-            fac = min(fac, _SAFETY * err_c ** _ERR_EXP * (h / h_prev)
-                      * (err_prev / err_c) ** (-_ERR_EXP))
+            fac = min(
+                fac, _SAFETY * err_c**_ERR_EXP * (h / h_prev) * (err_prev / err_c) ** (-_ERR_EXP)
+            )
         h_prev = h
         err_prev = err_c
         if rejected:
@@ -324,8 +502,9 @@ def stance(x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_
 
 
 @jit
-def apex_step(y_apex, vx, alpha0, model, stiffness, l0, L, beta0, dbeta30, m, g,
-              max_compression, rtol, atol):
+def apex_step(
+    y_apex, vx, alpha0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_compression, rtol, atol
+):
     """One step from apex (height y_apex [m], speed vx [m/s]) to the next apex.
 
     Flight is closed-form (ballistic): touchdown at y_td = l0*sin(alpha0) with the
@@ -336,9 +515,23 @@ def apex_step(y_apex, vx, alpha0, model, stiffness, l0, L, beta0, dbeta30, m, g,
     if y_apex < y_td:
         return _F_APEX, math.nan, math.nan
     vy_td = -math.sqrt(2.0 * g * (y_apex - y_td))
-    fall, x, y, vxl, vyl, _t = stance(-l0 * math.cos(alpha0), y_td, vx, vy_td, model,
-                                      stiffness, l0, L, beta0, dbeta30, m, g,
-                                      max_compression, rtol, atol)
+    fall, x, y, vxl, vyl, _t = stance(
+        -l0 * math.cos(alpha0),
+        y_td,
+        vx,
+        vy_td,
+        model,
+        stiffness,
+        l0,
+        L,
+        beta0,
+        dbeta30,
+        m,
+        g,
+        max_compression,
+        rtol,
+        atol,
+    )
     if fall != _F_NONE:
         return fall, math.nan, math.nan
     if vyl <= 0.0:
@@ -347,8 +540,25 @@ def apex_step(y_apex, vx, alpha0, model, stiffness, l0, L, beta0, dbeta30, m, g,
 
 
 @jit
-def steps_to_fall(y0, v0, alpha0, model, stiffness, l0, L, beta0, dbeta30, m, g,
-                  max_compression, rtol, atol, max_steps, early_exit, apex_out):
+def steps_to_fall(
+    y0,
+    v0,
+    alpha0,
+    model,
+    stiffness,
+    l0,
+    L,
+    beta0,
+    dbeta30,
+    m,
+    g,
+    max_compression,
+    rtol,
+    atol,
+    max_steps,
+    early_exit,
+    apex_out,
+):
     """Count successful steps from apex (y0 [m], v0 [m/s]) up to ``max_steps``.
 
     ``apex_out`` (length >= max_steps + 1, or 0 to skip) receives the apex
@@ -364,13 +574,27 @@ def steps_to_fall(y0, v0, alpha0, model, stiffness, l0, L, beta0, dbeta30, m, g,
     y = y0
     vx = v0
     for i in range(max_steps):
-        fall, yn, vxn = apex_step(y, vx, alpha0, model, stiffness, l0, L, beta0, dbeta30,
-                                  m, g, max_compression, rtol, atol)
+        fall, yn, vxn = apex_step(
+            y,
+            vx,
+            alpha0,
+            model,
+            stiffness,
+            l0,
+            L,
+            beta0,
+            dbeta30,
+            m,
+            g,
+            max_compression,
+            rtol,
+            atol,
+        )
         if fall != _F_NONE:
             return i, fall
         if early_exit and abs(yn - y) <= EARLY_EXIT_TOL:
             if record:
-                apex_out[i + 1:max_steps + 1] = yn
+                apex_out[i + 1 : max_steps + 1] = yn
             return max_steps, _F_NONE
         y = yn
         vx = vxn
@@ -397,9 +621,27 @@ def scramble_stride(n):
 
 
 @jit_parallel
-def steps_to_fall_grid(y0, v0s, alpha0s, stiff_per_k, k_tildes, model, l0, L, beta0, dbeta30,
-                       m, g, max_compression, rtol, atol, max_steps, early_exit,
-                       steps_out, fall_out):
+def steps_to_fall_grid(
+    y0,
+    v0s,
+    alpha0s,
+    stiff_per_k,
+    k_tildes,
+    model,
+    l0,
+    L,
+    beta0,
+    dbeta30,
+    m,
+    g,
+    max_compression,
+    rtol,
+    atol,
+    max_steps,
+    early_exit,
+    steps_out,
+    fall_out,
+):
     """Steps-to-fall on a (v0 x k_tilde x alpha0) grid, parallel over all cells.
 
     ``stiff_per_k`` is the model stiffness at k_tilde = 1 (normalisation is
@@ -419,16 +661,48 @@ def steps_to_fall_grid(y0, v0s, alpha0s, stiff_per_k, k_tildes, model, l0, L, be
         v = c // (nk * na)
         i = (c // na) % nk
         j = c % na
-        n, f = steps_to_fall(y0, v0s[v], alpha0s[j], model, stiff_per_k * k_tildes[i], l0, L,
-                             beta0, dbeta30, m, g, max_compression, rtol, atol, max_steps,
-                             early_exit, empty)
+        n, f = steps_to_fall(
+            y0,
+            v0s[v],
+            alpha0s[j],
+            model,
+            stiff_per_k * k_tildes[i],
+            l0,
+            L,
+            beta0,
+            dbeta30,
+            m,
+            g,
+            max_compression,
+            rtol,
+            atol,
+            max_steps,
+            early_exit,
+            empty,
+        )
         steps_out[v, i, j] = n
         fall_out[v, i, j] = f
 
 
 @jit_parallel
-def return_map_kernel(energy, ys, alpha0, model, stiffness, l0, L, beta0, dbeta30, m, g,
-                      max_compression, rtol, atol, y_out, fall_out):
+def return_map_kernel(
+    energy,
+    ys,
+    alpha0,
+    model,
+    stiffness,
+    l0,
+    L,
+    beta0,
+    dbeta30,
+    m,
+    g,
+    max_compression,
+    rtol,
+    atol,
+    y_out,
+    fall_out,
+):
     """Apex return map y_{i+1}(y_i) at fixed energy [J] for the apex heights ``ys`` [m].
 
     The horizontal apex speed is vx = sqrt(2*(E/m - g*y)); NaN where it falls.
@@ -439,7 +713,21 @@ def return_map_kernel(energy, ys, alpha0, model, stiffness, l0, L, beta0, dbeta3
             y_out[c] = math.nan
             fall_out[c] = _F_VX
             continue
-        f, yn, _vx = apex_step(ys[c], math.sqrt(v2), alpha0, model, stiffness, l0, L, beta0,
-                               dbeta30, m, g, max_compression, rtol, atol)
+        f, yn, _vx = apex_step(
+            ys[c],
+            math.sqrt(v2),
+            alpha0,
+            model,
+            stiffness,
+            l0,
+            L,
+            beta0,
+            dbeta30,
+            m,
+            g,
+            max_compression,
+            rtol,
+            atol,
+        )
         y_out[c] = yn
         fall_out[c] = f

@@ -56,7 +56,7 @@ def speed_range(stable_row: np.ndarray, v0: np.ndarray) -> tuple[float, float, b
     idx = np.flatnonzero(has)
     if idx.size == 0:
         return math.nan, math.nan, True, 0
-    contiguous = bool(has[idx[0]: idx[-1] + 1].all())
+    contiguous = bool(has[idx[0] : idx[-1] + 1].all())
     return float(v0[idx[0]]), float(v0[idx[-1]]), contiguous, int(idx.size)
 
 
@@ -69,9 +69,18 @@ def per_speed(ds: xr.Dataset) -> list[dict]:
     for i, v in enumerate(ds.v0.values):
         a1c, a2c, a1, a2 = alpha_widths(st[i], da)
         ki, kv = minimum_k_tilde(st[i], k)
-        rows.append({"v0": float(v), "stable_cells": int(st[i].sum()), "alpha1_cells": a1c,
-                     "alpha2_cells": a2c, "alpha1_deg": a1, "alpha2_deg": a2,
-                     "k_min_index": ki, "k_min": kv})
+        rows.append(
+            {
+                "v0": float(v),
+                "stable_cells": int(st[i].sum()),
+                "alpha1_cells": a1c,
+                "alpha2_cells": a2c,
+                "alpha1_deg": a1,
+                "alpha2_deg": a2,
+                "k_min_index": ki,
+                "k_min": kv,
+            }
+        )
     return rows
 
 
@@ -82,8 +91,16 @@ def per_k_tilde(ds: xr.Dataset) -> list[dict]:
     rows = []
     for j, kt in enumerate(ds.k_tilde.values):
         lo, hi, contiguous, n = speed_range(st[:, j, :], v)
-        rows.append({"k_index": j, "k_tilde": float(kt), "v_low": lo, "v_high": hi,
-                     "contiguous": contiguous, "n_speeds": n})
+        rows.append(
+            {
+                "k_index": j,
+                "k_tilde": float(kt),
+                "v_low": lo,
+                "v_high": hi,
+                "contiguous": contiguous,
+                "n_speeds": n,
+            }
+        )
     return rows
 
 
@@ -109,6 +126,7 @@ def write_csv(rows: list[dict], path: str | Path) -> Path:
 
 def read_csv(path: str | Path) -> list[dict]:
     """Read a metrics CSV back with numbers and booleans typed."""
+
     def conv(s):
         if s in ("true", "false"):
             return s == "true"

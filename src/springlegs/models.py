@@ -108,21 +108,37 @@ class LegModel:
         set_(self, "g", _finite("g", self.g, 0.0))
         set_(self, "l0", _finite("l0", self.l0, 0.0))
         set_(self, "max_compression", _finite("max_compression", self.max_compression, 0.0, 1.0))
-        set_(self, "reference_compression",
-             _finite("reference_compression", self.reference_compression, 0.0, 1.0))
-        set_(self, "j_full_compression",
-             _finite("j_full_compression", self.j_full_compression, 0.0, 1.0))
+        set_(
+            self,
+            "reference_compression",
+            _finite("reference_compression", self.reference_compression, 0.0, 1.0),
+        )
+        set_(
+            self,
+            "j_full_compression",
+            _finite("j_full_compression", self.j_full_compression, 0.0, 1.0),
+        )
         set_(self, "model_id", MODEL_IDS[self.model])
         b0 = math.radians(self.beta0)
         set_(self, "L", eq.segment_length(self.l0, b0))
-        set_(self, "dbeta30", self.beta0_rad
-             - eq.knee_angle((1.0 - self.j_full_compression) * self.l0, self.L))
+        set_(
+            self,
+            "dbeta30",
+            self.beta0_rad - eq.knee_angle((1.0 - self.j_full_compression) * self.l0, self.L),
+        )
         # eq. 17-19: F(0.1 l0) = k10 * 0.1 l0 with k10 = k_tilde m g / l0
         # (stiffness is linear in k_tilde; computed as k_tilde * stiffness(k_tilde=1) so
         # that grid kernels, which scale the unit stiffness, get bit-identical values)
         target_1 = self.m * self.g / self.l0 * self.reference_compression * self.l0
-        unit = eq.leg_force(self.model_id, (1.0 - self.reference_compression) * self.l0, 1.0,
-                            self.l0, self.L, self.beta0_rad, self.dbeta30)
+        unit = eq.leg_force(
+            self.model_id,
+            (1.0 - self.reference_compression) * self.l0,
+            1.0,
+            self.l0,
+            self.L,
+            self.beta0_rad,
+            self.dbeta30,
+        )
         set_(self, "stiffness", self.k_tilde * (target_1 / unit))
 
     @property
@@ -146,8 +162,17 @@ class LegModel:
 
     def kernel_args(self) -> tuple:
         """The leg as the plain arguments of the compiled kernels."""
-        return (self.model_id, self.stiffness, self.l0, self.L, self.beta0_rad, self.dbeta30,
-                self.m, self.g, self.max_compression)
+        return (
+            self.model_id,
+            self.stiffness,
+            self.l0,
+            self.L,
+            self.beta0_rad,
+            self.dbeta30,
+            self.m,
+            self.g,
+            self.max_compression,
+        )
 
     def force(self, compression) -> np.ndarray | float:
         """Virtual-leg force F_leg [N] at compression dl/l0 in [0, 1) (vectorised).
@@ -158,8 +183,9 @@ class LegModel:
         if not np.all(np.isfinite(x)) or np.any(x < 0.0) or np.any(x >= 1.0):
             raise ValueError(f"compression must be finite and in [0, 1), got {compression!r}")
         l = (1.0 - x.ravel()) * self.l0
-        f = eq.leg_force_array(self.model_id, l, self.stiffness, self.l0, self.L,
-                               self.beta0_rad, self.dbeta30).reshape(x.shape)
+        f = eq.leg_force_array(
+            self.model_id, l, self.stiffness, self.l0, self.L, self.beta0_rad, self.dbeta30
+        ).reshape(x.shape)
         return float(f) if f.ndim == 0 else f
 
 

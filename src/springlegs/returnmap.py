@@ -27,8 +27,12 @@ class FixedPoint:
     stable_paper: bool  #: s < 1 (the paper's reading, §2.3)
 
     def as_dict(self) -> dict:
-        return {"y": self.y, "slope": self.slope, "stable": self.stable,
-                "stable_paper": self.stable_paper}
+        return {
+            "y": self.y,
+            "slope": self.slope,
+            "stable": self.stable,
+            "stable_paper": self.stable_paper,
+        }
 
 
 @dataclass(frozen=True)
@@ -41,13 +45,15 @@ class ReturnMap:
     fixed_points: list[FixedPoint] = field(default_factory=list)
 
 
-def _next_apex(model: LegModel, energy: float, y: float, alpha0_rad: float,
-               integ: Integrator) -> float:
+def _next_apex(
+    model: LegModel, energy: float, y: float, alpha0_rad: float, integ: Integrator
+) -> float:
     v2 = 2.0 * (energy / model.m - model.g * y)
     if v2 <= 0.0:
         return math.nan
-    f, yn, _ = kernels.apex_step(y, math.sqrt(v2), alpha0_rad, *model.kernel_args(),
-                                 integ.rtol, integ.atol)
+    f, yn, _ = kernels.apex_step(
+        y, math.sqrt(v2), alpha0_rad, *model.kernel_args(), integ.rtol, integ.atol
+    )
     return yn if f == 0 else math.nan
 
 
@@ -71,9 +77,16 @@ Y_SPAN = 1.5
 N_Y = 600
 
 
-def return_map(model: LegModel, alpha0: float, energy: float, y_min: float | None = None,
-               y_max: float | None = None, n: int = N_Y,
-               integrator: Integrator = Integrator(), span: float = Y_SPAN) -> ReturnMap:
+def return_map(
+    model: LegModel,
+    alpha0: float,
+    energy: float,
+    y_min: float | None = None,
+    y_max: float | None = None,
+    n: int = N_Y,
+    integrator: Integrator = Integrator(),
+    span: float = Y_SPAN,
+) -> ReturnMap:
     """Return map y_{i+1}(y_i) on ``n`` apex heights and its fixed points.
 
     Defaults: y from the touchdown height y_td = l0*sin(alpha0) to
@@ -95,8 +108,9 @@ def return_map(model: LegModel, alpha0: float, energy: float, y_min: float | Non
     ys = np.linspace(lo, hi, n)
     y_next = np.empty(n)
     fall = np.empty(n, dtype=np.int8)
-    kernels.return_map_kernel(energy, ys, a, *model.kernel_args(), integrator.rtol,
-                              integrator.atol, y_next, fall)
+    kernels.return_map_kernel(
+        energy, ys, a, *model.kernel_args(), integrator.rtol, integrator.atol, y_next, fall
+    )
     g = y_next - ys
     fps = []
     for i in range(n - 1):
@@ -106,8 +120,13 @@ def return_map(model: LegModel, alpha0: float, energy: float, y_min: float | Non
             if g[i] == 0.0:
                 ystar = float(ys[i])
             else:
-                ystar = brentq(lambda y: _next_apex(model, energy, y, a, integrator) - y,
-                               ys[i], ys[i + 1], xtol=1e-12, rtol=1e-14)
+                ystar = brentq(
+                    lambda y: _next_apex(model, energy, y, a, integrator) - y,
+                    ys[i],
+                    ys[i + 1],
+                    xtol=1e-12,
+                    rtol=1e-14,
+                )
             s = _slope(model, energy, ystar, a, integrator)
             fps.append(FixedPoint(float(ystar), float(s), bool(abs(s) < 1.0), bool(s < 1.0)))
     return ReturnMap(energy, a_deg, ys, y_next, fall, fps)

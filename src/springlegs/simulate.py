@@ -88,8 +88,7 @@ class PointResult:
 
 
 def _check_max_steps(max_steps) -> int:
-    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) \
-            or max_steps < 1:
+    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
         raise ValueError(f"max_steps must be an integer >= 1, got {max_steps!r}")
     return int(max_steps)
 
@@ -98,64 +97,128 @@ def _check_alpha0(alpha0) -> float:
     return _finite("alpha0", alpha0, 0.0, 90.0, high_open=False)
 
 
-def apex_step(model: LegModel, y_apex: float, vx: float, alpha0: float,
-              integrator: Integrator = Integrator()) -> StepResult:
+def apex_step(
+    model: LegModel, y_apex: float, vx: float, alpha0: float, integrator: Integrator = Integrator()
+) -> StepResult:
     """One apex-to-apex step (spec §2). alpha0 in degrees."""
     y_apex = _finite("y_apex", y_apex, 0.0)
     vx = _finite("vx", vx, 0.0)
     a = math.radians(_check_alpha0(alpha0))
-    f, y, v = kernels.apex_step(y_apex, vx, a, *model.kernel_args(), integrator.rtol,
-                                integrator.atol)
+    f, y, v = kernels.apex_step(
+        y_apex, vx, a, *model.kernel_args(), integrator.rtol, integrator.atol
+    )
     return StepResult(Fall(f), y, v)
 
 
-def steps_to_fall(model: LegModel, v0: float, alpha0: float, max_steps: int = MAX_STEPS,
-                  y0: float = Y0, integrator: Integrator = Integrator(),
-                  early_exit: bool = True) -> PointResult:
+def steps_to_fall(
+    model: LegModel,
+    v0: float,
+    alpha0: float,
+    max_steps: int = MAX_STEPS,
+    y0: float = Y0,
+    integrator: Integrator = Integrator(),
+    early_exit: bool = True,
+) -> PointResult:
     """Steps-to-fall of one (k_tilde, alpha0) point at first-apex speed v0 [m/s]."""
     v0 = _finite("v0", v0, 0.0)
     y0 = _finite("y0", y0, 0.0)
     max_steps = _check_max_steps(max_steps)
     a = math.radians(_check_alpha0(alpha0))
     apex = np.empty(max_steps + 1)
-    n, f = kernels.steps_to_fall(y0, v0, a, *model.kernel_args(), integrator.rtol,
-                                 integrator.atol, max_steps, early_exit, apex)
+    n, f = kernels.steps_to_fall(
+        y0,
+        v0,
+        a,
+        *model.kernel_args(),
+        integrator.rtol,
+        integrator.atol,
+        max_steps,
+        early_exit,
+        apex,
+    )
     return PointResult(int(n), Fall(f), apex[: n + 1].copy())
 
 
-def grid_at_speed(model_name: str, beta0: float | None, v0: float, grid: Grid = Grid(),
-                  max_steps: int = MAX_STEPS, y0: float = Y0,
-                  integrator: Integrator = Integrator(), early_exit: bool = True,
-                  threads: int | None = None, **leg_kw) -> tuple[np.ndarray, np.ndarray]:
+def grid_at_speed(
+    model_name: str,
+    beta0: float | None,
+    v0: float,
+    grid: Grid = Grid(),
+    max_steps: int = MAX_STEPS,
+    y0: float = Y0,
+    integrator: Integrator = Integrator(),
+    early_exit: bool = True,
+    threads: int | None = None,
+    **leg_kw,
+) -> tuple[np.ndarray, np.ndarray]:
     """Steps-to-fall over the (k_tilde x alpha0) grid at one v0 [m/s], parallel.
 
     Returns ``(steps, fall)``, int16 / int8 arrays of shape (n_k, n_alpha).
     """
-    steps, fall = cells_at_speeds(model_name, beta0, [v0], grid.k_tilde, grid.alpha0,
-                                  max_steps, y0, integrator, early_exit, threads, **leg_kw)
+    steps, fall = cells_at_speeds(
+        model_name,
+        beta0,
+        [v0],
+        grid.k_tilde,
+        grid.alpha0,
+        max_steps,
+        y0,
+        integrator,
+        early_exit,
+        threads,
+        **leg_kw,
+    )
     return steps[0], fall[0]
 
 
-def cells_at_speed(model_name: str, beta0: float | None, v0: float, k_tilde, alpha0,
-                   max_steps: int = MAX_STEPS, y0: float = Y0,
-                   integrator: Integrator = Integrator(), early_exit: bool = True,
-                   threads: int | None = None, **leg_kw) -> tuple[np.ndarray, np.ndarray]:
+def cells_at_speed(
+    model_name: str,
+    beta0: float | None,
+    v0: float,
+    k_tilde,
+    alpha0,
+    max_steps: int = MAX_STEPS,
+    y0: float = Y0,
+    integrator: Integrator = Integrator(),
+    early_exit: bool = True,
+    threads: int | None = None,
+    **leg_kw,
+) -> tuple[np.ndarray, np.ndarray]:
     """Steps-to-fall on the outer product of the values ``k_tilde`` x ``alpha0`` [deg]."""
-    steps, fall = cells_at_speeds(model_name, beta0, [v0], k_tilde, alpha0, max_steps, y0,
-                                  integrator, early_exit, threads, **leg_kw)
+    steps, fall = cells_at_speeds(
+        model_name,
+        beta0,
+        [v0],
+        k_tilde,
+        alpha0,
+        max_steps,
+        y0,
+        integrator,
+        early_exit,
+        threads,
+        **leg_kw,
+    )
     return steps[0], fall[0]
 
 
-def cells_at_speeds(model_name: str, beta0: float | None, v0s, k_tilde, alpha0,
-                    max_steps: int = MAX_STEPS, y0: float = Y0,
-                    integrator: Integrator = Integrator(), early_exit: bool = True,
-                    threads: int | None = None, **leg_kw) -> tuple[np.ndarray, np.ndarray]:
+def cells_at_speeds(
+    model_name: str,
+    beta0: float | None,
+    v0s,
+    k_tilde,
+    alpha0,
+    max_steps: int = MAX_STEPS,
+    y0: float = Y0,
+    integrator: Integrator = Integrator(),
+    early_exit: bool = True,
+    threads: int | None = None,
+    **leg_kw,
+) -> tuple[np.ndarray, np.ndarray]:
     """Steps-to-fall on speeds [m/s] x ``k_tilde`` x ``alpha0`` [deg], one parallel call.
 
     Returns ``(steps, fall)``, int16 / int8 arrays of shape (n_v0, n_k, n_alpha).
     """
-    v0s = np.ascontiguousarray([_finite("v0", v, 0.0) for v in np.atleast_1d(v0s)],
-                               dtype=float)
+    v0s = np.ascontiguousarray([_finite("v0", v, 0.0) for v in np.atleast_1d(v0s)], dtype=float)
     y0 = _finite("y0", y0, 0.0)
     max_steps = _check_max_steps(max_steps)
     k_tilde = np.ascontiguousarray(k_tilde, dtype=float)
@@ -167,7 +230,19 @@ def cells_at_speeds(model_name: str, beta0: float | None, v0s, k_tilde, alpha0,
     fall = np.empty(shape, dtype=np.int8)
     if threads is not None:
         _jit.set_threads(threads)
-    kernels.steps_to_fall_grid(y0, v0s, np.radians(alpha0), unit.stiffness, k_tilde,
-                               args[0], *args[2:], integrator.rtol, integrator.atol,
-                               max_steps, early_exit, steps, fall)
+    kernels.steps_to_fall_grid(
+        y0,
+        v0s,
+        np.radians(alpha0),
+        unit.stiffness,
+        k_tilde,
+        args[0],
+        *args[2:],
+        integrator.rtol,
+        integrator.atol,
+        max_steps,
+        early_exit,
+        steps,
+        fall,
+    )
     return steps, fall

@@ -33,8 +33,14 @@ def git_commit(path: Path | None = None) -> str:
     """Commit hash of the checkout holding ``path`` (default: this package), or 'unknown'."""
     where = Path(path or __file__).resolve().parent
     try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=where, capture_output=True,
-                             text=True, timeout=10, check=False)
+        out = subprocess.run(
+            ["git", "rev-parse", "HEAD"],
+            cwd=where,
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=False,
+        )
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     h = out.stdout.strip()
@@ -65,11 +71,21 @@ def config_hash(obj) -> str:
     return hashlib.sha256(json.dumps(obj, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def sweep(model: str, beta0: float | None, v0s: Sequence[float], grid: Grid = Grid(),
-          max_steps: int = MAX_STEPS, y0: float = Y0, integrator: Integrator = Integrator(),
-          max_compression: float | None = None, early_exit: bool = True,
-          threads: int | None = None, progress: bool | None = None,
-          config_hash_: str = "none", **leg_kw) -> xr.Dataset:
+def sweep(
+    model: str,
+    beta0: float | None,
+    v0s: Sequence[float],
+    grid: Grid = Grid(),
+    max_steps: int = MAX_STEPS,
+    y0: float = Y0,
+    integrator: Integrator = Integrator(),
+    max_compression: float | None = None,
+    early_exit: bool = True,
+    threads: int | None = None,
+    progress: bool | None = None,
+    config_hash_: str = "none",
+    **leg_kw,
+) -> xr.Dataset:
     """Steps-to-fall grids at each first-apex speed in ``v0s`` [m/s].
 
     ``progress=None`` shows a progress bar only when stderr is a terminal.
@@ -98,9 +114,19 @@ def sweep(model: str, beta0: float | None, v0s: Sequence[float], grid: Grid = Gr
         bar = tqdm(total=v0s.size, desc=f"sweep {model}", unit="speed", file=sys.stderr)
     for a in starts:
         sl = slice(a, a + batch)
-        steps[sl], fall[sl] = cells_at_speeds(model, beta0, v0s[sl], grid.k_tilde, grid.alpha0,
-                                              max_steps, y0, integrator, early_exit, threads,
-                                              **leg_kw)
+        steps[sl], fall[sl] = cells_at_speeds(
+            model,
+            beta0,
+            v0s[sl],
+            grid.k_tilde,
+            grid.alpha0,
+            max_steps,
+            y0,
+            integrator,
+            early_exit,
+            threads,
+            **leg_kw,
+        )
         if progress:
             bar.update(len(v0s[sl]))
     if progress:
@@ -109,27 +135,43 @@ def sweep(model: str, beta0: float | None, v0s: Sequence[float], grid: Grid = Gr
         "model": model,
         "beta0": float(unit.beta0) if model != "slip" else None,
         "beta0_units": "deg",
-        "m": unit.m, "g": unit.g, "l0": unit.l0,
+        "m": unit.m,
+        "g": unit.g,
+        "l0": unit.l0,
         "max_compression": unit.max_compression,
         "reference_compression": unit.reference_compression,
         "j_full_compression": unit.j_full_compression,
-        "max_steps": max_steps, "y0": y0,
-        "rtol": integrator.rtol, "atol": integrator.atol,
+        "max_steps": max_steps,
+        "y0": y0,
+        "rtol": integrator.rtol,
+        "atol": integrator.atol,
         "early_exit": bool(early_exit),
         "grid": grid.as_dict(),
         "fall_codes": {str(k): v for k, v in FALL_NAMES.items()},
         **provenance(config_hash_),
     }
     ds = xr.Dataset(
-        {"steps": (("v0", "k_tilde", "alpha0"), steps,
-                   {"long_name": "successful steps before a fall", "units": "1"}),
-         "fall": (("v0", "k_tilde", "alpha0"), fall,
-                  {"long_name": "fall reason code (0: none, see fall_codes)", "units": "1"})},
-        coords={"v0": ("v0", v0s, {"units": "m/s", "long_name": "horizontal speed at first apex"}),
-                "k_tilde": ("k_tilde", grid.k_tilde,
-                            {"units": "1", "long_name": "dimensionless reference stiffness"}),
-                "alpha0": ("alpha0", grid.alpha0,
-                           {"units": "deg", "long_name": "angle of attack"})},
+        {
+            "steps": (
+                ("v0", "k_tilde", "alpha0"),
+                steps,
+                {"long_name": "successful steps before a fall", "units": "1"},
+            ),
+            "fall": (
+                ("v0", "k_tilde", "alpha0"),
+                fall,
+                {"long_name": "fall reason code (0: none, see fall_codes)", "units": "1"},
+            ),
+        },
+        coords={
+            "v0": ("v0", v0s, {"units": "m/s", "long_name": "horizontal speed at first apex"}),
+            "k_tilde": (
+                "k_tilde",
+                grid.k_tilde,
+                {"units": "1", "long_name": "dimensionless reference stiffness"},
+            ),
+            "alpha0": ("alpha0", grid.alpha0, {"units": "deg", "long_name": "angle of attack"}),
+        },
         attrs=attrs,
     )
     return ds
@@ -189,8 +231,10 @@ def merge_stores(paths: Sequence[str | os.PathLike], out: str | os.PathLike) -> 
     for p, ds in zip(paths, parts, strict=True):
         for k in keys:
             if ds.attrs.get(k) != parts[0].attrs.get(k):
-                raise StoreError(f"{p}: attribute {k!r} = {ds.attrs.get(k)!r} differs from "
-                                 f"{paths[0]}: {parts[0].attrs.get(k)!r}")
+                raise StoreError(
+                    f"{p}: attribute {k!r} = {ds.attrs.get(k)!r} differs from "
+                    f"{paths[0]}: {parts[0].attrs.get(k)!r}"
+                )
     ds = xr.concat(parts, dim="v0", combine_attrs="override").sortby("v0")
     if np.unique(ds.v0.values).size != ds.v0.size:
         raise StoreError("merge_stores: the chunk stores overlap in v0")

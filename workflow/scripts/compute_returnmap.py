@@ -2,9 +2,9 @@
 
 from _common import setup
 
-setup(snakemake)  # noqa: F821
+sm = snakemake  # noqa: F821
+setup(sm)
 from springlegs.pipeline.jobs import returnmap_job  # noqa: E402
 
-p = snakemake.params  # noqa: F821
-returnmap_job(snakemake.wildcards.rm, dict(p.spec), p.n_points, p.span,  # noqa: F821
-              snakemake.output[0])  # noqa: F821
+p = sm.params
+returnmap_job(sm.wildcards.rm, dict(p.spec), p.n_points, p.span, sm.output[0])

@@ -12,8 +12,11 @@ if rule == "plot_fig4":
     figures.plot_fig4(sm.input.forces, out)
 elif rule == "plot_fig5":
     names = sm.params.names
-    figures.plot_fig5(dict(zip(names, sm.input.per_speed, strict=True)),
-                      dict(zip(names, sm.input.per_k, strict=True)), out)
+    figures.plot_fig5(
+        dict(zip(names, sm.input.per_speed, strict=True)),
+        dict(zip(names, sm.input.per_k, strict=True)),
+        out,
+    )
 elif rule == "plot_fig6":
     figures.plot_fig6(dict(zip(sm.params.names, sm.input.stores, strict=True)), out)
 elif rule == "plot_fig7":

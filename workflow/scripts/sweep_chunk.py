@@ -2,8 +2,8 @@
 
 from _common import setup
 
-setup(snakemake)  # noqa: F821
+sm = snakemake  # noqa: F821
+setup(sm)
 from springlegs.pipeline.jobs import sweep_chunk  # noqa: E402
 
-sweep_chunk(snakemake.output[0], snakemake.params.sweep, snakemake.params.speeds,  # noqa: F821
-            threads=snakemake.threads)  # noqa: F821
+sweep_chunk(sm.output[0], sm.params.sweep, sm.params.speeds, threads=sm.threads)

@@ -24,8 +24,10 @@ def _describe(err) -> str:
     if v == "additionalProperties":
         allowed = sorted(err.schema.get("properties", {}))
         extra = sorted(set(err.instance) - set(allowed))
-        return (f"config key {where}: unknown key(s) {', '.join(map(repr, extra))}; "
-                f"allowed: {', '.join(allowed) or '(none)'}")
+        return (
+            f"config key {where}: unknown key(s) {', '.join(map(repr, extra))}; "
+            f"allowed: {', '.join(allowed) or '(none)'}"
+        )
     if v == "enum":
         return f"config key {where}: {err.instance!r} is not one of {err.validator_value}"
     if v == "required":
@@ -59,22 +61,30 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
         raise ConfigError(_describe(best))
     for key in ("start", "stop", "step"):
         if not math.isfinite(config["speeds"][key]):
-            raise ConfigError(f"config key speeds.{key}: must be finite, got "
-                              f"{config['speeds'][key]!r}")
+            raise ConfigError(
+                f"config key speeds.{key}: must be finite, got {config['speeds'][key]!r}"
+            )
     if config["speeds"]["stop"] < config["speeds"]["start"]:
-        raise ConfigError("config key speeds.stop: must be >= speeds.start "
-                          f"({config['speeds']['start']}), got {config['speeds']['stop']}")
+        raise ConfigError(
+            "config key speeds.stop: must be >= speeds.start "
+            f"({config['speeds']['start']}), got {config['speeds']['stop']}"
+        )
     g = config["grid"]
     if g["k_max"] <= g["k_min"]:
-        raise ConfigError(f"config key grid.k_max: must be > grid.k_min ({g['k_min']}), "
-                          f"got {g['k_max']}")
+        raise ConfigError(
+            f"config key grid.k_max: must be > grid.k_min ({g['k_min']}), got {g['k_max']}"
+        )
     if g["alpha_max"] <= g["alpha_min"]:
-        raise ConfigError(f"config key grid.alpha_max: must be > grid.alpha_min "
-                          f"({g['alpha_min']}), got {g['alpha_max']}")
+        raise ConfigError(
+            f"config key grid.alpha_max: must be > grid.alpha_min "
+            f"({g['alpha_min']}), got {g['alpha_max']}"
+        )
     for name, c in config["configurations"].items():
         if c["model"] != "slip" and "beta0" not in c:
-            raise ConfigError(f"config key configurations.{name}.beta0: required for model "
-                              f"{c['model']!r} (an angle in (0, 180) deg)")
+            raise ConfigError(
+                f"config key configurations.{name}.beta0: required for model "
+                f"{c['model']!r} (an angle in (0, 180) deg)"
+            )
     reg = Path(root) / config["claims_registry"]
     if not reg.is_file():
         raise ConfigError(f"config key claims_registry: no such file {str(reg)!r}")

@@ -15,33 +15,66 @@ from .. import metrics  # noqa: E402
 from ..store import read_store  # noqa: E402
 
 STYLE = {
-    "font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "legend.fontsize": 7,
-    "xtick.labelsize": 7, "ytick.labelsize": 7, "lines.linewidth": 1.2, "figure.dpi": 150,
-    "pdf.fonttype": 42, "axes.grid": True, "grid.alpha": 0.3,
+    "font.size": 8,
+    "axes.titlesize": 8,
+    "axes.labelsize": 8,
+    "legend.fontsize": 7,
+    "xtick.labelsize": 7,
+    "ytick.labelsize": 7,
+    "lines.linewidth": 1.2,
+    "figure.dpi": 150,
+    "pdf.fonttype": 42,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
 }
 #: one colour per configuration / beta0, used by every figure
-COLORS = {"slip": "black", "constant-115": "tab:red", "constant-165": "tab:purple",
-          "jcurve-115": "tab:red", "jcurve-165": "tab:purple", 115.0: "tab:red",
-          140.0: "tab:green", 165.0: "tab:purple"}
-LINESTYLE = {"slip": ":", "constant-115": "--", "constant-165": "--", "jcurve-115": "-",
-             "jcurve-165": "-"}
-LABEL = {"slip": "SLIP", "constant-115": "constant, β0 = 115°",
-         "constant-165": "constant, β0 = 165°", "jcurve-115": "J-curve, β0 = 115°",
-         "jcurve-165": "J-curve, β0 = 165°"}
+COLORS = {
+    "slip": "black",
+    "constant-115": "tab:red",
+    "constant-165": "tab:purple",
+    "jcurve-115": "tab:red",
+    "jcurve-165": "tab:purple",
+    115.0: "tab:red",
+    140.0: "tab:green",
+    165.0: "tab:purple",
+}
+LINESTYLE = {
+    "slip": ":",
+    "constant-115": "--",
+    "constant-165": "--",
+    "jcurve-115": "-",
+    "jcurve-165": "-",
+}
+LABEL = {
+    "slip": "SLIP",
+    "constant-115": "constant, β0 = 115°",
+    "constant-165": "constant, β0 = 165°",
+    "jcurve-115": "J-curve, β0 = 115°",
+    "jcurve-165": "J-curve, β0 = 165°",
+}
 
 
 def _save(fig, out: str | Path) -> None:
     """Save a PDF with no creation date (byte-identical reruns)."""
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, format="pdf", metadata={"CreationDate": None, "ModDate": None,
-                                              "Producer": "springlegs", "Creator": "springlegs"})
+    fig.savefig(
+        out,
+        format="pdf",
+        metadata={
+            "CreationDate": None,
+            "ModDate": None,
+            "Producer": "springlegs",
+            "Creator": "springlegs",
+        },
+    )
     plt.close(fig)
 
 
 def _style(name):
-    return dict(color=COLORS.get(name, "gray"), ls=LINESTYLE.get(name, "-"),
-                label=LABEL.get(name, name))
+    return dict(
+        color=COLORS.get(name, "gray"), ls=LINESTYLE.get(name, "-"), label=LABEL.get(name, name)
+    )
 
 
 def plot_fig4(forces_csv: str, out: str) -> None:
@@ -54,8 +87,7 @@ def plot_fig4(forces_csv: str, out: str) -> None:
     for b in (115, 140, 165):
         c = COLORS[float(b)]
         ax.plot(x, [r[f"jcurve-{b}"] for r in f], color=c, ls="-", label=f"J-curve, β0 = {b}°")
-        ax.plot(x, [r[f"constant-{b}"] for r in f], color=c, ls="--",
-                label=f"constant, β0 = {b}°")
+        ax.plot(x, [r[f"constant-{b}"] for r in f], color=c, ls="--", label=f"constant, β0 = {b}°")
     ax.axvline(0.1, color="0.5", lw=0.6)
     ax.set_xlabel("virtual-leg compression Δl/l0 [1]")
     ax.set_ylabel("normalised leg force F_leg/F10% [1]")
@@ -85,8 +117,15 @@ def plot_fig5(per_speed: dict, per_k: dict, out: str) -> None:
         v = [r["v0"] for r in rows]
         st = _style(name)
         axs[1].plot(v, [r["alpha1_deg"] for r in rows], **st)
-        axs[1].plot(v, [r["alpha2_deg"] for r in rows], color=st["color"], ls=st["ls"],
-                    lw=0.6, marker=".", ms=2)
+        axs[1].plot(
+            v,
+            [r["alpha2_deg"] for r in rows],
+            color=st["color"],
+            ls=st["ls"],
+            lw=0.6,
+            marker=".",
+            ms=2,
+        )
         axs[2].plot(v, [r["stable_cells"] for r in rows], **st)
     axs[1].set_xlabel("speed v0 [m/s]")
     axs[1].set_ylabel("α1 (line), α2 (dots) [deg]")
@@ -100,10 +139,20 @@ def plot_fig5(per_speed: dict, per_k: dict, out: str) -> None:
 
 
 #: the twelve maps of Fig. 6, row by row (the caption's layout)
-FIG6_PANELS = [("jcurve-115", 7.0), ("jcurve-115", 29.0), ("jcurve-115", 36.0),
-               ("jcurve-165", 7.0), ("jcurve-165", 29.0), ("jcurve-165", 36.0),
-               ("constant-115", 7.0), ("constant-115", 29.0), ("slip", 7.0),
-               ("constant-165", 7.0), ("constant-165", 29.0), ("slip", 29.0)]
+FIG6_PANELS = [
+    ("jcurve-115", 7.0),
+    ("jcurve-115", 29.0),
+    ("jcurve-115", 36.0),
+    ("jcurve-165", 7.0),
+    ("jcurve-165", 29.0),
+    ("jcurve-165", 36.0),
+    ("constant-115", 7.0),
+    ("constant-115", 29.0),
+    ("slip", 7.0),
+    ("constant-165", 7.0),
+    ("constant-165", 29.0),
+    ("slip", 29.0),
+]
 
 
 def plot_fig6(stores: dict, out: str) -> None:
@@ -114,17 +163,29 @@ def plot_fig6(stores: dict, out: str) -> None:
     im = None
     for ax, (name, v) in zip(axs.ravel(), FIG6_PANELS, strict=True):
         if name not in ds or v not in ds[name].v0.values:
-            ax.text(0.5, 0.5, f"{name}\n{v:g} m/s not swept", ha="center", va="center",
-                    transform=ax.transAxes)
+            ax.text(
+                0.5,
+                0.5,
+                f"{name}\n{v:g} m/s not swept",
+                ha="center",
+                va="center",
+                transform=ax.transAxes,
+            )
             continue
         d = ds[name]
         s = d.steps.sel(v0=v).values
         a, k = d.alpha0.values, d.k_tilde.values
         da, dk = (a[1] - a[0]) / 2, (k[1] - k[0]) / 2
-        im = ax.imshow(s, origin="lower", aspect="auto", cmap="viridis", vmin=0,
-                       vmax=int(d.attrs["max_steps"]),
-                       extent=(a[0] - da, a[-1] + da, k[0] - dk, k[-1] + dk),
-                       interpolation="nearest")
+        im = ax.imshow(
+            s,
+            origin="lower",
+            aspect="auto",
+            cmap="viridis",
+            vmin=0,
+            vmax=int(d.attrs["max_steps"]),
+            extent=(a[0] - da, a[-1] + da, k[0] - dk, k[-1] + dk),
+            interpolation="nearest",
+        )
         n = int((s == int(d.attrs["max_steps"])).sum())
         ax.set_title(f"{LABEL.get(name, name)}, v0 = {v:g} m/s: {n} stable", fontsize=7)
         ax.grid(False)
@@ -149,12 +210,14 @@ def _plot_map(ax, doc, label_key, unit, title):
     for i, c in enumerate(curves):
         y = np.array(c["y"])
         yn = np.array([np.nan if v is None else v for v in c["y_next"]])
-        color = COLORS.get(c["beta0"], cmap(i / max(1, len(curves) - 1))) \
-            if label_key == "beta0" else cmap(i / max(1, len(curves) - 1))
+        color = (
+            COLORS.get(c["beta0"], cmap(i / max(1, len(curves) - 1)))
+            if label_key == "beta0"
+            else cmap(i / max(1, len(curves) - 1))
+        )
         ax.plot(y, yn, color=color, label=f"{_SYMBOL[label_key]} = {c[label_key]:g} {unit}")
         for fp in c["fixed_points"]:
-            ax.plot(fp["y"], fp["y"], "o", ms=4, mfc=color if fp["stable"] else "white",
-                    mec=color)
+            ax.plot(fp["y"], fp["y"], "o", ms=4, mfc=color if fp["stable"] else "white", mec=color)
         ys_all.append(y[np.isfinite(yn)])
     ys = np.concatenate(ys_all) if ys_all else np.array([0.7, 1.5])
     if ys.size:
@@ -174,18 +237,32 @@ def plot_fig7(rm_a: str, rm_b: str, out: str, rm_extra: str | None = None) -> No
     n = 3 if rm_extra else 2
     fig, axs = plt.subplots(1, n, figsize=(3.6 * n, 3.4))
     a = docs[0]["curves"][0]
-    _plot_map(axs[0], docs[0], "beta0", "°",
-              f"(a) E = {a['energy']:.1f} J, α0 = {a['alpha0']:g}°, k~ = {a['k_tilde']:g}")
+    _plot_map(
+        axs[0],
+        docs[0],
+        "beta0",
+        "°",
+        f"(a) E = {a['energy']:.1f} J, α0 = {a['alpha0']:g}°, k~ = {a['k_tilde']:g}",
+    )
     b = docs[1]["curves"][0]
-    _plot_map(axs[1], docs[1], "v0", "m/s",
-              f"(b) α0 = {b['alpha0']:g}°, k~ = {b['k_tilde']:g}, β0 = {b['beta0']:g}°")
+    _plot_map(
+        axs[1],
+        docs[1],
+        "v0",
+        "m/s",
+        f"(b) α0 = {b['alpha0']:g}°, k~ = {b['k_tilde']:g}, β0 = {b['beta0']:g}°",
+    )
     if rm_extra:
         d = json.loads(Path(rm_extra).read_text())
         c = d["curves"][0]
-        _plot_map(axs[2], d, "v0", "m/s", f"(c) as (b), max compression {c['max_compression']:g}"
-                                          " (exploration)")
-    fig.text(0.01, 0.01, "filled marker: stable fixed point (|s| < 1); open: unstable",
-             fontsize=6)
+        _plot_map(
+            axs[2],
+            d,
+            "v0",
+            "m/s",
+            f"(c) as (b), max compression {c['max_compression']:g} (exploration)",
+        )
+    fig.text(0.01, 0.01, "filled marker: stable fixed point (|s| < 1); open: unstable", fontsize=6)
     fig.tight_layout()
     _save(fig, out)
 
@@ -196,7 +273,12 @@ def plot_fig8(rm: str, out: str) -> None:
     d = json.loads(Path(rm).read_text())
     c = d["curves"][0]
     fig, ax = plt.subplots(figsize=(4.2, 3.4))
-    _plot_map(ax, d, "alpha0", "°",
-              f"Fig. 8  v0 = {c['v0']:g} m/s, k~ = {c['k_tilde']:g}, β0 = {c['beta0']:g}°")
+    _plot_map(
+        ax,
+        d,
+        "alpha0",
+        "°",
+        f"Fig. 8  v0 = {c['v0']:g} m/s, k~ = {c['k_tilde']:g}, β0 = {c['beta0']:g}°",
+    )
     fig.tight_layout()
     _save(fig, out)
