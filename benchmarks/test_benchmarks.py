@@ -82,6 +82,7 @@ def _cli_sweep(out, early_exit=True):
         "--out",
         str(out),
         "--no-progress",
+        "--force",  # rounds after the first replace the store
     ]
     if not early_exit:
         cmd.append("--no-early-exit")
@@ -142,6 +143,8 @@ def _whole_study():
 def test_whole_default_study_in_process(benchmark):
     """All five configurations, 1..92 m/s, 64x64, in this process (JIT excluded)."""
     for model in ("slip", "constant"):  # compile the other model branches' callers too
-        cells_at_speeds(model, 115.0, [29.0], GRID.k_tilde[:2], GRID.alpha0[:2])
+        cells_at_speeds(
+            model, None if model == "slip" else 115.0, [29.0], GRID.k_tilde[:2], GRID.alpha0[:2]
+        )
     n = benchmark.pedantic(_whole_study, rounds=1, iterations=1)
     benchmark.extra_info["stance_phases"] = n

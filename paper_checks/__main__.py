@@ -6,7 +6,7 @@ The report itself is written by the Snakemake rule ``check_claims``.
 import argparse
 import sys
 
-from .report import make_baseline, readme_table, verify
+from .report import make_baseline, readme_table, same_config, verify
 
 BASELINE = "paper_checks/baseline.json"
 
@@ -22,6 +22,11 @@ def main(argv=None) -> int:
     )
     ap.add_argument("--checks", default="results/report/checks.json")
     ap.add_argument("--baseline", default=BASELINE)
+    ap.add_argument(
+        "--strict",
+        action="store_true",
+        help="verify: fail when the report's config hash is not the baseline's (nothing compared)",
+    )
     a = ap.parse_args(argv)
     if a.command == "update-baseline":
         make_baseline(a.checks, a.baseline)
@@ -36,6 +41,13 @@ def main(argv=None) -> int:
                 file=sys.stderr,
             )
         return 0 if ok else 1
+    if not same_config(a.checks, a.baseline):
+        print(
+            f"paper_checks: the report's config hash is not {a.baseline}'s: nothing compared"
+            + ("; after an intended config change run `update-baseline`" if a.strict else ""),
+            file=sys.stderr,
+        )
+        return 1 if a.strict else 0
     drifts = verify(a.checks, a.baseline)
     for d in drifts:
         print(f"DRIFT {d}", file=sys.stderr)
@@ -46,7 +58,7 @@ def main(argv=None) -> int:
             file=sys.stderr,
         )
         return 1
-    print("paper_checks: measured values match the baseline (or the config differs from it)")
+    print("paper_checks: measured values match the baseline")
     return 0
 
 

@@ -10,15 +10,23 @@ import numpy as np
 
 from springlegs import metrics
 from springlegs.simulate import Integrator, cells_at_speed
-from springlegs.store import read_store
+from springlegs.store import check_store, read_store
 
 
 class ResultsProvider:
-    """Reads only ``results/``: sweep stores, return-map JSON, the Fig. 4 force table."""
+    """Reads only the files it is given: sweep stores, return-map JSON, the Fig. 4 table.
 
-    def __init__(self, results: str | Path, names):
-        self.results = Path(results)
-        self.ds = {n: read_store(self.results / "sweeps" / f"{n}.zarr") for n in names}
+    ``stores`` and ``returnmaps`` map names to paths. With ``expected`` (name -> sweep
+    parameters) every store is checked against the configuration (and ``speeds``).
+    """
+
+    def __init__(self, stores: dict, returnmaps: dict, forces, expected=None, speeds=None):
+        self.ds = {n: read_store(p) for n, p in stores.items()}
+        if expected is not None:
+            for n, d in self.ds.items():
+                check_store(d, stores[n], expected[n], speeds)
+        self._returnmaps = {n: Path(p) for n, p in returnmaps.items()}
+        self._forces = Path(forces)
         first = self.ds[next(iter(self.ds))]
         self._k = first.k_tilde.values
         self._da = metrics.d_alpha(first)
@@ -39,11 +47,11 @@ class ResultsProvider:
         return st if rows is None else st[list(rows)]
 
     def returnmap(self, name):
-        with open(self.results / "returnmaps" / f"{name}.json") as fh:
+        with open(self._returnmaps[name]) as fh:
             return json.load(fh)
 
     def forces(self):
-        with open(self.results / "metrics" / "fig4_forces.csv", newline="") as fh:
+        with open(self._forces, newline="") as fh:
             rows = list(csv.DictReader(fh))
         return {k: [float(r[k]) for r in rows] for k in rows[0]}
 

@@ -7,7 +7,6 @@ import math
 from pathlib import Path
 
 from .claims import QUANTITATIVE, difference, measure
-from .providers import ResultsProvider
 
 VERDICT_ORDER = ["reproduced", "reproduced within tolerance", "not reproduced", "not evaluated"]
 
@@ -34,9 +33,9 @@ def _fmt(v, units="") -> str:
     return str(v)
 
 
-def evaluate(config: dict, registry: dict, results: str | Path, variant_docs: list[dict]):
-    """Measure every claim from results/ and give each a verdict. Returns the checks dict."""
-    provider = ResultsProvider(results, list(config["configurations"]))
+def evaluate(registry: dict, provider, variant_docs: list[dict]):
+    """Measure every claim from ``provider`` (e.g. a :class:`ResultsProvider`) and give each
+    a verdict. Returns the checks dict."""
     noise = [d for d in variant_docs if d["kind"] == "noise"]
     readings = [d for d in variant_docs if d["kind"] == "reading"]
     checks = {}
@@ -196,13 +195,21 @@ def write_report(
     lines += ["## Not reproducible", "", FIGURE_9, "", "## Figures", ""]
     lines += [f"- [{Path(f).name}](../figures/{Path(f).name})" for f in figures] + [""]
     lines += ["## Environment", ""]
-    lines += [f"- {k}: `{v}`" for k, v in provenance.items()]
+    lines += [_provenance_line(k, v) for k, v in provenance.items()]
     lines += [
         "- wall time: see `walltime.md` beside this file (kept out of this file so that "
         "reruns are byte-identical)",
         "",
     ]
     out_md.write_text("\n".join(lines))
+
+
+def _provenance_line(key, value) -> str:
+    if key.endswith("_covers"):
+        return f"  ({key.removesuffix('_covers')}: {value})"
+    if isinstance(value, dict):
+        return f"- {key}: " + ", ".join(f"{n} `{h}`" for n, h in value.items())
+    return f"- {key}: `{value}`"
 
 
 def _json_default(o):
@@ -238,6 +245,12 @@ def verify(checks_json, baseline_json) -> list[str]:
         if json.dumps(got, sort_keys=True) != json.dumps(m, sort_keys=True):
             drifts.append(f"{cid}: baseline {json.dumps(m)} -> measured {json.dumps(got)}")
     return drifts
+
+
+def same_config(checks_json, baseline_json) -> bool:
+    """The report was made with the config the baseline pins (same config hash)."""
+    _, prov = load_checks(checks_json)
+    return prov["config_hash"] == json.loads(Path(baseline_json).read_text())["config_hash"]
 
 
 def make_baseline(checks_json, baseline_json) -> None:

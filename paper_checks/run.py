@@ -7,9 +7,17 @@ import json
 from pathlib import Path
 
 from springlegs.pipeline.config import load_yaml
-from springlegs.store import config_hash, read_store
+from springlegs.store import SWEEP_HASH_COVERS, config_hash
 
+from .providers import ResultsProvider
 from .report import evaluate, write_report
+
+#: what the report's ``config_hash`` is a digest of
+CONFIG_HASH_COVERS = (
+    "sha256 (16 hex) of the sorted JSON of the whole study configuration (config.yaml or "
+    "--configfile) less speeds_per_job, which changes how the work is split, never a result; "
+    "it differs from a store's sweep_hash, which covers only that store's sweep parameters"
+)
 
 PROVENANCE_KEYS = (
     "springlegs_version",
@@ -42,16 +50,42 @@ def reading_notes(config: dict) -> list[str]:
 
 
 def check_claims(
-    config, registry_path, results, variant_paths, figures, stores, out_checks, out_report
+    config: dict,
+    registry_path,
+    stores: dict,
+    returnmaps: dict,
+    forces,
+    variant_paths: list,
+    figures: list,
+    expected: dict,
+    speeds: list,
+    out_checks,
+    out_report,
 ) -> dict:
+    """Measure every claim from the given result files, then write checks.json,
+    provenance.json and replication.md. Each store is first checked against the
+    configuration (``expected``: name -> sweep parameters, ``speeds`` [m/s])."""
     registry = load_yaml(registry_path)
     variants = [json.loads(Path(p).read_text()) for p in variant_paths]
-    checks = evaluate(config, registry, results, variants)
-    attrs = read_store(stores[0]).attrs
+    provider = ResultsProvider(stores, returnmaps, forces, expected, speeds)
+    checks = evaluate(registry, provider, variants)
+    attrs = provider.ds[next(iter(provider.ds))].attrs
     prov = {k: attrs.get(k, "unknown") for k in PROVENANCE_KEYS}
     prov["config_hash"] = config_hash(config)
+    prov["config_hash_covers"] = CONFIG_HASH_COVERS
+    prov["sweep_hashes"] = {n: d.attrs.get("sweep_hash") for n, d in provider.ds.items()}
+    prov["sweep_hash_covers"] = SWEEP_HASH_COVERS
     write_report(checks, prov, figures, out_checks, out_report, reading_notes(config))
     return checks
+
+
+def _rule_of(bench_file: Path) -> str:
+    """The rule of a benchmark file ``.../benchmarks/rules/<rule>/[<wildcards>/]<job>.tsv``."""
+    parts = bench_file.parts
+    for i in range(1, len(parts) - 2):
+        if parts[i - 1 : i + 1] == ("benchmarks", "rules"):
+            return parts[i + 1]
+    return bench_file.parent.name
 
 
 def walltime_report(bench_files, out) -> None:
@@ -60,12 +94,7 @@ def walltime_report(bench_files, out) -> None:
     for p in map(Path, bench_files):
         if not p.is_file():
             continue
-        rule = (
-            p.parts[-2]
-            if p.parent.name
-            in ("merge_sweep", "compute_metrics", "compute_returnmap", "compute_variant")
-            else p.parts[-3]
-        )
+        rule = _rule_of(p)
         with open(p, newline="") as fh:
             rows = list(csv.DictReader(fh, delimiter="\t"))
         if rows:

@@ -10,8 +10,6 @@ import json
 from pathlib import Path
 
 from springlegs import metrics
-from springlegs.pipeline.config import speeds as config_speeds
-from springlegs.pipeline.config import sweep_params
 from springlegs.simulate import Grid
 
 from .claims import QUANTITATIVE, measure
@@ -27,18 +25,19 @@ def _near(values, allowed):
     return sorted(x for x in out if x in allowed)
 
 
-def probe_speeds(entry: dict, metrics_dir: Path, allowed: list[float]) -> dict:
-    """Speeds per configuration that decide the claim, from the base metrics."""
+def probe_speeds(entry: dict, per_speed: dict, per_k: dict, allowed: list[float]) -> dict:
+    """Speeds per configuration that decide the claim, from the base metrics
+    (``per_speed``/``per_k``: name -> the metrics CSV files of the main run)."""
     allowed = [float(v) for v in allowed]
     probes = {}
     for name in entry["published"]:
         if "v0" in entry:
             probes[name] = [float(entry["v0"])] if float(entry["v0"]) in allowed else []
             continue
-        per_speed = metrics.read_csv(metrics_dir / f"{name}_per_speed.csv")
-        stable_v = [r["v0"] for r in per_speed if r["stable_cells"] > 0]
+        rows_v = metrics.read_csv(per_speed[name])
+        stable_v = [r["v0"] for r in rows_v if r["stable_cells"] > 0]
         if entry["kind"] == "speed_range":
-            rows = metrics.read_csv(metrics_dir / f"{name}_per_k.csv")
+            rows = metrics.read_csv(per_k[name])
             j = min(range(len(rows)), key=lambda i: abs(rows[i]["k_tilde"] - entry["k_tilde"]))
             probes[name] = _near([rows[j]["v_low"], rows[j]["v_high"]], allowed)
         elif entry["kind"] == "highest_speed":
@@ -48,17 +47,29 @@ def probe_speeds(entry: dict, metrics_dir: Path, allowed: list[float]) -> dict:
     return probes
 
 
-def run_variant(name: str, variant: dict, config: dict, registry: dict, metrics_dir, out):
-    """Measure every quantitative claim under ``variant``; write JSON to ``out``."""
-    grid = Grid(**config["grid"])
-    params = {n: sweep_params(config, n) for n in config["configurations"]}
+def run_variant(
+    name: str,
+    variant: dict,
+    params: dict,
+    speeds: list[float],
+    registry: dict,
+    per_speed: dict,
+    per_k: dict,
+    out,
+):
+    """Measure every quantitative claim under ``variant``; write JSON to ``out``.
+
+    ``params``: name -> the configuration's sweep parameters; ``speeds``: the study's
+    speeds [m/s]; ``per_speed``/``per_k``: name -> the main run's metrics CSV files.
+    """
+    grid = Grid(**next(iter(params.values()))["grid"])
     base = ComputeProvider(params, variant, grid.k_tilde, grid.alpha0, {})
-    allowed = config_speeds(config)
+    allowed = [float(v) for v in speeds]
     claims = {}
     for cid, e in registry.items():
         if e["kind"] not in QUANTITATIVE:
             continue
-        probes = probe_speeds(e, Path(metrics_dir), allowed)
+        probes = probe_speeds(e, per_speed, per_k, allowed)
         r = measure(base.with_speeds(probes), cid, e)
         r["probed_speeds"] = probes
         claims[cid] = r

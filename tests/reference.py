@@ -26,7 +26,7 @@ class RefLeg:
     def __init__(self, model, k_tilde, beta0=115.0, max_compression=0.3):
         self.model = model
         self.max_compression = max_compression
-        b0 = math.radians(beta0)
+        b0 = math.radians(115.0 if beta0 is None else beta0)  # SLIP: geometry unused
         self.b0 = b0
         self.L = L0 / math.sqrt(2.0 - 2.0 * math.cos(b0))  # eq. 13 at dl = 0
         self.db30 = b0 - self.beta(0.7 * L0)  # eq. 14

@@ -1,7 +1,6 @@
 """The ``springlegs`` command line, run as a user would (subprocess)."""
 
 import json
-import math
 import subprocess
 import sys
 
@@ -50,19 +49,7 @@ def test_point_reports_fall_name():
 
 
 def test_point_human_output():
-    r = run(
-        "point",
-        "--model",
-        "slip",
-        "--beta0",
-        140,
-        "--v0",
-        7,
-        "--k-tilde",
-        31.746,
-        "--alpha0",
-        65.238,
-    )
+    r = run("point", "--model", "slip", "--v0", 7, "--k-tilde", 31.746, "--alpha0", 65.238)
     assert r.returncode == 0 and "steps: 50" in r.stdout
 
 
@@ -137,166 +124,144 @@ def test_sweep_writes_store(tmp_path):
     assert r.stderr == ""  # no progress bar when not on a terminal
 
 
-@pytest.mark.parametrize(
-    "args, option",
-    [
-        (["point", "--model", "jcurve", "--v0", "nan", "--k-tilde", 1, "--alpha0", 50], "--v0"),
-        (["point", "--model", "jcurve", "--v0", "inf", "--k-tilde", 1, "--alpha0", 50], "--v0"),
-        (["point", "--model", "jcurve", "--v0", -3, "--k-tilde", 1, "--alpha0", 50], "--v0"),
-        (["point", "--model", "jcurve", "--v0", 3, "--k-tilde", -1, "--alpha0", 50], "--k-tilde"),
-        (["point", "--model", "jcurve", "--v0", 3, "--k-tilde", 1, "--alpha0", 91], "--alpha0"),
-        (
-            [
-                "point",
-                "--model",
-                "jcurve",
-                "--beta0",
-                180,
-                "--v0",
-                3,
-                "--k-tilde",
-                1,
-                "--alpha0",
-                50,
-            ],
-            "--beta0",
-        ),
-        (
-            [
-                "point",
-                "--model",
-                "jcurve",
-                "--beta0",
-                "abc",
-                "--v0",
-                3,
-                "--k-tilde",
-                1,
-                "--alpha0",
-                50,
-            ],
-            "--beta0",
-        ),
-        (["point", "--model", "walker", "--v0", 3, "--k-tilde", 1, "--alpha0", 50], "--model"),
-        (
-            [
-                "point",
-                "--model",
-                "slip",
-                "--v0",
-                3,
-                "--k-tilde",
-                1,
-                "--alpha0",
-                50,
-                "--max-steps",
-                0,
-            ],
-            "--max-steps",
-        ),
-        (["force", "--model", "slip", "--k-tilde", 1, "--compression", 1.0], "--compression"),
-        (["force", "--model", "slip", "--k-tilde", 1, "--compression", -0.1], "--compression"),
-        (
-            ["returnmap", "--model", "slip", "--k-tilde", 1, "--alpha0", 50, "--energy", 0],
-            "--energy",
-        ),
-        (["sweep", "--model", "slip", "--v0", 3, "--out", "x.zarr", "--n-k", 1], "--n-k"),
-        (
-            [
-                "sweep",
-                "--model",
-                "slip",
-                "--v0",
-                3,
-                "--out",
-                "x.zarr",
-                "--k-min",
-                20,
-                "--k-max",
-                10,
-            ],
-            "--k-max",
-        ),
-        (
-            ["sweep", "--model", "slip", "--v0", 3, "--out", "x.zarr", "--max-compression", 1.5],
-            "--max-compression",
-        ),
-        (
-            ["point", "--model", "slip", "--v0", 3, "--k-tilde", 1, "--alpha0", 50, "--rtol", 0],
-            "--rtol",
-        ),
-        (
-            ["point", "--model", "slip", "--v0", 3, "--k-tilde", 1, "--alpha0", 50, "--y0", "nan"],
-            "--y0",
-        ),
-        (["point", "--model", "slip", "--v0", 3, "--k-tilde", "inf", "--alpha0", 50], "--k-tilde"),
-        (["point", "--model", "slip", "--v0", 3, "--k-tilde", 1, "--alpha0", 0], "--alpha0"),
-        (
-            [
-                "point",
-                "--model",
-                "slip",
-                "--v0",
-                3,
-                "--k-tilde",
-                1,
-                "--alpha0",
-                50,
-                "--max-steps",
-                2.5,
-            ],
-            "--max-steps",
-        ),
-        (
-            ["returnmap", "--model", "slip", "--k-tilde", 1, "--alpha0", 50, "--v0", 5, "--n", 2],
-            "--n",
-        ),
-        (
-            [
-                "returnmap",
-                "--model",
-                "slip",
-                "--k-tilde",
-                1,
-                "--alpha0",
-                50,
-                "--v0",
-                5,
-                "--y-min",
-                1.2,
-                "--y-max",
-                1.0,
-            ],
-            "y_max",
-        ),
-        (
-            ["returnmap", "--model", "slip", "--k-tilde", 1, "--alpha0", 50, "--energy", "inf"],
-            "--energy",
-        ),
-        (["sweep", "--model", "slip", "--v0", 3, "--out", "x.zarr", "--threads", 0], "--threads"),
-        (["sweep", "--model", "slip", "--v0", 3, "nan", "--out", "x.zarr"], "--v0"),
-        (
-            ["sweep", "--model", "slip", "--v0", 3, "--out", "x.zarr", "--alpha-max", 95],
-            "--alpha-max",
-        ),
-        (["sweep", "--model", "jcurve", "--beta0", 0, "--v0", 3, "--out", "x.zarr"], "--beta0"),
-    ],
-)
-def test_bad_input_exits_2_with_one_line(args, option, tmp_path):
+J = "point --model jcurve --k-tilde 1 --alpha0 50"
+S = "point --model slip --v0 3 --k-tilde 1 --alpha0 50"
+RM = "returnmap --model jcurve --beta0 115 --k-tilde 18.75 --alpha0 50"
+SW = "sweep --model slip --v0 3 --out x.zarr"
+
+BAD_INPUT = [
+    (f"{J} --v0 nan", "--v0"),
+    (f"{J} --v0 inf", "--v0"),
+    (f"{J} --v0 -3", "--v0"),
+    ("point --model jcurve --v0 3 --k-tilde -1 --alpha0 50", "--k-tilde"),
+    ("point --model jcurve --v0 3 --k-tilde 1 --alpha0 91", "--alpha0"),
+    (f"{J} --v0 3 --beta0 180", "--beta0"),
+    (f"{J} --v0 3 --beta0 abc", "--beta0"),
+    ("point --model walker --v0 3 --k-tilde 1 --alpha0 50", "--model"),
+    (f"{S} --max-steps 0", "--max-steps"),
+    (f"{S} --max-steps 2.5", "--max-steps"),
+    # issue 9: 40000 steps overflowed the int16 store and reported 0 stable cells
+    (f"{S} --max-steps 32768", "--max-steps"),
+    (f"{SW} --max-steps 40000", "--max-steps"),
+    # issue 9: SLIP has no knee; beta0 was silently ignored
+    (f"{S} --beta0 140", "--beta0"),
+    ("force --model slip --beta0 140 --k-tilde 5 --compression 0.2", "--beta0"),
+    (f"{SW} --beta0 115", "--beta0"),
+    ("force --model slip --k-tilde 1 --compression 1.0", "--compression"),
+    ("force --model slip --k-tilde 1 --compression -0.1", "--compression"),
+    ("returnmap --model slip --k-tilde 1 --alpha0 50 --energy 0", "--energy"),
+    ("returnmap --model slip --k-tilde 1 --alpha0 50 --energy inf", "--energy"),
+    ("returnmap --model slip --k-tilde 1 --alpha0 50 --v0 5 --n 2", "--n"),
+    ("returnmap --model slip --k-tilde 1 --alpha0 50 --v0 5 --y-min 1.2 --y-max 1.0", "--y-max"),
+    # issue 9: an energy below the touchdown height printed an inverted y range
+    (f"{RM} --energy 500", "--energy"),
+    (f"{RM} --energy 34424.8 --y-max 50", "--y-max"),
+    (f"{RM} --energy 34424.8 --y-min 44", "--y-min"),
+    (f"{SW} --n-k 1", "--n-k"),
+    (f"{SW} --k-min 20 --k-max 10", "--k-max"),
+    (f"{SW} --max-compression 1.5", "--max-compression"),
+    (f"{SW} --alpha-max 95", "--alpha-max"),
+    (f"{S} --rtol 0", "--rtol"),
+    (f"{S} --y0 nan", "--y0"),
+    ("point --model slip --v0 3 --k-tilde inf --alpha0 50", "--k-tilde"),
+    ("point --model slip --v0 3 --k-tilde 1 --alpha0 0", "--alpha0"),
+    (f"{SW} --threads 0", "--threads"),
+    # issue 9: numba's own message named no option ("The number of threads must be ...")
+    (f"{SW} --threads 999", "--threads"),
+    ("sweep --model slip --v0 3 nan --out x.zarr", "--v0"),
+    # issue 9: duplicate speeds wrote duplicate coordinates
+    ("sweep --model slip --v0 29 29 --out x.zarr", "--v0"),
+    ("sweep --model jcurve --beta0 0 --v0 3 --out x.zarr", "--beta0"),
+    # issue 9: a 10^10-cell request grew to 8 GB before failing; refused before any work
+    (f"{SW} --n-k 100000 --n-alpha 100000", "--n-k"),
+    # issue 9: a missing parent directory gave a traceback
+    ("sweep --model slip --v0 3 --out nodir/x.zarr", "--out"),
+]
+
+
+@pytest.mark.parametrize("args, option", BAD_INPUT)
+def test_bad_input_exits_2_with_one_line(args, option, tmp_path, monkeypatch, capsys):
+    """In-process (the same ``main`` the console script calls): exit status 2, one line on
+    stderr naming the option, nothing written."""
+    from springlegs import cli
+
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as e:
+        cli.main(args.split())
+    err = capsys.readouterr().err
+    assert e.value.code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("springlegs: error: ") and option in lines[0], lines[0]
+    assert list(tmp_path.iterdir()) == []  # no store, no temporary sibling
+
+
+def test_bad_input_through_the_console_script(tmp_path):
+    """The same refusal as a user sees it from the shell: status 2, one line, no traceback."""
     r = subprocess.run(
-        CMD + [str(a) for a in args], capture_output=True, text=True, cwd=tmp_path, timeout=120
+        [*CMD, *f"{S} --beta0 140".split()], capture_output=True, text=True, cwd=tmp_path
     )
-    assert r.returncode == 2
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1, r.stderr
-    assert option in lines[0] and "Traceback" not in r.stderr
-    assert not (tmp_path / "x.zarr").exists()
+    assert r.returncode == 2 and r.stdout == ""
+    assert r.stderr.count("\n") == 1 and "--beta0" in r.stderr and "Traceback" not in r.stderr
 
 
-def test_beta0_accepted_for_slip():
-    a = run(
-        "force", "--model", "slip", "--beta0", 140, "--k-tilde", 5, "--compression", 0.2, "--json"
+def test_json_into_a_closed_pipe_exits_quietly():
+    """Issue 9: ``springlegs ... --json | head`` printed a BrokenPipeError traceback."""
+    args = "point --model slip --v0 7 --k-tilde 30 --alpha0 65 --max-steps 30000 --json"
+    p = subprocess.Popen(
+        [*CMD, *args.split()],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
     )
-    b = run("force", "--model", "slip", "--k-tilde", 5, "--compression", 0.2, "--json")
-    assert json.loads(a.stdout)["force"] == json.loads(b.stdout)["force"]
-    assert math.isfinite(json.loads(a.stdout)["force"])
+    assert p.stdout.read(10) == b'{"steps": '  # the reader takes 10 bytes of ~600 kB, leaves
+    p.stdout.close()
+    err = p.stderr.read().decode()
+    assert p.wait(timeout=120) == 141  # 128 + SIGPIPE, as a Unix tool
+    assert err == ""
+
+
+def test_python_dash_m_springlegs():
+    r = subprocess.run(
+        [sys.executable, "-m", "springlegs", "--version"], capture_output=True, text=True
+    )
+    assert r.returncode == 0 and r.stdout.startswith("springlegs ")
+
+
+def _sweep(out, *extra):
+    from springlegs import cli
+
+    argv = ["sweep", "--model", "slip", "--v0", "7", "--n-k", "3", "--n-alpha", "3"]
+    return cli.main([*argv, "--out", str(out), "--json", *extra])
+
+
+def test_sweep_refuses_an_existing_store_unless_force(tmp_path, capsys):
+    """Issue 9: --out silently replaced whatever was there."""
+    out = tmp_path / "s.zarr"
+    assert _sweep(out) == 0
+    first = json.loads(capsys.readouterr().out)
+    marker = out / "zarr.json"
+    before = marker.read_bytes()
+    with pytest.raises(SystemExit) as e:
+        _sweep(out)
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("springlegs: error: argument --out:") and "pass --force" in err
+    assert marker.read_bytes() == before  # untouched
+    assert _sweep(out, "--force") == 0
+    assert json.loads(capsys.readouterr().out) == first
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.zarr"]  # no temporary sibling
+
+
+@pytest.mark.parametrize("kind", ["file", "directory"])
+def test_sweep_never_replaces_what_is_not_a_store(tmp_path, capsys, kind):
+    out = tmp_path / "thing"
+    if kind == "file":
+        out.write_text("my notes")
+    else:
+        out.mkdir()
+        (out / "notes.txt").write_text("my notes")
+    with pytest.raises(SystemExit) as e:
+        _sweep(out, "--force")
+    assert e.value.code == 2
+    assert "is not a zarr store" in capsys.readouterr().err
+    assert (out.read_text() if kind == "file" else (out / "notes.txt").read_text()) == "my notes"

@@ -55,6 +55,22 @@ CASES = [
     (("max_compression",), 0, "max_compression"),
     (("speeds_per_job",), 0, "speeds_per_job"),
     (("integrator", "rtol"), 0, "integrator.rtol"),
+    # issue 9: .nan passed `snakemake -n` and failed inside the jobs
+    (("y0",), math.nan, "y0"),
+    (("max_compression",), math.nan, "max_compression"),
+    (("returnmaps", "fig8", "k_tilde"), math.nan, "returnmaps.fig8.k_tilde"),
+    (("returnmaps", "fig8", "alpha0"), [44, math.inf], "returnmaps.fig8.alpha0.1"),
+    (("variants", "rtol-1e-9", "integrator", "atol"), math.inf, "variants.rtol-1e-9.integrator"),
+    # issue 9: 40000 steps overflowed the int16 store (stored -25536, "0 stable cells")
+    (("max_steps",), 32768, "max_steps"),
+    # issue 9: SLIP has no knee angle; it was silently ignored
+    (("configurations", "slip", "beta0"), 115, "configurations.slip.beta0"),
+    (("returnmaps", "fig8", "model"), "slip", "returnmaps.fig8.beta0"),
+    (("returnmaps", "fig8", "beta0"), _DELETE, "returnmaps.fig8.beta0"),
+    # duplicate values in a return map's lists would draw the same curve twice
+    (("returnmaps", "fig7b", "v0"), [25, 25], "returnmaps.fig7b.v0"),
+    # issue 9: grids whose arrays cannot fit in memory are refused before any job
+    (("grid", "n_k"), 1000000, "grid.n_k x grid.n_alpha"),
 ]
 
 
@@ -98,7 +114,36 @@ def test_bad_registry_names_the_entry(mutate, match):
         check_registry(reg, BASE)
 
 
-@pytest.mark.parametrize("path,value,key", CASES)
+def test_max_steps_boundary_is_what_the_store_holds():
+    """The schema's bound is the library's (the int16 steps), and both ends are accepted."""
+    import numpy as np
+
+    from springlegs.simulate import MAX_STEPS_LIMIT
+
+    assert MAX_STEPS_LIMIT == np.iinfo(np.int16).max
+    schema = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+    assert schema["properties"]["max_steps"]["maximum"] == MAX_STEPS_LIMIT
+    for n in (1, MAX_STEPS_LIMIT):
+        validate(_with(("max_steps",), n), root=ROOT)
+
+
+def test_a_broken_yaml_file_is_named(tmp_path):
+    from springlegs.pipeline.config import load_yaml
+
+    bad = tmp_path / "claims.yaml"
+    bad.write_text("C1:\n  claim: [unclosed\n  kind: speed_range\n")
+    with pytest.raises(ConfigError, match=r"claims\.yaml: not valid YAML at line 3"):
+        load_yaml(bad)
+
+
+#: a few representative cases through the real `snakemake -n` (the rest run in-process above,
+#: through the same `validate` the Snakefile calls)
+SNAKEMAKE_CASES = [
+    c for c in CASES if c[2] in ("colour", "y0", "configurations.slip.beta0") or c[1] == 32768
+]
+
+
+@pytest.mark.parametrize("path,value,key", SNAKEMAKE_CASES)
 def test_snakemake_dry_run_stops_before_any_job(tmp_path, path, value, key):
     cfg = tmp_path / "bad.yaml"
     cfg.write_text(yaml.safe_dump(_with(path, value)))

@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 import pytest
+from legs import leg_for
 from reference import RefLeg, ref_steps_to_fall
 from scipy.optimize import brentq
 
@@ -79,12 +80,12 @@ def test_zero_stiffness_falls_match_the_closed_form(v0):
 # cells whose outcome changed between integrator tolerances before the events were
 # refined: (model, beta0, v0, k index, alpha0 index)
 HARD_CELLS = [
-    ("slip", 115, 1.0, 48, 45),
-    ("slip", 115, 2.0, 24, 35),
-    ("slip", 115, 3.0, 26, 17),
-    ("slip", 115, 3.0, 56, 40),
-    ("slip", 115, 5.0, 55, 19),
-    ("slip", 115, 6.0, 54, 15),
+    ("slip", None, 1.0, 48, 45),
+    ("slip", None, 2.0, 24, 35),
+    ("slip", None, 3.0, 26, 17),
+    ("slip", None, 3.0, 56, 40),
+    ("slip", None, 5.0, 55, 19),
+    ("slip", None, 6.0, 54, 15),
     ("constant", 115, 2.0, 61, 45),
     ("constant", 115, 4.0, 44, 12),
     ("constant", 115, 4.0, 46, 8),
@@ -104,7 +105,7 @@ def test_hard_cells_match_tight_reference(model, beta0, v0, i, j):
     n, fall, _ = ref_steps_to_fall(RefLeg(model, kt, beta0), v0, a0, rtol=1e-13, atol=1e-14)
     for rtol in (1e-10, kernels.RTOL, 1e-12):
         got = sl.steps_to_fall(
-            sl.leg(model, kt, beta0), v0, a0, integrator=sl.Integrator(rtol, rtol / 10)
+            leg_for(model, kt, beta0), v0, a0, integrator=sl.Integrator(rtol, rtol / 10)
         )
         assert (got.steps, int(got.fall)) == (n, fall), rtol
 

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from legs import leg_for
 from reference import TABLE1, RefLeg
 
 import springlegs as sl
@@ -16,7 +17,7 @@ BETA0S = (115.0, 140.0, 165.0)
 @pytest.mark.parametrize("beta0", BETA0S)
 @pytest.mark.parametrize("k_tilde", [0.5, 18.25, 41.2698])
 def test_force_at_ten_percent_is_normalised(model, beta0, k_tilde):
-    m = sl.leg(model, k_tilde, beta0)
+    m = leg_for(model, k_tilde, beta0)
     expected = k_tilde * m.m * m.g * 0.1  # k~ m g / l0 * 0.1 l0 with l0 = 1
     assert m.force(0.1) == pytest.approx(expected, rel=1e-13)
     assert m.force(0.0) == 0.0
@@ -38,7 +39,7 @@ def test_j_polynomial_matches_eq8_coefficients():
 @pytest.mark.parametrize("model", ["constant", "jcurve"])
 @pytest.mark.parametrize("beta0", BETA0S)
 def test_two_segment_force_matches_independent_formula(model, beta0):
-    m = sl.leg(model, 20.0, beta0)
+    m = leg_for(model, 20.0, beta0)
     ref = RefLeg(model, 20.0, beta0)
     for x in np.linspace(0.0, 0.35, 15):
         assert m.force(x) == pytest.approx(ref.force(1.0 - x), rel=1e-11, abs=1e-9)
@@ -60,8 +61,12 @@ def test_force_is_vectorised():
     assert np.all(np.diff(f[:, 0]) > 0)
 
 
-def test_slip_ignores_beta0():
-    assert sl.leg("slip", 10, 115).force(0.2) == sl.leg("slip", 10, 165).force(0.2)
+def test_slip_refuses_a_knee_angle():
+    """Issue 9: beta0 given to SLIP was silently ignored; SLIP has no knee."""
+    with pytest.raises(ValueError, match="beta0 has no meaning for model 'slip'"):
+        sl.leg("slip", 10, 115)
+    assert sl.leg("slip", 10).beta0 is None
+    assert sl.leg("jcurve", 10).beta0 == 115.0  # a two-segment leg's default
 
 
 @pytest.mark.parametrize(
@@ -91,7 +96,7 @@ def test_bad_compression_raises(x):
 def test_q1_ordering_smoke():
     # Fig. 4 / Q1: below 10 % compression the J leg is softer than slip and the constant leg
     for b in BETA0S:
-        j, c, s = (sl.leg(n, 10.0, b) for n in ("jcurve", "constant", "slip"))
+        j, c, s = (leg_for(n, 10.0, b) for n in ("jcurve", "constant", "slip"))
         assert j.force(0.05) < s.force(0.05)
         assert j.force(0.05) < c.force(0.05)
         assert j.force(0.25) > s.force(0.25)
@@ -103,7 +108,7 @@ def test_stance_derivatives_are_the_same_law(model, beta0):
     """The kernels' stance derivatives, with the flexion carried as a state, equal
     leg_force*r/(m l) - g when the flexion is the geometric one (eq. 4, 10, 13), and
     the flexion rate is d/dt(beta0 - 2 asin(l/(2L)))."""
-    m = sl.leg(model, 20.0, beta0)
+    m = leg_for(model, 20.0, beta0)
     model_id, stiffness, l0, L, b0, db30, mass, g, _ = m.kernel_args()
     phi, u, w = 1.1, 3.0, -2.0  # leg direction [rad], velocity [m/s]
     for l in np.linspace(0.65, 1.0, 15):

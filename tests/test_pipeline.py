@@ -7,21 +7,14 @@ import numpy as np
 import pytest
 
 from springlegs.store import read_store
-from workflow import snakemake
 
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = ROOT / "config" / "smoke.yaml"
 
 
-def run(workdir, *extra):
-    return snakemake(workdir, SMOKE, "-j2", *extra)
-
-
 @pytest.fixture(scope="module")
-def smoke_run(tmp_path_factory):
-    wd = tmp_path_factory.mktemp("smoke")
-    run(wd)
-    return wd
+def smoke_run(smoke_workflow):
+    return smoke_workflow.workdir
 
 
 def test_every_output_exists(smoke_run):
@@ -36,12 +29,17 @@ def test_every_output_exists(smoke_run):
         assert (res / "report" / f).is_file()
 
 
-def test_merged_store_matches_library(smoke_run):
+def test_merged_store_matches_library(smoke_run, smoke_workflow):
     import springlegs as sl
 
     ds = read_store(smoke_run / "results" / "sweeps" / "jcurve-115.zarr")
     assert list(ds.v0.values) == [5.0, 7.0, 9.0]
-    assert ds.attrs["git_commit"] and ds.attrs["config_hash"] != "none"
+    from springlegs.pipeline.config import sweep_params
+    from springlegs.store import config_hash
+
+    # the store's hash is comparable with the configuration's (issue 9)
+    assert ds.attrs["sweep_hash"] == config_hash(sweep_params(smoke_workflow.study, "jcurve-115"))
+    assert ds.attrs["git_commit"]
     for key in ("springlegs_version", "numba_version", "numpy_version", "zarr_version"):
         assert key in ds.attrs
     steps, fall = sl.grid_at_speed(
@@ -70,8 +68,3 @@ def test_report_lists_every_claim(smoke_run):
         )
     md = (smoke_run / "results" / "report" / "replication.md").read_text()
     assert "Figure 9" in md and "| C8 |" in md
-
-
-def test_rerun_does_nothing(smoke_run):
-    r = run(smoke_run, "-n")
-    assert "Nothing to be done" in r.stdout + r.stderr

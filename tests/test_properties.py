@@ -2,8 +2,9 @@
 
 import math
 
-from hypothesis import assume, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+from legs import leg_for
 
 import springlegs as sl
 from springlegs import kernels
@@ -18,7 +19,7 @@ speeds = st.floats(2.0, 60.0)
 @settings(max_examples=40, deadline=None)
 @given(models, beta0s, k_tildes, alphas, speeds, st.integers(1, 30))
 def test_steps_never_exceed_max_and_fall_code_is_consistent(model, b, k, a, v, n):
-    r = sl.steps_to_fall(sl.leg(model, k, b), v, a, max_steps=n)
+    r = sl.steps_to_fall(leg_for(model, k, b), v, a, max_steps=n)
     assert 0 <= r.steps <= n
     assert (r.fall == sl.Fall.NONE) == (r.steps == n)
     assert len(r.apex_heights) == r.steps + 1
@@ -27,7 +28,7 @@ def test_steps_never_exceed_max_and_fall_code_is_consistent(model, b, k, a, v, n
 @settings(max_examples=40, deadline=None)
 @given(models, beta0s, k_tildes, alphas, speeds)
 def test_successful_step_conserves_energy_and_clears_touchdown_height(model, b, k, a, v):
-    m = sl.leg(model, k, b)
+    m = leg_for(model, k, b)
     r = sl.apex_step(m, 1.0, v, a)
     if r.fall == 0:
         e0 = 0.5 * v * v + m.g
@@ -38,12 +39,14 @@ def test_successful_step_conserves_energy_and_clears_touchdown_height(model, b, 
         assert math.isnan(r.y_apex)
 
 
-@settings(max_examples=30, deadline=None)
+# About three in four drawn stances fall (measured: 24 % succeed over this domain), and
+# only successful ones can be reversed: the filtering is expected, not a slow strategy.
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
 @given(models, beta0s, k_tildes, alphas, speeds)
 def test_stance_is_reversible(model, b, k, a, v):
     """Time reversal mirrored in x: starting from the mirrored lift-off state
     (-x, y, vx, -vy), the stance ends at the mirrored touchdown (cos a, sin a, v, -vy0)."""
-    m = sl.leg(model, k, b, max_compression=0.9)
+    m = leg_for(model, k, b, max_compression=0.9)
     ar = math.radians(a)
     vy0 = -math.sqrt(2 * m.g * (1.0 - math.sin(ar)))
     f, x, y, vx, vyl, _ = kernels.stance(

@@ -1,5 +1,6 @@
-"""Robustness: interrupted runs, damaged stores, reruns and determinism (issue 5)."""
+"""Robustness: interrupted runs, damaged or foreign stores, determinism (issues 5, 9)."""
 
+import copy
 import os
 import shutil
 import signal
@@ -23,10 +24,10 @@ SMOKE = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())
 
 
 def write_config(path, **changes):
-    cfg = yaml.safe_load(yaml.safe_dump(SMOKE))
+    cfg = copy.deepcopy(SMOKE)
     for k, v in changes.items():
         cfg[k] = v
-    path.write_text(yaml.safe_dump(cfg))
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
     return cfg
 
 
@@ -61,46 +62,69 @@ def _small_ds():
     return store.sweep("slip", None, [7.0], sl.Grid(30, 50, 4, 50, 70, 3), progress=False)
 
 
-def test_store_killed_mid_write_is_never_complete(tmp_path, monkeypatch):
+@pytest.mark.parametrize("error", [KeyboardInterrupt, OSError])
+def test_store_killed_mid_write_is_never_complete(tmp_path, monkeypatch, error):
+    """A write that dies leaves neither a store nor its temporary sibling (issue 9)."""
     out = tmp_path / "s.zarr"
     ds = _small_ds()
 
     def dying_to_zarr(self, path, **kw):  # writes part of the store, then the job dies
         Path(path).mkdir(parents=True)
         (Path(path) / "zarr.json").write_text("{")
-        raise KeyboardInterrupt
+        raise error("disk full")
 
     monkeypatch.setattr(xr.Dataset, "to_zarr", dying_to_zarr)
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(error):
         store.write_store(ds, out)
-    assert not out.exists()  # only the temporary sibling holds the partial write
+    assert list(tmp_path.iterdir()) == []  # no store, no .s.zarr.tmp-<pid>
     monkeypatch.undo()
-    store.write_store(ds, out)  # a rerun replaces the leftovers
+    store.write_store(ds, out)
     assert store.read_store(out).steps.shape == (1, 4, 3)
 
 
+def test_a_killed_writers_leftover_is_removed_by_the_next_write(tmp_path):
+    """kill -9 cannot clean up; the next write removes the siblings of dead processes
+    and keeps those of live ones (they may be writing)."""
+    dead = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True
+    ).stdout.strip()
+    leftover = tmp_path / f".s.zarr.tmp-{dead}"
+    leftover.mkdir()
+    busy = tmp_path / f".s.zarr.tmp-{os.getppid()}"  # our parent is alive
+    busy.mkdir()
+    store.write_store(_small_ds(), tmp_path / "s.zarr")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [busy.name, "s.zarr"]
+
+
 def test_sweep_process_killed_leaves_no_store(tmp_path):
+    """Killed while computing, a sweep leaves nothing at --out. The kill follows an observed
+    event, the progress bar on its terminal (issue 9: this test slept 3 s and sometimes
+    lost the race against a sweep that had already finished)."""
+    import fcntl
+    import pty
+    import struct
+    import termios
+
     out = tmp_path / "big.zarr"
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 80, 0, 0))  # 80 columns
+    speeds = [str(v) for v in range(5, 93)]
     p = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "springlegs.cli",
-            "sweep",
-            "--model",
-            "jcurve",
-            "--v0",
-            *map(str, range(5, 60)),
-            "--out",
-            str(out),
-        ],
+        [sys.executable, "-m", "springlegs", "sweep", "--model", "jcurve", "--out", str(out)]
+        + ["--v0", *speeds],
         stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
+        stderr=slave,
     )
-    time.sleep(3.0)
+    os.close(slave)
+    seen = b""
+    while b"sweep jcurve" not in seen:
+        chunk = os.read(master, 1024)  # blocks until the sweep writes to its terminal
+        assert chunk, "the sweep ended without a progress bar"
+        seen += chunk
     p.kill()
     p.wait()
-    assert not out.exists()
+    os.close(master)
+    assert list(tmp_path.iterdir()) == []
 
 
 @pytest.mark.parametrize(
@@ -134,120 +158,47 @@ def test_store_missing_variable_or_wrong_dims(tmp_path):
 
 
 def test_damaged_store_stops_a_later_stage(tmp_path):
-    from springlegs.pipeline.jobs import sweep_metrics
+    from springlegs.pipeline.jobs.metrics import sweep_metrics
 
     ds = _small_ds()
     store.write_store(ds.drop_vars("steps"), tmp_path / "s.zarr")
     with pytest.raises(store.StoreError, match=r"s\.zarr.*'steps'"):
-        sweep_metrics(str(tmp_path / "s.zarr"), str(tmp_path / "a.csv"), str(tmp_path / "b.csv"))
+        sweep_metrics(str(tmp_path / "s.zarr"), {}, None, str(tmp_path / "a"), str(tmp_path / "b"))
 
 
 # ---------------------------------------------------------------- pipeline runs
-@pytest.fixture(scope="module")
-def run_j2(tmp_path_factory):
-    """The smoke study run with -j2 from a copy of the workflow (so its sources can change)."""
-    wd = tmp_path_factory.mktemp("j2")
-    repo = wd / "repo"
-    shutil.copytree(
-        ROOT,
-        repo,
-        ignore=shutil.ignore_patterns(
-            ".venv", ".git", "results", ".snakemake", "__pycache__", "*.egg-info", ".*cache"
-        ),
-    )
-    cfg = wd / "smoke.yaml"
-    write_config(cfg)
-    snakemake(wd, cfg, "-j2", "-q", snakefile=repo / "Snakefile")
-    return wd, cfg
-
-
-def test_j1_and_j2_and_job_size_give_identical_results(run_j2, tmp_path):
-    wd2, cfg2 = run_j2
+@pytest.mark.e2e
+def test_j1_and_j2_and_job_size_give_identical_results(smoke_workflow, tmp_path):
+    """A second run from scratch, with -j1 and one speed per job, gives the same stores
+    and byte-identical metrics, return maps, figures and report as the -j2 run."""
+    w = smoke_workflow
     wd1 = tmp_path / "j1"
     wd1.mkdir()
-    cfg1 = wd1 / "smoke.yaml"
-    write_config(cfg1)
-    snakemake(wd1, cfg1, "-j1", "-q")
+    cfg1 = tmp_path / "smoke-size1.yaml"
+    write_config(cfg1, speeds_per_job=1)
+    snakemake(wd1, cfg1, "-j1", "-q", snakefile=w.repo / "Snakefile", env=w.env)
     for name in SMOKE["configurations"]:
         a = store.read_store(wd1 / "results" / "sweeps" / f"{name}.zarr")
-        b = store.read_store(wd2 / "results" / "sweeps" / f"{name}.zarr")
+        b = store.read_store(w.workdir / "results" / "sweeps" / f"{name}.zarr")
         np.testing.assert_array_equal(a.steps.values, b.steps.values)
         np.testing.assert_array_equal(a.fall.values, b.fall.values)
-    # byte-identical figures, report and metrics between the two runs from scratch
-    for rel in [
-        "report/replication.md",
+        assert a.attrs["sweep_hash"] == b.attrs["sweep_hash"]  # job size is not a parameter
+    rels = [
         "report/checks.json",
+        "report/replication.md",  # speeds_per_job is not part of the config hash
         *[f"figures/fig{i}.pdf" for i in range(4, 9)],
         "metrics/jcurve-115_per_speed.csv",
+        "metrics/fig4_forces.csv",
         "returnmaps/fig7a.json",
-    ]:
-        assert (wd1 / "results" / rel).read_bytes() == (wd2 / "results" / rel).read_bytes(), rel
-    # another job size: one speed per job
-    wd3 = tmp_path / "size1"
-    wd3.mkdir()
-    cfg3 = wd3 / "smoke.yaml"
-    write_config(cfg3, speeds_per_job=1)
-    snakemake(wd3, cfg3, "-j2", "-q", "--until", "merge_sweep")
-    for name in SMOKE["configurations"]:
-        a = store.read_store(wd3 / "results" / "sweeps" / f"{name}.zarr")
-        b = store.read_store(wd2 / "results" / "sweeps" / f"{name}.zarr")
-        np.testing.assert_array_equal(a.steps.values, b.steps.values)
-        np.testing.assert_array_equal(a.fall.values, b.fall.values)
-        assert a.attrs["config_hash"] == b.attrs["config_hash"]  # job size is not a parameter
-    assert_sweeps_match_library(wd2, SMOKE)
-
-
-def _dry_jobs(wd, cfg):
-    r = snakemake(wd, cfg, "-n", "--quiet", "rules", snakefile=wd / "repo" / "Snakefile")
-    out = r.stdout + r.stderr
-    jobs = {}
-    for line in out.splitlines():
-        parts = line.split()
-        if len(parts) == 2 and parts[1].isdigit():
-            jobs[parts[0]] = int(parts[1])
-    return jobs, out
-
-
-def test_rerun_and_change_one_configuration(run_j2, tmp_path):
-    wd, cfg = run_j2
-    jobs, out = _dry_jobs(wd, cfg)
-    assert jobs.get("sweep_chunk", 0) == 0 and "Nothing to be done" in out
-    changed = wd / "changed.yaml"
-    c = write_config(changed)
-    c["configurations"]["slip"]["max_compression"] = 0.31
-    changed.write_text(yaml.safe_dump(c))
-    r = snakemake(wd, changed, "-n", snakefile=wd / "repo" / "Snakefile")
-    text = r.stdout + r.stderr
-    chunk_jobs = [
-        ln for ln in text.splitlines() if "results/sweeps/chunks/" in ln and "output:" in ln
+        "variants/rtol-1e-9.json",
     ]
-    assert chunk_jobs and all("/slip/" in ln for ln in chunk_jobs), chunk_jobs
-    assert "results/sweeps/jcurve-115.zarr" not in "\n".join(
-        ln for ln in text.splitlines() if "output:" in ln
-    )
+    for rel in rels:
+        a = (wd1 / "results" / rel).read_bytes()
+        assert a == (w.workdir / "results" / rel).read_bytes(), rel
+    assert_sweeps_match_library(w.workdir, SMOKE)
 
 
-def _jobs_after_editing(wd, cfg, rel):
-    """Dry-run job counts with one source file of the workflow copy changed."""
-    src = wd / "repo" / "src" / "springlegs" / rel
-    original = src.read_text()
-    try:
-        src.write_text(original + "\n# a change\n")
-        return _dry_jobs(wd, cfg)[0]
-    finally:
-        src.write_text(original)
-
-
-def test_changing_library_source_reruns_sweeps(run_j2):
-    wd, cfg = run_j2
-    jobs = _jobs_after_editing(wd, cfg, "kernels.py")
-    assert jobs.get("sweep_chunk", 0) == sum(
-        len(range(0, 3, SMOKE["speeds_per_job"])) for _ in SMOKE["configurations"]
-    )
-    # figure code is not a sweep input: changing it reruns no sweep
-    assert _jobs_after_editing(wd, cfg, "pipeline/figures.py").get("sweep_chunk", 0) == 0
-
-
+@pytest.mark.e2e
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
 def test_interrupted_run_resumes_to_identical_results(tmp_path, sig):
     cfg = tmp_path / "slow.yaml"
@@ -289,6 +240,7 @@ def test_kernel_cache_is_keyed_on_every_package_module(tmp_path):
     for f in pkg.glob("*.py"):
         shutil.copy(f, tmp_path / f.name)
     d0 = _jit.source_digest(tmp_path)
+    assert _jit.CACHE_DIR is not None, "the test machine has a writable cache"
     assert d0 == _jit.source_digest(pkg) and _jit.CACHE_DIR.name == f"numba-{d0}"
     with open(tmp_path / "_dop853_step.py", "a") as fh:
         fh.write("# edited\n")

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from legs import leg_for
 from reference import RefLeg, ref_step, ref_steps_to_fall
 
 import springlegs as sl
@@ -14,15 +15,15 @@ GRID = sl.Grid()
 # (model, beta0, v0, k index, alpha0 index) on the paper's 64x64 grid: cells that
 # survive 50 steps, that fall after 1-49 steps, and that fall at once, for every model.
 POINTS = [
-    ("slip", 115, 7.0, 40, 37),
-    ("slip", 115, 7.0, 42, 36),
-    ("slip", 115, 7.0, 31, 29),
-    ("slip", 115, 7.0, 36, 33),
-    ("slip", 115, 7.0, 39, 34),
-    ("slip", 115, 29.0, 63, 20),
-    ("slip", 115, 29.0, 61, 22),
-    ("slip", 115, 29.0, 56, 20),
-    ("slip", 115, 29.0, 25, 63),
+    ("slip", None, 7.0, 40, 37),
+    ("slip", None, 7.0, 42, 36),
+    ("slip", None, 7.0, 31, 29),
+    ("slip", None, 7.0, 36, 33),
+    ("slip", None, 7.0, 39, 34),
+    ("slip", None, 29.0, 63, 20),
+    ("slip", None, 29.0, 61, 22),
+    ("slip", None, 29.0, 56, 20),
+    ("slip", None, 29.0, 25, 63),
     ("constant", 115, 7.0, 30, 27),
     ("constant", 115, 7.0, 59, 34),
     ("constant", 115, 7.0, 45, 33),
@@ -52,7 +53,7 @@ POINTS = [
 @pytest.mark.parametrize("model,beta0,v0,i,j", POINTS)
 def test_steps_to_fall_matches_scipy_reference(model, beta0, v0, i, j):
     kt, a0 = GRID.k_tilde[i], GRID.alpha0[j]
-    got = sl.steps_to_fall(sl.leg(model, kt, beta0), v0, a0, early_exit=False)
+    got = sl.steps_to_fall(leg_for(model, kt, beta0), v0, a0, early_exit=False)
     n, fall, ys = ref_steps_to_fall(RefLeg(model, kt, beta0), v0, a0)
     assert (got.steps, int(got.fall)) == (n, fall)
     np.testing.assert_allclose(got.apex_heights, ys, rtol=0, atol=1e-7)
@@ -61,7 +62,7 @@ def test_steps_to_fall_matches_scipy_reference(model, beta0, v0, i, j):
 def test_reference_sample_covers_survivors_and_delayed_falls():
     steps = []
     for model, beta0, v0, i, j in POINTS:
-        r = sl.steps_to_fall(sl.leg(model, GRID.k_tilde[i], beta0), v0, GRID.alpha0[j])
+        r = sl.steps_to_fall(leg_for(model, GRID.k_tilde[i], beta0), v0, GRID.alpha0[j])
         steps.append(r.steps)
     steps = np.array(steps)
     assert len(POINTS) >= 30
@@ -72,10 +73,10 @@ def test_reference_sample_covers_survivors_and_delayed_falls():
 
 @pytest.mark.parametrize(
     "model,beta0,v0,i,j",
-    [("slip", 115, 7.0, 40, 37), ("constant", 115, 7.0, 30, 27), ("jcurve", 165, 36.0, 62, 19)],
+    [("slip", None, 7.0, 40, 37), ("constant", 115, 7.0, 30, 27), ("jcurve", 165, 36.0, 62, 19)],
 )
 def test_energy_is_conserved_apex_to_apex(model, beta0, v0, i, j):
-    m = sl.leg(model, GRID.k_tilde[i], beta0)
+    m = leg_for(model, GRID.k_tilde[i], beta0)
     e = lambda y, v: 0.5 * m.m * v * v + m.m * m.g * y  # noqa: E731
     y, v = 1.0, v0
     e0 = e(y, v)
@@ -92,7 +93,7 @@ def test_energy_is_conserved_apex_to_apex(model, beta0, v0, i, j):
 
 @pytest.mark.parametrize("model", sl.MODELS)
 def test_energy_is_conserved_over_one_stance(model):
-    m = sl.leg(model, 25.0, 115.0)
+    m = leg_for(model, 25.0, None if model == "slip" else 115.0)
     a = math.radians(55.0)
     x0, y0, vx0, vy0 = -math.cos(a), math.sin(a), 8.0, -1.5
     f, x, y, vx, vy, t = kernels.stance(x0, y0, vx0, vy0, *m.kernel_args(), 1e-11, 1e-12)
@@ -133,13 +134,13 @@ def test_one_step_matches_reference_state():
 
 
 @pytest.mark.parametrize(
-    "model,beta0,v0", [("jcurve", 115, 29.0), ("slip", 115, 7.0), ("constant", 165, 12.0)]
+    "model,beta0,v0", [("jcurve", 115, 29.0), ("slip", None, 7.0), ("constant", 165, 12.0)]
 )
 def test_grid_equals_point_function_cell_by_cell(model, beta0, v0):
     g = sl.Grid(k_min=10, k_max=50, n_k=12, alpha_min=40, alpha_max=70, n_alpha=12)
     steps, fall = sl.grid_at_speed(model, beta0, v0, g)
     for i, kt in enumerate(g.k_tilde):
-        m = sl.leg(model, kt, beta0)
+        m = leg_for(model, kt, beta0)
         for j, a0 in enumerate(g.alpha0):
             r = sl.steps_to_fall(m, v0, a0)
             assert (steps[i, j], fall[i, j]) == (r.steps, int(r.fall)), (kt, a0)
@@ -156,7 +157,7 @@ def test_grid_same_with_one_and_two_threads():
 
 def test_early_exit_gives_identical_full_grid():
     """Issue 4: the early exit on a repeating apex never changes a cell (64x64, 29 m/s)."""
-    for model, beta0 in (("jcurve", 115), ("slip", 115)):
+    for model, beta0 in (("jcurve", 115), ("slip", None)):
         a = sl.grid_at_speed(model, beta0, 29.0, early_exit=True)
         b = sl.grid_at_speed(model, beta0, 29.0, early_exit=False)
         np.testing.assert_array_equal(a[0], b[0])

@@ -8,14 +8,23 @@ numba checks a cached function only against its own source file, not against the
 functions it calls from other files (the generated DOP853 step, the equations):
 editing those would silently reuse stale machine code. So the cache lives in a
 directory named after a digest of all the package's top-level modules
-(``__pycache__/numba-<digest>``); any edit there compiles afresh.
+(``numba-<digest>``); any edit there compiles afresh.
+
+Where that directory is (:func:`cache_root`): under ``$NUMBA_CACHE_DIR`` when it is
+set, else in the per-user cache (``$XDG_CACHE_HOME``, default ``~/.cache``,
+``/springlegs``), never inside the installed package, so that a read-only install
+works for any user. Where no such directory can be written, the kernels are
+compiled in every process instead, and one line on stderr says so.
 """
 
 from __future__ import annotations
 
 import contextlib
 import hashlib
+import numbers
 import os
+import sys
+import tempfile
 from pathlib import Path
 
 import numba
@@ -35,14 +44,57 @@ def source_digest(pkg: Path = _PKG) -> str:
     return h.hexdigest()[:16]
 
 
-CACHE_DIR = _PKG / "__pycache__" / f"numba-{source_digest()}"
+def cache_root(environ=os.environ) -> Path:
+    """Directory that holds the kernel caches: ``$NUMBA_CACHE_DIR/springlegs`` when that
+    variable is set, else ``$XDG_CACHE_HOME/springlegs`` (default ``~/.cache``)."""
+    if environ.get("NUMBA_CACHE_DIR"):
+        return Path(environ["NUMBA_CACHE_DIR"]) / "springlegs"
+    if environ.get("XDG_CACHE_HOME"):
+        return Path(environ["XDG_CACHE_HOME"]) / "springlegs"
+    return Path(environ.get("HOME") or os.path.expanduser("~")) / ".cache" / "springlegs"
+
+
+def _writable_dir(path: Path) -> str | None:
+    """Create ``path`` if needed and prove it writable; the reason when it is not."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=path, prefix=".probe-")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as e:
+        return f"{e.strerror or e}"
+    return None
+
+
+def _choose_cache_dir() -> Path | None:
+    """The kernel cache of this source (``numba-<digest>``), or None (and one line on
+    stderr) when it cannot be written."""
+    if NO_JIT:
+        return None
+    d = cache_root() / f"numba-{source_digest()}"
+    why = _writable_dir(d)
+    if why is None:
+        return d
+    sys.stderr.write(
+        f"springlegs: cannot write the kernel cache {d} ({why}); compiling the kernels in "
+        "this process instead (slower start). Set NUMBA_CACHE_DIR to a writable directory "
+        "to keep them.\n"
+    )
+    return None
+
+
+#: the kernel cache in use (None: no cache, compiled in every process)
+CACHE_DIR = _choose_cache_dir()
+
+_OPTIONS = {**_OPTIONS, "cache": CACHE_DIR is not None}
 
 
 @contextlib.contextmanager
 def _package_cache_dir():
     """numba's cache locator reads config.CACHE_DIR when a function is decorated."""
     prev = numba.config.CACHE_DIR
-    numba.config.CACHE_DIR = str(CACHE_DIR)
+    if CACHE_DIR is not None:
+        numba.config.CACHE_DIR = str(CACHE_DIR)
     try:
         yield
     finally:
@@ -73,10 +125,16 @@ prange = range if NO_JIT else numba.prange
 
 
 def set_threads(n: int | None) -> int:
-    """Set the number of numba threads (None: all cores); return the number used."""
+    """Set the number of numba threads (None: all cores); return the number used.
+
+    Raises ValueError naming ``threads`` unless 1 <= n <= the number of cores numba has.
+    """
+    most = numba.config.NUMBA_NUM_THREADS
+    if n is None:
+        n = most
+    if isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 1 <= n <= most:
+        raise ValueError(f"threads must be an integer in [1, {most}] (the cores), got {n!r}")
     if NO_JIT:
         return 1
-    if n is None:
-        n = numba.config.NUMBA_NUM_THREADS
     numba.set_num_threads(int(n))
     return numba.get_num_threads()

@@ -1,17 +1,22 @@
 """Command line: ``springlegs {point,force,returnmap,sweep}``.
 
 Every subcommand prints a readable summary by default and one JSON object with
-``--json``. Bad input exits with status 2 and one line naming the option.
+``--json``. Bad input exits with status 2 and one line naming the option, before
+any work; the library's checks (which name their parameter) are translated to the
+option that sets it.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+from pathlib import Path
 
 from . import __version__
 from .models import MODELS, in_interval, interval_text
+from .simulate import MAX_STEPS_LIMIT
 
 
 class _Parser(argparse.ArgumentParser):
@@ -41,7 +46,8 @@ _KT = _number("a dimensionless stiffness", 0.0, low_open=False)
 _ALPHA = _number("an angle [deg]", 0.0, 90.0, high_open=False)
 _FRACTION = _number("a fraction", 0.0, 1.0)
 _TOL = _number("a tolerance", 0.0, 1.0)
-_STEPS = _number("an integer", 1, integer=True, low_open=False)
+_STEPS = _number("an integer", 1, MAX_STEPS_LIMIT, integer=True, low_open=False, high_open=False)
+_THREADS = _number("an integer", 1, integer=True, low_open=False)
 _GRIDN = _number("an integer", 2, integer=True, low_open=False)
 _NONNEG = _number("a number", 0.0, low_open=False)
 _POS = _number("a number", 0.0)
@@ -143,7 +149,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--alpha-min", type=_ALPHA, default=30.0, metavar="DEG")
     p.add_argument("--alpha-max", type=_ALPHA, default=90.0, metavar="DEG")
     p.add_argument("--max-steps", type=_STEPS, default=50)
-    p.add_argument("--threads", type=_STEPS, default=None, help="numba threads (all cores)")
+    p.add_argument("--threads", type=_THREADS, default=None, help="numba threads (all cores)")
+    p.add_argument(
+        "--force", action="store_true", help="replace the store at --out if there is one"
+    )
     p.add_argument("--no-progress", action="store_true", help="never show a progress bar")
     p.add_argument(
         "--no-early-exit",
@@ -197,10 +206,28 @@ def _cmd_returnmap(a) -> dict:
     }
 
 
+def _check_out(path: str, force: bool) -> None:
+    """Refuse an --out that cannot or must not be written, before any work."""
+    from .store import is_store
+
+    p = Path(path)
+    if p.exists() or p.is_symlink():
+        if not is_store(p):
+            raise ValueError(f"out: {path} exists and is not a zarr store; not replacing it")
+        if not force:
+            raise ValueError(f"out: {path} exists; pass --force to replace it")
+    parent = p.parent
+    if not parent.is_dir():
+        raise ValueError(f"out: the directory {str(parent)!r} does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ValueError(f"out: the directory {str(parent)!r} is not writable")
+
+
 def _cmd_sweep(a) -> dict:
     from .simulate import Grid
     from .store import sweep, write_store
 
+    _check_out(a.out, a.force)
     grid = Grid(a.k_min, a.k_max, a.n_k, a.alpha_min, a.alpha_max, a.n_alpha)
     ds = sweep(
         a.model,
@@ -270,9 +297,35 @@ def main(argv=None) -> int:
     try:
         r = cmd(a)
     except ValueError as e:  # library validation (names the parameter)
-        ap.error(str(e))
-    print(json.dumps(r) if getattr(a, "json", False) else _human(a.command, r))
+        ap.error(_as_option_error(_subparser(ap, a.command), str(e)))
+    text = json.dumps(r) if getattr(a, "json", False) else _human(a.command, r)
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:  # e.g. `springlegs ... --json | head`: the reader has gone
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so that the final flush does not fail
+        return 141  # 128 + SIGPIPE, as a Unix tool killed by the closed pipe
     return 0
+
+
+def _subparser(ap: argparse.ArgumentParser, command: str) -> argparse.ArgumentParser:
+    for action in ap._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return action.choices[command]
+    return ap
+
+
+#: library parameter names that no single option sets
+_LIBRARY_NAMES = {"grid": "--v0 / --n-k / --n-alpha"}
+
+
+def _as_option_error(parser: argparse.ArgumentParser, message: str) -> str:
+    """'y_max must be ...' -> 'argument --y-max: must be ...' (the option a user typed)."""
+    name, _, rest = message.partition(" ")
+    name = name.rstrip(":")
+    flags = {a.dest: a.option_strings[0] for a in parser._actions if a.option_strings}
+    flag = flags.get(name) or _LIBRARY_NAMES.get(name)
+    return f"argument {flag}: {rest}" if flag and rest else message
 
 
 if __name__ == "__main__":

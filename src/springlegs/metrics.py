@@ -9,9 +9,12 @@ from __future__ import annotations
 import csv
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
+
+if TYPE_CHECKING:  # annotations only: importing xarray costs ~0.5 s per process
+    import xarray as xr
 
 
 def stable_mask(ds: xr.Dataset) -> xr.DataArray:

@@ -76,8 +76,9 @@ class LegModel:
     model : {"slip", "constant", "jcurve"}
     k_tilde : float
         Dimensionless reference stiffness k~10% (eq. 19), >= 0.
-    beta0 : float
-        Nominal knee angle beta0 [deg] in (0, 180); ignored by ``slip``.
+    beta0 : float or None
+        Nominal knee angle beta0 [deg] in (0, 180) of a two-segment leg (None: the
+        default, 115). SLIP has no knee: its ``beta0`` is None, and giving one raises.
     m, g, l0 : float
         Mass [kg], gravity [m/s^2], rest leg length [m].
     max_compression : float
@@ -86,7 +87,7 @@ class LegModel:
 
     model: str
     k_tilde: float
-    beta0: float = BETA0_DEFAULT
+    beta0: float | None = None
     m: float = MASS
     g: float = GRAVITY
     l0: float = L0
@@ -103,7 +104,15 @@ class LegModel:
         check_model_name(self.model)
         set_ = object.__setattr__
         set_(self, "k_tilde", _finite("k_tilde", self.k_tilde, 0.0, None, low_open=False))
-        set_(self, "beta0", _finite("beta0", self.beta0, 0.0, 180.0))
+        if self.model == "slip":
+            if self.beta0 is not None:
+                raise ValueError(
+                    f"beta0 has no meaning for model 'slip' (a leg without a knee), "
+                    f"got {self.beta0!r}; leave it out"
+                )
+        else:
+            b = BETA0_DEFAULT if self.beta0 is None else self.beta0
+            set_(self, "beta0", _finite("beta0", b, 0.0, 180.0))
         set_(self, "m", _finite("m", self.m, 0.0))
         set_(self, "g", _finite("g", self.g, 0.0))
         set_(self, "l0", _finite("l0", self.l0, 0.0))
@@ -119,7 +128,9 @@ class LegModel:
             _finite("j_full_compression", self.j_full_compression, 0.0, 1.0),
         )
         set_(self, "model_id", MODEL_IDS[self.model])
-        b0 = math.radians(self.beta0)
+        # SLIP's force does not use the knee geometry; it gets the default one so that
+        # the kernels receive plain floats
+        b0 = math.radians(BETA0_DEFAULT if self.beta0 is None else self.beta0)
         set_(self, "L", eq.segment_length(self.l0, b0))
         set_(
             self,
@@ -190,5 +201,6 @@ class LegModel:
 
 
 def leg(model: str, k_tilde: float, beta0: float | None = None, **kw) -> LegModel:
-    """Build a :class:`LegModel`; ``beta0=None`` takes the default (unused by slip)."""
-    return LegModel(model, k_tilde, BETA0_DEFAULT if beta0 is None else beta0, **kw)
+    """Build a :class:`LegModel` (``beta0=None``: 115 deg for a two-segment leg; SLIP
+    takes none)."""
+    return LegModel(model, k_tilde, beta0, **kw)

@@ -6,6 +6,7 @@ Angles are in degrees, heights in m, speeds in m/s.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -17,6 +18,15 @@ from .models import LegModel, _finite, leg
 #: defaults of the paper / spec §2-3
 MAX_STEPS = 50
 Y0 = 1.0
+#: dtypes of the stored grids; max_steps is bounded by what ``steps`` holds
+STEPS_DTYPE = np.int16
+FALL_DTYPE = np.int8
+MAX_STEPS_LIMIT = int(np.iinfo(STEPS_DTYPE).max)
+#: bytes one (v0, k_tilde, alpha0) cell costs while a sweep is built and written: steps and
+#: fall, each held up to three times (the batch result, the sweep array, the store encoding)
+BYTES_PER_CELL = 3 * (np.dtype(STEPS_DTYPE).itemsize + np.dtype(FALL_DTYPE).itemsize)
+#: fraction of the available memory a sweep may take
+MEMORY_FRACTION = 0.5
 
 
 @dataclass(frozen=True)
@@ -73,6 +83,38 @@ class Grid:
         return asdict(self)
 
 
+def sweep_parameters(
+    model: str,
+    beta0: float | None,
+    grid: Grid,
+    max_steps: int,
+    y0: float,
+    integrator: Integrator,
+    max_compression: float,
+) -> dict:
+    """The parameters that decide the values of a sweep, in one canonical form.
+
+    Numbers are typed (floats as floats), so that ``config_hash`` of the result is the
+    same whether it is built from a config file (``beta0: 115``) or from a store's attrs.
+    """
+    return {
+        "model": str(model),
+        "beta0": None if beta0 is None else float(beta0),
+        "max_compression": float(max_compression),
+        "grid": {
+            "k_min": float(grid.k_min),
+            "k_max": float(grid.k_max),
+            "n_k": int(grid.n_k),
+            "alpha_min": float(grid.alpha_min),
+            "alpha_max": float(grid.alpha_max),
+            "n_alpha": int(grid.n_alpha),
+        },
+        "max_steps": int(max_steps),
+        "y0": float(y0),
+        "integrator": {"rtol": float(integrator.rtol), "atol": float(integrator.atol)},
+    }
+
+
 @dataclass(frozen=True)
 class StepResult:
     fall: Fall
@@ -88,9 +130,59 @@ class PointResult:
 
 
 def _check_max_steps(max_steps) -> int:
-    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
-        raise ValueError(f"max_steps must be an integer >= 1, got {max_steps!r}")
+    """``max_steps`` as an int in [1, MAX_STEPS_LIMIT] (what the int16 ``steps`` holds)."""
+    if (
+        isinstance(max_steps, bool)
+        or not isinstance(max_steps, (int, np.integer))
+        or not 1 <= max_steps <= MAX_STEPS_LIMIT
+    ):
+        raise ValueError(
+            f"max_steps must be an integer in [1, {MAX_STEPS_LIMIT}] (the stored steps are "
+            f"int16), got {max_steps!r}"
+        )
     return int(max_steps)
+
+
+def available_memory() -> int:
+    """Memory available to a new allocation [bytes] (MemAvailable, else physical memory)."""
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+
+
+def check_cells_fit(n_cells: int, what: str = "the sweep") -> None:
+    """Raise ValueError when ``n_cells`` grid cells would not fit in memory.
+
+    The estimate is :data:`BYTES_PER_CELL` per cell against :data:`MEMORY_FRACTION` of
+    :func:`available_memory`, so a request that cannot succeed stops before any work.
+    """
+    need = int(n_cells) * BYTES_PER_CELL
+    have = int(MEMORY_FRACTION * available_memory())
+    if need > have:
+        raise ValueError(
+            f"grid: {what} has {int(n_cells):.3g} cells (speeds x n_k x n_alpha) and needs about "
+            f"{need / 2**30:.3g} GiB, more than {have / 2**30:.3g} GiB ({MEMORY_FRACTION:.0%} "
+            "of the memory available); use fewer speeds or a coarser grid"
+        )
+
+
+def check_speeds(v0s) -> np.ndarray:
+    """Speeds v0 [m/s] as a 1-d float array: finite, > 0, not empty, no duplicates."""
+    v = np.atleast_1d(np.asarray(v0s, dtype=float))
+    if v.ndim != 1 or v.size == 0:
+        raise ValueError("v0 must be a non-empty list of speeds [m/s]")
+    for x in v:
+        _finite("v0", x, 0.0)
+    u, counts = np.unique(v, return_counts=True)
+    if (counts > 1).any():
+        dup = ", ".join(f"{x:g}" for x in u[counts > 1])
+        raise ValueError(f"v0 lists a speed more than once: {dup} m/s")
+    return np.ascontiguousarray(v)
 
 
 def _check_alpha0(alpha0) -> float:
@@ -218,7 +310,7 @@ def cells_at_speeds(
 
     Returns ``(steps, fall)``, int16 / int8 arrays of shape (n_v0, n_k, n_alpha).
     """
-    v0s = np.ascontiguousarray([_finite("v0", v, 0.0) for v in np.atleast_1d(v0s)], dtype=float)
+    v0s = check_speeds(v0s)
     y0 = _finite("y0", y0, 0.0)
     max_steps = _check_max_steps(max_steps)
     k_tilde = np.ascontiguousarray(k_tilde, dtype=float)
@@ -226,10 +318,11 @@ def cells_at_speeds(
     unit = leg(model_name, 1.0, beta0, **leg_kw)
     args = unit.kernel_args()
     shape = (v0s.size, k_tilde.size, alpha0.size)
-    steps = np.empty(shape, dtype=np.int16)
-    fall = np.empty(shape, dtype=np.int8)
+    check_cells_fit(math.prod(shape))
     if threads is not None:
         _jit.set_threads(threads)
+    steps = np.empty(shape, dtype=STEPS_DTYPE)
+    fall = np.empty(shape, dtype=FALL_DTYPE)
     kernels.steps_to_fall_grid(
         y0,
         v0s,

@@ -4,7 +4,10 @@ Store format (the interface of ``springlegs sweep`` and the pipeline):
 
 * variables ``steps`` (int16, successful steps) and ``fall`` (int8, fall code);
 * dims ``v0`` [m/s], ``k_tilde`` [1], ``alpha0`` [deg];
-* attrs: every parameter, ``fall_codes`` (code -> name) and provenance.
+* attrs: every parameter, ``fall_codes`` (code -> name), provenance, and
+  ``sweep_hash``: a digest of the parameters that decide the values
+  (:func:`sweep_parameters`), so that a store can be checked against what a
+  configuration says it must hold (:func:`check_store`).
 """
 
 from __future__ import annotations
@@ -22,9 +25,20 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ._jit import set_threads
 from .falls import FALL_NAMES
 from .models import check_model_name, leg
-from .simulate import MAX_STEPS, Y0, Grid, Integrator, _check_max_steps, cells_at_speeds
+from .simulate import (
+    MAX_STEPS,
+    Y0,
+    Grid,
+    Integrator,
+    _check_max_steps,
+    cells_at_speeds,
+    check_cells_fit,
+    check_speeds,
+    sweep_parameters,
+)
 
 REQUIRED_VARS = {"steps": ("v0", "k_tilde", "alpha0"), "fall": ("v0", "k_tilde", "alpha0")}
 
@@ -47,8 +61,8 @@ def git_commit(path: Path | None = None) -> str:
     return h if out.returncode == 0 and h else "unknown"
 
 
-def provenance(config_hash: str = "none") -> dict:
-    """Versions, commit and config hash recorded in every store and report."""
+def provenance() -> dict:
+    """Versions and commit recorded in every store, return map and report."""
     import numba
     import zarr
 
@@ -57,7 +71,6 @@ def provenance(config_hash: str = "none") -> dict:
     return {
         "springlegs_version": __version__,
         "git_commit": git_commit(),
-        "config_hash": config_hash,
         "python_version": sys.version.split()[0],
         "numpy_version": np.__version__,
         "numba_version": numba.__version__,
@@ -69,6 +82,14 @@ def provenance(config_hash: str = "none") -> dict:
 def config_hash(obj) -> str:
     """sha256 (first 16 hex) of a JSON-serialisable object, key order independent."""
     return hashlib.sha256(json.dumps(obj, sort_keys=True).encode()).hexdigest()[:16]
+
+
+#: what a store's ``sweep_hash`` is a digest of (stored beside it)
+SWEEP_HASH_COVERS = (
+    "sha256 (16 hex) of the sorted JSON of the sweep parameters: model, beta0 "
+    "[deg], max_compression, grid, max_steps, y0 [m], integrator (springlegs.store."
+    "sweep_parameters); the same for every store of one configuration, whatever the speeds"
+)
 
 
 def sweep(
@@ -83,23 +104,23 @@ def sweep(
     early_exit: bool = True,
     threads: int | None = None,
     progress: bool | None = None,
-    config_hash_: str = "none",
     **leg_kw,
 ) -> xr.Dataset:
     """Steps-to-fall grids at each first-apex speed in ``v0s`` [m/s].
 
+    Every argument is checked before any work: speeds finite, > 0 and distinct, the
+    grid within the memory available, ``threads`` within the cores.
     ``progress=None`` shows a progress bar only when stderr is a terminal.
     """
     check_model_name(model)
-    v0s = np.asarray(v0s, dtype=float)
-    if v0s.ndim != 1 or v0s.size == 0:
-        raise ValueError("v0 must be a non-empty list of speeds [m/s]")
-    if not np.all(np.isfinite(v0s)) or np.any(v0s <= 0):
-        raise ValueError(f"v0 must be finite and > 0 m/s, got {v0s.tolist()!r}")
+    v0s = check_speeds(v0s)
     max_steps = _check_max_steps(max_steps)
     if max_compression is not None:
         leg_kw["max_compression"] = max_compression
     unit = leg(model, 1.0, beta0, **leg_kw)  # validates beta0 etc.
+    check_cells_fit(v0s.size * grid.n_k * grid.n_alpha)
+    if threads is not None:
+        set_threads(threads)
     steps = np.empty((v0s.size, grid.n_k, grid.n_alpha), dtype=np.int16)
     fall = np.empty((v0s.size, grid.n_k, grid.n_alpha), dtype=np.int8)
     if progress is None:
@@ -131,9 +152,12 @@ def sweep(
             bar.update(len(v0s[sl]))
     if progress:
         bar.close()
+    params = sweep_parameters(
+        model, unit.beta0, grid, max_steps, y0, integrator, unit.max_compression
+    )
     attrs = {
         "model": model,
-        "beta0": float(unit.beta0) if model != "slip" else None,
+        "beta0": params["beta0"],
         "beta0_units": "deg",
         "m": unit.m,
         "g": unit.g,
@@ -148,7 +172,9 @@ def sweep(
         "early_exit": bool(early_exit),
         "grid": grid.as_dict(),
         "fall_codes": {str(k): v for k, v in FALL_NAMES.items()},
-        **provenance(config_hash_),
+        "sweep_hash": config_hash(params),
+        "sweep_hash_covers": SWEEP_HASH_COVERS,
+        **provenance(),
     }
     ds = xr.Dataset(
         {
@@ -177,26 +203,59 @@ def sweep(
     return ds
 
 
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
+
+
+def _remove(path: Path) -> None:
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path)
+    else:
+        path.unlink()
+
+
 def write_store(ds: xr.Dataset, path: str | os.PathLike) -> Path:
     """Write ``ds`` to a zarr store atomically: a temporary sibling, then rename.
 
-    A store that exists at ``path`` is therefore always complete.
+    A store that exists at ``path`` is therefore always complete, and whatever ends the
+    write (an error, Ctrl-C) removes the temporary sibling. Siblings left by a process
+    that was killed (``kill -9``) are removed by the next write.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    for old in path.parent.glob(f".{path.name}.tmp-*"):
+        pid = old.name.rsplit("-", 1)[-1]
+        if pid.isdigit() and not _pid_alive(int(pid)):
+            shutil.rmtree(old, ignore_errors=True)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     if tmp.exists():
         shutil.rmtree(tmp)
     encoding = {v: {"chunks": ds[v].shape} for v in ds.data_vars}
-    ds.to_zarr(tmp, mode="w", zarr_format=3, consolidated=False, encoding=encoding)
-    if path.exists():
-        shutil.rmtree(path)
-    os.replace(tmp, path)
+    try:
+        ds.to_zarr(tmp, mode="w", zarr_format=3, consolidated=False, encoding=encoding)
+        if path.exists() or path.is_symlink():
+            _remove(path)
+        os.replace(tmp, path)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
     return path
 
 
 class StoreError(ValueError):
     """A store that is missing, damaged or not a sweep store."""
+
+
+def is_store(path: str | os.PathLike) -> bool:
+    """``path`` is a directory holding zarr metadata (a store, perhaps not a sweep's)."""
+    p = Path(path)
+    return p.is_dir() and any((p / f).is_file() for f in ("zarr.json", ".zgroup", ".zattrs"))
 
 
 def read_store(path: str | os.PathLike) -> xr.Dataset:
@@ -222,13 +281,96 @@ def read_store(path: str | os.PathLike) -> xr.Dataset:
     return ds
 
 
-def merge_stores(paths: Sequence[str | os.PathLike], out: str | os.PathLike) -> Path:
-    """Concatenate chunk stores along v0 (sorted) into one store at ``out``."""
+def stored_parameters(ds: xr.Dataset) -> dict:
+    """The sweep parameters a store says it holds, in :func:`sweep_parameters` form."""
+    a = ds.attrs
+    try:
+        return sweep_parameters(
+            a["model"],
+            a.get("beta0"),
+            Grid(**a["grid"]),
+            a["max_steps"],
+            a["y0"],
+            Integrator(a["rtol"], a["atol"]),
+            a["max_compression"],
+        )
+    except (KeyError, TypeError, ValueError) as e:
+        raise StoreError(f"its parameter attributes are incomplete or invalid ({e})") from None
+
+
+def _first_difference(got, want, prefix=""):
+    if isinstance(want, dict) and isinstance(got, dict):
+        for k in want:
+            d = _first_difference(got.get(k), want[k], f"{prefix}{k}.")
+            if d:
+                return d
+        return None
+    return None if got == want else (prefix.rstrip("."), got, want)
+
+
+def check_store(
+    ds: xr.Dataset, path, expected: dict, speeds: Sequence[float] | None = None
+) -> xr.Dataset:
+    """Check that store ``ds`` (read from ``path``) holds what a configuration says.
+
+    ``expected`` is a :func:`sweep_parameters` dict and ``speeds`` the v0 [m/s] the
+    store must hold (None: any). Raises StoreError naming the path and the first
+    mismatch: a parameter, the grid coordinates, the speeds, then the ``sweep_hash``.
+    """
+    try:
+        got = stored_parameters(ds)
+    except StoreError as e:
+        raise StoreError(f"{path}: {e}") from None
+    d = _first_difference(got, expected)
+    if d:
+        key, g, w = d
+        raise StoreError(f"{path}: holds {key} = {g!r}, but the configuration says {w!r}")
+    grid = Grid(**expected["grid"])
+    for coord, values in (("k_tilde", grid.k_tilde), ("alpha0", grid.alpha0)):
+        have = ds[coord].values
+        if have.shape != values.shape or not np.array_equal(have, values):
+            raise StoreError(
+                f"{path}: coordinate {coord} is not the configured grid "
+                f"({have.size} values from {have.min():g} to {have.max():g}, expected "
+                f"{values.size} from {values[0]:g} to {values[-1]:g})"
+            )
+    if speeds is not None:
+        want = [float(v) for v in speeds]
+        have = [float(v) for v in ds.v0.values]
+        if have != want:
+            missing = sorted(set(want) - set(have))
+            extra = sorted(set(have) - set(want))
+            raise StoreError(
+                f"{path}: holds the speeds v0 = {have[:4]}{'...' if len(have) > 4 else ''} "
+                f"[m/s], not the configured ones (missing {missing[:6]}, extra {extra[:6]})"
+            )
+    want_hash = config_hash(expected)
+    if ds.attrs.get("sweep_hash") != want_hash:
+        raise StoreError(
+            f"{path}: sweep_hash {ds.attrs.get('sweep_hash')!r} is not the configured "
+            f"parameters' {want_hash!r} (it covers: {SWEEP_HASH_COVERS})"
+        )
+    return ds
+
+
+def merge_stores(
+    paths: Sequence[str | os.PathLike],
+    out: str | os.PathLike,
+    expected: dict | None = None,
+    speeds: Sequence[float] | None = None,
+) -> Path:
+    """Concatenate chunk stores along v0 (sorted) into one store at ``out``.
+
+    With ``expected`` (a :func:`sweep_parameters` dict) every chunk is checked against
+    it, and the merged speeds against ``speeds``, before anything is written.
+    """
     parts = [read_store(p) for p in paths]
     if not parts:
         raise ValueError("merge_stores needs at least one store")
     keys = ("model", "beta0", "max_steps", "grid", "max_compression", "rtol", "atol", "y0")
     for p, ds in zip(paths, parts, strict=True):
+        if expected is not None:
+            check_store(ds, p, expected)
         for k in keys:
             if ds.attrs.get(k) != parts[0].attrs.get(k):
                 raise StoreError(
@@ -238,4 +380,6 @@ def merge_stores(paths: Sequence[str | os.PathLike], out: str | os.PathLike) -> 
     ds = xr.concat(parts, dim="v0", combine_attrs="override").sortby("v0")
     if np.unique(ds.v0.values).size != ds.v0.size:
         raise StoreError("merge_stores: the chunk stores overlap in v0")
+    if expected is not None:
+        check_store(ds, out, expected, speeds)
     return write_store(ds, out)

@@ -3,7 +3,7 @@
 
 rule compute_variant:
     input:
-        CORE_SOURCES,
+        code=code_of("compute_variant.py"),
         per_speed=all_of("per_speed", name=NAMES),
         per_k=all_of("per_k", name=NAMES),
         registry=REGISTRY_PATH,
@@ -11,7 +11,9 @@ rule compute_variant:
         PATHS["variant"],
     params:
         spec=variant_spec,
-        study=config,
+        names=NAMES,
+        sweep=SWEEP_PARAMS,
+        speeds=SPEEDS,
     threads: 1
     log:
         "results/logs/compute_variant/{variant}.log",
@@ -23,18 +25,23 @@ rule compute_variant:
 
 rule check_claims:
     input:
+        code=code_of("check_claims.py"),
         stores=all_of("sweep", name=NAMES),
         returnmaps=all_of("returnmap", rm=RETURNMAPS),
         forces=PATHS["forces"],
         variants=all_of("variant", variant=VARIANTS),
-        figures=all_of("figure", fig=FIGURES),
         registry=REGISTRY_PATH,
     output:
         checks=PATHS["checks"],
         provenance=PATHS["provenance"],
         report=PATHS["report"],
     params:
-        study=config,
+        names=NAMES,
+        returnmaps=RETURNMAPS,
+        figures=all_of("figure", fig=FIGURES),
+        sweep=SWEEP_PARAMS,
+        speeds=SPEEDS,
+        study=STUDY,
     log:
         "results/logs/check_claims.log",
     script:
@@ -43,10 +50,12 @@ rule check_claims:
 
 rule report_walltime:
     input:
-        PATHS["checks"],
+        code=code_of("report_walltime.py"),
+        checks=PATHS["checks"],
+        benchmarks=benchmark_files(),
     output:
         PATHS["walltime"],
-    params:
-        benchmarks=benchmark_files(),
+    log:
+        "results/logs/report_walltime.log",
     script:
         "../scripts/report_walltime.py"

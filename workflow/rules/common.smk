@@ -1,13 +1,14 @@
 # Helpers shared by the rules: config validation, paths, parameter functions.
-import json
 import sys
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
-sys.path.insert(0, workflow.basedir)  # paper_checks lives at the top level
+import springlegs
+from springlegs.pipeline import config as study
+from springlegs.pipeline.sources import imported_files
 
-from springlegs.pipeline import config as study  # noqa: E402
+sys.path.insert(0, workflow.basedir)  # paper_checks lives at the top level
 from paper_checks.claims import check_registry  # noqa: E402
 
 try:
@@ -27,16 +28,12 @@ wildcard_constraints:
 
 
 NAMES = list(config["configurations"])
+SPEEDS = study.speeds(config)
 CHUNKS = {n: study.chunks(config) for n in NAMES}
 RETURNMAPS = list(config["returnmaps"])
 VARIANTS = list(config["variants"])
-
-# The library code a sweep depends on: changing it reruns the sweeps.
-CORE_SOURCES = sorted(
-    str(p)
-    for p in Path(workflow.basedir, "src", "springlegs").glob("*.py")
-    if p.name not in ("cli.py", "metrics.py", "returnmap.py")
-)
+SWEEP_PARAMS = {n: study.sweep_params(config, n) for n in NAMES}
+STUDY = study.study_of(config)  # the config less the job size (what the report hashes)
 
 PATHS = {
     "chunk": "results/sweeps/chunks/{name}/{chunk}.zarr",
@@ -54,6 +51,19 @@ PATHS = {
 }
 FIGURES = ["fig4", "fig5", "fig6", "fig7", "fig8"]
 
+# The code each job runs (its script and the project modules that script imports,
+# transitively): a rule lists it as input `code`, so that editing any of it reruns
+# exactly the jobs that run it. The package is the one the jobs import.
+CODE_ROOTS = {
+    "springlegs": Path(springlegs.__file__).parent,
+    "paper_checks": Path(workflow.basedir, "paper_checks"),
+    "_common": Path(workflow.basedir, "workflow", "scripts", "_common.py"),
+}
+
+
+def code_of(script):
+    return imported_files(Path(workflow.basedir, "workflow", "scripts", script), CODE_ROOTS)
+
 
 def chunk_ids(name):
     return [f"c{i:03d}" for i in range(len(CHUNKS[name]))]
@@ -64,7 +74,7 @@ def chunk_speeds(wildcards):
 
 
 def sweep_params(wildcards):
-    return study.sweep_params(config, wildcards.name)
+    return SWEEP_PARAMS[wildcards.name]
 
 
 def chunks_of(wildcards):
@@ -81,6 +91,11 @@ def variant_spec(wildcards):
 
 def all_of(key, **kw):
     return expand(PATHS[key], **kw)
+
+
+def by_name(key, names):
+    """{name: path} of one kind of output (named inputs of the rules that read them)."""
+    return {n: PATHS[key].format(name=n, rm=n) for n in names}
 
 
 def benchmark_files():

@@ -3,6 +3,7 @@
 
 rule plot_fig4:
     input:
+        code=code_of("plot_figure.py"),
         forces=PATHS["forces"],
     output:
         expand(PATHS["figure"], fig="fig4"),
@@ -14,6 +15,7 @@ rule plot_fig4:
 
 rule plot_fig5:
     input:
+        code=code_of("plot_figure.py"),
         per_speed=all_of("per_speed", name=NAMES),
         per_k=all_of("per_k", name=NAMES),
     output:
@@ -28,11 +30,14 @@ rule plot_fig5:
 
 rule plot_fig6:
     input:
+        code=code_of("plot_figure.py"),
         stores=all_of("sweep", name=NAMES),
     output:
         expand(PATHS["figure"], fig="fig6"),
     params:
         names=NAMES,
+        sweep=SWEEP_PARAMS,
+        speeds=SPEEDS,
     log:
         "results/logs/plot_fig6.log",
     script:
@@ -41,6 +46,7 @@ rule plot_fig6:
 
 rule plot_fig7:
     input:
+        code=code_of("plot_figure.py"),
         a=expand(PATHS["returnmap"], rm="fig7a"),
         b=expand(PATHS["returnmap"], rm="fig7b"),
         extra=all_of("returnmap", rm=[r for r in RETURNMAPS if r.startswith("fig7b-")]),
@@ -54,6 +60,7 @@ rule plot_fig7:
 
 rule plot_fig8:
     input:
+        code=code_of("plot_figure.py"),
         rm=expand(PATHS["returnmap"], rm="fig8"),
     output:
         expand(PATHS["figure"], fig="fig8"),

@@ -3,10 +3,14 @@
 
 rule compute_metrics:
     input:
+        code=code_of("compute_metrics.py"),
         store=PATHS["sweep"],
     output:
         per_speed=PATHS["per_speed"],
         per_k=PATHS["per_k"],
+    params:
+        sweep=sweep_params,
+        speeds=SPEEDS,
     log:
         "results/logs/compute_metrics/{name}.log",
     benchmark:
@@ -17,7 +21,7 @@ rule compute_metrics:
 
 rule compute_forces:
     input:
-        CORE_SOURCES,
+        code=code_of("compute_forces.py"),
     output:
         PATHS["forces"],
     params:

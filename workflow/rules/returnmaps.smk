@@ -3,7 +3,7 @@
 
 rule compute_returnmap:
     input:
-        CORE_SOURCES,
+        code=code_of("compute_returnmap.py"),
     output:
         PATHS["returnmap"],
     params:

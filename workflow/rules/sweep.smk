@@ -3,7 +3,7 @@
 
 rule sweep_chunk:
     input:
-        CORE_SOURCES,
+        code=code_of("sweep_chunk.py"),
     output:
         directory(PATHS["chunk"]),
     params:
@@ -20,9 +20,13 @@ rule sweep_chunk:
 
 rule merge_sweep:
     input:
-        chunks_of,
+        code=code_of("merge_sweep.py"),
+        chunks=chunks_of,
     output:
         directory(PATHS["sweep"]),
+    params:
+        sweep=sweep_params,
+        speeds=SPEEDS,
     log:
         "results/logs/merge_sweep/{name}.log",
     benchmark:

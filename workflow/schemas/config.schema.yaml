@@ -75,9 +75,10 @@ properties:
                   exclusiveMinimum: 0, maximum: 90}
       n_alpha: {description: "number of alpha0 values [1], >= 2", type: integer, minimum: 2}
   max_steps:
-    description: steps counted before a cell is called stable [1], >= 1
+    description: "steps counted before a cell is called stable [1], in [1, 32767] (the stored steps are int16: springlegs.simulate.MAX_STEPS_LIMIT)"
     type: integer
     minimum: 1
+    maximum: 32767
   y0:
     description: first apex height [m], > 0
     type: number
@@ -92,19 +93,19 @@ properties:
     additionalProperties:
       type: object
       additionalProperties: false
-      required: [model, beta0, k_tilde, alpha0]
+      required: [model, k_tilde, alpha0]
       oneOf: [{required: [energy]}, {required: [v0]}]
       properties:
         model: {$ref: "#/$defs/model"}
-        beta0: {description: "nominal knee angles [deg]", type: array, minItems: 1,
-                items: {$ref: "#/$defs/beta0"}}
+        beta0: {description: "nominal knee angles [deg] (two-segment legs; none for slip)",
+                type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/beta0"}}
         k_tilde: {description: "dimensionless reference stiffness [1], >= 0", type: number,
                   minimum: 0}
         alpha0: {description: "angles of attack [deg], in (0, 90]", type: array, minItems: 1,
-                 items: {type: number, exclusiveMinimum: 0, maximum: 90}}
+                 uniqueItems: true, items: {type: number, exclusiveMinimum: 0, maximum: 90}}
         energy: {description: "total energy E [J], > 0", type: number, exclusiveMinimum: 0}
         v0: {description: "speeds at a 1 m apex that fix E [m/s]", type: array, minItems: 1,
-             items: {$ref: "#/$defs/speed"}}
+             uniqueItems: true, items: {$ref: "#/$defs/speed"}}
         max_compression: {$ref: "#/$defs/fraction",
                           description: "fall bound on dl/l0 for this map [1], in (0, 1)"}
   returnmap_points:

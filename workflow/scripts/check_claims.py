@@ -2,17 +2,21 @@
 
 from _common import setup
 
-setup(snakemake)  # noqa: F821
+sm = snakemake  # noqa: F821
+setup(sm)
 from paper_checks.run import check_claims  # noqa: E402
 
-sm = snakemake  # noqa: F821
+p, i, o = sm.params, sm.input, sm.output
 check_claims(
-    dict(sm.params.study),
-    sm.input.registry,
-    "results",
-    list(sm.input.variants),
-    list(sm.input.figures),
-    list(sm.input.stores),
-    sm.output.checks,
-    sm.output.report,
+    dict(p.study),
+    i.registry,
+    stores=dict(zip(p.names, i.stores, strict=True)),
+    returnmaps=dict(zip(p.returnmaps, i.returnmaps, strict=True)),
+    forces=i.forces,
+    variant_paths=list(i.variants),
+    figures=list(p.figures),
+    expected=dict(p.sweep),
+    speeds=list(p.speeds),
+    out_checks=o.checks,
+    out_report=o.report,
 )

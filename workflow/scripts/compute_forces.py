@@ -2,7 +2,8 @@
 
 from _common import setup
 
-setup(snakemake)  # noqa: F821
-from springlegs.pipeline.jobs import fig4_forces  # noqa: E402
+sm = snakemake  # noqa: F821
+setup(sm)
+from springlegs.pipeline.jobs.metrics import fig4_forces  # noqa: E402
 
-fig4_forces(snakemake.output[0], max_compression=snakemake.params.max_compression)  # noqa: F821
+fig4_forces(sm.output[0], max_compression=sm.params.max_compression)

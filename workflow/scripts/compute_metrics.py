@@ -2,8 +2,9 @@
 
 from _common import setup
 
-setup(snakemake)  # noqa: F821
-from springlegs.pipeline.jobs import sweep_metrics  # noqa: E402
+sm = snakemake  # noqa: F821
+setup(sm)
+from springlegs.pipeline.jobs.metrics import sweep_metrics  # noqa: E402
 
-o = snakemake.output  # noqa: F821
-sweep_metrics(snakemake.input.store, o.per_speed, o.per_k)  # noqa: F821
+o = sm.output
+sweep_metrics(sm.input.store, sm.params.sweep, sm.params.speeds, o.per_speed, o.per_k)

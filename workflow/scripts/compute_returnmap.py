@@ -4,7 +4,7 @@ from _common import setup
 
 sm = snakemake  # noqa: F821
 setup(sm)
-from springlegs.pipeline.jobs import returnmap_job  # noqa: E402
+from springlegs.pipeline.jobs.returnmap import returnmap_job  # noqa: E402
 
 p = sm.params
 returnmap_job(sm.wildcards.rm, dict(p.spec), p.n_points, p.span, sm.output[0])

@@ -2,16 +2,19 @@
 
 from _common import setup
 
-setup(snakemake)  # noqa: F821
+sm = snakemake  # noqa: F821
+setup(sm)
 from paper_checks.variants import run_variant  # noqa: E402
 from springlegs.pipeline.config import load_yaml  # noqa: E402
 
-sm = snakemake  # noqa: F821
+p, i = sm.params, sm.input
 run_variant(
     sm.wildcards.variant,
-    dict(sm.params.spec),
-    dict(sm.params.study),
-    load_yaml(sm.input.registry),
-    "results/metrics",
+    dict(p.spec),
+    dict(p.sweep),
+    list(p.speeds),
+    load_yaml(i.registry),
+    dict(zip(p.names, i.per_speed, strict=True)),
+    dict(zip(p.names, i.per_k, strict=True)),
     sm.output[0],
 )

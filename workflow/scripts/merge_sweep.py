@@ -2,7 +2,8 @@
 
 from _common import setup
 
-setup(snakemake)  # noqa: F821
-from springlegs.pipeline.jobs import merge_sweep  # noqa: E402
+sm = snakemake  # noqa: F821
+setup(sm)
+from springlegs.pipeline.jobs.sweep import merge_sweep  # noqa: E402
 
-merge_sweep(list(snakemake.input), snakemake.output[0])  # noqa: F821
+merge_sweep(list(sm.input.chunks), sm.output[0], sm.params.sweep, sm.params.speeds)

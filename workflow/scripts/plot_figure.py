@@ -2,10 +2,10 @@
 
 from _common import setup
 
-setup(snakemake)  # noqa: F821
+sm = snakemake  # noqa: F821
+setup(sm)
 from springlegs.pipeline import figures  # noqa: E402
 
-sm = snakemake  # noqa: F821
 out = sm.output[0]
 rule = sm.rule
 if rule == "plot_fig4":
@@ -18,7 +18,9 @@ elif rule == "plot_fig5":
         out,
     )
 elif rule == "plot_fig6":
-    figures.plot_fig6(dict(zip(sm.params.names, sm.input.stores, strict=True)), out)
+    p = sm.params
+    stores = dict(zip(p.names, sm.input.stores, strict=True))
+    figures.plot_fig6(stores, out, expected=dict(p.sweep), speeds=list(p.speeds))
 elif rule == "plot_fig7":
     extra = list(sm.input.extra)
     figures.plot_fig7(sm.input.a[0], sm.input.b[0], out, extra[0] if extra else None)

@@ -2,7 +2,8 @@
 
 from _common import setup
 
-setup(snakemake)  # noqa: F821
+sm = snakemake  # noqa: F821
+setup(sm)
 from paper_checks.run import walltime_report  # noqa: E402
 
-walltime_report(snakemake.params.benchmarks, snakemake.output[0])  # noqa: F821
+walltime_report(list(sm.input.benchmarks), sm.output[0])

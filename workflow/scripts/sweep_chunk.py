@@ -4,6 +4,6 @@ from _common import setup
 
 sm = snakemake  # noqa: F821
 setup(sm)
-from springlegs.pipeline.jobs import sweep_chunk  # noqa: E402
+from springlegs.pipeline.jobs.sweep import sweep_chunk  # noqa: E402
 
 sweep_chunk(sm.output[0], sm.params.sweep, sm.params.speeds, threads=sm.threads)

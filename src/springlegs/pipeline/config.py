@@ -8,6 +8,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from ..simulate import Grid, Integrator, check_cells_fit, sweep_parameters
+
 
 class ConfigError(ValueError):
     """A configuration (or claims registry) that cannot run; the message names the key."""
@@ -38,8 +40,31 @@ def _describe(err) -> str:
 
 
 def load_yaml(path: str | Path) -> dict:
-    with open(path) as fh:
-        return yaml.safe_load(fh)
+    """Parse a YAML file; ConfigError naming the file (and line) when it cannot."""
+    try:
+        with open(path) as fh:
+            return yaml.safe_load(fh)
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot read ({e.strerror})") from None
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(e, "problem", None) or str(e).splitlines()[0]
+        raise ConfigError(f"{path}: not valid YAML{where}: {problem}") from None
+
+
+def _non_finite(obj, where=""):
+    """Path of the first float in ``obj`` that is NaN or infinite, else None."""
+    if isinstance(obj, float):
+        return None if math.isfinite(obj) else (where or "(top level)", obj)
+    items = (
+        obj.items() if isinstance(obj, dict) else enumerate(obj) if isinstance(obj, list) else ()
+    )
+    for k, v in items:
+        r = _non_finite(v, f"{where}.{k}" if where else str(k))
+        if r:
+            return r
+    return None
 
 
 def validate(config: dict, root: str | Path = ".", schema: str | Path | None = None) -> dict:
@@ -54,16 +79,14 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
         raise ConfigError("config: expected a mapping of keys (is the file empty?)")
     schema = load_yaml(schema or Path(root) / "workflow" / "schemas" / "config.schema.yaml")
     validator = jsonschema.Draft202012Validator(schema)
+    bad = _non_finite(config)  # YAML's .nan/.inf pass the schema's numeric bounds
+    if bad:
+        raise ConfigError(f"config key {bad[0]}: must be a finite number, got {bad[1]!r}")
     errors = sorted(validator.iter_errors(config), key=lambda e: (len(e.path), str(e.path)))
     if errors:
         # the deepest, most specific error first
         best = jsonschema.exceptions.best_match(errors)
         raise ConfigError(_describe(best))
-    for key in ("start", "stop", "step"):
-        if not math.isfinite(config["speeds"][key]):
-            raise ConfigError(
-                f"config key speeds.{key}: must be finite, got {config['speeds'][key]!r}"
-            )
     if config["speeds"]["stop"] < config["speeds"]["start"]:
         raise ConfigError(
             "config key speeds.stop: must be >= speeds.start "
@@ -79,12 +102,27 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
             f"config key grid.alpha_max: must be > grid.alpha_min "
             f"({g['alpha_min']}), got {g['alpha_max']}"
         )
-    for name, c in config["configurations"].items():
-        if c["model"] != "slip" and "beta0" not in c:
-            raise ConfigError(
-                f"config key configurations.{name}.beta0: required for model "
-                f"{c['model']!r} (an angle in (0, 180) deg)"
-            )
+    for section in ("configurations", "returnmaps"):
+        for name, c in config[section].items():
+            if c["model"] != "slip" and "beta0" not in c:
+                raise ConfigError(
+                    f"config key {section}.{name}.beta0: required for model "
+                    f"{c['model']!r} (an angle in (0, 180) deg)"
+                )
+            if c["model"] == "slip" and "beta0" in c:
+                raise ConfigError(
+                    f"config key {section}.{name}.beta0: model 'slip' has no knee, so no "
+                    "beta0; remove the key"
+                )
+    n_grid = g["n_k"] * g["n_alpha"]
+    for key, n_speeds, what in (
+        ("speeds_per_job", min(config["speeds_per_job"], len(speeds(config))), "a sweep job"),
+        ("speeds", len(speeds(config)), "a merged sweep store"),
+    ):
+        try:
+            check_cells_fit(n_speeds * n_grid, what)
+        except ValueError as e:
+            raise ConfigError(f"config key {key} with grid.n_k x grid.n_alpha: {e}") from None
     reg = Path(root) / config["claims_registry"]
     if not reg.is_file():
         raise ConfigError(f"config key claims_registry: no such file {str(reg)!r}")
@@ -109,15 +147,27 @@ def chunks(config: dict) -> list[list[float]]:
     return [v[i::n] for i in range(n)]
 
 
+#: config keys that change how the work is split into jobs, never a result
+JOB_LAYOUT_KEYS = ("speeds_per_job",)
+
+
+def study_of(config: dict) -> dict:
+    """The study a config defines: the config less :data:`JOB_LAYOUT_KEYS` (the report's
+    config hash is this one's, so reruns with another job size give the same report)."""
+    return {k: v for k, v in config.items() if k not in JOB_LAYOUT_KEYS}
+
+
 def sweep_params(config: dict, name: str) -> dict:
-    """Everything a sweep job of configuration ``name`` depends on (its ``params``)."""
+    """Everything the values of configuration ``name``'s sweep depend on (the ``params``
+    of its jobs, and what its store is checked against), as
+    :func:`springlegs.simulate.sweep_parameters` gives it."""
     c = config["configurations"][name]
-    return {
-        "model": c["model"],
-        "beta0": c.get("beta0"),
-        "max_compression": c.get("max_compression", config["max_compression"]),
-        "grid": dict(config["grid"]),
-        "max_steps": config["max_steps"],
-        "y0": config["y0"],
-        "integrator": dict(config["integrator"]),
-    }
+    return sweep_parameters(
+        c["model"],
+        c.get("beta0"),
+        Grid(**config["grid"]),
+        config["max_steps"],
+        config["y0"],
+        Integrator(**config["integrator"]),
+        c.get("max_compression", config["max_compression"]),
+    )

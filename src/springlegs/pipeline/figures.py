@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .. import metrics  # noqa: E402
-from ..store import read_store  # noqa: E402
+from ..store import check_store, read_store  # noqa: E402
 
 STYLE = {
     "font.size": 8,
@@ -155,10 +155,19 @@ FIG6_PANELS = [
 ]
 
 
-def plot_fig6(stores: dict, out: str) -> None:
-    """Fig. 6: steps-to-fall maps over (alpha0, k_tilde) at 7, 29 and 36 m/s."""
+def plot_fig6(
+    stores: dict, out: str, expected: dict | None = None, speeds: list[float] | None = None
+) -> None:
+    """Fig. 6: steps-to-fall maps over (alpha0, k_tilde) at 7, 29 and 36 m/s.
+
+    With ``expected`` (name -> sweep parameters) each store is first checked against
+    the configuration (and against ``speeds`` [m/s]).
+    """
     plt.rcParams.update(STYLE)
     ds = {n: read_store(p) for n, p in stores.items()}
+    if expected is not None:
+        for n, d in ds.items():
+            check_store(d, stores[n], expected[n], speeds)
     fig, axs = plt.subplots(4, 3, figsize=(8.5, 10), sharex=True, sharey=True)
     im = None
     for ax, (name, v) in zip(axs.ravel(), FIG6_PANELS, strict=True):

@@ -1,0 +1,40 @@
+"""Stage 2 jobs: the metrics of a sweep (spec §4) and the Fig. 4 force table."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ... import metrics
+from ...models import leg
+from ...store import check_store, read_store
+
+
+def sweep_metrics(
+    store: str, params: dict, speeds: list[float], out_per_speed: str, out_per_k: str
+) -> None:
+    """Per-speed and per-k_tilde metrics of one sweep store as CSV.
+
+    The store is first checked against the configuration (``params``, ``speeds``).
+    """
+    ds = check_store(read_store(store), store, params, speeds)
+    metrics.write_csv(metrics.per_speed(ds), out_per_speed)
+    metrics.write_csv(metrics.per_k_tilde(ds), out_per_k)
+
+
+FIG4_BETA0 = (115.0, 140.0, 165.0)
+
+
+def fig4_forces(out: str, beta0s=FIG4_BETA0, max_compression: float = 0.3, n: int = 301) -> None:
+    """Normalised force F/F10% vs compression dl/l0 in [0, max] for every model and beta0.
+
+    SLIP has no knee: its column is the same for every beta0 (kept per beta0 so that
+    each beta0 has its three curves side by side).
+    """
+    x = np.linspace(0.0, max_compression, n)
+    cols = {"compression": x}
+    for b in beta0s:
+        for model in ("slip", "constant", "jcurve"):
+            m = leg(model, 1.0, None if model == "slip" else b)
+            cols[f"{model}-{b:g}"] = m.force(x) / m.force_10
+    rows = [{k: float(v[i]) for k, v in cols.items()} for i in range(n)]
+    metrics.write_csv(rows, out)

@@ -1,0 +1,65 @@
+"""Stage 3 jobs: the apex return maps of Fig. 7 and 8 and their fixed points."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from ...models import leg
+from ...returnmap import energy_of, fall_counts, return_map
+from ...store import config_hash, provenance
+
+#: what a return map's ``returnmap_hash`` is a digest of
+RETURNMAP_HASH_COVERS = (
+    "sha256 (16 hex) of the sorted JSON of the map's spec (the config's "
+    "returnmaps entry), returnmap_points (n) and returnmap_span (span)"
+)
+
+
+def _clean(a):
+    return [None if (isinstance(v, float) and math.isnan(v)) else v for v in a]
+
+
+def returnmap_job(name: str, spec: dict, n_points: int, span: float, out: str) -> None:
+    """All curves of one return-map figure (each beta0 x alpha0 x speed) and fixed points."""
+    curves = []
+    energies = [("energy", spec["energy"])] if "energy" in spec else [("v0", v) for v in spec["v0"]]
+    for b in spec.get("beta0") or [None]:  # SLIP has no knee angle
+        m = leg(
+            spec["model"],
+            spec["k_tilde"],
+            b,
+            **({"max_compression": spec["max_compression"]} if "max_compression" in spec else {}),
+        )
+        for a in spec["alpha0"]:
+            for kind, val in energies:
+                e = val if kind == "energy" else energy_of(m, val)
+                rm = return_map(m, a, e, n=n_points, span=span)
+                curves.append(
+                    {
+                        "beta0": None if b is None else float(b),
+                        "alpha0": float(a),
+                        "energy": float(e),
+                        "v0": float(val) if kind == "v0" else math.sqrt(2 * (e / m.m - m.g)),
+                        "k_tilde": float(spec["k_tilde"]),
+                        "max_compression": m.max_compression,
+                        "y": [float(y) for y in rm.y],
+                        "y_next": _clean([float(y) for y in rm.y_next]),
+                        "fall": [int(f) for f in rm.fall],
+                        "fixed_points": [fp.as_dict() for fp in rm.fixed_points],
+                        "falls": fall_counts(rm),
+                    }
+                )
+    doc = {
+        "name": name,
+        "spec": spec,
+        "curves": curves,
+        "provenance": {
+            **provenance(),
+            "returnmap_hash": config_hash({"spec": spec, "n": n_points, "span": span}),
+            "returnmap_hash_covers": RETURNMAP_HASH_COVERS,
+        },
+    }
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    Path(out).write_text(json.dumps(doc, indent=1) + "\n")

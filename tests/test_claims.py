@@ -1,0 +1,288 @@
+"""The claim logic of paper_checks (measure, tolerance, verdict) on a small fake provider.
+
+Every quantitative kind is shown to yield each of its three verdicts: reproduced,
+reproduced within tolerance (the difference is covered by a noise variant's measured
+sensitivity) and not reproduced. Qualitative kinds are yes/no statements with no
+tolerance: each is shown to yield reproduced and not reproduced.
+"""
+
+import numpy as np
+import pytest
+
+from paper_checks.claims import KINDS, QUALITATIVE, QUANTITATIVE, measure
+from paper_checks.report import evaluate
+
+N = 6  # a 6 x 6 (k_tilde x alpha0) grid, alpha0 spacing 1 deg
+K_TILDE = np.linspace(0.0, 50.0, N)
+
+
+class FakeProvider:
+    """The provider interface of paper_checks.claims over hand-made stable maps."""
+
+    def __init__(self, maps, returnmaps=None, forces=None):
+        self.maps = maps  # name -> {v0: bool (N, N)}
+        self._rm = returnmaps or {}
+        self._forces = forces
+
+    def speeds(self, name):
+        return sorted(self.maps[name])
+
+    def k_tilde(self):
+        return K_TILDE
+
+    def d_alpha(self):
+        return 1.0
+
+    def stable(self, name, v0, rows=None):
+        st = self.maps[name][float(v0)]
+        return st if rows is None else st[list(rows)]
+
+    def returnmap(self, name):
+        return self._rm[name]
+
+    def forces(self):
+        return self._forces
+
+
+def cells(n):
+    """A map with ``n`` stable cells (filled from the stiffest row down)."""
+    m = np.zeros(N * N, dtype=bool)
+    m[:n] = True
+    return m.reshape(N, N)[::-1].copy()
+
+
+def alpha_map(a1, a2):
+    """A map whose stable cells span ``a1`` alpha0 columns, at most ``a2`` per k row."""
+    m = np.zeros((N, N), dtype=bool)
+    for c in range(a1):
+        m[N - 1 - c // a2, c] = True
+    return m
+
+
+def k_min_map(row):
+    m = np.zeros((N, N), dtype=bool)
+    if row is not None:
+        m[row:, 2] = True
+    return m
+
+
+SPEEDS = [float(v) for v in range(1, 7)]
+
+
+def over_speeds(stable_at):
+    """name 'a' with a stable cell at every speed where ``stable_at(v)``."""
+    return {"a": {v: cells(3) if stable_at(v) else cells(0) for v in SPEEDS}}
+
+
+# kind -> (entry fields, published value, a provider whose measurement is `value`, a value
+# off the published one)
+QUANT_CASES = {
+    "stable_cells": (
+        {"v0": 3, "units": "cells"},
+        10,
+        lambda x: {"a": {3.0: cells(x)}},
+        12,
+    ),
+    "alpha_widths": (
+        {"v0": 3, "units": "deg"},
+        [4.0, 2.0],
+        lambda x: {"a": {3.0: alpha_map(int(x[0]), int(x[1]))}},
+        [5.0, 2.0],
+    ),
+    "minimum_k_tilde": (
+        {"v0": 3, "units": "1"},
+        float(K_TILDE[2]),
+        lambda x: {"a": {3.0: k_min_map(int(np.flatnonzero(K_TILDE == x)[0]))}},
+        float(K_TILDE[3]),
+    ),
+    "highest_speed": ({"units": "m/s"}, 4.0, lambda x: over_speeds(lambda v: v <= x), 5.0),
+    "lowest_speed": ({"units": "m/s"}, 2.0, lambda x: over_speeds(lambda v: v >= x), 3.0),
+    "speed_range": (
+        {"k_tilde": float(K_TILDE[-1]), "units": "m/s"},
+        [2.0, 5.0],
+        lambda x: over_speeds(lambda v: x[0] <= v <= x[1]),
+        [2.0, 6.0],
+    ),
+}
+
+
+def entry(kind, fields, published):
+    return {
+        "claim": f"a {kind} claim",
+        "where": "§0",
+        "kind": kind,
+        "published": {"a": published},
+        "rounding": 0,
+        "reason": "test",
+        **fields,
+    }
+
+
+def noise_variant(cid, measured):
+    return {"variant": "noise-x", "kind": "noise", "knobs": {}, "claims": {cid: measured}}
+
+
+def test_every_kind_is_covered():
+    assert set(QUANT_CASES) == set(QUANTITATIVE)
+    assert set(QUAL_CASES) == set(QUALITATIVE)
+    assert set(KINDS) == set(QUANTITATIVE) | set(QUALITATIVE)
+
+
+@pytest.mark.parametrize("kind", sorted(QUANT_CASES))
+def test_quantitative_kind_yields_each_verdict(kind):
+    fields, pub, provider_of, off = QUANT_CASES[kind]
+    reg = {"X1": entry(kind, fields, pub)}
+    # the measurement itself
+    assert measure(FakeProvider(provider_of(pub)), "X1", reg["X1"])["measured"] == {"a": pub}
+    assert measure(FakeProvider(provider_of(off)), "X1", reg["X1"])["measured"] == {"a": off}
+
+    exact = evaluate(reg, FakeProvider(provider_of(pub)), [])["X1"]
+    assert exact["verdict"] == "reproduced" and exact["tolerance"] == {"a": 0.0}
+
+    # off by d, and a noise variant moved the measured value by the same d: within tolerance
+    moved = noise_variant("X1", {"measured": {"a": pub}})
+    within = evaluate(reg, FakeProvider(provider_of(off)), [moved])["X1"]
+    d = float(np.max(np.abs(np.subtract(off, pub))))
+    assert within["noise_sensitivity"] == {"a": d} and within["tolerance"] == {"a": d}
+    assert within["verdict"] == "reproduced within tolerance"
+
+    # off by d with no measured sensitivity: not reproduced
+    still = noise_variant("X1", {"measured": {"a": off}})
+    not_rep = evaluate(reg, FakeProvider(provider_of(off)), [still])["X1"]
+    assert not_rep["verdict"] == "not reproduced" and not_rep["tolerance"] == {"a": 0.0}
+
+    # a printed rounding covers a difference up to it: reproduced again
+    rounded = evaluate({"X1": {**reg["X1"], "rounding": d}}, FakeProvider(provider_of(off)), [])
+    assert rounded["X1"]["verdict"] == "reproduced"
+
+
+def test_a_claim_at_a_speed_not_swept_is_not_evaluated():
+    e = entry("stable_cells", {"v0": 9, "units": "cells"}, 10)
+    r = evaluate({"X1": e}, FakeProvider({"a": {3.0: cells(10)}}), [])["X1"]
+    assert r["verdict"] == "not evaluated" and "9" in r["why"]
+
+
+# ------------------------------------------------------------------ qualitative kinds
+def two_models(a_cells, b_cells, maker=cells):
+    """Configurations 'a' and 'b' at speeds 1..3 with the given per-speed maps."""
+    return {
+        "a": {v: maker(a_cells[i]) for i, v in enumerate(SPEEDS[:3])},
+        "b": {v: maker(b_cells[i]) for i, v in enumerate(SPEEDS[:3])},
+    }
+
+
+def forces(j_low):
+    """Fig. 4 columns for beta0 115: the J leg below SLIP/constant under 10 % unless not."""
+    x = np.linspace(0.0, 0.3, 31)
+    s = x / 0.1
+    j = np.where(x < 0.1, (x / 0.1) ** 2, 1 + 3 * (x - 0.1) / 0.1)
+    if not j_low:
+        j = np.where((x > 0) & (x < 0.1), s + 0.1, j)
+    return {
+        "compression": list(x),
+        "jcurve-115": list(j),
+        "constant-115": list(s),
+        "slip-115": list(s),
+    }
+
+
+def fixed(y):
+    return [{"y": y, "slope": 0.5, "stable": True, "stable_paper": True}]
+
+
+def rm_by(key, ys, y_next=None):
+    curves = []
+    for i, (k, y) in enumerate(ys):
+        yn = y_next[i] if y_next else [1.0, 1.1]
+        curves.append(
+            {
+                key: k,
+                "y": [1.0, 1.2],
+                "y_next": yn,
+                "fixed_points": fixed(y),
+                "max_compression": 0.3,
+            }
+        )
+    return {"curves": curves}
+
+
+COMPARE = {"speeds": [1, 3], "configurations": ["a", "b"]}
+NO_FIXED_POINT_AT_31 = {
+    "curves": [rm_by("v0", [(29, 1.3)])["curves"][0], {**rm_by("v0", [(31, 1.1)])["curves"][0]}]
+}
+NO_FIXED_POINT_AT_31["curves"][1]["fixed_points"] = []
+QUAL_CASES = {
+    # kind: (entry fields, provider when the claim holds, provider when it does not)
+    "smallest_region": (
+        COMPARE,
+        FakeProvider(two_models([1, 2, 3], [4, 5, 6])),
+        FakeProvider(two_models([1, 9, 3], [4, 5, 6])),
+    ),
+    "largest_region": (
+        COMPARE,
+        FakeProvider(two_models([9, 9, 9], [4, 5, 6])),
+        FakeProvider(two_models([9, 9, 2], [4, 5, 6])),
+    ),
+    "lowest_k_min": (
+        COMPARE,
+        FakeProvider(two_models([1, 1, 1], [3, 3, None], k_min_map)),
+        FakeProvider(two_models([1, 4, 1], [3, 3, None], k_min_map)),
+    ),
+    "widest_alpha": (
+        COMPARE,
+        FakeProvider(two_models([(4, 2)] * 3, [(3, 2)] * 3, lambda a: alpha_map(*a))),
+        FakeProvider(two_models([(4, 2)] * 3, [(3, 3)] * 3, lambda a: alpha_map(*a))),
+    ),
+    "smaller_beta0_larger_region": (
+        {"v0": 2, "configurations": ["a", "b"]},
+        FakeProvider(two_models([1, 9, 1], [1, 4, 1])),
+        FakeProvider(two_models([1, 4, 1], [1, 4, 1])),
+    ),
+    "force_ordering": (
+        {"beta0": [115]},
+        FakeProvider({}, forces=forces(j_low=True)),
+        FakeProvider({}, forces=forces(j_low=False)),
+    ),
+    "returnmap_fig7a": (
+        {"returnmap": "m"},
+        FakeProvider({}, {"m": rm_by("beta0", [(115, 1.3), (165, 1.1)])}),
+        FakeProvider({}, {"m": rm_by("beta0", [(115, 1.1), (165, 1.3)])}),
+    ),
+    "returnmap_fig7b": (
+        {"returnmap": "m"},
+        FakeProvider({}, {"m": rm_by("v0", [(29, 1.3), (31, 1.1)])}),
+        FakeProvider(
+            {},
+            {
+                "m": {
+                    "curves": rm_by("v0", [(29, 1.3)])["curves"]
+                    + [{**rm_by("v0", [(31, 1.1)])["curves"][0], "fixed_points": []}]
+                }
+            },
+        ),
+    ),
+    "returnmap_fig8": (
+        {"returnmap": "m"},
+        FakeProvider({}, {"m": rm_by("alpha0", [(44, 1.3), (50, 1.1)], [[1.2, 1.3], [1.0, 1.1]])}),
+        FakeProvider({}, {"m": rm_by("alpha0", [(44, 1.3), (50, 1.1)], [[1.2, 1.3], [1.0, 1.4]])}),
+    ),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(QUAL_CASES))
+def test_qualitative_kind_yields_reproduced_and_not_reproduced(kind):
+    fields, holds, fails = QUAL_CASES[kind]
+    e = {
+        "claim": kind,
+        "where": "§0",
+        "kind": kind,
+        "published": True,
+        "rounding": 0,
+        "reason": "test",
+        **fields,
+    }
+    yes = evaluate({"Q0": e}, holds, [])["Q0"]
+    no = evaluate({"Q0": e}, fails, [])["Q0"]
+    assert (yes["measured"], yes["verdict"]) == (True, "reproduced")
+    assert (no["measured"], no["verdict"]) == (False, "not reproduced")
+    assert yes["tolerance"] is None and no["tolerance"] is None

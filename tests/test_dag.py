@@ -1,0 +1,203 @@
+"""Issue 9 §1: the DAG tells the truth. Editing any code reruns exactly the jobs that run it.
+
+The tables below are written by hand from what each rule's script imports and from the
+DAG's edges; `snakemake -n` on the smoke study (after a comment line is appended to one
+file) must list exactly those rules, each with all of its jobs.
+"""
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from springlegs.pipeline.config import chunks
+from workflow import ROOT, dry_run_jobs, jobs_after_editing, snakemake
+
+ALL_RULES = {
+    "sweep_chunk",
+    "merge_sweep",
+    "compute_metrics",
+    "compute_forces",
+    "compute_returnmap",
+    "plot_fig4",
+    "plot_fig5",
+    "plot_fig6",
+    "plot_fig7",
+    "plot_fig8",
+    "compute_variant",
+    "check_claims",
+    "report_walltime",
+}
+PLOTS = {"plot_fig4", "plot_fig5", "plot_fig6", "plot_fig7", "plot_fig8"}
+CHECKS = {"check_claims", "report_walltime"}
+
+#: rule -> the rules that read its outputs (report_walltime reads the benchmark files)
+CONSUMERS = {
+    "sweep_chunk": {"merge_sweep", "report_walltime"},
+    "merge_sweep": {"compute_metrics", "plot_fig6", "check_claims", "report_walltime"},
+    "compute_metrics": {"plot_fig5", "compute_variant", "report_walltime"},
+    "compute_forces": {"plot_fig4", "check_claims"},
+    "compute_returnmap": {"plot_fig7", "plot_fig8", "check_claims", "report_walltime"},
+    "compute_variant": {"check_claims", "report_walltime"},
+    "check_claims": {"report_walltime"},
+}
+
+#: modules every job imports: the package's __init__ and what it imports, the store
+CORE = [
+    "src/springlegs/__init__.py",
+    "src/springlegs/_dop853_step.py",
+    "src/springlegs/_dop853_tableau.py",
+    "src/springlegs/_jit.py",
+    "src/springlegs/equations.py",
+    "src/springlegs/falls.py",
+    "src/springlegs/kernels.py",
+    "src/springlegs/models.py",
+    "src/springlegs/simulate.py",
+    "src/springlegs/store.py",
+    "src/springlegs/pipeline/__init__.py",
+    "workflow/scripts/_common.py",
+]
+PAPER_CHECKS = {"compute_variant", "check_claims", "report_walltime"}
+
+#: file -> the rules whose script imports it (directly or not); the rest of the rerun set
+#: follows from CONSUMERS
+RUN_BY = {
+    **{f: ALL_RULES for f in CORE},
+    "src/springlegs/metrics.py": {"compute_metrics", "compute_forces", *PLOTS, *PAPER_CHECKS},
+    "src/springlegs/returnmap.py": {"compute_returnmap"},
+    "src/springlegs/cli.py": set(),
+    "src/springlegs/__main__.py": set(),
+    "src/springlegs/pipeline/sources.py": set(),  # run by Snakemake itself, not by a job
+    "src/springlegs/pipeline/config.py": PAPER_CHECKS,  # load_yaml
+    "src/springlegs/pipeline/figures.py": PLOTS,
+    "src/springlegs/pipeline/jobs/__init__.py": {
+        "sweep_chunk",
+        "merge_sweep",
+        "compute_metrics",
+        "compute_forces",
+        "compute_returnmap",
+    },
+    "src/springlegs/pipeline/jobs/sweep.py": {"sweep_chunk", "merge_sweep"},
+    "src/springlegs/pipeline/jobs/metrics.py": {"compute_metrics", "compute_forces"},
+    "src/springlegs/pipeline/jobs/returnmap.py": {"compute_returnmap"},
+    "paper_checks/__init__.py": PAPER_CHECKS,
+    "paper_checks/claims.py": PAPER_CHECKS,
+    "paper_checks/providers.py": PAPER_CHECKS,
+    "paper_checks/variants.py": {"compute_variant"},
+    "paper_checks/report.py": CHECKS,
+    "paper_checks/run.py": CHECKS,
+    "paper_checks/__main__.py": set(),
+    "workflow/scripts/sweep_chunk.py": {"sweep_chunk"},
+    "workflow/scripts/merge_sweep.py": {"merge_sweep"},
+    "workflow/scripts/compute_metrics.py": {"compute_metrics"},
+    "workflow/scripts/compute_forces.py": {"compute_forces"},
+    "workflow/scripts/compute_returnmap.py": {"compute_returnmap"},
+    "workflow/scripts/plot_figure.py": PLOTS,
+    "workflow/scripts/compute_variant.py": {"compute_variant"},
+    "workflow/scripts/check_claims.py": {"check_claims"},
+    "workflow/scripts/report_walltime.py": {"report_walltime"},
+}
+
+
+def reruns(rules) -> set:
+    """``rules`` and everything downstream of them."""
+    out, todo = set(), list(rules)
+    while todo:
+        r = todo.pop()
+        if r not in out:
+            out.add(r)
+            todo.extend(CONSUMERS.get(r, ()))
+    return out
+
+
+def test_the_table_lists_every_source_file():
+    """A new module must be classified here, or this fails."""
+    files = {
+        str(p.relative_to(ROOT))
+        for d in ("src/springlegs", "paper_checks", "workflow/scripts")
+        for p in (ROOT / d).rglob("*.py")
+    }
+    assert files == set(RUN_BY)
+
+
+@pytest.fixture(scope="module")
+def edited(smoke_workflow):
+    w = smoke_workflow
+    return jobs_after_editing(w.workdir, w.config, w.repo, sorted(RUN_BY))
+
+
+def job_counts(study) -> dict:
+    n_chunks = len(chunks(study))
+    per = {
+        "sweep_chunk": len(study["configurations"]) * n_chunks,
+        "merge_sweep": len(study["configurations"]),
+        "compute_metrics": len(study["configurations"]),
+        "compute_returnmap": len(study["returnmaps"]),
+        "compute_variant": len(study["variants"]),
+    }
+    return {r: per.get(r, 1) for r in ALL_RULES}
+
+
+def test_nothing_to_do_after_a_run(smoke_workflow):
+    w = smoke_workflow
+    r = snakemake(w.workdir, w.config, "-n", snakefile=w.repo / "Snakefile", env=w.env)
+    assert "Nothing to be done" in r.stdout + r.stderr
+
+
+@pytest.mark.parametrize("path", sorted(RUN_BY))
+def test_editing_code_reruns_exactly_the_jobs_that_run_it(edited, smoke_workflow, path):
+    got = edited[path]
+    want = reruns(RUN_BY[path])
+    extra, missing = set(got) - want - {"all"}, want - set(got)
+    assert not extra and not missing, f"{path}: reruns also {extra}, but not {missing}"
+    counts = job_counts(smoke_workflow.study)
+    assert {r: n for r, n in got.items() if r != "all"} == {r: counts[r] for r in want}
+    assert ("all" in got) == bool(want)
+
+
+def _dry_run_with(smoke_workflow, tmp_path, change) -> dict:
+    w = smoke_workflow
+    cfg = yaml.safe_load(Path(w.config).read_text())
+    change(cfg)
+    path = tmp_path / "changed.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))  # key order is part of params
+    r = snakemake(
+        w.workdir, path, "-n", "--quiet", "rules", snakefile=w.repo / "Snakefile", env=w.env
+    )
+    return dry_run_jobs(r.stdout + r.stderr)
+
+
+def test_editing_one_return_map_reruns_only_its_map_figure_and_the_checks(smoke_workflow, tmp_path):
+    """Issue 9: `params: study=config` made every config edit rerun every variant."""
+    jobs = _dry_run_with(
+        smoke_workflow, tmp_path, lambda c: c["returnmaps"]["fig8"].update(k_tilde=41)
+    )
+    assert jobs == {
+        "compute_returnmap": 1,
+        "plot_fig8": 1,
+        "check_claims": 1,
+        "report_walltime": 1,
+        "all": 1,
+    }
+
+
+def test_editing_one_configuration_reruns_only_its_sweep_and_what_reads_it(
+    smoke_workflow, tmp_path
+):
+    jobs = _dry_run_with(
+        smoke_workflow,
+        tmp_path,
+        lambda c: c["configurations"]["slip"].update(max_compression=0.31),
+    )
+    n_chunks = len(chunks(smoke_workflow.study))
+    assert jobs == {
+        "sweep_chunk": n_chunks,
+        "merge_sweep": 1,
+        "compute_metrics": 1,
+        "plot_fig5": 1,
+        "plot_fig6": 1,
+        "compute_variant": len(smoke_workflow.study["variants"]),
+        "check_claims": 1,
+        "report_walltime": 1,
+        "all": 1,
+    }
