@@ -12,6 +12,9 @@ if "configurations" not in config:
     configfile: "config/config.yaml"
 
 
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/sweep.smk"
 include: "workflow/rules/metrics.smk"
@@ -21,5 +24,6 @@ include: "workflow/rules/checks.smk"
 
 
 rule all:
+    """Every result of the study: stores, metrics, figures, the checks and the report."""
     input:
         final_targets(),

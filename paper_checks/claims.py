@@ -179,11 +179,13 @@ def m_lowest_speed(p, e, name):
 
 def m_alpha_widths(p, e, name):
     r = _per_speed(p, name, e["v0"])
-    return [r["alpha1"], r["alpha2"]], {"cells": [r["alpha1_cells"], r["alpha2_cells"]]}
+    cells = [r["alpha1_cells"], r["alpha2_cells"]]
+    return [r["alpha1"], r["alpha2"]], {"cells": cells, "d_alpha": p.d_alpha()}
 
 
 def m_stable_cells(p, e, name):
-    return _per_speed(p, name, e["v0"])["stable_cells"], {}
+    n = _per_speed(p, name, e["v0"])["stable_cells"]
+    return n, {"grid_cells": int(p.stable(name, e["v0"]).size)}
 
 
 def m_minimum_k_tilde(p, e, name):

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import html
 import json
 import math
+import re
 from pathlib import Path
 
 from .claims import QUANTITATIVE, difference, measure
@@ -15,6 +17,17 @@ FIGURE_9 = (
     "needs seven leg parameters of Schmiedeler and Waldron's design [32] that this "
     "paper does not give, and none are invented here."
 )
+
+
+def _fmt_printed(v, units="") -> str:
+    """A published value as the paper prints it (3.8, not 3.80)."""
+    if isinstance(v, float) and not isinstance(v, bool):
+        return f"{v:g}"
+    if isinstance(v, (list, tuple)):
+        if units == "m/s" and len(v) == 2:
+            return f"{_fmt_printed(v[0])}–{_fmt_printed(v[1])}"
+        return ", ".join(_fmt_printed(x) for x in v)
+    return _fmt(v, units)
 
 
 def _fmt(v, units="") -> str:
@@ -48,6 +61,8 @@ def evaluate(registry: dict, provider, variant_docs: list[dict]):
             "published": e["published"],
             "measured": m["measured"],
             "units": e.get("units", ""),
+            "rounding": e["rounding"],
+            "reason": e["reason"],
             "details": m["details"],
         }
         if "not_evaluated" in m:
@@ -90,14 +105,73 @@ def evaluate(registry: dict, provider, variant_docs: list[dict]):
         else:
             rec["tolerance"] = None
             rec["verdict"] = "reproduced" if m["measured"] == e["published"] else "not reproduced"
+        rec["finding"] = finding(rec)
         checks[cid] = rec
     return checks
+
+
+def _rounding_of(c, name) -> float:
+    r = c["rounding"]
+    return float(r[name] if isinstance(r, dict) else r)
+
+
+def _off_by(c, name) -> str:
+    """How far the measured value of one configuration is from the published one."""
+    d = difference(c["measured"][name], c["published"][name])
+    det = c["details"].get(name, {}) if isinstance(c["details"], dict) else {}
+    if c["measured"][name] is None or c["published"][name] is None or math.isinf(d):
+        return f"measured {_fmt(c['measured'][name])}, published {_fmt(c['published'][name])}"
+    if "grid_cells" in det:
+        n = det["grid_cells"]
+        return f"off by {d:g} of {n} cells ({d / n:.2%})"
+    if "d_alpha" in det:
+        cols = d / det["d_alpha"]
+        return f"off by {d:.2f} deg ({cols:.0f} grid column{'s' if round(cols) != 1 else ''})"
+    return f"off by {d:g} {c['units']}".rstrip()
+
+
+def finding(c) -> str | None:
+    """One line, computed from the measurements and the variants, for a claim that is not
+    reproduced: how far off it is, and which reading tried (if any) reproduces it."""
+    if c["verdict"] != "not reproduced":
+        return None
+    if c["kind"] not in QUANTITATIVE:
+        failing = [k for k, v in c["details"].items() if v is False]
+        line = "does not hold: " + ("; ".join(failing) if failing else "the statement as a whole")
+        explored = [v for k, v in c["details"].items() if k.startswith("exploration ")]
+        if explored:
+            n = sum(v is not None for v in explored)
+            line += (
+                f"; in the explorations (other readings, never the verdict) {n} of "
+                f"{len(explored)} curves have a fixed point"
+            )
+        return line
+    parts = []
+    for name, v in c["verdict_per_configuration"].items():
+        if v != "not reproduced":
+            continue
+        pub, rounding = c["published"][name], _rounding_of(c, name)
+        tried = {
+            r: difference((x["measured"] or {}).get(name), pub)
+            for r, x in c.get("readings", {}).items()
+        }
+        fixes = sorted(r for r, d in tried.items() if d <= rounding + 1e-9)
+        if fixes:
+            why = "explained by reading " + ", ".join(f"`{r}`" for r in fixes)
+        elif tried:
+            best = min(tried, key=lambda r: (tried[r], r))
+            got = (c["readings"][best]["measured"] or {}).get(name)
+            why = f"no reading tried reproduces it (closest: `{best}`, {_fmt(got, c['units'])})"
+        else:
+            why = "no other reading was tried"
+        parts.append(f"{name}: {_off_by(c, name)}; {why}")
+    return "; ".join(parts)
 
 
 def _claim_row(cid, c) -> str:
     u = c["units"]
     if isinstance(c["published"], dict):
-        pub = "; ".join(f"{n}: {_fmt(v, u)}" for n, v in c["published"].items())
+        pub = "; ".join(f"{n}: {_fmt_printed(v, u)}" for n, v in c["published"].items())
         meas = (
             "—"
             if c["measured"] is None
@@ -109,45 +183,71 @@ def _claim_row(cid, c) -> str:
             else "; ".join(f"±{_fmt(t)}" for t in c["tolerance"].values())
         )
     else:
-        pub, meas, tol = _fmt(c["published"]), _fmt(c["measured"]), "—"
+        pub, meas, tol = _fmt_printed(c["published"]), _fmt(c["measured"]), "—"
     unit = f" [{u}]" if u and u != "1" else ""
     return f"| {cid} | {c['claim']}{unit} | {pub} | {meas} | {tol} | {c['verdict']} |"
 
 
-def _deviation(cid, c) -> list[str]:
-    out = [f"### {cid}: {c['claim']} ({c['where']})", ""]
+def _section(cid, c) -> list[str]:
+    """The section of one claim: where, published, measured, tolerance and why, verdict."""
     u = c["units"]
-    if c["verdict"] == "not evaluated":
-        return out + [f"Not evaluated: {c['why']}.", ""]
+    unit = f" [{u}]" if u and u != "1" else ""
+    out = [f"### {cid}: {c['claim']}", "", f"- Where in the paper: {c['where']}"]
     if isinstance(c["published"], dict):
-        for n, pub in c["published"].items():
-            meas = c["measured"][n]
+        out.append(
+            "- Published"
+            + unit
+            + ": "
+            + "; ".join(f"{n}: {_fmt_printed(v, u)}" for n, v in c["published"].items())
+        )
+    else:
+        out.append(f"- Published: {_fmt_printed(c['published'])}")
+    if c["verdict"] == "not evaluated":
+        return out + [f"- Verdict: not evaluated ({c['why']})", ""]
+    if isinstance(c["published"], dict):
+        for n in c["published"]:
             det = c["details"].get(n, {})
             extra = f" ({', '.join(f'{k} {_fmt(v)}' for k, v in det.items())})" if det else ""
+            out.append(f"- Measured, {n}: {_fmt(c['measured'][n], u)}{extra}")
+        for n in c["published"]:
             out.append(
-                f"- {n}: published {_fmt(pub, u)}, measured {_fmt(meas, u)}{extra}; "
-                f"{c['verdict_per_configuration'][n]} (tolerance ±{_fmt(c['tolerance'][n])}"
-                f", of which noise sensitivity {_fmt(c['noise_sensitivity'][n])} from "
-                f"{', '.join(c['noise_variants']) or 'no variant'})."
+                f"- Tolerance, {n}: ±{_fmt(c['tolerance'][n])} = printed rounding "
+                f"{_fmt(_rounding_of(c, n))} + noise sensitivity "
+                f"{_fmt(c['noise_sensitivity'][n])} (from "
+                f"{', '.join(f'`{v}`' for v in c['noise_variants']) or 'no noise variant'}); "
+                f"{c['verdict_per_configuration'][n]}"
             )
+        out.append(f"- Why this tolerance: {c['reason']}")
         if c.get("readings"):
-            out.append("- Other readings tried (not used for the tolerance):")
+            out.append("- Other readings tried (never used for the tolerance):")
             for v, r in c["readings"].items():
                 knobs = ", ".join(f"{k} = {json.dumps(x)}" for k, x in r["knobs"].items())
                 mv = r["measured"]
                 mtxt = "—" if mv is None else "; ".join(f"{n}: {_fmt(x, u)}" for n, x in mv.items())
                 out.append(f"  - `{v}` ({knobs}): {mtxt}")
     else:
+        out.append(f"- Measured: {_fmt(c['measured'])}")
+        out.append(f"- Why: {c['reason']} (a yes/no statement: no tolerance)")
         for k, v in c["details"].items():
-            out.append(f"- {k}: {json.dumps(v) if isinstance(v, (dict, list)) else _fmt(v)}")
+            out.append(f"  - {k}: {json.dumps(v) if isinstance(v, (dict, list)) else _fmt(v)}")
+    out.append(f"- Verdict: **{c['verdict']}**")
+    if c.get("finding"):
+        out.append(f"- Finding: {c['finding']}")
     out.append("")
     return out
 
 
 def write_report(
-    checks: dict, provenance: dict, figures: list[str], out_json, out_md, notes: list[str]
+    checks: dict,
+    provenance: dict,
+    figures: list[str],
+    out_json,
+    out_md,
+    notes: list[str],
+    out_html=None,
 ) -> None:
-    """Write checks.json and replication.md (no wall-clock time: byte-identical reruns)."""
+    """Write checks.json, replication.md and (if asked) its HTML twin. No wall-clock time
+    in any of them: reruns are byte-identical."""
     out_json, out_md = Path(out_json), Path(out_md)
     out_json.parent.mkdir(parents=True, exist_ok=True)
     doc = {
@@ -166,9 +266,9 @@ def write_report(
         "# Replication report",
         "",
         'Paper: *Influence of "J"-Curve Spring Stiffness on Running Speeds of Segmented '
-        "Legs during High-Speed Locomotion*. Claims and readings: "
-        "`REPLICATION_SPEC.md` §6; published values: `paper_checks/claims.yaml`. Every "
-        "measured value below is computed from `results/`.",
+        "Legs during High-Speed Locomotion*. How its methods are read: `docs/methods.md`; "
+        "published values: `paper_checks/claims.yaml`. Every measured value below is "
+        "computed from the results of this run.",
         "",
         "**Summary:** " + ", ".join(f"{n} {v}" for v, n in counts.items() if n) + ".",
         "",
@@ -182,15 +282,17 @@ def write_report(
         "of the measured value when a knob moves within numerical noise (config "
         "`variants` of kind `noise`).",
         "",
-        "## Deviations, details and what was tried",
+        "## Deviations",
         "",
     ]
+    devs = [(cid, c) for cid, c in checks.items() if c["verdict"] == "not reproduced"]
+    lines += [f"- **{cid}** ({c['where']}): {c['finding']}" for cid, c in devs] or ["- none"]
+    skipped = [cid for cid, c in checks.items() if c["verdict"] == "not evaluated"]
+    if skipped:
+        lines += ["", f"Not evaluated in this run: {', '.join(skipped)} (see their sections)."]
+    lines += ["", "## Every claim", ""]
     for cid, c in checks.items():
-        noted = isinstance(c["details"], dict) and any(
-            isinstance(d, dict) and "note" in d for d in c["details"].values()
-        )
-        if c["verdict"] != "reproduced" or c["kind"] not in QUANTITATIVE or noted:
-            lines += _deviation(cid, c)
+        lines += _section(cid, c)
     lines += ["## Notes on the readings", ""] + [f"- {n}" for n in notes] + [""]
     lines += ["## Not reproducible", "", FIGURE_9, "", "## Figures", ""]
     lines += [f"- [{Path(f).name}](../figures/{Path(f).name})" for f in figures] + [""]
@@ -201,7 +303,64 @@ def write_report(
         "reruns are byte-identical)",
         "",
     ]
-    out_md.write_text("\n".join(lines))
+    text = "\n".join(lines)
+    out_md.write_text(text)
+    if out_html is not None:
+        Path(out_html).write_text(markdown_html(text, "Replication report"))
+
+
+def _inline(text: str) -> str:
+    t = html.escape(text, quote=False)
+    t = re.sub(r"`([^`]+)`", r"<code>\1</code>", t)
+    t = re.sub(r"\*\*([^*]+)\*\*", r"<strong>\1</strong>", t)
+    t = re.sub(r"(?<![\w*])\*([^*]+)\*(?![\w*])", r"<em>\1</em>", t)
+    return re.sub(r"\[([^\]]+)\]\(([^)]+)\)", r'<a href="\2">\1</a>', t)
+
+
+def markdown_html(md: str, title: str) -> str:
+    """The report's Markdown (headings, paragraphs, lists, one table) as a standalone
+    HTML page; the subset the report uses, so no Markdown package is needed."""
+    body, table, items = [], [], []
+
+    def flush():
+        if table:
+            head, *rows = table
+            body.append("<table>")
+            body.append("<tr>" + "".join(f"<th>{_inline(x)}</th>" for x in head) + "</tr>")
+            for r in rows:
+                body.append("<tr>" + "".join(f"<td>{_inline(x)}</td>" for x in r) + "</tr>")
+            body.append("</table>")
+            table.clear()
+        if items:
+            body.append("<ul>" + "".join(f"<li>{x}</li>" for x in items) + "</ul>")
+            items.clear()
+
+    for line in md.splitlines():
+        if line.startswith("|"):
+            cells = [x.strip() for x in line.strip().strip("|").split("|")]
+            if not all(set(x) <= {"-"} for x in cells):
+                table.append(cells)
+            continue
+        if line.lstrip().startswith("- "):
+            nested = line.startswith("  ")
+            items.append(("&nbsp;&nbsp;&nbsp;&nbsp;" if nested else "") + _inline(line.strip()[2:]))
+            continue
+        flush()
+        if line.startswith("#"):
+            level = len(line) - len(line.lstrip("#"))
+            body.append(f"<h{level}>{_inline(line[level:].strip())}</h{level}>")
+        elif line.strip():
+            body.append(f"<p>{_inline(line)}</p>")
+    flush()
+    style = (
+        "body{font-family:sans-serif;max-width:70em;margin:1em auto;line-height:1.4}"
+        "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 6px;"
+        "vertical-align:top}code{background:#f4f4f4}"
+    )
+    return (
+        f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8"><title>{title}</title>'
+        f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n"
+    )
 
 
 def _provenance_line(key, value) -> str:

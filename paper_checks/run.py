@@ -10,7 +10,7 @@ from springlegs.pipeline.config import load_yaml
 from springlegs.store import SWEEP_HASH_COVERS, config_hash
 
 from .providers import ResultsProvider
-from .report import evaluate, write_report
+from .report import evaluate, markdown_html, write_report
 
 #: what the report's ``config_hash`` is a digest of
 CONFIG_HASH_COVERS = (
@@ -61,6 +61,7 @@ def check_claims(
     speeds: list,
     out_checks,
     out_report,
+    out_html=None,
 ) -> dict:
     """Measure every claim from the given result files, then write checks.json,
     provenance.json and replication.md. Each store is first checked against the
@@ -75,7 +76,7 @@ def check_claims(
     prov["config_hash_covers"] = CONFIG_HASH_COVERS
     prov["sweep_hashes"] = {n: d.attrs.get("sweep_hash") for n, d in provider.ds.items()}
     prov["sweep_hash_covers"] = SWEEP_HASH_COVERS
-    write_report(checks, prov, figures, out_checks, out_report, reading_notes(config))
+    write_report(checks, prov, figures, out_checks, out_report, reading_notes(config), out_html)
     return checks
 
 
@@ -88,7 +89,7 @@ def _rule_of(bench_file: Path) -> str:
     return bench_file.parent.name
 
 
-def walltime_report(bench_files, out) -> None:
+def walltime_report(bench_files, out, out_html=None) -> None:
     """Sum the Snakemake benchmark files per rule into a small table (not byte-stable)."""
     per_rule = {}
     for p in map(Path, bench_files):
@@ -107,4 +108,7 @@ def walltime_report(bench_files, out) -> None:
         "|---|---|---|",
     ]
     lines += [f"| {r} | {n} | {t:.1f} |" for r, (n, t) in sorted(per_rule.items())]
-    Path(out).write_text("\n".join(lines) + "\n")
+    text = "\n".join(lines) + "\n"
+    Path(out).write_text(text)
+    if out_html is not None:
+        Path(out_html).write_text(markdown_html(text, "Wall time per rule"))

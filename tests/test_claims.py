@@ -286,3 +286,40 @@ def test_qualitative_kind_yields_reproduced_and_not_reproduced(kind):
     assert (yes["measured"], yes["verdict"]) == (True, "reproduced")
     assert (no["measured"], no["verdict"]) == (False, "not reproduced")
     assert yes["tolerance"] is None and no["tolerance"] is None
+
+
+def test_findings_say_how_far_off_and_which_reading_explains_it():
+    fields, pub, provider_of, off = QUANT_CASES["stable_cells"]
+    reg = {"X1": entry("stable_cells", fields, pub)}
+    reading = {
+        "variant": "wide",
+        "kind": "reading",
+        "knobs": {"max_compression": 0.31},
+        "claims": {"X1": {"measured": {"a": pub}}},
+    }
+    other = {**reading, "variant": "loose", "claims": {"X1": {"measured": {"a": 14}}}}
+    c = evaluate(reg, FakeProvider(provider_of(off)), [reading, other])["X1"]
+    assert c["finding"] == "a: off by 2 of 36 cells (5.56%); explained by reading `wide`"
+    c = evaluate(reg, FakeProvider(provider_of(off)), [other])["X1"]
+    assert c["finding"] == (
+        "a: off by 2 of 36 cells (5.56%); no reading tried reproduces it (closest: `loose`, 14)"
+    )
+    assert evaluate(reg, FakeProvider(provider_of(pub)), [])["X1"]["finding"] is None
+    f2, pub2, provider2, off2 = QUANT_CASES["alpha_widths"]
+    c = evaluate({"X2": entry("alpha_widths", f2, pub2)}, FakeProvider(provider2(off2)), [])
+    assert c["X2"]["finding"] == "a: off by 1.00 deg (1 grid column); no other reading was tried"
+
+
+def test_a_qualitative_finding_names_what_does_not_hold():
+    fields, _, fails = QUAL_CASES["returnmap_fig7a"]
+    e = {
+        "claim": "q",
+        "where": "§0",
+        "kind": "returnmap_fig7a",
+        "published": True,
+        "rounding": 0,
+        "reason": "test",
+        **fields,
+    }
+    c = evaluate({"Q0": e}, fails, [])["Q0"]
+    assert c["finding"] == "does not hold: smaller beta0, higher fixed point"

@@ -68,3 +68,61 @@ def test_report_lists_every_claim(smoke_run):
         )
     md = (smoke_run / "results" / "report" / "replication.md").read_text()
     assert "Figure 9" in md and "| C8 |" in md
+
+
+def test_every_store_opens_without_a_warning(smoke_run):
+    """Issue 10: xr.open_zarr warned twice per store (no consolidated metadata, Snakemake's
+    .snakemake_timestamp inside the hierarchy)."""
+    import subprocess
+    import sys
+
+    stores = sorted((smoke_run / "results" / "sweeps").glob("*.zarr"))
+    assert len(stores) == 5
+    for s in stores:
+        assert sorted(p.name for p in s.iterdir()) == [
+            "alpha0",
+            "fall",
+            "k_tilde",
+            "steps",
+            "v0",
+            "zarr.json",
+        ]
+        code = f"import xarray as xr; xr.open_zarr({str(s)!r}).steps.values"
+        r = subprocess.run(
+            [sys.executable, "-W", "error", "-c", code], capture_output=True, text=True
+        )
+        assert r.returncode == 0 and r.stderr == "", r.stderr
+    assert not list((smoke_run / "results" / "sweeps" / "chunks").rglob("*.zarr"))  # temp()
+
+
+def test_stores_carry_cf_metadata(smoke_run):
+    import xarray as xr
+
+    from springlegs import Fall
+
+    ds = xr.open_zarr(smoke_run / "results" / "sweeps" / "jcurve-115.zarr")
+    assert ds.fall.attrs["flag_values"] == [int(f) for f in Fall]
+    assert ds.fall.attrs["flag_meanings"].split() == [f.name for f in Fall]
+    for v in (*ds.data_vars, *ds.coords):
+        assert ds[v].attrs["long_name"] and "units" in ds[v].attrs, v
+    units = {k: ds.attrs[f"{k}_units"] for k in ("m", "g", "l0", "y0", "beta0")}
+    assert units == {"m": "kg", "g": "m s-2", "l0": "m", "y0": "m", "beta0": "deg"}
+
+
+def test_the_report_has_a_section_per_claim_and_lists_the_deviations(smoke_run):
+    """Issue 10 §3: every claim in its own section; the deviations apart, each with a
+    computed finding; published values as printed."""
+    checks = json.loads((smoke_run / "results" / "report" / "checks.json").read_text())
+    md = (smoke_run / "results" / "report" / "replication.md").read_text()
+    for cid, c in checks.items():
+        assert f"### {cid}: {c['claim']}" in md
+        assert f"- Where in the paper: {c['where']}" in md
+    devs = md.split("## Deviations")[1].split("## Every claim")[0]
+    listed = {line.split("**")[1] for line in devs.splitlines() if line.startswith("- **")}
+    assert listed == {cid for cid, c in checks.items() if c["verdict"] == "not reproduced"}
+    for cid in listed:
+        assert checks[cid]["finding"] and checks[cid]["finding"] in devs
+    c6 = md.split("### C6:")[1].split("###")[0]
+    assert "slip: 3.8, 3.8" in c6 and "3.80" not in c6  # as the paper prints it
+    html = (smoke_run / "results" / "report" / "replication.html").read_text()
+    assert html.count("<h3>") == len(checks) and "<table>" in html

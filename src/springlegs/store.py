@@ -84,6 +84,19 @@ def config_hash(obj) -> str:
     return hashlib.sha256(json.dumps(obj, sort_keys=True).encode()).hexdigest()[:16]
 
 
+#: units of the physical attributes of a store (CF style: ``<name>_units`` beside ``<name>``)
+ATTR_UNITS = {
+    "m_units": "kg",
+    "g_units": "m s-2",
+    "l0_units": "m",
+    "y0_units": "m",
+    "max_compression_units": "1 (of l0)",
+    "reference_compression_units": "1 (of l0)",
+    "j_full_compression_units": "1 (of l0)",
+    "rtol_units": "1",
+    "atol_units": "m, m/s",
+}
+
 #: what a store's ``sweep_hash`` is a digest of (stored beside it)
 SWEEP_HASH_COVERS = (
     "sha256 (16 hex) of the sorted JSON of the sweep parameters: model, beta0 "
@@ -172,6 +185,7 @@ def sweep(
         "early_exit": bool(early_exit),
         "grid": grid.as_dict(),
         "fall_codes": {str(k): v for k, v in FALL_NAMES.items()},
+        **ATTR_UNITS,
         "sweep_hash": config_hash(params),
         "sweep_hash_covers": SWEEP_HASH_COVERS,
         **provenance(),
@@ -186,7 +200,12 @@ def sweep(
             "fall": (
                 ("v0", "k_tilde", "alpha0"),
                 fall,
-                {"long_name": "fall reason code (0: none, see fall_codes)", "units": "1"},
+                {
+                    "long_name": "fall reason code (0: none, see flag_meanings)",
+                    "units": "1",
+                    "flag_values": [int(k) for k in FALL_NAMES],
+                    "flag_meanings": " ".join(FALL_NAMES.values()),
+                },
             ),
         },
         coords={
@@ -238,7 +257,11 @@ def write_store(ds: xr.Dataset, path: str | os.PathLike) -> Path:
         shutil.rmtree(tmp)
     encoding = {v: {"chunks": ds[v].shape} for v in ds.data_vars}
     try:
-        ds.to_zarr(tmp, mode="w", zarr_format=3, consolidated=False, encoding=encoding)
+        with warnings.catch_warnings():
+            # consolidated metadata (in the root zarr.json) is an extension of zarr v3 that
+            # zarr-python and xarray read; it spares readers a listing of the directory
+            warnings.filterwarnings("ignore", message="Consolidated metadata is currently not")
+            ds.to_zarr(tmp, mode="w", zarr_format=3, consolidated=True, encoding=encoding)
         if path.exists() or path.is_symlink():
             _remove(path)
         os.replace(tmp, path)
@@ -265,9 +288,13 @@ def read_store(path: str | os.PathLike) -> xr.Dataset:
         raise StoreError(f"{path}: no such store")
     try:
         with warnings.catch_warnings():
-            # Snakemake marks directory outputs with this file; it is not part of the store
+            # Snakemake marks directory outputs (the chunk stores) with this file
             warnings.filterwarnings("ignore", message=".*snakemake_timestamp")
-            ds = xr.open_zarr(path, consolidated=False).load()
+            # stores written before consolidated metadata (or by hand) are still read
+            warnings.filterwarnings(
+                "ignore", message=".*consolidated metadata", category=RuntimeWarning
+            )
+            ds = xr.open_zarr(path).load()
     except Exception as e:  # noqa: BLE001 - any reader failure means a damaged store
         raise StoreError(f"{path}: not a readable zarr store ({type(e).__name__}: {e})") from None
     for var, dims in REQUIRED_VARS.items():

@@ -2,6 +2,7 @@
 
 
 rule compute_variant:
+    """The quantitative claims recomputed with one knob moved, on the speeds that decide them."""
     input:
         code=code_of("compute_variant.py"),
         per_speed=all_of("per_speed", name=NAMES),
@@ -24,9 +25,10 @@ rule compute_variant:
 
 
 rule check_claims:
+    """Every claim measured from the results and given a verdict: checks.json and the report."""
     input:
         code=code_of("check_claims.py"),
-        stores=all_of("sweep", name=NAMES),
+        stores=all_of("sweep_root", name=NAMES),
         returnmaps=all_of("returnmap", rm=RETURNMAPS),
         forces=PATHS["forces"],
         variants=all_of("variant", variant=VARIANTS),
@@ -35,6 +37,7 @@ rule check_claims:
         checks=PATHS["checks"],
         provenance=PATHS["provenance"],
         report=PATHS["report"],
+        html=report(PATHS["report_html"], caption="../report/replication.rst", category="Replication"),
     params:
         names=NAMES,
         returnmaps=RETURNMAPS,
@@ -49,12 +52,14 @@ rule check_claims:
 
 
 rule report_walltime:
+    """Wall time per rule from the benchmark files (not byte-stable, so kept apart)."""
     input:
         code=code_of("report_walltime.py"),
         checks=PATHS["checks"],
         benchmarks=benchmark_files(),
     output:
-        PATHS["walltime"],
+        md=PATHS["walltime"],
+        html=report(PATHS["walltime_html"], caption="../report/walltime.rst", category="Replication"),
     log:
         "results/logs/report_walltime.log",
     script:

@@ -38,6 +38,10 @@ STUDY = study.study_of(config)  # the config less the job size (what the report 
 PATHS = {
     "chunk": "results/sweeps/chunks/{name}/{chunk}.zarr",
     "sweep": "results/sweeps/{name}.zarr",
+    # a merged store is declared by its root metadata file: Snakemake then leaves no
+    # .snakemake_timestamp inside the store, and still deletes it (so the store cannot be
+    # read) when the job fails
+    "sweep_root": "results/sweeps/{name}.zarr/zarr.json",
     "per_speed": "results/metrics/{name}_per_speed.csv",
     "per_k": "results/metrics/{name}_per_k.csv",
     "forces": "results/metrics/fig4_forces.csv",
@@ -47,7 +51,9 @@ PATHS = {
     "checks": "results/report/checks.json",
     "provenance": "results/report/provenance.json",
     "report": "results/report/replication.md",
+    "report_html": "results/report/replication.html",
     "walltime": "results/report/walltime.md",
+    "walltime_html": "results/report/walltime.html",
 }
 FIGURES = ["fig4", "fig5", "fig6", "fig7", "fig8"]
 
@@ -111,10 +117,12 @@ def benchmark_files():
 
 def final_targets():
     return [
-        *all_of("sweep", name=NAMES),
+        *all_of("sweep_root", name=NAMES),
         *all_of("per_speed", name=NAMES),
         *all_of("figure", fig=FIGURES),
         PATHS["checks"],
         PATHS["report"],
+        PATHS["report_html"],
         PATHS["walltime"],
+        PATHS["walltime_html"],
     ]

@@ -2,11 +2,16 @@
 
 
 rule plot_fig4:
+    """Fig. 4: normalised force-compression curves."""
     input:
         code=code_of("plot_figure.py"),
         forces=PATHS["forces"],
     output:
-        expand(PATHS["figure"], fig="fig4"),
+        report(
+            PATHS["figure"].format(fig="fig4"),
+            caption="../report/fig4.rst",
+            category="Figures",
+        ),
     log:
         "results/logs/plot_fig4.log",
     script:
@@ -14,12 +19,17 @@ rule plot_fig4:
 
 
 rule plot_fig5:
+    """Fig. 5: speed range, alpha1/alpha2 and stable cells against stiffness and speed."""
     input:
         code=code_of("plot_figure.py"),
         per_speed=all_of("per_speed", name=NAMES),
         per_k=all_of("per_k", name=NAMES),
     output:
-        expand(PATHS["figure"], fig="fig5"),
+        report(
+            PATHS["figure"].format(fig="fig5"),
+            caption="../report/fig5.rst",
+            category="Figures",
+        ),
     params:
         names=NAMES,
     log:
@@ -29,11 +39,16 @@ rule plot_fig5:
 
 
 rule plot_fig6:
+    """Fig. 6: steps-to-fall maps at 7, 29 and 36 m/s."""
     input:
         code=code_of("plot_figure.py"),
-        stores=all_of("sweep", name=NAMES),
+        stores=all_of("sweep_root", name=NAMES),
     output:
-        expand(PATHS["figure"], fig="fig6"),
+        report(
+            PATHS["figure"].format(fig="fig6"),
+            caption="../report/fig6.rst",
+            category="Figures",
+        ),
     params:
         names=NAMES,
         sweep=SWEEP_PARAMS,
@@ -45,13 +60,18 @@ rule plot_fig6:
 
 
 rule plot_fig7:
+    """Fig. 7: return maps by beta0 and by speed, with fixed points."""
     input:
         code=code_of("plot_figure.py"),
         a=expand(PATHS["returnmap"], rm="fig7a"),
         b=expand(PATHS["returnmap"], rm="fig7b"),
         extra=all_of("returnmap", rm=[r for r in RETURNMAPS if r.startswith("fig7b-")]),
     output:
-        expand(PATHS["figure"], fig="fig7"),
+        report(
+            PATHS["figure"].format(fig="fig7"),
+            caption="../report/fig7.rst",
+            category="Figures",
+        ),
     log:
         "results/logs/plot_fig7.log",
     script:
@@ -59,11 +79,16 @@ rule plot_fig7:
 
 
 rule plot_fig8:
+    """Fig. 8: return maps by angle of attack."""
     input:
         code=code_of("plot_figure.py"),
         rm=expand(PATHS["returnmap"], rm="fig8"),
     output:
-        expand(PATHS["figure"], fig="fig8"),
+        report(
+            PATHS["figure"].format(fig="fig8"),
+            caption="../report/fig8.rst",
+            category="Figures",
+        ),
     log:
         "results/logs/plot_fig8.log",
     script:

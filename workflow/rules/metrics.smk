@@ -2,9 +2,10 @@
 
 
 rule compute_metrics:
+    """Per-speed (stable cells, alpha1/alpha2, minimum k~) and per-k~ (speed range) metrics of one store."""
     input:
         code=code_of("compute_metrics.py"),
-        store=PATHS["sweep"],
+        store=PATHS["sweep_root"],
     output:
         per_speed=PATHS["per_speed"],
         per_k=PATHS["per_k"],
@@ -20,6 +21,7 @@ rule compute_metrics:
 
 
 rule compute_forces:
+    """Fig. 4 table: normalised leg force against compression for every model and beta0."""
     input:
         code=code_of("compute_forces.py"),
     output:

@@ -2,6 +2,7 @@
 
 
 rule compute_returnmap:
+    """Apex return map(s) of one figure at fixed energy, with fixed points and their slopes."""
     input:
         code=code_of("compute_returnmap.py"),
     output:

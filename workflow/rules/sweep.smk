@@ -2,10 +2,11 @@
 
 
 rule sweep_chunk:
+    """Steps-to-fall grids of one configuration at a chunk of its speeds (a temporary store)."""
     input:
         code=code_of("sweep_chunk.py"),
     output:
-        directory(PATHS["chunk"]),
+        temp(directory(PATHS["chunk"])),
     params:
         sweep=sweep_params,
         speeds=chunk_speeds,
@@ -19,11 +20,12 @@ rule sweep_chunk:
 
 
 rule merge_sweep:
+    """One store per configuration: the chunks, each checked against the config, merged along v0."""
     input:
         code=code_of("merge_sweep.py"),
         chunks=chunks_of,
     output:
-        directory(PATHS["sweep"]),
+        PATHS["sweep_root"],
     params:
         sweep=sweep_params,
         speeds=SPEEDS,

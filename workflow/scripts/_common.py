@@ -7,6 +7,11 @@ import sys
 from pathlib import Path
 
 
+def store_dir(root_file) -> str:
+    """The zarr store whose root metadata file (``STORE/zarr.json``) a rule declares."""
+    return str(Path(root_file).parent)
+
+
 def setup(snakemake):
     """Send stderr to the rule's log (if any) and make ``paper_checks`` importable."""
     root = str(Path(snakemake.scriptdir).resolve().parents[1])

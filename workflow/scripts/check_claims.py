@@ -1,6 +1,6 @@
 """Glue of a Snakemake rule (see workflow/rules); the work is in the library."""
 
-from _common import setup
+from _common import setup, store_dir
 
 sm = snakemake  # noqa: F821
 setup(sm)
@@ -10,7 +10,7 @@ p, i, o = sm.params, sm.input, sm.output
 check_claims(
     dict(p.study),
     i.registry,
-    stores=dict(zip(p.names, i.stores, strict=True)),
+    stores=dict(zip(p.names, map(store_dir, i.stores), strict=True)),
     returnmaps=dict(zip(p.returnmaps, i.returnmaps, strict=True)),
     forces=i.forces,
     variant_paths=list(i.variants),
@@ -19,4 +19,5 @@ check_claims(
     speeds=list(p.speeds),
     out_checks=o.checks,
     out_report=o.report,
+    out_html=o.html,
 )

@@ -1,6 +1,6 @@
 """Glue of a Snakemake rule (see workflow/rules); the work is in the library."""
 
-from _common import setup
+from _common import setup, store_dir
 
 sm = snakemake  # noqa: F821
 setup(sm)
@@ -19,7 +19,7 @@ elif rule == "plot_fig5":
     )
 elif rule == "plot_fig6":
     p = sm.params
-    stores = dict(zip(p.names, sm.input.stores, strict=True))
+    stores = dict(zip(p.names, map(store_dir, sm.input.stores), strict=True))
     figures.plot_fig6(stores, out, expected=dict(p.sweep), speeds=list(p.speeds))
 elif rule == "plot_fig7":
     extra = list(sm.input.extra)

@@ -6,4 +6,4 @@ sm = snakemake  # noqa: F821
 setup(sm)
 from paper_checks.run import walltime_report  # noqa: E402
 
-walltime_report(list(sm.input.benchmarks), sm.output[0])
+walltime_report(list(sm.input.benchmarks), sm.output.md, sm.output.html)
