@@ -99,14 +99,21 @@ RUN_BY = {
 }
 
 
+#: rule -> the rules whose temp() outputs it reads: once merged they are gone, so
+#: rerunning the reader reruns them too
+TEMP_PRODUCERS = {"merge_sweep": {"sweep_chunk"}}
+
+
 def reruns(rules) -> set:
-    """``rules`` and everything downstream of them."""
+    """``rules``, everything downstream of them, and the producers of the temporary files
+    they read."""
     out, todo = set(), list(rules)
     while todo:
         r = todo.pop()
         if r not in out:
             out.add(r)
             todo.extend(CONSUMERS.get(r, ()))
+            todo.extend(TEMP_PRODUCERS.get(r, ()))
     return out
 
 
@@ -201,3 +208,14 @@ def test_editing_one_configuration_reruns_only_its_sweep_and_what_reads_it(
         "report_walltime": 1,
         "all": 1,
     }
+
+
+def test_the_slurm_profile_names_only_rules_of_the_workflow():
+    """profiles/slurm/config.yaml: every rule is in a group (one submission per group) and
+    the measured resources name real rules."""
+    prof = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
+    grouped = {g.split("=")[0] for g in prof["groups"]}
+    assert grouped == ALL_RULES
+    assert set(prof["set-resources"]) <= ALL_RULES
+    assert prof["slurm-status-command"] == "squeue"  # the CI cluster has no accounting
+    assert prof["executor"] == "slurm"

@@ -1,0 +1,56 @@
+"""Per-rule SLURM resources measured from Snakemake's benchmark files.
+
+    python tools/slurm_resources.py [results/benchmarks/rules]
+
+Prints the `set-resources` block of profiles/slurm/config.yaml: for each timed rule the
+largest wall time and resident memory of its jobs in the last run, with headroom (runtime:
+3x the longest job, at least 2 min; memory: 2x the largest, at least 500 MB), so that a
+cluster run of a study like the measured one does not hit its limits.
+"""
+
+import csv
+import math
+import sys
+from pathlib import Path
+
+
+def measured(root: Path) -> dict:
+    """rule -> (longest wall time [s], largest max_rss [MB], jobs)."""
+    out = {}
+    for f in sorted(root.rglob("*.tsv")):
+        rule = f.relative_to(root).parts[0]
+        with open(f, newline="") as fh:
+            rows = list(csv.DictReader(fh, delimiter="\t"))
+        if not rows:
+            continue
+        s, rss = float(rows[0]["s"]), float(rows[0]["max_rss"] or 0)
+        t, m, n = out.get(rule, (0.0, 0.0, 0))
+        out[rule] = (max(t, s), max(m, rss), n + 1)
+    return out
+
+
+def resources(t: float, rss: float) -> dict:
+    return {
+        "runtime": max(2, math.ceil(3 * t / 60)),
+        "mem_mb": max(500, math.ceil(2 * rss / 100) * 100),
+    }
+
+
+def main(argv) -> int:
+    root = Path(argv[0] if argv else "results/benchmarks/rules")
+    m = measured(root)
+    if not m:
+        print(f"no benchmark files under {root}: run `snakemake -j2` first", file=sys.stderr)
+        return 1
+    print("set-resources:")
+    for rule, (t, rss, n) in sorted(m.items()):
+        r = resources(t, rss)
+        print(
+            f"  {rule}: {{runtime: {r['runtime']}, mem_mb: {r['mem_mb']}}}"
+            f"  # {n} jobs: longest {t:.1f} s, largest {rss:.0f} MB"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
