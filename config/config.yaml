@@ -1,4 +1,4 @@
-# The paper's whole study (REPLICATION_SPEC.md §2-3); the default of `snakemake -j2`.
+# The paper's whole study (docs/methods.md §2-3); the default of `snakemake -j2`.
 # Every key is described, with units, in workflow/schemas/config.schema.yaml.
 
 configurations:            # one steps-to-fall sweep each: name -> leg

@@ -41,7 +41,7 @@ def reading_notes(config: dict) -> list[str]:
         "`LegModel.reference_compression`).",
         f"A cell is stable when it completes `max_steps` = {config['max_steps']} apex-to-apex "
         "steps; the apex-above-touchdown condition is checked at the start of each step.",
-        "alpha1/alpha2 are counts of grid cells times the alpha0 spacing (spec §4).",
+        "alpha1/alpha2 are counts of grid cells times the alpha0 spacing (docs/methods.md §4).",
         f"Stance integration: DOP853 with rtol = {i['rtol']:g}, atol = {i['atol']:g}, lift-off "
         "refined to 1e-13 l0 (`integrator`).",
         "Return-map fixed points are labelled stable both by |s| < 1 (correct) and by the "

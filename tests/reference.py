@@ -1,6 +1,6 @@
 """An independent reference of the apex-to-apex step with scipy's solve_ivp.
 
-Written from REPLICATION_SPEC.md §1-2 without using springlegs' equations: the
+Written from docs/methods.md §1-2 without using springlegs' equations: the
 knee angle by the law of cosines (paper eq. 13-14), the J polynomial fitted
 through Table 1, the force by eq. 10 in its l/(L^2 sin beta) form, and every
 fall as a solve_ivp event function.

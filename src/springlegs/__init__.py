@@ -2,7 +2,8 @@
 
 Apex-to-apex steps, steps-to-fall grids and apex return maps for the paper
 "Influence of 'J'-Curve Spring Stiffness on Running Speeds of Segmented Legs
-during High-Speed Locomotion" (see ``REPLICATION_SPEC.md``).
+during High-Speed Locomotion". How its methods are read is docs/methods.md; the
+"spec §N" references in the docstrings are the sections of that page.
 """
 
 from .falls import FALL_NAMES, Fall, fall_name
