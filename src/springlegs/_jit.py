@@ -28,6 +28,7 @@ import tempfile
 from pathlib import Path
 
 import numba
+import numba.core.caching
 
 NO_JIT = os.environ.get("SPRINGLEGS_NO_JIT", "0") not in ("", "0", "false", "False")
 
@@ -87,6 +88,29 @@ def _choose_cache_dir() -> Path | None:
 CACHE_DIR = _choose_cache_dir()
 
 _OPTIONS = {**_OPTIONS, "cache": CACHE_DIR is not None}
+
+
+class _DigestCacheLocator(numba.core.caching.UserProvidedCacheLocator):
+    """numba's locator for a user cache directory, less the sub-directory it derives from
+    the source file's path: CACHE_DIR is already named after a digest of every module, so
+    identical copies of the package (a checkout, the copies the tests run, a CI clone)
+    share their compiled kernels. numba still checks each file's content hash."""
+
+    def __init__(self, py_func, py_file):
+        super().__init__(py_func, py_file)
+        self._cache_path = str(CACHE_DIR)
+
+    @classmethod
+    def from_function(cls, py_func, py_file):
+        if CACHE_DIR is None or Path(py_file).resolve().parent != _PKG:
+            return None
+        return super().from_function(py_func, py_file)
+
+
+if CACHE_DIR is not None:
+    _locators = numba.core.caching.CacheImpl._locator_classes
+    if not any(c.__name__ == "_DigestCacheLocator" for c in _locators):
+        _locators.insert(0, _DigestCacheLocator)
 
 
 @contextlib.contextmanager
