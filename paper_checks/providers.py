@@ -79,7 +79,7 @@ class ComputeProvider:
         return self._k
 
     def d_alpha(self):
-        return float((self._a[-1] - self._a[0]) / (self._a.size - 1))
+        return metrics.spacing(self._a)
 
     def stable(self, name, v0, rows=None):
         rows = tuple(range(self._k.size)) if rows is None else tuple(rows)

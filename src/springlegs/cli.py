@@ -15,8 +15,8 @@ import sys
 from pathlib import Path
 
 from . import __version__
-from .models import MODELS, in_interval, interval_text
-from .simulate import MAX_STEPS_LIMIT
+from .models import MAX_COMPRESSION, MODELS, in_interval, interval_text
+from .simulate import MAX_STEPS, MAX_STEPS_LIMIT, Y0, Grid
 
 
 class _Parser(argparse.ArgumentParser):
@@ -73,9 +73,9 @@ def _add_leg(p, k_tilde=True):
     p.add_argument(
         "--max-compression",
         type=_FRACTION,
-        default=0.3,
+        default=MAX_COMPRESSION,
         metavar="X",
-        help="fall bound on the compression dl/l0 (default 0.3)",
+        help=f"fall bound on the compression dl/l0 (default {MAX_COMPRESSION:g})",
     )
 
 
@@ -106,9 +106,11 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="DEG",
         help="angle of attack from the horizontal [deg]",
     )
-    p.add_argument("--max-steps", type=_STEPS, default=50, help="steps counted (default 50)")
     p.add_argument(
-        "--y0", type=_POS, default=1.0, metavar="M", help="first apex height [m] (default 1)"
+        "--max-steps", type=_STEPS, default=MAX_STEPS, help=f"steps counted (default {MAX_STEPS})"
+    )
+    p.add_argument(
+        "--y0", type=_POS, default=Y0, metavar="M", help=f"first apex height [m] (default {Y0:g})"
     )
     _add_integ(p)
 
@@ -142,13 +144,16 @@ def build_parser() -> argparse.ArgumentParser:
     _add_leg(p, k_tilde=False)
     p.add_argument("--v0", type=_SPEED, nargs="+", required=True, metavar="V")
     p.add_argument("--out", required=True, metavar="PATH.zarr", help="output zarr store")
-    p.add_argument("--n-k", type=_GRIDN, default=64, help="k_tilde grid points (64)")
-    p.add_argument("--n-alpha", type=_GRIDN, default=64, help="alpha0 grid points (64)")
-    p.add_argument("--k-min", type=_NONNEG, default=0.0)
-    p.add_argument("--k-max", type=_POS, default=50.0)
-    p.add_argument("--alpha-min", type=_ALPHA, default=30.0, metavar="DEG")
-    p.add_argument("--alpha-max", type=_ALPHA, default=90.0, metavar="DEG")
-    p.add_argument("--max-steps", type=_STEPS, default=50)
+    g = Grid()  # the paper's grid: the defaults
+    p.add_argument("--n-k", type=_GRIDN, default=g.n_k, help=f"k_tilde grid points ({g.n_k})")
+    p.add_argument(
+        "--n-alpha", type=_GRIDN, default=g.n_alpha, help=f"alpha0 grid points ({g.n_alpha})"
+    )
+    p.add_argument("--k-min", type=_NONNEG, default=g.k_min)
+    p.add_argument("--k-max", type=_POS, default=g.k_max)
+    p.add_argument("--alpha-min", type=_ALPHA, default=g.alpha_min, metavar="DEG")
+    p.add_argument("--alpha-max", type=_ALPHA, default=g.alpha_max, metavar="DEG")
+    p.add_argument("--max-steps", type=_STEPS, default=MAX_STEPS)
     p.add_argument("--threads", type=_THREADS, default=None, help="numba threads (all cores)")
     p.add_argument(
         "--force", action="store_true", help="replace the store at --out if there is one"
@@ -284,10 +289,6 @@ def _human(cmd, r) -> str:
 def main(argv=None) -> int:
     ap = build_parser()
     a = ap.parse_args(argv)
-    if getattr(a, "alpha_max", None) is not None and a.alpha_max <= a.alpha_min:
-        ap.error(f"argument --alpha-max: must be > --alpha-min ({a.alpha_min}), got {a.alpha_max}")
-    if getattr(a, "k_max", None) is not None and a.k_max <= a.k_min:
-        ap.error(f"argument --k-max: must be > --k-min ({a.k_min}), got {a.k_max}")
     cmd = {
         "point": _cmd_point,
         "force": _cmd_force,

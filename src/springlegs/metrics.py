@@ -22,10 +22,19 @@ def stable_mask(ds: xr.Dataset) -> xr.DataArray:
     return ds.steps == int(ds.attrs["max_steps"])
 
 
+def spacing(values) -> float:
+    """Spacing of equidistant grid values (e.g. alpha0 [deg]): (last - first) / (n - 1).
+
+    The one definition of the grid spacing (the alpha0 widths are cells times it): a
+    store's and a recomputation's spacing both come from here.
+    """
+    v = np.asarray(values, dtype=float)
+    return float((v[-1] - v[0]) / (v.size - 1))
+
+
 def d_alpha(ds: xr.Dataset) -> float:
-    """Grid spacing of alpha0 [deg]."""
-    a = ds.alpha0.values
-    return float((a[-1] - a[0]) / (a.size - 1))
+    """Grid spacing of alpha0 [deg] of a sweep."""
+    return spacing(ds.alpha0.values)
 
 
 def alpha_widths(stable: np.ndarray, dalpha: float) -> tuple[int, int, float, float]:

@@ -74,11 +74,6 @@ class Grid:
     def alpha0(self) -> np.ndarray:
         return np.linspace(self.alpha_min, self.alpha_max, self.n_alpha)
 
-    @property
-    def d_alpha(self) -> float:
-        """Grid spacing of alpha0 [deg]."""
-        return (self.alpha_max - self.alpha_min) / (self.n_alpha - 1)
-
     def as_dict(self) -> dict:
         return asdict(self)
 

@@ -93,15 +93,11 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
             f"({config['speeds']['start']}), got {config['speeds']['stop']}"
         )
     g = config["grid"]
-    if g["k_max"] <= g["k_min"]:
-        raise ConfigError(
-            f"config key grid.k_max: must be > grid.k_min ({g['k_min']}), got {g['k_max']}"
-        )
-    if g["alpha_max"] <= g["alpha_min"]:
-        raise ConfigError(
-            f"config key grid.alpha_max: must be > grid.alpha_min "
-            f"({g['alpha_min']}), got {g['alpha_max']}"
-        )
+    try:  # the bounds between keys are Grid's own checks, named after their key here
+        Grid(**g)
+    except ValueError as e:
+        name, _, rest = str(e).partition(" ")
+        raise ConfigError(f"config key grid.{name}: {rest}") from None
     for section in ("configurations", "returnmaps"):
         for name, c in config[section].items():
             if c["model"] != "slip" and "beta0" not in c:
