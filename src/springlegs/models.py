@@ -201,6 +201,25 @@ class LegModel:
 
 
 def leg(model: str, k_tilde: float, beta0: float | None = None, **kw) -> LegModel:
-    """Build a :class:`LegModel` (``beta0=None``: 115 deg for a two-segment leg; SLIP
-    takes none)."""
+    """Build a leg model normalised at 10 % compression (eq. 17-19).
+
+    Parameters
+    ----------
+    model : {"slip", "constant", "jcurve"}
+        SLIP, or the two-segment leg with a constant or "J"-curve knee spring.
+    k_tilde : float
+        Dimensionless reference stiffness k~10% [1], >= 0 (eq. 19).
+    beta0 : float or None
+        Nominal knee angle [deg] in (0, 180) of a two-segment leg; None takes 115.
+        SLIP has no knee: giving one raises ValueError.
+    **kw
+        Other :class:`LegModel` fields: ``m`` [kg], ``g`` [m/s^2], ``l0`` [m],
+        ``max_compression`` [1 of l0].
+
+    Returns
+    -------
+    LegModel
+        Frozen; ``force(compression)`` gives the leg force [N], ``kernel_args()`` the
+        compiled kernels' arguments.
+    """
     return LegModel(model, k_tilde, beta0, **kw)

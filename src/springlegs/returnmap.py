@@ -87,12 +87,31 @@ def return_map(
     integrator: Integrator = Integrator(),
     span: float = Y_SPAN,
 ) -> ReturnMap:
-    """Return map y_{i+1}(y_i) on ``n`` apex heights and its fixed points.
+    """Return map y_{i+1}(y_i) at fixed energy and its fixed points (spec §5, eq. 16).
 
-    Defaults: y from the touchdown height y_td = l0*sin(alpha0) to
-    y_td + span*l0 (at most E/(m g), where all energy is potential). Fixed
-    points are bracketed on the grid and refined with brentq (xtol 1e-12 m);
-    slopes by a converged finite difference.
+    Parameters
+    ----------
+    model : LegModel
+    alpha0 : float
+        Angle of attack [deg], in (0, 90].
+    energy : float
+        Total energy E [J]; it must lift the body above the touchdown height.
+    y_min, y_max : float or None
+        Apex heights [m] of the map. Defaults: from the touchdown height
+        y_td = l0*sin(alpha0) to y_td + span*l0, at most E/(m g) (all energy potential);
+        ``y_max`` above E/(m g) raises ValueError.
+    n : int
+        Number of apex heights, >= 3.
+    integrator : Integrator
+    span : float
+        Default extent of the map above y_td [l0].
+
+    Returns
+    -------
+    ReturnMap
+        ``y``, ``y_next`` [m] (NaN where the step falls), ``fall`` codes and
+        ``fixed_points``: bracketed on the map and refined with brentq (xtol 1e-12 m),
+        each with its slope s (a converged central difference) and both stability labels.
     """
     energy = _finite("energy", energy, 0.0)
     a_deg = _check_alpha0(alpha0)

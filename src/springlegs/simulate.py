@@ -206,7 +206,31 @@ def steps_to_fall(
     integrator: Integrator = Integrator(),
     early_exit: bool = True,
 ) -> PointResult:
-    """Steps-to-fall of one (k_tilde, alpha0) point at first-apex speed v0 [m/s]."""
+    """Steps-to-fall of one (k_tilde, alpha0) point (spec §2).
+
+    Parameters
+    ----------
+    model : LegModel
+        The leg (its ``k_tilde`` fixes the stiffness).
+    v0 : float
+        Horizontal speed at the first apex [m/s], > 0.
+    alpha0 : float
+        Angle of attack from the horizontal [deg], in (0, 90].
+    max_steps : int
+        Steps counted, in [1, 32767]; a run that completes them is stable.
+    y0 : float
+        Height of the first apex [m], > 0.
+    integrator : Integrator
+        Stance integrator tolerances.
+    early_exit : bool
+        Count a run whose apex height repeats (to 1e-12 m) as completing its steps.
+
+    Returns
+    -------
+    PointResult
+        ``steps`` (successful steps), ``fall`` (:class:`Fall`, NONE when all ran) and
+        ``apex_heights`` [m], ``steps + 1`` values starting with ``y0``.
+    """
     v0 = _finite("v0", v0, 0.0)
     y0 = _finite("y0", y0, 0.0)
     max_steps = _check_max_steps(max_steps)
@@ -238,9 +262,28 @@ def grid_at_speed(
     threads: int | None = None,
     **leg_kw,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Steps-to-fall over the (k_tilde x alpha0) grid at one v0 [m/s], parallel.
+    """Steps-to-fall over the (k_tilde x alpha0) grid at one v0 [m/s], parallel over cells.
 
-    Returns ``(steps, fall)``, int16 / int8 arrays of shape (n_k, n_alpha).
+    Parameters
+    ----------
+    model_name : {"slip", "constant", "jcurve"}
+    beta0 : float or None
+        Knee angle [deg] (None for SLIP, or the default 115 for a two-segment leg).
+    v0 : float
+        Speed at the first apex [m/s].
+    grid : Grid
+        The k_tilde [1] x alpha0 [deg] values (default: the paper's 64 x 64).
+    max_steps, y0, integrator, early_exit
+        As in :func:`steps_to_fall`.
+    threads : int or None
+        numba threads (None: all cores).
+    **leg_kw
+        Other leg fields (e.g. ``max_compression``).
+
+    Returns
+    -------
+    steps, fall : numpy.ndarray
+        int16 successful steps and int8 fall codes (:class:`Fall`), shape (n_k, n_alpha).
     """
     steps, fall = cells_at_speeds(
         model_name,

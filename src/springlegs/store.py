@@ -119,11 +119,32 @@ def sweep(
     progress: bool | None = None,
     **leg_kw,
 ) -> xr.Dataset:
-    """Steps-to-fall grids at each first-apex speed in ``v0s`` [m/s].
+    """Steps-to-fall grids at each first-apex speed, as a Dataset ready for a store.
 
     Every argument is checked before any work: speeds finite, > 0 and distinct, the
     grid within the memory available, ``threads`` within the cores.
-    ``progress=None`` shows a progress bar only when stderr is a terminal.
+
+    Parameters
+    ----------
+    model : {"slip", "constant", "jcurve"}
+    beta0 : float or None
+        Knee angle [deg] (None for SLIP).
+    v0s : sequence of float
+        First-apex speeds [m/s].
+    grid, max_steps, y0, integrator, early_exit
+        As in :func:`springlegs.simulate.grid_at_speed`.
+    max_compression : float or None
+        Fall bound on dl/l0 [1] (None: 0.3).
+    threads : int or None
+        numba threads (None: all cores).
+    progress : bool or None
+        Show a progress bar on stderr; None: only when stderr is a terminal.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``steps`` (int16) and ``fall`` (int8) over (v0, k_tilde, alpha0), with every
+        parameter, its units, provenance and ``sweep_hash`` in the attributes.
     """
     check_model_name(model)
     v0s = check_speeds(v0s)
@@ -282,7 +303,23 @@ def is_store(path: str | os.PathLike) -> bool:
 
 
 def read_store(path: str | os.PathLike) -> xr.Dataset:
-    """Open a sweep store and check its variables and dims; load it into memory."""
+    """Open a sweep store, check it is one (variables, dims, key attributes), load it.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The store's directory (``NAME.zarr``).
+
+    Returns
+    -------
+    xarray.Dataset
+        In memory. Use :func:`check_store` to check it against a configuration.
+
+    Raises
+    ------
+    StoreError
+        Naming the path: missing, unreadable, or not a sweep store.
+    """
     path = Path(path)
     if not path.exists():
         raise StoreError(f"{path}: no such store")

@@ -32,6 +32,8 @@ rule plot_fig5:
         ),
     params:
         names=NAMES,
+        max_steps=config["max_steps"],
+        grid_shape=[config["grid"]["n_k"], config["grid"]["n_alpha"]],
     log:
         "results/logs/plot_fig5.log",
     script:

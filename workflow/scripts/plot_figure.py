@@ -16,6 +16,8 @@ elif rule == "plot_fig5":
         dict(zip(names, sm.input.per_speed, strict=True)),
         dict(zip(names, sm.input.per_k, strict=True)),
         out,
+        max_steps=sm.params.max_steps,
+        grid_shape=tuple(sm.params.grid_shape),
     )
 elif rule == "plot_fig6":
     p = sm.params

@@ -96,8 +96,13 @@ def plot_fig4(forces_csv: str, out: str) -> None:
     _save(fig, out)
 
 
-def plot_fig5(per_speed: dict, per_k: dict, out: str) -> None:
-    """Fig. 5: (a) speed range vs k_tilde, (b) alpha1/alpha2 vs speed, (c) stable cells."""
+def plot_fig5(
+    per_speed: dict, per_k: dict, out: str, max_steps: int = 50, grid_shape=(64, 64)
+) -> None:
+    """Fig. 5: (a) speed range vs k_tilde, (b) alpha1/alpha2 vs speed, (c) stable cells.
+
+    ``max_steps`` and ``grid_shape`` (n_k, n_alpha) label panel (c), as the config says.
+    """
     plt.rcParams.update(STYLE)
     fig, axs = plt.subplots(1, 3, figsize=(10.5, 3.4))
     for name, path in per_k.items():
@@ -131,7 +136,9 @@ def plot_fig5(per_speed: dict, per_k: dict, out: str) -> None:
     axs[1].set_ylabel("α1 (line), α2 (dots) [deg]")
     axs[1].set_title("(b) tolerated range of the angle of attack")
     axs[2].set_xlabel("speed v0 [m/s]")
-    axs[2].set_ylabel("stable cells (50 steps) of the 64×64 grid")
+    axs[2].set_ylabel(
+        f"stable cells ({max_steps} steps) of the {grid_shape[0]}×{grid_shape[1]} grid"
+    )
     axs[2].set_title("(c) size of the stable region")
     axs[0].legend(loc="upper left")
     fig.tight_layout()
