@@ -99,11 +99,6 @@ def all_of(key, **kw):
     return expand(PATHS[key], **kw)
 
 
-def by_name(key, names):
-    """{name: path} of one kind of output (named inputs of the rules that read them)."""
-    return {n: PATHS[key].format(name=n, rm=n) for n in names}
-
-
 def benchmark_files():
     """The benchmark files of this DAG's timed jobs (stale ones of other configs excluded)."""
     b = "results/benchmarks/rules"

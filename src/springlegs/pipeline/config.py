@@ -110,10 +110,10 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
                     f"config key {section}.{name}.beta0: model 'slip' has no knee, so no "
                     "beta0; remove the key"
                 )
-    n_grid = g["n_k"] * g["n_alpha"]
+    n_grid, n_speeds_all = g["n_k"] * g["n_alpha"], len(speeds(config))
     for key, n_speeds, what in (
-        ("speeds_per_job", min(config["speeds_per_job"], len(speeds(config))), "a sweep job"),
-        ("speeds", len(speeds(config)), "a merged sweep store"),
+        ("speeds_per_job", min(config["speeds_per_job"], n_speeds_all), "a sweep job"),
+        ("speeds", n_speeds_all, "a merged sweep store"),
     ):
         try:
             check_cells_fit(n_speeds * n_grid, what)
