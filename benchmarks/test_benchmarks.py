@@ -47,7 +47,7 @@ def compiled():
 def test_one_stance_phase(benchmark):
     m = sl.leg("jcurve", 30.0, 115.0)
     a = math.radians(50.0)
-    args = (-math.cos(a), math.sin(a), 29.0, -1.0, *m.kernel_args(), kernels.RTOL, kernels.ATOL)
+    args = (-math.cos(a), math.sin(a), 29.0, -1.0, m.kernel_leg(), kernels.RTOL, kernels.ATOL)
     r = benchmark(kernels.stance, *args)
     assert r[0] == 0
     benchmark.extra_info["stance_phases"] = 1

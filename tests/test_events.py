@@ -67,7 +67,7 @@ def test_zero_stiffness_falls_match_the_closed_form(v0):
             math.sin(a),
             v0,
             -math.sqrt(2.0 * G * (1.0 - math.sin(a))),
-            *m.kernel_args(),
+            m.kernel_leg(),
             kernels.RTOL,
             kernels.ATOL,
         )

@@ -109,15 +109,14 @@ def test_stance_derivatives_are_the_same_law(model, beta0):
     leg_force*r/(m l) - g when the flexion is the geometric one (eq. 4, 10, 13), and
     the flexion rate is d/dt(beta0 - 2 asin(l/(2L)))."""
     m = leg_for(model, 20.0, beta0)
-    model_id, stiffness, l0, L, b0, db30, mass, g, _ = m.kernel_args()
+    leg = m.kernel_leg()
+    L, mass, g, b0 = leg.L, leg.m, leg.g, m.beta0_rad
     phi, u, w = 1.1, 3.0, -2.0  # leg direction [rad], velocity [m/s]
     for l in np.linspace(0.65, 1.0, 15):
         x, y = l * math.cos(phi), l * math.sin(phi)
         dbeta = b0 - 2.0 * math.asin(l / (2.0 * L)) if model != "slip" else 0.0
-        ax, ay, rate = eq.stance_derivs(
-            x, y, u, w, dbeta, model_id, stiffness, l0, L, db30, mass, g
-        )
-        f = eq.leg_force(model_id, l, stiffness, l0, L, b0, db30) / (mass * l)
+        ax, ay, rate = eq.stance_derivs(x, y, u, w, dbeta, leg)
+        f = eq.leg_force(leg, l) / (mass * l)
         assert ax == pytest.approx(f * x, rel=1e-13, abs=1e-12)
         assert ay == pytest.approx(f * y - g, rel=1e-13, abs=1e-12)
         ldot = (x * u + y * w) / l

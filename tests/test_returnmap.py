@@ -44,7 +44,7 @@ def test_periodic_stance_is_symmetric():
     vx = math.sqrt(2 * (FIG7A["energy"] / m.m - m.g * fp.y))
     vy = -math.sqrt(2 * m.g * (fp.y - math.sin(a)))
     f, x, y, vxl, vyl, _ = kernels.stance(
-        -math.cos(a), math.sin(a), vx, vy, *m.kernel_args(), 1e-11, 1e-12
+        -math.cos(a), math.sin(a), vx, vy, m.kernel_leg(), 1e-11, 1e-12
     )
     assert f == 0
     # mirror image of the touchdown: x -> -x, vy -> -vy

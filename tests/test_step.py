@@ -96,7 +96,7 @@ def test_energy_is_conserved_over_one_stance(model):
     m = leg_for(model, 25.0, None if model == "slip" else 115.0)
     a = math.radians(55.0)
     x0, y0, vx0, vy0 = -math.cos(a), math.sin(a), 8.0, -1.5
-    f, x, y, vx, vy, t = kernels.stance(x0, y0, vx0, vy0, *m.kernel_args(), 1e-11, 1e-12)
+    f, x, y, vx, vy, t = kernels.stance(x0, y0, vx0, vy0, m.kernel_leg(), 1e-11, 1e-12)
     assert f == 0 and t > 0
     # lift-off at l = l0, where no energy is left in the spring
     assert math.hypot(x, y) == pytest.approx(1.0, abs=1e-12)
@@ -181,17 +181,17 @@ def test_unrolled_step_matches_tableau_step():
     from springlegs import _dop853_tableau as tab
 
     m = sl.leg("jcurve", 30.0, 115.0)
-    model_id, stiffness, l0, L, _b0, db30, mass, g, _ = m.kernel_args()
-    leg_args = (model_id, stiffness, l0, L, db30, mass, g)
+    leg = m.kernel_leg()
     s0 = np.array([-0.6, 0.8, 20.0, -1.2, 0.0])
-    f = lambda s: np.array(kernels.stance_rhs(*s, *leg_args))  # noqa: E731
+    f = lambda s: np.array(kernels.stance_rhs(*s, leg))  # noqa: E731
     h = 2e-3
     K = [f(s0)]
     for i in range(1, tab.N_STAGES):
         K.append(f(s0 + h * sum(tab.A[i, j] * K[j] for j in range(i))))
     y1 = s0 + h * sum(tab.B[j] * K[j] for j in range(tab.N_STAGES))
     rtol, atol = 1e-11, 1e-12
-    got = kernels.dop853_step(*s0[:5], *K[0][2:], h, *leg_args, rtol, atol)
+    end, err = kernels.dop853_step((*s0[:5], *K[0][2:]), h, leg, rtol, atol)
+    got = (*end, err)
     np.testing.assert_allclose(got[:5], y1, rtol=1e-14, atol=1e-15)
     np.testing.assert_allclose(got[5:8], f(y1)[2:], rtol=1e-13)
     # scipy's DOP853 norm: each component scaled by atol + rtol*max(|start|, |end|), the

@@ -29,8 +29,7 @@ def _lin(coeffs, names):
 
 def generate() -> str:
     n = tab.N_STAGES
-    args = "model, stiffness, l0, L, dbeta30, m, g"
-    call = f"stance_derivs({{}}, {args})"
+    call = "stance_derivs({}, leg)"
     L = [
         '"""DOP853 step on the stance state, unrolled on scalars (generated, do not edit).',
         "",
@@ -44,16 +43,16 @@ def generate() -> str:
         "",
         "",
         "@jit",
-        "def dop853_step(x0, y0, u0, w0, b0, ax0, ay0, db0, h, model, stiffness, l0, L, dbeta30,",
-        "                m, g, rtol, atol):",
-        '    """One DOP853 step of size h of the stance ODE',
+        "def dop853_step(s0, h, leg, rtol, atol):",
+        '    """One DOP853 step of size h [s] of the stance ODE',
         "    (x, y, vx, vy, dbeta)' = (vx, vy, ax, ay, dbeta') (spec §1; dbeta: knee flexion).",
         "",
-        "    (ax0, ay0, db0) are the derivatives at the start. Returns the new state, its",
-        "    derivatives and the scaled error norm (root mean square over the five",
-        "    components; the flexion's scale is atol + rtol * 1 rad):",
-        "    (x, y, u, w, b, ax, ay, db, err).",
+        "    ``s0`` is the stance point (x, y, vx, vy, dbeta, ax, ay, dbeta') at the start",
+        "    (state and its derivatives), ``leg`` the :class:`equations.KernelLeg`. Returns",
+        "    the stance point at the end and the scaled error norm (root mean square over",
+        "    the five components; the flexion's scale is atol + rtol * 1 rad): (s1, err).",
         '    """',
+        "    x0, y0, u0, w0, b0, ax0, ay0, db0 = s0",
         "    u_0 = u0",
         "    w_0 = w0",
         "    p_0 = ax0",
@@ -103,7 +102,7 @@ def generate() -> str:
         "        err = 0.0",
         "    else:",
         "        err = abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * 5.0)",
-        f"    return x1, y1, u_{n}, w_{n}, b1, p_{n}, q_{n}, r_{n}, err",
+        f"    return (x1, y1, u_{n}, w_{n}, b1, p_{n}, q_{n}, r_{n}), err",
         "",
     ]
     return "\n".join(L)

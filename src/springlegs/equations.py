@@ -20,6 +20,7 @@ carry their flexion dbeta as a fifth variable (no asin in the hot path).
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numpy as np
 
@@ -29,13 +30,28 @@ SLIP = 0
 CONSTANT = 1
 JCURVE = 2
 
-#: coefficients of 25*p(x), highest power first (eq. 8 with F_max = l_max = 1)
-J_POLY = (-16.0, 48.0, -11.0, 4.0, 0.0)
+#: The leg as the compiled kernels receive it (built by ``LegModel.kernel_leg()``).
+#: model: SLIP / CONSTANT / JCURVE; stiffness: k [N/m], c [N m/rad] or T [N m];
+#: l0 [m] rest length; L [m] segment length; dbeta30 [rad] knee flexion at the J
+#: spring's full compression (eq. 14); m [kg]; g [m/s^2]; max_compression [1 of l0],
+#: the stance fall bound (spec §2). SLIP carries the default knee geometry, unused.
+KernelLeg = namedtuple("KernelLeg", "model stiffness l0 L dbeta30 m g max_compression")
+
+
+@jit
+def with_stiffness(leg, stiffness: float):
+    """``leg`` with another stiffness (same units), e.g. k_tilde times the unit leg's."""
+    return KernelLeg(
+        leg.model, stiffness, leg.l0, leg.L, leg.dbeta30, leg.m, leg.g, leg.max_compression
+    )
 
 
 @jit
 def j_curve(x: float) -> float:
-    """Normalised "J"-curve spring force p(x) = F_s/F_max, x = l_s/l_max (eq. 7-8)."""
+    """Normalised "J"-curve spring force p(x) = F_s/F_max, x = l_s/l_max (eq. 7-8).
+
+    p(x) = (-16 x^4 + 48 x^3 - 11 x^2 + 4 x)/25, Table 1's points through eq. 8.
+    """
     return ((((-16.0 * x + 48.0) * x - 11.0) * x + 4.0) * x) / 25.0
 
 
@@ -59,42 +75,35 @@ def flexion_at_compression(compression: float, l0: float, beta0: float) -> float
 
 
 @jit
-def leg_force(
-    model: int, l: float, stiffness: float, l0: float, L: float, beta0: float, dbeta_ref: float
-) -> float:
-    """Virtual-leg force F_leg(l) [N] along foot->mass (eq. 4, 6, 10).
+def knee_torque(leg, dbeta: float) -> float:
+    """Knee spring torque tau [N m] at flexion dbeta [rad] of a two-segment leg.
 
-    ``stiffness`` is k [N/m] (SLIP), c [N m/rad] (CONSTANT) or T = F_max*R [N m]
-    (JCURVE); ``dbeta_ref`` is dbeta30 [rad] (JCURVE only). For l > l0 the
-    smooth extension of each law is returned (the leg has lifted off by then).
+    CONSTANT: tau = c*dbeta (eq. 5); JCURVE: tau = T*p(dbeta/dbeta30) (eq. 11, 12, 15).
+    The one place the knee law is chosen (:func:`leg_force`, :func:`stance_derivs`).
     """
-    if model == SLIP:
-        return stiffness * (l0 - l)
-    half = l / (2.0 * L)
-    dbeta = beta0 - 2.0 * math.asin(half)
-    if model == CONSTANT:
-        tau = stiffness * dbeta
-    else:
-        tau = stiffness * j_curve(dbeta / dbeta_ref)
-    # eq. 10: tau*l/(L^2 sin beta) == tau/(L cos(beta/2)), cos(beta/2) = sqrt(1-half^2)
-    return tau / (L * math.sqrt(1.0 - half * half))
+    if leg.model == CONSTANT:
+        return leg.stiffness * dbeta
+    return leg.stiffness * j_curve(dbeta * (1.0 / leg.dbeta30))
 
 
 @jit
-def stance_derivs(
-    x: float,
-    y: float,
-    u: float,
-    w: float,
-    dbeta: float,
-    model: int,
-    stiffness: float,
-    l0: float,
-    L: float,
-    dbeta_ref: float,
-    m: float,
-    g: float,
-) -> tuple[float, float, float]:
+def leg_force(leg, l: float) -> float:
+    """Virtual-leg force F_leg(l) [N] along foot->mass at leg length l [m] (eq. 4, 6, 10).
+
+    The flexion is geometric, dbeta = beta0 - beta(l), with the rest angle
+    beta0 = beta(l0) (eq. 13), so that the force vanishes at l0. For l > l0 the
+    smooth extension of each law is returned (the leg has lifted off by then).
+    """
+    if leg.model == SLIP:
+        return leg.stiffness * (leg.l0 - l)
+    half = l / (2.0 * leg.L)
+    tau = knee_torque(leg, knee_angle(leg.l0, leg.L) - 2.0 * math.asin(half))
+    # eq. 10: tau*l/(L^2 sin beta) == tau/(L cos(beta/2)), cos(beta/2) = sqrt(1-half^2)
+    return tau / (leg.L * math.sqrt(1.0 - half * half))
+
+
+@jit
+def stance_derivs(x: float, y: float, u: float, w: float, dbeta: float, leg):
     """Stance accelerations (ax, ay) [m/s^2] and knee flexion rate dbeta' [rad/s].
 
     The mass at (x, y) [m] relative to the foot, velocity (u, w) [m/s]:
@@ -106,25 +115,20 @@ def stance_derivs(
     """
     r2 = x * x + y * y
     l = math.sqrt(r2)
-    if model == SLIP:
-        s = stiffness * (l0 - l) / (m * l)
-        return s * x, s * y - g, 0.0
+    if leg.model == SLIP:
+        s = leg.stiffness * (leg.l0 - l) / (leg.m * l)
+        return s * x, s * y - leg.g, 0.0
+    L = leg.L
     c = math.sqrt(1.0 - r2 * (0.25 / (L * L)))
     inv = 1.0 / (l * c)
-    if model == CONSTANT:
-        tau = stiffness * dbeta
-    else:
-        tau = stiffness * j_curve(dbeta * (1.0 / dbeta_ref))
-    s = tau * inv * (1.0 / (m * L))
-    return s * x, s * y - g, -(x * u + y * w) * inv * (1.0 / L)
+    s = knee_torque(leg, dbeta) * inv * (1.0 / (leg.m * L))
+    return s * x, s * y - leg.g, -(x * u + y * w) * inv * (1.0 / L)
 
 
 @jit
-def leg_force_array(
-    model: int, l: np.ndarray, stiffness: float, l0: float, L: float, beta0: float, dbeta_ref: float
-) -> np.ndarray:
+def leg_force_array(leg, l: np.ndarray) -> np.ndarray:
     """``leg_force`` over an array of leg lengths [m] -> forces [N]."""
     out = np.empty(l.shape[0])
     for i in range(l.shape[0]):
-        out[i] = leg_force(model, l[i], stiffness, l0, L, beta0, dbeta_ref)
+        out[i] = leg_force(leg, l[i])
     return out

@@ -1,9 +1,8 @@
 """Compiled kernels: stance integration, the apex-to-apex step, steps-to-fall grids.
 
-Everything here works on plain floats and arrays. A leg is passed as the tuple
-``LegModel.kernel_args()``::
-
-    model, stiffness, l0, L, beta0, dbeta30, m, g, max_compression
+Everything here works on plain floats, arrays and one record: the leg, an
+:class:`equations.KernelLeg` built by ``LegModel.kernel_leg()``. A stance point is
+the tuple (x, y, vx, vy, dbeta, ax, ay, dbeta'): the state and its derivatives.
 
 Stance (spec §1): the foot is a frictionless pivot at the origin and
 ``m*a = F_leg(l)*r/l - m*g*y_hat``. The state is (x, y, vx, vy, dbeta): the knee
@@ -45,7 +44,7 @@ import numpy as np
 from . import _dop853_tableau as tab
 from ._dop853_step import dop853_step
 from ._jit import jit, jit_parallel, prange
-from .equations import stance_derivs
+from .equations import stance_derivs, with_stiffness
 from .falls import Fall
 
 _SAFETY = tab.SAFETY
@@ -77,9 +76,9 @@ _F_INTEG = int(Fall.INTEGRATION_FAILURE)
 
 
 @jit
-def stance_rhs(x, y, vx, vy, dbeta, model, stiffness, l0, L, dbeta30, m, g):
+def stance_rhs(x, y, vx, vy, dbeta, leg):
     """Time derivative of the stance state (x, y, vx, vy, dbeta) [m, m/s, rad]."""
-    ax, ay, db = stance_derivs(x, y, vx, vy, dbeta, model, stiffness, l0, L, dbeta30, m, g)
+    ax, ay, db = stance_derivs(x, y, vx, vy, dbeta, leg)
     return vx, vy, ax, ay, db
 
 
@@ -113,11 +112,12 @@ def _hermite_root(ga, da, gb, db, h):
 
 
 @jit
-def _event_value(ev, x, y, u, w, p, q, l0, l_bound):
-    """Event function g and its time derivative at a stance state; g crosses 0 upwards.
+def _event_value(ev, pt, l0, l_bound):
+    """Event function g and its time derivative at a stance point; g crosses 0 upwards.
 
     ev: _F_COMP (l_bound - l), _F_VX (-vx), _F_GROUND (-y), _F_NONE: lift-off (l - l0).
     """
+    x, y, u, w, _b, p, _q, _r = pt
     if ev == _F_VX:
         return -u, -p
     if ev == _F_GROUND:
@@ -129,41 +129,17 @@ def _event_value(ev, x, y, u, w, p, q, l0, l_bound):
 
 
 @jit
-def _refine_crossing(
-    ev,
-    s,
-    hi,
-    tol,
-    xa,
-    ya,
-    ua,
-    wa,
-    ba,
-    pa,
-    qa,
-    ra,
-    model,
-    stiffness,
-    l0,
-    L,
-    dbeta30,
-    m,
-    g,
-    l_bound,
-    rtol,
-    atol,
-):
+def _refine_crossing(ev, s, hi, tol, a, leg, l_bound, rtol, atol):
     """Crossing time in (0, hi] of an event function (g(0) < 0 <= g(hi)) on the real solution.
 
     Safeguarded Newton from the estimate ``s``: each iterate is a real integrator step
-    of that size from the step start; bisection whenever Newton leaves the bracket.
+    of that size from the step start ``a`` (a stance point); bisection whenever Newton
+    leaves the bracket.
     """
     lo = 0.0
     for _it in range(60):
-        x, y, u, w, _b, p, q, _r, _e = dop853_step(
-            xa, ya, ua, wa, ba, pa, qa, ra, s, model, stiffness, l0, L, dbeta30, m, g, rtol, atol
-        )
-        gv, dg = _event_value(ev, x, y, u, w, p, q, l0, l_bound)
+        pt, _e = dop853_step(a, s, leg, rtol, atol)
+        gv, dg = _event_value(ev, pt, leg.l0, l_bound)
         if gv >= 0.0:
             hi = s
         else:
@@ -181,23 +157,143 @@ def _refine_crossing(
 
 
 @jit
-def stance(
-    x0, y0, vx0, vy0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_compression, rtol, atol
-):
+def _shrink_rejected(h, err):
+    """Next trial step [s] after a step rejected with scaled error ``err`` (>= 1 or not finite)."""
+    fac = _SAFETY * err**_ERR_EXP if math.isfinite(err) else _MIN_FACTOR
+    return h * max(_MIN_FACTOR, fac)
+
+
+@jit
+def _next_step_size(h, err, h_prev, err_prev, rejected, h_max):
+    """Predictive (Gustafsson) step control after an accepted step of size h [s].
+
+    Returns ``(h_next, h_prev, err_prev)`` for the next step.
+    """
+    if err == 0.0:
+        fac = _MAX_FACTOR
+    else:
+        fac = min(_MAX_FACTOR, _SAFETY * err**_ERR_EXP)
+    err_c = max(err, 1e-2)
+    if h_prev > 0.0:
+        fac = min(fac, _SAFETY * err_c**_ERR_EXP * (h / h_prev) * (err_prev / err_c) ** (-_ERR_EXP))
+    if rejected:
+        fac = min(1.0, fac)
+    return min(h * max(_MIN_FACTOR, fac), h_max), h, err_c
+
+
+@jit
+def _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, rtol, atol):
+    """Over-compression inside the accepted step [a, a + h]: ``(t_cross, bracket_end)``.
+
+    t_cross is inf when l stays above the bound. When l ends above it but has a minimum
+    inside the step that may dip below (l is convex there, so l_min >= l_a + l'_a h),
+    the minimum is located by Newton on l'(s) = 0 with real integrator steps from ``a``,
+    and the crossing bracketed by it.
+    """
+    if lb < l_bound:
+        return _hermite_root(l_bound - la, -lda, l_bound - lb, -ldb, h), h
+    if not (lda < 0.0 <= ldb and la + lda * h < l_bound):
+        return math.inf, h
+    sm = h * (-lda) / (ldb - lda)
+    for _it in range(8):
+        pm, _e = dop853_step(a, sm, leg, rtol, atol)
+        xm, ym, um, wm, _bm, ppm, qm, _rm = pm
+        lm, ldm = _leg_length_rate(xm, ym, um, wm)
+        ldd = (um * um + wm * wm - ldm * ldm) / lm + (xm * ppm + ym * qm) / lm
+        ds = -ldm / ldd
+        sm = min(max(sm + ds, 0.0), h)
+        if abs(ds) <= 1e-15 * (t + h):
+            break
+    pm, _e = dop853_step(a, sm, leg, rtol, atol)
+    lm = math.sqrt(pm[0] * pm[0] + pm[1] * pm[1])
+    if lm < l_bound:
+        return _hermite_root(l_bound - la, -lda, l_bound - lm, 0.0, sm), sm
+    return math.inf, h
+
+
+@jit
+def _earliest_event(t_comp, s_comp, t_vx, t_gr, t_lo, h, t, a, leg, l_bound, rtol, atol):
+    """The event that comes first inside the step: ``(code, time [s] from its start)``.
+
+    Candidates (inf: none) in the order over-compression, horizontal reversal, ground
+    contact, lift-off (code _F_NONE); ties go to the earlier in that order. With two or
+    more candidates each time is first refined on the real solution
+    (:func:`_refine_crossing`), so the outcome does not hang on the interpolation error.
+    The time is inf when there is no event.
+    """
+    times = (t_comp, t_vx, t_gr, t_lo)
+    ends = (s_comp, h, h, h)
+    codes = (_F_COMP, _F_VX, _F_GROUND, _F_NONE)
+    n_ev = 0
+    for i in range(4):
+        n_ev += times[i] < math.inf
+    tol = 1e-15 * (t + h)
+    ev = _F_COMP
+    t_ev = math.inf
+    for i in range(4):
+        ti = times[i]
+        if ti < math.inf and n_ev >= 2:
+            ti = _refine_crossing(codes[i], ti, ends[i], tol, a, leg, l_bound, rtol, atol)
+        if ti < t_ev:
+            t_ev = ti
+            ev = codes[i]
+    return ev, t_ev
+
+
+@jit
+def _liftoff(a, sl, h, t, leg, rtol, atol):
+    """Polish the lift-off l = l0 near ``sl`` [s] into the step from ``a`` (a stance point).
+
+    One real step to the root, then Newton corrections of the remaining tiny interval d
+    by a second-order Taylor step (its error, ~ d^3 * jerk, is far below the integration
+    error) until |l - l0| <= LIFTOFF_TOL*l0; a real step again only if the root was poor.
+    Returns ``(fall, x, y, vx, vy, t)`` as :func:`stance` does.
+    """
+    l0 = leg.l0
+    pt, _e = dop853_step(a, sl, leg, rtol, atol)
+    xt, yt, ut, wt, bt, ppt, qt, rt = pt
+    for _it in range(12):
+        lt, ldt = _leg_length_rate(xt, yt, ut, wt)
+        gt = lt - l0
+        if abs(gt) <= LIFTOFF_TOL * l0:
+            break
+        d = -gt / ldt
+        if abs(d) <= 1e-6 * h:
+            xt += d * ut + 0.5 * d * d * ppt
+            yt += d * wt + 0.5 * d * d * qt
+            ut += d * ppt
+            wt += d * qt
+            bt += d * rt
+            sl += d
+            _, _, ppt, qt, rt = stance_rhs(xt, yt, ut, wt, bt, leg)
+        else:
+            sl = min(max(sl + d, 0.0), h)
+            pt, _e = dop853_step(a, sl, leg, rtol, atol)
+            xt, yt, ut, wt, bt, ppt, qt, rt = pt
+    if ut <= 0.0:
+        # vx crossed zero before lift-off (beyond l0 the extended leg law would raise
+        # it again, hiding the crossing from the step end)
+        return _F_VX, xt, yt, ut, wt, t + _hermite_root(-a[2], -a[5], -ut, -ppt, sl)
+    return _F_NONE, xt, yt, ut, wt, t + sl
+
+
+@jit
+def stance(x0, y0, vx0, vy0, leg, rtol, atol):
     """Integrate one stance from touchdown (l = l0) to lift-off (spec §2).
 
-    Returns ``(fall, x, y, vx, vy, t)``: the fall code (0: lift-off reached)
-    and the state [m, m/s] and time [s] at lift-off (or where the fall was seen).
+    ``leg`` is the :class:`equations.KernelLeg`; (x0, y0) [m] the mass relative to
+    the foot at touchdown, (vx0, vy0) [m/s] its velocity. Returns
+    ``(fall, x, y, vx, vy, t)``: the fall code (0: lift-off reached) and the state
+    [m, m/s] and time [s] at lift-off (or where the fall was seen).
     """
-    l_bound = (1.0 - max_compression) * l0
-    xa, ya, ua, wa = x0, y0, vx0, vy0
-    ba = 0.0  # knee flexion at touchdown (l = l0)
-    _, _, pa, qa, ra = stance_rhs(xa, ya, ua, wa, ba, model, stiffness, l0, L, dbeta30, m, g)
-    speed = math.sqrt(vx0 * vx0 + vy0 * vy0 + g * l0)  # [m/s]
+    l0 = leg.l0
+    l_bound = (1.0 - leg.max_compression) * l0
+    a = (x0, y0, vx0, vy0, 0.0) + stance_derivs(x0, y0, vx0, vy0, 0.0, leg)  # dbeta(l0) = 0
+    speed = math.sqrt(vx0 * vx0 + vy0 * vy0 + leg.g * l0)  # [m/s]
     h_max = H_MAX_FACTOR * l0 / speed
     h = H0_FACTOR * l0 / speed
     t = 0.0
-    la, lda = _leg_length_rate(xa, ya, ua, wa)
+    la, lda = _leg_length_rate(x0, y0, vx0, vy0)
     compressed = False
     rejected = False
     h_prev = 0.0
@@ -205,85 +301,22 @@ def stance(
     n_acc = 0
     while True:
         if n_acc >= MAX_STANCE_STEPS or h < 1e-14:
-            return _F_INTEG, xa, ya, ua, wa, t
-        xb, yb, ub, wb, bb, pb, qb, rb, err = dop853_step(
-            xa, ya, ua, wa, ba, pa, qa, ra, h, model, stiffness, l0, L, dbeta30, m, g, rtol, atol
-        )
+            return _F_INTEG, a[0], a[1], a[2], a[3], t
+        b, err = dop853_step(a, h, leg, rtol, atol)
         if err >= 1.0 or not math.isfinite(err):
-            fac = _SAFETY * err**_ERR_EXP if math.isfinite(err) else _MIN_FACTOR
-            h *= max(_MIN_FACTOR, fac)
+            h = _shrink_rejected(h, err)
             rejected = True
             continue
         n_acc += 1
+        xb, yb, ub, wb, _bb, pb, _qb, _rb = b
         lb, ldb = _leg_length_rate(xb, yb, ub, wb)
         if lb < l0:
             compressed = True
-        # --- events inside (a, b]: the earliest one in time decides -------------------
-        # each candidate's crossing time comes from the cubic Hermite interpolant of its
-        # event function on the step; when two or more are candidates, each time is refined
-        # on the real solution (_refine_crossing), so the outcome depends neither on the
-        # order of checks nor on the interpolation error
-        t_comp = math.inf
-        s_comp = h  # the bracket end of the over-compression crossing
-        if lb < l_bound:
-            t_comp = _hermite_root(l_bound - la, -lda, l_bound - lb, -ldb, h)
-        elif lda < 0.0 <= ldb and la + lda * h < l_bound:
-            # the minimum may dip below the bound (l is convex there, so l_min >= l_a + l'_a h):
-            # Newton on l'(s) = 0 with real integrator steps from the start of the step
-            sm = h * (-lda) / (ldb - lda)
-            for _it in range(8):
-                xm, ym, um, wm, bm, pm, qm, rm, _e = dop853_step(
-                    xa,
-                    ya,
-                    ua,
-                    wa,
-                    ba,
-                    pa,
-                    qa,
-                    ra,
-                    sm,
-                    model,
-                    stiffness,
-                    l0,
-                    L,
-                    dbeta30,
-                    m,
-                    g,
-                    rtol,
-                    atol,
-                )
-                lm, ldm = _leg_length_rate(xm, ym, um, wm)
-                ldd = (um * um + wm * wm - ldm * ldm) / lm + (xm * pm + ym * qm) / lm
-                ds = -ldm / ldd
-                sm = min(max(sm + ds, 0.0), h)
-                if abs(ds) <= 1e-15 * (t + h):
-                    break
-            xm, ym, um, wm, bm, pm, qm, rm, _e = dop853_step(
-                xa,
-                ya,
-                ua,
-                wa,
-                ba,
-                pa,
-                qa,
-                ra,
-                sm,
-                model,
-                stiffness,
-                l0,
-                L,
-                dbeta30,
-                m,
-                g,
-                rtol,
-                atol,
-            )
-            lm = math.sqrt(xm * xm + ym * ym)
-            if lm < l_bound:
-                t_comp = _hermite_root(l_bound - la, -lda, l_bound - lm, 0.0, sm)
-                s_comp = sm
-        t_vx = _hermite_root(-ua, -pa, -ub, -pb, h) if ub <= 0.0 else math.inf
-        t_gr = _hermite_root(-ya, -wa, -yb, -wb, h) if yb <= 0.0 else math.inf
+        # events inside (a, b] (the module docstring): each candidate's crossing time
+        # from the cubic Hermite interpolant of its event function on the step
+        t_comp, s_comp = _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, rtol, atol)
+        t_vx = _hermite_root(-a[2], -a[5], -ub, -pb, h) if ub <= 0.0 else math.inf
+        t_gr = _hermite_root(-a[1], -a[3], -yb, -wb, h) if yb <= 0.0 else math.inf
         t_lo = math.inf
         if lb >= l0:
             if not compressed:
@@ -292,246 +325,42 @@ def stance(
                 # once: no stance, no upward push. Otherwise the whole compression lies
                 # inside this step: resolve it with a smaller one.
                 if -lda * h <= LIFTOFF_TOL * l0:
-                    return _F_NOFLY, xa, ya, ua, wa, t
+                    return _F_NOFLY, a[0], a[1], a[2], a[3], t
                 n_acc -= 1
                 h *= 0.25
                 continue
             t_lo = _hermite_root(la - l0, lda, lb - l0, ldb, h)
-        n_ev = (t_comp < math.inf) + (t_vx < math.inf) + (t_gr < math.inf) + (t_lo < math.inf)
-        if n_ev >= 2:
-            tol = 1e-15 * (t + h)
-            if t_comp < math.inf:
-                t_comp = _refine_crossing(
-                    _F_COMP,
-                    t_comp,
-                    s_comp,
-                    tol,
-                    xa,
-                    ya,
-                    ua,
-                    wa,
-                    ba,
-                    pa,
-                    qa,
-                    ra,
-                    model,
-                    stiffness,
-                    l0,
-                    L,
-                    dbeta30,
-                    m,
-                    g,
-                    l_bound,
-                    rtol,
-                    atol,
-                )
-            if t_vx < math.inf:
-                t_vx = _refine_crossing(
-                    _F_VX,
-                    t_vx,
-                    h,
-                    tol,
-                    xa,
-                    ya,
-                    ua,
-                    wa,
-                    ba,
-                    pa,
-                    qa,
-                    ra,
-                    model,
-                    stiffness,
-                    l0,
-                    L,
-                    dbeta30,
-                    m,
-                    g,
-                    l_bound,
-                    rtol,
-                    atol,
-                )
-            if t_gr < math.inf:
-                t_gr = _refine_crossing(
-                    _F_GROUND,
-                    t_gr,
-                    h,
-                    tol,
-                    xa,
-                    ya,
-                    ua,
-                    wa,
-                    ba,
-                    pa,
-                    qa,
-                    ra,
-                    model,
-                    stiffness,
-                    l0,
-                    L,
-                    dbeta30,
-                    m,
-                    g,
-                    l_bound,
-                    rtol,
-                    atol,
-                )
-            if t_lo < math.inf:
-                t_lo = _refine_crossing(
-                    _F_NONE,
-                    t_lo,
-                    h,
-                    tol,
-                    xa,
-                    ya,
-                    ua,
-                    wa,
-                    ba,
-                    pa,
-                    qa,
-                    ra,
-                    model,
-                    stiffness,
-                    l0,
-                    L,
-                    dbeta30,
-                    m,
-                    g,
-                    l_bound,
-                    rtol,
-                    atol,
-                )
-        t_ev = t_comp
-        ev = _F_COMP
-        if t_vx < t_ev:
-            t_ev = t_vx
-            ev = _F_VX
-        if t_gr < t_ev:
-            t_ev = t_gr
-            ev = _F_GROUND
-        if t_lo < t_ev:
-            # lift-off first: one real step to the (Hermite or refined) root, then Newton
-            # corrections of the remaining tiny interval d by a second-order Taylor step (its
-            # error, ~ d^3 * jerk, is far below the integration error); a real step again
-            # only if the root was poor
-            sl = t_lo
-            xt, yt, ut, wt, bt, pt, qt, rt, _e = dop853_step(
-                xa,
-                ya,
-                ua,
-                wa,
-                ba,
-                pa,
-                qa,
-                ra,
-                sl,
-                model,
-                stiffness,
-                l0,
-                L,
-                dbeta30,
-                m,
-                g,
-                rtol,
-                atol,
-            )
-            for _it in range(12):
-                lt, ldt = _leg_length_rate(xt, yt, ut, wt)
-                gt = lt - l0
-                if abs(gt) <= LIFTOFF_TOL * l0:
-                    break
-                d = -gt / ldt
-                if abs(d) <= 1e-6 * h:
-                    xt += d * ut + 0.5 * d * d * pt
-                    yt += d * wt + 0.5 * d * d * qt
-                    ut += d * pt
-                    wt += d * qt
-                    bt += d * rt
-                    sl += d
-                    _, _, pt, qt, rt = stance_rhs(
-                        xt, yt, ut, wt, bt, model, stiffness, l0, L, dbeta30, m, g
-                    )
-                else:
-                    sl = min(max(sl + d, 0.0), h)
-                    xt, yt, ut, wt, bt, pt, qt, rt, _e = dop853_step(
-                        xa,
-                        ya,
-                        ua,
-                        wa,
-                        ba,
-                        pa,
-                        qa,
-                        ra,
-                        sl,
-                        model,
-                        stiffness,
-                        l0,
-                        L,
-                        dbeta30,
-                        m,
-                        g,
-                        rtol,
-                        atol,
-                    )
-            if ut <= 0.0:
-                # vx crossed zero before lift-off (beyond l0 the extended law would raise
-                # it again, hiding the crossing from the step end)
-                return _F_VX, xt, yt, ut, wt, t + _hermite_root(-ua, -pa, -ut, -pt, sl)
-            return _F_NONE, xt, yt, ut, wt, t + sl
+        ev, t_ev = _earliest_event(
+            t_comp, s_comp, t_vx, t_gr, t_lo, h, t, a, leg, l_bound, rtol, atol
+        )
         if t_ev < math.inf:
+            if ev == _F_NONE:
+                return _liftoff(a, t_ev, h, t, leg, rtol, atol)
             return ev, xb, yb, ub, wb, t + t_ev
-        # --- accept ------------------------------------------------------------------
+        # accept
         t += h
-        xa, ya, ua, wa, ba, pa, qa, ra = xb, yb, ub, wb, bb, pb, qb, rb
+        a = b
         la = lb
         lda = ldb
-        if err == 0.0:
-            fac = _MAX_FACTOR
-        else:
-            fac = min(_MAX_FACTOR, _SAFETY * err**_ERR_EXP)
-        err_c = max(err, 1e-2)
-        if h_prev > 0.0:
-            fac = min(
-                fac, _SAFETY * err_c**_ERR_EXP * (h / h_prev) * (err_prev / err_c) ** (-_ERR_EXP)
-            )
-        h_prev = h
-        err_prev = err_c
-        if rejected:
-            fac = min(1.0, fac)
+        h, h_prev, err_prev = _next_step_size(h, err, h_prev, err_prev, rejected, h_max)
         rejected = False
-        h = min(h * max(_MIN_FACTOR, fac), h_max)
 
 
 @jit
-def apex_step(
-    y_apex, vx, alpha0, model, stiffness, l0, L, beta0, dbeta30, m, g, max_compression, rtol, atol
-):
+def apex_step(y_apex, vx, alpha0, leg, rtol, atol):
     """One step from apex (height y_apex [m], speed vx [m/s]) to the next apex.
 
     Flight is closed-form (ballistic): touchdown at y_td = l0*sin(alpha0) with the
-    foot l0*cos(alpha0) ahead; lift-off to apex y = y_lo + vy_lo^2/(2g) (spec §2).
-    Returns ``(fall, y_next, vx_next)``; on a fall the next apex is NaN.
+    foot l0*cos(alpha0) ahead (alpha0 [rad]); lift-off to apex y = y_lo + vy_lo^2/(2g)
+    (spec §2). Returns ``(fall, y_next, vx_next)``; on a fall the next apex is NaN.
     """
+    l0 = leg.l0
+    g = leg.g
     y_td = l0 * math.sin(alpha0)
     if y_apex < y_td:
         return _F_APEX, math.nan, math.nan
     vy_td = -math.sqrt(2.0 * g * (y_apex - y_td))
-    fall, x, y, vxl, vyl, _t = stance(
-        -l0 * math.cos(alpha0),
-        y_td,
-        vx,
-        vy_td,
-        model,
-        stiffness,
-        l0,
-        L,
-        beta0,
-        dbeta30,
-        m,
-        g,
-        max_compression,
-        rtol,
-        atol,
-    )
+    fall, x, y, vxl, vyl, _t = stance(-l0 * math.cos(alpha0), y_td, vx, vy_td, leg, rtol, atol)
     if fall != _F_NONE:
         return fall, math.nan, math.nan
     if vyl <= 0.0:
@@ -540,25 +369,7 @@ def apex_step(
 
 
 @jit
-def steps_to_fall(
-    y0,
-    v0,
-    alpha0,
-    model,
-    stiffness,
-    l0,
-    L,
-    beta0,
-    dbeta30,
-    m,
-    g,
-    max_compression,
-    rtol,
-    atol,
-    max_steps,
-    early_exit,
-    apex_out,
-):
+def steps_to_fall(y0, v0, alpha0, leg, rtol, atol, max_steps, early_exit, apex_out):
     """Count successful steps from apex (y0 [m], v0 [m/s]) up to ``max_steps``.
 
     ``apex_out`` (length >= max_steps + 1, or 0 to skip) receives the apex
@@ -574,22 +385,7 @@ def steps_to_fall(
     y = y0
     vx = v0
     for i in range(max_steps):
-        fall, yn, vxn = apex_step(
-            y,
-            vx,
-            alpha0,
-            model,
-            stiffness,
-            l0,
-            L,
-            beta0,
-            dbeta30,
-            m,
-            g,
-            max_compression,
-            rtol,
-            atol,
-        )
+        fall, yn, vxn = apex_step(y, vx, alpha0, leg, rtol, atol)
         if fall != _F_NONE:
             return i, fall
         if early_exit and abs(yn - y) <= EARLY_EXIT_TOL:
@@ -622,31 +418,14 @@ def scramble_stride(n):
 
 @jit_parallel
 def steps_to_fall_grid(
-    y0,
-    v0s,
-    alpha0s,
-    stiff_per_k,
-    k_tildes,
-    model,
-    l0,
-    L,
-    beta0,
-    dbeta30,
-    m,
-    g,
-    max_compression,
-    rtol,
-    atol,
-    max_steps,
-    early_exit,
-    steps_out,
-    fall_out,
+    y0, v0s, alpha0s, unit_leg, k_tildes, rtol, atol, max_steps, early_exit, steps_out, fall_out
 ):
     """Steps-to-fall on a (v0 x k_tilde x alpha0) grid, parallel over all cells.
 
-    ``stiff_per_k`` is the model stiffness at k_tilde = 1 (normalisation is
-    linear in k_tilde); alpha0s in radians. Writes ``steps_out[v, i, j]`` and
-    ``fall_out[v, i, j]`` for v0s[v], k_tildes[i], alpha0s[j]. Cells cost from
+    ``unit_leg`` is the leg at k_tilde = 1 (the normalisation is linear in k_tilde,
+    so a cell's stiffness is k_tilde times its stiffness); alpha0s in radians.
+    Writes ``steps_out[v, i, j]`` and ``fall_out[v, i, j]`` for v0s[v], k_tildes[i],
+    alpha0s[j]. Cells cost from
     one to thousands of stance phases; they are visited in a scrambled order
     (:func:`scramble_stride`) so that the threads' shares are balanced.
     """
@@ -661,73 +440,24 @@ def steps_to_fall_grid(
         v = c // (nk * na)
         i = (c // na) % nk
         j = c % na
-        n, f = steps_to_fall(
-            y0,
-            v0s[v],
-            alpha0s[j],
-            model,
-            stiff_per_k * k_tildes[i],
-            l0,
-            L,
-            beta0,
-            dbeta30,
-            m,
-            g,
-            max_compression,
-            rtol,
-            atol,
-            max_steps,
-            early_exit,
-            empty,
-        )
+        leg = with_stiffness(unit_leg, unit_leg.stiffness * k_tildes[i])
+        n, f = steps_to_fall(y0, v0s[v], alpha0s[j], leg, rtol, atol, max_steps, early_exit, empty)
         steps_out[v, i, j] = n
         fall_out[v, i, j] = f
 
 
 @jit_parallel
-def return_map_kernel(
-    energy,
-    ys,
-    alpha0,
-    model,
-    stiffness,
-    l0,
-    L,
-    beta0,
-    dbeta30,
-    m,
-    g,
-    max_compression,
-    rtol,
-    atol,
-    y_out,
-    fall_out,
-):
+def return_map_kernel(energy, ys, alpha0, leg, rtol, atol, y_out, fall_out):
     """Apex return map y_{i+1}(y_i) at fixed energy [J] for the apex heights ``ys`` [m].
 
     The horizontal apex speed is vx = sqrt(2*(E/m - g*y)); NaN where it falls.
     """
     for c in prange(ys.shape[0]):
-        v2 = 2.0 * (energy / m - g * ys[c])
+        v2 = 2.0 * (energy / leg.m - leg.g * ys[c])
         if v2 <= 0.0:
             y_out[c] = math.nan
             fall_out[c] = _F_VX
             continue
-        f, yn, _vx = apex_step(
-            ys[c],
-            math.sqrt(v2),
-            alpha0,
-            model,
-            stiffness,
-            l0,
-            L,
-            beta0,
-            dbeta30,
-            m,
-            g,
-            max_compression,
-            rtol,
-            atol,
-        )
+        f, yn, _vx = apex_step(ys[c], math.sqrt(v2), alpha0, leg, rtol, atol)
         y_out[c] = yn
         fall_out[c] = f

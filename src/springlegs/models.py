@@ -141,15 +141,7 @@ class LegModel:
         # (stiffness is linear in k_tilde; computed as k_tilde * stiffness(k_tilde=1) so
         # that grid kernels, which scale the unit stiffness, get bit-identical values)
         target_1 = self.m * self.g / self.l0 * self.reference_compression * self.l0
-        unit = eq.leg_force(
-            self.model_id,
-            (1.0 - self.reference_compression) * self.l0,
-            1.0,
-            self.l0,
-            self.L,
-            self.beta0_rad,
-            self.dbeta30,
-        )
+        unit = eq.leg_force(self._kernel_leg(1.0), (1.0 - self.reference_compression) * self.l0)
         set_(self, "stiffness", self.k_tilde * (target_1 / unit))
 
     @property
@@ -171,19 +163,21 @@ class LegModel:
         """Leg force at the reference compression, F10% [N] (eq. 17)."""
         return self.k10 * self.reference_compression * self.l0
 
-    def kernel_args(self) -> tuple:
-        """The leg as the plain arguments of the compiled kernels."""
-        return (
+    def _kernel_leg(self, stiffness: float) -> eq.KernelLeg:
+        return eq.KernelLeg(
             self.model_id,
-            self.stiffness,
+            float(stiffness),
             self.l0,
             self.L,
-            self.beta0_rad,
             self.dbeta30,
             self.m,
             self.g,
             self.max_compression,
         )
+
+    def kernel_leg(self) -> eq.KernelLeg:
+        """The leg as the one record the compiled kernels take (:class:`equations.KernelLeg`)."""
+        return self._kernel_leg(self.stiffness)
 
     def force(self, compression) -> np.ndarray | float:
         """Virtual-leg force F_leg [N] at compression dl/l0 in [0, 1) (vectorised).
@@ -194,9 +188,7 @@ class LegModel:
         if not np.all(np.isfinite(x)) or np.any(x < 0.0) or np.any(x >= 1.0):
             raise ValueError(f"compression must be finite and in [0, 1), got {compression!r}")
         l = (1.0 - x.ravel()) * self.l0
-        f = eq.leg_force_array(
-            self.model_id, l, self.stiffness, self.l0, self.L, self.beta0_rad, self.dbeta30
-        ).reshape(x.shape)
+        f = eq.leg_force_array(self.kernel_leg(), l).reshape(x.shape)
         return float(f) if f.ndim == 0 else f
 
 
@@ -219,7 +211,7 @@ def leg(model: str, k_tilde: float, beta0: float | None = None, **kw) -> LegMode
     Returns
     -------
     LegModel
-        Frozen; ``force(compression)`` gives the leg force [N], ``kernel_args()`` the
-        compiled kernels' arguments.
+        Frozen; ``force(compression)`` gives the leg force [N], ``kernel_leg()`` the
+        compiled kernels' leg record.
     """
     return LegModel(model, k_tilde, beta0, **kw)

@@ -52,7 +52,7 @@ def _next_apex(
     if v2 <= 0.0:
         return math.nan
     f, yn, _ = kernels.apex_step(
-        y, math.sqrt(v2), alpha0_rad, *model.kernel_args(), integ.rtol, integ.atol
+        y, math.sqrt(v2), alpha0_rad, model.kernel_leg(), integ.rtol, integ.atol
     )
     return yn if f == 0 else math.nan
 
@@ -145,7 +145,7 @@ def return_map(
     y_next = np.empty(n)
     fall = np.empty(n, dtype=np.int8)
     kernels.return_map_kernel(
-        energy, ys, a, *model.kernel_args(), integrator.rtol, integrator.atol, y_next, fall
+        energy, ys, a, model.kernel_leg(), integrator.rtol, integrator.atol, y_next, fall
     )
     g = y_next - ys
     fps = []

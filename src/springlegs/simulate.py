@@ -191,9 +191,7 @@ def apex_step(
     y_apex = _finite("y_apex", y_apex, 0.0)
     vx = _finite("vx", vx, 0.0)
     a = math.radians(_check_alpha0(alpha0))
-    f, y, v = kernels.apex_step(
-        y_apex, vx, a, *model.kernel_args(), integrator.rtol, integrator.atol
-    )
+    f, y, v = kernels.apex_step(y_apex, vx, a, model.kernel_leg(), integrator.rtol, integrator.atol)
     return StepResult(Fall(f), y, v)
 
 
@@ -240,7 +238,7 @@ def steps_to_fall(
         y0,
         v0,
         a,
-        *model.kernel_args(),
+        model.kernel_leg(),
         integrator.rtol,
         integrator.atol,
         max_steps,
@@ -354,7 +352,6 @@ def cells_at_speeds(
     k_tilde = np.ascontiguousarray(k_tilde, dtype=float)
     alpha0 = np.ascontiguousarray(alpha0, dtype=float)
     unit = leg(model_name, 1.0, beta0, **leg_kw)
-    args = unit.kernel_args()
     shape = (v0s.size, k_tilde.size, alpha0.size)
     check_cells_fit(math.prod(shape))
     if threads is not None:
@@ -365,10 +362,8 @@ def cells_at_speeds(
         y0,
         v0s,
         np.radians(alpha0),
-        unit.stiffness,
+        unit.kernel_leg(),
         k_tilde,
-        args[0],
-        *args[2:],
         integrator.rtol,
         integrator.atol,
         max_steps,
