@@ -46,4 +46,10 @@ variants:
   comp-0.31:     {kind: reading, max_compression: 0.31}
   loose-rk:      {kind: reading, integrator: {rtol: 1.0e-6, atol: 1.0e-8}}
 
+# What the figures show beyond the configurations (each configuration is drawn in
+# every figure, styled by its model and beta0)
+figures:
+  fig4_beta0: [115, 140, 165]           # knee angles [deg] of the force curves (Fig. 4)
+  fig6_speeds: [7, 29, 36]              # speeds [m/s] of the steps-to-fall maps (Fig. 6)
+
 claims_registry: paper_checks/claims.yaml

@@ -70,6 +70,7 @@ RUN_BY = {
     "src/springlegs/pipeline/sources.py": set(),  # run by Snakemake itself, not by a job
     "src/springlegs/pipeline/config.py": PAPER_CHECKS,  # load_yaml
     "src/springlegs/pipeline/figures.py": PLOTS,
+    "src/springlegs/pipeline/styles.py": PLOTS,
     "src/springlegs/pipeline/jobs/__init__.py": {
         "sweep_chunk",
         "merge_sweep",

@@ -14,7 +14,7 @@ from paper_checks.providers import ResultsProvider
 from paper_checks.run import check_claims
 from paper_checks.variants import run_variant
 from springlegs import store
-from springlegs.pipeline import figures
+from springlegs.pipeline import figures, styles
 from springlegs.pipeline.config import speeds as config_speeds
 from springlegs.pipeline.config import sweep_params, validate
 from springlegs.pipeline.jobs.metrics import sweep_metrics
@@ -117,7 +117,14 @@ def test_figure_and_claims_stages_check_their_stores(tmp_path):
     expected = {"jcurve-115": _params(), "slip": _params()}
     stores = {"jcurve-115": good, "slip": bad}
     with pytest.raises(store.StoreError, match=r"bad\.zarr: holds model = 'slip'"):
-        figures.plot_fig6(stores, tmp_path / "f.pdf", expected=expected, speeds=[5.0, 7.0])
+        figures.plot_fig6(
+            stores,
+            tmp_path / "f.pdf",
+            [5.0],
+            styles.styles({"jcurve-115": {"model": "jcurve", "beta0": 115}}, {}),
+            expected=expected,
+            speeds=[5.0, 7.0],
+        )
     with pytest.raises(store.StoreError, match=r"bad\.zarr: holds model = 'slip'"):
         ResultsProvider(stores, {}, tmp_path / "forces.csv", expected, [5.0, 7.0])
 

@@ -33,6 +33,7 @@ CHUNKS = {n: study.chunks(config) for n in NAMES}
 RETURNMAPS = list(config["returnmaps"])
 VARIANTS = list(config["variants"])
 SWEEP_PARAMS = {n: study.sweep_params(config, n) for n in NAMES}
+BETA0S = study.study_beta0s(config)  # knee angles the figures colour, one colour each
 STUDY = study.study_of(config)  # the config less the job size (what the report hashes)
 
 PATHS = {

@@ -12,6 +12,9 @@ rule plot_fig4:
             caption="../report/fig4.rst",
             category="Figures",
         ),
+    params:
+        beta0s=BETA0S,
+        fig4_beta0=config["figures"]["fig4_beta0"],
     log:
         "results/logs/plot_fig4.log",
     script:
@@ -32,6 +35,8 @@ rule plot_fig5:
         ),
     params:
         names=NAMES,
+        beta0s=BETA0S,
+        configurations=config["configurations"],
         max_steps=config["max_steps"],
         grid_shape=[config["grid"]["n_k"], config["grid"]["n_alpha"]],
     log:
@@ -41,7 +46,7 @@ rule plot_fig5:
 
 
 rule plot_fig6:
-    """Fig. 6: steps-to-fall maps at 7, 29 and 36 m/s."""
+    """Fig. 6: steps-to-fall maps, a row per configuration, a column per figures.fig6_speeds."""
     input:
         code=code_of("plot_figure.py"),
         stores=all_of("sweep_root", name=NAMES),
@@ -53,6 +58,9 @@ rule plot_fig6:
         ),
     params:
         names=NAMES,
+        beta0s=BETA0S,
+        configurations=config["configurations"],
+        fig6_speeds=config["figures"]["fig6_speeds"],
         sweep=SWEEP_PARAMS,
         speeds=SPEEDS,
     log:
@@ -74,6 +82,8 @@ rule plot_fig7:
             caption="../report/fig7.rst",
             category="Figures",
         ),
+    params:
+        beta0s=BETA0S,
     log:
         "results/logs/plot_fig7.log",
     script:
@@ -91,6 +101,8 @@ rule plot_fig8:
             caption="../report/fig8.rst",
             category="Figures",
         ),
+    params:
+        beta0s=BETA0S,
     log:
         "results/logs/plot_fig8.log",
     script:

@@ -27,6 +27,7 @@ rule compute_forces:
     output:
         PATHS["forces"],
     params:
+        beta0s=config["figures"]["fig4_beta0"],
         max_compression=config["max_compression"],
     log:
         "results/logs/compute_forces.log",

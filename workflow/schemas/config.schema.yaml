@@ -3,7 +3,8 @@ description: Configuration of the replication study (config/config.yaml).
 type: object
 additionalProperties: false
 required: [configurations, speeds, speeds_per_job, grid, max_steps, y0, max_compression,
-           integrator, returnmaps, returnmap_points, returnmap_span, variants, claims_registry]
+           integrator, returnmaps, returnmap_points, returnmap_span, variants, figures,
+           claims_registry]
 $defs:
   model:
     description: leg model
@@ -128,6 +129,16 @@ properties:
         kind: {description: "noise (tolerance) or reading (exploration)", enum: [noise, reading]}
         max_compression: {$ref: "#/$defs/fraction"}
         integrator: {$ref: "#/$defs/integrator"}
+  figures:
+    description: what the figures show beyond the configurations (all of which they draw)
+    type: object
+    additionalProperties: false
+    required: [fig4_beta0, fig6_speeds]
+    properties:
+      fig4_beta0: {description: "knee angles [deg] of Fig. 4's force curves", type: array,
+                   minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/beta0"}}
+      fig6_speeds: {description: "speeds [m/s] of Fig. 6's maps, one column each (a speed not swept is marked so)",
+                    type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/speed"}}
   claims_registry:
     description: path of the registry of published claims (YAML), relative to the repository
     type: string

@@ -6,4 +6,4 @@ sm = snakemake  # noqa: F821
 setup(sm)
 from springlegs.pipeline.jobs.metrics import fig4_forces  # noqa: E402
 
-fig4_forces(sm.output[0], max_compression=sm.params.max_compression)
+fig4_forces(sm.output[0], sm.params.beta0s, max_compression=sm.params.max_compression)

@@ -153,6 +153,16 @@ def study_of(config: dict) -> dict:
     return {k: v for k, v in config.items() if k not in JOB_LAYOUT_KEYS}
 
 
+def study_beta0s(config: dict) -> list[float]:
+    """Every knee angle [deg] the study draws (configurations, return maps, Fig. 4), sorted:
+    the figures give each its own colour (``pipeline.styles.beta0_colors``)."""
+    found = {float(b) for b in config["figures"]["fig4_beta0"]}
+    found |= {float(c["beta0"]) for c in config["configurations"].values() if "beta0" in c}
+    for rm in config["returnmaps"].values():
+        found |= {float(b) for b in rm.get("beta0", [])}
+    return sorted(found)
+
+
 def sweep_params(config: dict, name: str) -> dict:
     """Everything the values of configuration ``name``'s sweep depend on (the ``params``
     of its jobs, and what its store is checked against), as

@@ -13,6 +13,7 @@ import numpy as np  # noqa: E402
 
 from .. import metrics  # noqa: E402
 from ..store import check_store, read_store  # noqa: E402
+from . import styles  # noqa: E402
 
 STYLE = {
     "font.size": 8,
@@ -26,31 +27,6 @@ STYLE = {
     "pdf.fonttype": 42,
     "axes.grid": True,
     "grid.alpha": 0.3,
-}
-#: one colour per configuration / beta0, used by every figure
-COLORS = {
-    "slip": "black",
-    "constant-115": "tab:red",
-    "constant-165": "tab:purple",
-    "jcurve-115": "tab:red",
-    "jcurve-165": "tab:purple",
-    115.0: "tab:red",
-    140.0: "tab:green",
-    165.0: "tab:purple",
-}
-LINESTYLE = {
-    "slip": ":",
-    "constant-115": "--",
-    "constant-165": "--",
-    "jcurve-115": "-",
-    "jcurve-165": "-",
-}
-LABEL = {
-    "slip": "SLIP",
-    "constant-115": "constant, β0 = 115°",
-    "constant-165": "constant, β0 = 165°",
-    "jcurve-115": "J-curve, β0 = 115°",
-    "jcurve-165": "J-curve, β0 = 165°",
 }
 
 
@@ -71,23 +47,22 @@ def _save(fig, out: str | Path) -> None:
     plt.close(fig)
 
 
-def _style(name):
-    return dict(
-        color=COLORS.get(name, "gray"), ls=LINESTYLE.get(name, "-"), label=LABEL.get(name, name)
-    )
+def plot_fig4(forces_csv: str, out: str, beta0s, colors: dict[float, str]) -> None:
+    """Fig. 4: normalised force-compression curves of every model at the knee angles
+    ``beta0s`` [deg] (the columns of :func:`jobs.metrics.fig4_forces`), SLIP once.
 
-
-def plot_fig4(forces_csv: str, out: str) -> None:
-    """Fig. 4: normalised force-compression curves, beta0 115/140/165 and SLIP."""
+    ``colors``: beta0 -> colour (:func:`styles.beta0_colors`).
+    """
     plt.rcParams.update(STYLE)
     f = metrics.read_csv(forces_csv)
     x = np.array([r["compression"] for r in f])
     fig, ax = plt.subplots(figsize=(4.2, 3.2))
-    ax.plot(x, [r["slip-115"] for r in f], color="black", ls=":", label="SLIP")
-    for b in (115, 140, 165):
-        c = COLORS[float(b)]
-        ax.plot(x, [r[f"jcurve-{b}"] for r in f], color=c, ls="-", label=f"J-curve, β0 = {b}°")
-        ax.plot(x, [r[f"constant-{b}"] for r in f], color=c, ls="--", label=f"constant, β0 = {b}°")
+    slip = styles.configuration_style("slip", {"model": "slip"}, colors)
+    ax.plot(x, [r[f"slip-{beta0s[0]:g}"] for r in f], **slip)
+    for b in beta0s:
+        for model in ("jcurve", "constant"):
+            st = styles.configuration_style(model, {"model": model, "beta0": b}, colors)
+            ax.plot(x, [r[f"{model}-{b:g}"] for r in f], **st)
     ax.axvline(0.1, color="0.5", lw=0.6)
     ax.set_xlabel("virtual-leg compression Δl/l0 [1]")
     ax.set_ylabel("normalised leg force F_leg/F10% [1]")
@@ -97,11 +72,17 @@ def plot_fig4(forces_csv: str, out: str) -> None:
 
 
 def plot_fig5(
-    per_speed: dict, per_k: dict, out: str, max_steps: int = 50, grid_shape=(64, 64)
+    per_speed: dict,
+    per_k: dict,
+    out: str,
+    style: dict[str, dict],
+    max_steps: int = 50,
+    grid_shape=(64, 64),
 ) -> None:
     """Fig. 5: (a) speed range vs k_tilde, (b) alpha1/alpha2 vs speed, (c) stable cells.
 
-    ``max_steps`` and ``grid_shape`` (n_k, n_alpha) label panel (c), as the config says.
+    ``style``: configuration name -> line style (:func:`styles.styles`); ``max_steps``
+    and ``grid_shape`` (n_k, n_alpha) label panel (c), as the config says.
     """
     plt.rcParams.update(STYLE)
     fig, axs = plt.subplots(1, 3, figsize=(10.5, 3.4))
@@ -110,7 +91,7 @@ def plot_fig5(
         k = np.array([r["k_tilde"] for r in rows])
         lo = np.array([r["v_low"] for r in rows], dtype=float)
         hi = np.array([r["v_high"] for r in rows], dtype=float)
-        st = _style(name)
+        st = style[name]
         axs[0].plot(k, hi, **st)
         axs[0].plot(k, lo, color=st["color"], ls=st["ls"], lw=0.8)
         axs[0].fill_between(k, lo, hi, color=st["color"], alpha=0.08)
@@ -120,7 +101,7 @@ def plot_fig5(
     for name, path in per_speed.items():
         rows = metrics.read_csv(path)
         v = [r["v0"] for r in rows]
-        st = _style(name)
+        st = style[name]
         axs[1].plot(v, [r["alpha1_deg"] for r in rows], **st)
         axs[1].plot(
             v,
@@ -145,44 +126,44 @@ def plot_fig5(
     _save(fig, out)
 
 
-#: the twelve maps of Fig. 6, row by row (the caption's layout)
-FIG6_PANELS = [
-    ("jcurve-115", 7.0),
-    ("jcurve-115", 29.0),
-    ("jcurve-115", 36.0),
-    ("jcurve-165", 7.0),
-    ("jcurve-165", 29.0),
-    ("jcurve-165", 36.0),
-    ("constant-115", 7.0),
-    ("constant-115", 29.0),
-    ("slip", 7.0),
-    ("constant-165", 7.0),
-    ("constant-165", 29.0),
-    ("slip", 29.0),
-]
-
-
 def plot_fig6(
-    stores: dict, out: str, expected: dict | None = None, speeds: list[float] | None = None
+    stores: dict,
+    out: str,
+    shown_speeds: list[float],
+    style: dict[str, dict],
+    expected: dict | None = None,
+    speeds: list[float] | None = None,
 ) -> None:
-    """Fig. 6: steps-to-fall maps over (alpha0, k_tilde) at 7, 29 and 36 m/s.
+    """Fig. 6: steps-to-fall maps over (alpha0, k_tilde), one row per configuration
+    (``stores``: name -> store, in the config's order), one column per speed of
+    ``shown_speeds`` [m/s] (the paper's: 7, 29 and 36).
 
-    With ``expected`` (name -> sweep parameters) each store is first checked against
-    the configuration (and against ``speeds`` [m/s]).
+    ``style`` names the rows (:func:`styles.styles`). With ``expected`` (name -> sweep
+    parameters) each store is first checked against the configuration (and against
+    ``speeds`` [m/s]).
     """
     plt.rcParams.update(STYLE)
     ds = {n: read_store(p) for n, p in stores.items()}
     if expected is not None:
         for n, d in ds.items():
             check_store(d, stores[n], expected[n], speeds)
-    fig, axs = plt.subplots(4, 3, figsize=(8.5, 10), sharex=True, sharey=True)
+    rows, cols = len(ds), len(shown_speeds)
+    fig, axs = plt.subplots(
+        rows,
+        cols,
+        figsize=(2.85 * cols, 2.5 * rows),
+        sharex=True,
+        sharey=True,
+        squeeze=False,
+    )
+    panels = [(name, float(v)) for name in ds for v in shown_speeds]
     im = None
-    for ax, (name, v) in zip(axs.ravel(), FIG6_PANELS, strict=True):
+    for ax, (name, v) in zip(axs.ravel(), panels, strict=True):
         if name not in ds or v not in ds[name].v0.values:
             ax.text(
                 0.5,
                 0.5,
-                f"{name}\n{v:g} m/s not swept",
+                f"{style[name]['label']}\n{v:g} m/s not swept",
                 ha="center",
                 va="center",
                 transform=ax.transAxes,
@@ -203,7 +184,7 @@ def plot_fig6(
             interpolation="nearest",
         )
         n = int((s == int(d.attrs["max_steps"])).sum())
-        ax.set_title(f"{LABEL.get(name, name)}, v0 = {v:g} m/s: {n} stable", fontsize=7)
+        ax.set_title(f"{style[name]['label']}, v0 = {v:g} m/s: {n} stable", fontsize=7)
         ax.grid(False)
     for ax in axs[-1]:
         ax.set_xlabel("angle of attack α0 [deg]")
@@ -219,7 +200,7 @@ def plot_fig6(
 _SYMBOL = {"beta0": "β0", "v0": "v0", "alpha0": "α0"}
 
 
-def _plot_map(ax, doc, label_key, unit, title):
+def _plot_map(ax, doc, label_key, unit, title, colors):
     ys_all = []
     cmap = plt.get_cmap("viridis")
     curves = doc["curves"]
@@ -227,7 +208,7 @@ def _plot_map(ax, doc, label_key, unit, title):
         y = np.array(c["y"])
         yn = np.array([np.nan if v is None else v for v in c["y_next"]])
         color = (
-            COLORS.get(c["beta0"], cmap(i / max(1, len(curves) - 1)))
+            colors.get(float(c["beta0"]), cmap(i / max(1, len(curves) - 1)))
             if label_key == "beta0"
             else cmap(i / max(1, len(curves) - 1))
         )
@@ -246,8 +227,13 @@ def _plot_map(ax, doc, label_key, unit, title):
     ax.legend(loc="best")
 
 
-def plot_fig7(rm_a: str, rm_b: str, out: str, rm_extra: str | None = None) -> None:
-    """Fig. 7: return maps (a) by beta0 at fixed E, (b) by speed; (c) exploration."""
+def plot_fig7(
+    rm_a: str, rm_b: str, out: str, colors: dict[float, str], rm_extra: str | None = None
+) -> None:
+    """Fig. 7: return maps (a) by beta0 at fixed E, (b) by speed; (c) exploration.
+
+    ``colors``: beta0 -> colour, as in every figure (:func:`styles.beta0_colors`).
+    """
     plt.rcParams.update(STYLE)
     docs = [json.loads(Path(p).read_text()) for p in (rm_a, rm_b)]
     n = 3 if rm_extra else 2
@@ -259,6 +245,7 @@ def plot_fig7(rm_a: str, rm_b: str, out: str, rm_extra: str | None = None) -> No
         "beta0",
         "°",
         f"(a) E = {a['energy']:.1f} J, α0 = {a['alpha0']:g}°, k~ = {a['k_tilde']:g}",
+        colors,
     )
     b = docs[1]["curves"][0]
     _plot_map(
@@ -267,6 +254,7 @@ def plot_fig7(rm_a: str, rm_b: str, out: str, rm_extra: str | None = None) -> No
         "v0",
         "m/s",
         f"(b) α0 = {b['alpha0']:g}°, k~ = {b['k_tilde']:g}, β0 = {b['beta0']:g}°",
+        colors,
     )
     if rm_extra:
         d = json.loads(Path(rm_extra).read_text())
@@ -277,6 +265,7 @@ def plot_fig7(rm_a: str, rm_b: str, out: str, rm_extra: str | None = None) -> No
             "v0",
             "m/s",
             f"(c) as (b), max compression {c['max_compression']:g} (exploration)",
+            colors,
         )
     fig.text(0.01, 0.01, "filled marker: stable fixed point (|s| < 1); open: unstable", fontsize=6)
     fig.tight_layout()
@@ -295,6 +284,7 @@ def plot_fig8(rm: str, out: str) -> None:
         "alpha0",
         "°",
         f"Fig. 8  v0 = {c['v0']:g} m/s, k~ = {c['k_tilde']:g}, β0 = {c['beta0']:g}°",
+        {},
     )
     fig.tight_layout()
     _save(fig, out)

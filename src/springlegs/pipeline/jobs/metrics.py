@@ -21,11 +21,8 @@ def sweep_metrics(
     metrics.write_csv(metrics.per_k_tilde(ds), out_per_k)
 
 
-FIG4_BETA0 = (115.0, 140.0, 165.0)
-
-
-def fig4_forces(out: str, beta0s=FIG4_BETA0, max_compression: float = 0.3, n: int = 301) -> None:
-    """Normalised force F/F10% vs compression dl/l0 in [0, max] for every model and beta0.
+def fig4_forces(out: str, beta0s, max_compression: float = 0.3, n: int = 301) -> None:
+    """Normalised force F/F10% vs compression dl/l0 in [0, max] for every model and beta0 [deg].
 
     SLIP has no knee: its column is the same for every beta0 (kept per beta0 so that
     each beta0 has its three curves side by side).
