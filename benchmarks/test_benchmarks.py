@@ -22,9 +22,11 @@ from reference import RefLeg, ref_steps_to_fall
 
 import springlegs as sl
 from springlegs import kernels
-from springlegs.simulate import cells_at_speeds
+from springlegs.pipeline.config import load_yaml, study_work
+from springlegs.simulate import cells_at_speeds, sweep_cells
 
 GRID = sl.Grid()
+DEFAULT_CONFIG = load_yaml(Path(__file__).resolve().parents[1] / "config" / "config.yaml")
 APEX = int(sl.Fall.APEX_BELOW_TOUCHDOWN)
 
 
@@ -127,21 +129,15 @@ def test_scipy_reference_sample(benchmark):
 
 def _whole_study():
     total = 0
-    v = np.arange(1.0, 93.0)
-    for model, beta0 in (
-        ("slip", None),
-        ("constant", 115.0),
-        ("constant", 165.0),
-        ("jcurve", 115.0),
-        ("jcurve", 165.0),
-    ):
-        s, f = cells_at_speeds(model, beta0, v, GRID.k_tilde, GRID.alpha0)
+    for _name, params, v in study_work(DEFAULT_CONFIG):
+        s, f = sweep_cells(params, v)
         total += stance_phases(s, f)
     return total
 
 
 def test_whole_default_study_in_process(benchmark):
-    """All five configurations, 1..92 m/s, 64x64, in this process (JIT excluded)."""
+    """The default config's whole study (five configurations, 1..92 m/s, 64x64), in this
+    process (JIT excluded)."""
     for model in ("slip", "constant"):  # compile the other model branches' callers too
         cells_at_speeds(
             model, None if model == "slip" else 115.0, [29.0], GRID.k_tilde[:2], GRID.alpha0[:2]

@@ -166,3 +166,29 @@ def _assert_snakemake_refuses(tmp_path, cfg, key):
     assert "invalid configuration" in out and key in out
     assert "Traceback" not in out
     assert not (tmp_path / "results").exists()
+
+
+def test_study_work_is_what_the_sweep_jobs_compute(tmp_path):
+    """The study's work list (benchmarks, tools/compare_tolerances.py) gives, per
+    configuration, the same cells as the sweep job writes, per-configuration keys included."""
+    from springlegs.pipeline.config import study_work
+    from springlegs.pipeline.jobs.sweep import sweep_chunk
+    from springlegs.simulate import sweep_cells
+    from springlegs.store import read_store
+
+    cfg = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())
+    cfg["configurations"] = {
+        "constant-165": {"model": "constant", "beta0": 165},
+        "jcurve-115-loose": {"model": "jcurve", "beta0": 115, "max_compression": 0.25},
+    }
+    work = study_work(cfg)
+    assert [w[0] for w in work] == list(cfg["configurations"])
+    assert work[1][1]["max_compression"] == 0.25 and work[1][2] == speeds(cfg)
+    for name, params, v in work:
+        sweep_chunk(str(tmp_path / f"{name}.zarr"), params, v)
+        ds = read_store(tmp_path / f"{name}.zarr")
+        s, f = sweep_cells(params, v)
+        assert (s == ds.steps.values).all() and (f == ds.fall.values).all()
+    # the bound is applied: the loose configuration falls in more cells than at 0.3
+    p = dict(work[1][1], max_compression=0.3)
+    assert (sweep_cells(work[1][1], work[1][2])[0] < sweep_cells(p, work[1][2])[0]).any()

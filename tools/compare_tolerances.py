@@ -19,28 +19,15 @@ import numpy as np
 
 from springlegs import kernels
 from springlegs.pipeline import config as cfg
-from springlegs.simulate import Grid, Integrator, cells_at_speeds
+from springlegs.simulate import Integrator, sweep_cells
 
 
 def study(config: dict, rtol: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Steps and fall reasons of every configuration at rtol (atol = rtol/10)."""
-    speeds = cfg.speeds(config)
-    out = {}
-    for name in config["configurations"]:
-        p = cfg.sweep_params(config, name)
-        g = Grid(**p["grid"])
-        out[name] = cells_at_speeds(
-            p["model"],
-            p["beta0"],
-            speeds,
-            g.k_tilde,
-            g.alpha0,
-            p["max_steps"],
-            p["y0"],
-            Integrator(rtol, rtol / 10),
-            max_compression=p["max_compression"],
-        )
-    return out
+    return {
+        name: sweep_cells(params, v, Integrator(rtol, rtol / 10))
+        for name, params, v in cfg.study_work(config)
+    }
 
 
 def main(argv=None) -> int:

@@ -372,3 +372,26 @@ def cells_at_speeds(
         fall,
     )
     return steps, fall
+
+
+def sweep_cells(
+    params: dict, v0s, integrator: Integrator | None = None, threads: int | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Steps-to-fall of one sweep (a :func:`sweep_parameters` dict) at the speeds [m/s].
+
+    ``integrator`` replaces the sweep's own tolerances (e.g. to compare tolerances).
+    Returns ``(steps, fall)`` as :func:`cells_at_speeds`.
+    """
+    g = Grid(**params["grid"])
+    return cells_at_speeds(
+        params["model"],
+        params["beta0"],
+        v0s,
+        g.k_tilde,
+        g.alpha0,
+        params["max_steps"],
+        params["y0"],
+        integrator or Integrator(**params["integrator"]),
+        threads=threads,
+        max_compression=params["max_compression"],
+    )

@@ -177,3 +177,10 @@ def sweep_params(config: dict, name: str) -> dict:
         Integrator(**config["integrator"]),
         c.get("max_compression", config["max_compression"]),
     )
+
+
+def study_work(config: dict) -> list[tuple[str, dict, list[float]]]:
+    """The study's steps-to-fall work: (name, :func:`sweep_params`, speeds [m/s]) per
+    configuration, in the config's order (what the sweep jobs compute between them)."""
+    v = speeds(config)
+    return [(name, sweep_params(config, name), v) for name in config["configurations"]]
