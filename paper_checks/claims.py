@@ -9,59 +9,110 @@ reads only ``results/``; variants use a provider that recomputes.
 from __future__ import annotations
 
 import math
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
 from springlegs import metrics
 
-CLAIM_IDS = tuple(f"C{i}" for i in range(1, 11)) + tuple(f"Q{i}" for i in range(1, 10))
-
-#: kinds whose value is a number per configuration (get a tolerance from the noise variants)
-QUANTITATIVE = (
-    "speed_range",
-    "highest_speed",
-    "lowest_speed",
-    "alpha_widths",
-    "stable_cells",
-    "minimum_k_tilde",
-)
-QUALITATIVE = (
-    "force_ordering",
-    "smallest_region",
-    "largest_region",
-    "lowest_k_min",
-    "widest_alpha",
-    "smaller_beta0_larger_region",
-    "returnmap_fig7a",
-    "returnmap_fig7b",
-    "returnmap_fig8",
-)
-KINDS = QUANTITATIVE + QUALITATIVE
-
 
 class RegistryError(ValueError):
-    """A claims registry entry that names something that does not exist."""
+    """A claims registry entry that is malformed or names something that does not exist."""
 
 
 class NotEvaluated(Exception):
     """The results do not hold what a claim needs (e.g. a smoke run's speeds)."""
 
 
+#: a claim id: a letter and a number (the replication's C1-C10 and Q1-Q9)
+CLAIM_ID = re.compile(r"^[A-Z][0-9]+$")
+#: keys every entry has: the paper's statement (a template, :func:`claim_text`), where
+#: it is, how it is measured, the published value, its rounding and the tolerance's reason
+COMMON_KEYS = ("claim", "where", "kind", "published", "rounding", "reason")
+
+
+def _number(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _pair(v):
+    return isinstance(v, list) and len(v) == 2 and all(map(_number, v)) and v[0] <= v[1]
+
+
+def _names(v):
+    return isinstance(v, list) and len(v) >= 1 and all(isinstance(x, str) for x in v)
+
+
+#: key -> (test of its value, what the value must be)
+KEY_TYPES = {
+    "claim": (lambda v: isinstance(v, str) and v.strip() != "", "a text"),
+    "where": (lambda v: isinstance(v, str), "a text"),
+    "reason": (lambda v: isinstance(v, str), "a text"),
+    "units": (lambda v: isinstance(v, str), "a text"),
+    "rounding": (
+        lambda v: _number(v) or (isinstance(v, dict) and all(map(_number, v.values()))),
+        "a number, or configuration -> number",
+    ),
+    "k_tilde": (_number, "a number"),
+    "v0": (_number, "a speed [m/s]"),
+    "speeds": (_pair, "[lowest, highest] speed [m/s]"),
+    "paper_sweep": (_pair, "[lowest, highest] speed [m/s]"),
+    "configurations": (_names, "a list of configuration names"),
+    "beta0": (lambda v: isinstance(v, list) and v and all(map(_number, v)), "knee angles [deg]"),
+    "compression_split": (_number, "a compression dl/l0 [1]"),
+    "compression_max": (_number, "a compression dl/l0 [1]"),
+    "returnmap": (lambda v: isinstance(v, str), "a return map name"),
+    "explorations": (_names, "a list of return map names"),
+    "by": (lambda v: v in ("beta0", "v0", "alpha0"), "one of beta0, v0, alpha0"),
+}
+
+
+@dataclass(frozen=True)
+class Kind:
+    """How a kind of claim is measured: the function, whether its value is a number per
+    configuration (quantitative: it gets a tolerance from the noise variants), and the
+    entry keys it requires and allows beyond :data:`COMMON_KEYS`."""
+
+    measure: Callable
+    quantitative: bool
+    required: tuple[str, ...] = ()
+    optional: tuple[str, ...] = ()
+
+
 def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str]) -> None:
-    """Raise RegistryError unless entry ``cid`` is well formed and refers to known things."""
-    if cid not in CLAIM_IDS:
+    """Raise RegistryError unless entry ``cid`` is well formed (the closed schema of its
+    kind, :data:`KINDS`) and refers to configured things."""
+    if not isinstance(cid, str) or not CLAIM_ID.match(cid):
         raise RegistryError(
-            f"claims registry: unknown claim id {cid!r}; known: {', '.join(CLAIM_IDS)}"
+            f"claims registry: claim id {cid!r} is not a capital letter and a number (e.g. C1, Q7)"
         )
     if not isinstance(e, dict):
         raise RegistryError(f"claims registry {cid}: expected a mapping")
-    for key in ("claim", "where", "kind", "published", "rounding", "reason"):
+    for key in COMMON_KEYS:
         if key not in e:
             raise RegistryError(f"claims registry {cid}: missing key {key!r}")
-    if e["kind"] not in KINDS:
+    kind = KINDS.get(e["kind"])
+    if kind is None:
         raise RegistryError(
             f"claims registry {cid}.kind: {e['kind']!r} is not one of {', '.join(KINDS)}"
         )
+    for key in kind.required:
+        if key not in e:
+            raise RegistryError(f"claims registry {cid}: kind {e['kind']} needs key {key!r}")
+    allowed = set(COMMON_KEYS) | {"units"} | set(kind.required) | set(kind.optional)
+    unknown = sorted(set(e) - allowed)
+    if unknown:
+        raise RegistryError(
+            f"claims registry {cid}: unknown key(s) {', '.join(map(repr, unknown))} for kind "
+            f"{e['kind']}; allowed: {', '.join(sorted(allowed))}"
+        )
+    for key, value in e.items():
+        if key in KEY_TYPES and not KEY_TYPES[key][0](value):
+            raise RegistryError(
+                f"claims registry {cid}.{key}: expected {KEY_TYPES[key][1]}, got {value!r}"
+            )
     names = list(e["published"]) if isinstance(e["published"], dict) else []
     names += list(e.get("configurations", []))
     for n in names:
@@ -70,8 +121,10 @@ def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str
                 f"claims registry {cid}: configuration {n!r} does not exist; "
                 f"configured: {', '.join(sorted(configurations))}"
             )
-    if e["kind"] in QUANTITATIVE and not isinstance(e["published"], dict):
+    if kind.quantitative and not isinstance(e["published"], dict):
         raise RegistryError(f"claims registry {cid}.published: expected configuration -> value")
+    if not kind.quantitative and not isinstance(e["published"], bool):
+        raise RegistryError(f"claims registry {cid}.published: expected true or false")
     for rm in ([e["returnmap"]] if "returnmap" in e else []) + list(e.get("explorations", [])):
         if rm not in returnmaps:
             raise RegistryError(
@@ -81,10 +134,64 @@ def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str
 
 
 def check_registry(registry, config: dict) -> None:
+    """Raise RegistryError naming the first malformed entry of ``registry`` (its schema,
+    the names it uses, and its claim text rendered against ``config``)."""
     if not isinstance(registry, dict) or not registry:
         raise RegistryError("claims registry: expected a mapping of claim ids")
     for cid, entry in registry.items():
         check_entry(cid, entry, set(config["configurations"]), set(config["returnmaps"]))
+        try:
+            claim_text(entry, config)
+        except (KeyError, AttributeError, IndexError, ValueError) as ex:
+            raise RegistryError(f"claims registry {cid}.claim: bad placeholder ({ex})") from None
+
+
+def _text(v) -> str:
+    """A value as a claim text shows it: numbers with %g, lists joined by '/'."""
+    if isinstance(v, (list, tuple)):
+        return "/".join(_text(x) for x in v)
+    if _number(v):
+        return f"{v:g}"
+    return str(v)
+
+
+#: keys whose [low, high] a claim text shows as "low–high"
+_RANGES = ("speeds", "paper_sweep")
+
+
+class _Fields(dict):
+    """Placeholder values of a claim text; ``{map.KEY}`` reads the entry's return map."""
+
+    def __init__(self, e: dict, rm: dict | None):
+        super().__init__({k: _text(v) for k, v in e.items() if k != "claim"})
+        for k in _RANGES:
+            if k in e:
+                self[k] = f"{_text(e[k][0])}–{_text(e[k][1])}"
+        self["map"] = _MapFields(rm or {})
+
+
+class _MapFields:
+    def __init__(self, rm: dict):
+        self._rm = rm
+
+    def __getattr__(self, key):
+        if key.startswith("_") or key not in self._rm:
+            raise AttributeError(f"the entry's return map has no key {key!r}")
+        return _text(self._rm[key])
+
+
+def claim_text(e: dict, config: dict) -> str:
+    """An entry's claim as the report prints it: its ``claim`` template with ``{KEY}``
+    filled from the entry (``{v0}``, ``{k_tilde}``, ``{configurations}``...) and
+    ``{map.KEY}`` from the configured return map the entry names, so that no number the
+    registry or the config holds is typed twice."""
+    rm = config["returnmaps"].get(e.get("returnmap")) if "returnmap" in e else None
+    return e["claim"].format_map(_Fields(e, rm))
+
+
+def rendered(registry: dict, config: dict) -> dict:
+    """The registry with every claim text rendered (:func:`claim_text`)."""
+    return {cid: {**e, "claim": claim_text(e, config)} for cid, e in registry.items()}
 
 
 # --------------------------------------------------------------------------- helpers
@@ -251,8 +358,9 @@ def q_smaller_beta0_larger_region(p, e):
 def q_force_ordering(p, e):
     f = p.forces()
     x = np.asarray(f["compression"])
-    lo = (x > 0) & (x < 0.1)
-    hi = (x > 0.1) & (x <= 0.3)
+    split, top = e["compression_split"], e["compression_max"]
+    lo = (x > 0) & (x < split)
+    hi = (x > split) & (x <= top)
     out = {}
     ok = True
 
@@ -263,11 +371,13 @@ def q_force_ordering(p, e):
         j, c, s = (np.asarray(f[f"{m}-{b:g}"]) for m in ("jcurve", "constant", "slip"))
         below = bool(np.all(j[lo] < s[lo]) and np.all(j[lo] < c[lo]))
         above = bool(np.all(j[hi] > s[hi]) and np.all(j[hi] > c[hi]))
-        out[f"beta0={b:g}: jcurve below slip and constant for dl/l0 < 0.1"] = below
+        out[f"beta0={b:g}: jcurve below slip and constant for dl/l0 < {split:g}"] = below
         if not below:
-            out[f"beta0={b:g}: dl/l0 where jcurve >= slip (below 0.1)"] = where(lo & (j >= s))
-            out[f"beta0={b:g}: dl/l0 where jcurve >= constant (below 0.1)"] = where(lo & (j >= c))
-        out[f"beta0={b:g}: jcurve above slip and constant for 0.1 < dl/l0 <= 0.3"] = above
+            out[f"beta0={b:g}: dl/l0 where jcurve >= slip (below {split:g})"] = where(lo & (j >= s))
+            out[f"beta0={b:g}: dl/l0 where jcurve >= constant (below {split:g})"] = where(
+                lo & (j >= c)
+            )
+        out[f"beta0={b:g}: jcurve above slip and constant for {split:g} < dl/l0 <= {top:g}"] = above
         ok = ok and below and above
     js = [np.asarray(f[f"jcurve-{b:g}"]) for b in sorted(e["beta0"])]
     dec_lo = all(bool(np.all(js[i][lo] >= js[i + 1][lo])) for i in range(len(js) - 1))
@@ -294,34 +404,35 @@ def _fixed_points_by(rm, key):
     return curves, fps, exist, falling
 
 
-def q_returnmap_fig7a(p, e):
-    _, fps, exist, ordered = _fixed_points_by(p.returnmap(e["returnmap"]), "beta0")
-    det = {f"beta0={b:g}": fp for fp, b in fps}
-    det["all curves have a fixed point"] = exist
-    det["smaller beta0, higher fixed point"] = ordered
-    return exist and ordered, det
+#: how a fixed-point ordering is said, per return-map parameter
+_ORDER_WORDS = {"beta0": "smaller beta0", "v0": "lower speed", "alpha0": "smaller alpha0"}
 
 
-def q_returnmap_fig7b(p, e):
+def q_returnmap_fixed_points(p, e):
+    """Every curve of the map has a fixed point, and the fixed point is higher the smaller
+    the curves' parameter ``by`` (Fig. 7a by beta0, Fig. 7b by speed). The maps of
+    ``explorations`` (other readings) are reported, never the verdict."""
+    by = e["by"]
     rm = p.returnmap(e["returnmap"])
-    curves, fps, exist, ordered = _fixed_points_by(rm, "v0")
-    det = {f"v0={v:g}": fp for fp, v in fps}
-    for c in curves:
-        ok = [y for y, yn in zip(c["y"], c["y_next"], strict=True) if yn is not None]
-        det[f"v0={c['v0']:g} defined on y"] = [min(ok), max(ok)] if ok else None
-    det["max_compression"] = rm["curves"][0]["max_compression"]
+    curves, fps, exist, ordered = _fixed_points_by(rm, by)
+    det = {f"{by}={v:g}": fp for fp, v in fps}
+    if by != "beta0":
+        for c in curves:
+            ok = [y for y, yn in zip(c["y"], c["y_next"], strict=True) if yn is not None]
+            det[f"{by}={c[by]:g} defined on y"] = [min(ok), max(ok)] if ok else None
+        det["max_compression"] = rm["curves"][0]["max_compression"]
     det["all curves have a fixed point"] = exist
-    det["lower speed, higher fixed point"] = ordered
-    for name in e.get("explorations", []):  # other readings: reported, never the verdict
+    det[f"{_ORDER_WORDS[by]}, higher fixed point"] = ordered
+    for name in e.get("explorations", []):
         x = p.returnmap(name)
-        for c in sorted(x["curves"], key=lambda c: c["v0"]):
+        for c in sorted(x["curves"], key=lambda c: c[by]):
             det[
-                f"exploration {name} (max_compression {c['max_compression']:g}): v0={c['v0']:g}"
+                f"exploration {name} (max_compression {c['max_compression']:g}): {by}={c[by]:g}"
             ] = _fixed(c)
     return exist and ordered, det
 
 
-def q_returnmap_fig8(p, e):
+def q_returnmap_alpha0_order(p, e):
     rm = p.returnmap(e["returnmap"])
     curves = sorted(rm["curves"], key=lambda c: c["alpha0"])
     fps = [(_fixed(c), c["alpha0"]) for c in curves]
@@ -343,36 +454,44 @@ def q_returnmap_fig8(p, e):
     return fp_falls and map_falls, det
 
 
-QUANT_FUNCS = {
-    "speed_range": m_speed_range,
-    "highest_speed": m_highest_speed,
-    "lowest_speed": m_lowest_speed,
-    "alpha_widths": m_alpha_widths,
-    "stable_cells": m_stable_cells,
-    "minimum_k_tilde": m_minimum_k_tilde,
+_COMPARE = ("speeds", "configurations")
+#: every kind of claim, its measuring function and its keys (the registry's closed schema)
+KINDS = {
+    "speed_range": Kind(m_speed_range, True, ("k_tilde",), ("paper_sweep",)),
+    "highest_speed": Kind(m_highest_speed, True),
+    "lowest_speed": Kind(m_lowest_speed, True),
+    "alpha_widths": Kind(m_alpha_widths, True, ("v0",)),
+    "stable_cells": Kind(m_stable_cells, True, ("v0",)),
+    "minimum_k_tilde": Kind(m_minimum_k_tilde, True, ("v0",)),
+    "force_ordering": Kind(
+        q_force_ordering, False, ("beta0", "compression_split", "compression_max")
+    ),
+    "smallest_region": Kind(q_smallest_region, False, _COMPARE),
+    "largest_region": Kind(q_largest_region, False, _COMPARE),
+    "lowest_k_min": Kind(q_lowest_k_min, False, _COMPARE),
+    "widest_alpha": Kind(q_widest_alpha, False, _COMPARE),
+    "smaller_beta0_larger_region": Kind(
+        q_smaller_beta0_larger_region, False, ("v0", "configurations")
+    ),
+    "returnmap_fixed_points": Kind(
+        q_returnmap_fixed_points, False, ("returnmap", "by"), ("explorations",)
+    ),
+    "returnmap_alpha0_order": Kind(q_returnmap_alpha0_order, False, ("returnmap",)),
 }
-QUAL_FUNCS = {
-    "force_ordering": q_force_ordering,
-    "smallest_region": q_smallest_region,
-    "largest_region": q_largest_region,
-    "lowest_k_min": q_lowest_k_min,
-    "widest_alpha": q_widest_alpha,
-    "smaller_beta0_larger_region": q_smaller_beta0_larger_region,
-    "returnmap_fig7a": q_returnmap_fig7a,
-    "returnmap_fig7b": q_returnmap_fig7b,
-    "returnmap_fig8": q_returnmap_fig8,
-}
+QUANTITATIVE = tuple(k for k, v in KINDS.items() if v.quantitative)
+QUALITATIVE = tuple(k for k, v in KINDS.items() if not v.quantitative)
 
 
 def measure(p, cid: str, e: dict) -> dict:
     """Measured value(s) of one claim: {"measured": ..., "details": ...} or not evaluated."""
+    kind = KINDS[e["kind"]]
     try:
-        if e["kind"] in QUANT_FUNCS:
+        if kind.quantitative:
             vals, dets = {}, {}
             for name in e["published"]:
-                vals[name], dets[name] = QUANT_FUNCS[e["kind"]](p, e, name)
+                vals[name], dets[name] = kind.measure(p, e, name)
             return {"measured": vals, "details": dets}
-        val, det = QUAL_FUNCS[e["kind"]](p, e)
+        val, det = kind.measure(p, e)
         return {"measured": bool(val), "details": det}
     except NotEvaluated as ex:
         return {"measured": None, "details": {}, "not_evaluated": str(ex)}

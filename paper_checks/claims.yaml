@@ -1,10 +1,12 @@
 # The published values being checked: the only numbers typed in from the paper.
-# Each claim: what it says, where, how it is measured (kind), the published value
-# per configuration, the rounding of the printed number, and the reason for the
-# tolerance. The tolerance used is rounding + the largest change of the measured
+# Each claim: what it says (a template: {KEY} is the entry's value, {map.KEY} its
+# return map's in the config, so no number is typed twice), where, how it is measured
+# (kind; the keys each kind takes are paper_checks.claims.KINDS, and no other key is
+# allowed), the published value per configuration, the rounding of the printed
+# number, and the reason for the tolerance. The tolerance used is rounding + the largest change of the measured
 # value across the `noise` variants of the config (a measured sensitivity).
 C1:
-  claim: "speed range at k~10% = 41.2698, jcurve beta0 = 115 deg"
+  claim: "speed range at k~10% = {k_tilde}, jcurve beta0 = 115 deg"
   where: "§3.3, Fig. 5a"
   kind: speed_range
   k_tilde: 41.2698
@@ -14,7 +16,7 @@ C1:
   rounding: 0
   reason: "speeds are whole m/s and 41.2698 is grid row 52, so an exact match is expected"
 C2:
-  claim: "speed range at k~10% = 41.2698, SLIP"
+  claim: "speed range at k~10% = {k_tilde}, SLIP"
   where: "§3.3, Fig. 5a"
   kind: speed_range
   k_tilde: 41.2698
@@ -24,7 +26,7 @@ C2:
   rounding: 0
   reason: "speeds are whole m/s and 41.2698 is grid row 52, so an exact match is expected"
 C3:
-  claim: "speed range at k~10% = 41.2698, constant knee spring beta0 = 115 deg"
+  claim: "speed range at k~10% = {k_tilde}, constant knee spring beta0 = 115 deg"
   where: "§3.3, Fig. 5a"
   kind: speed_range
   k_tilde: 41.2698
@@ -50,7 +52,7 @@ C5:
   rounding: 0
   reason: "whole m/s"
 C6:
-  claim: "alpha1, alpha2 at 29 m/s (jcurve 115, SLIP, constant 115)"
+  claim: "alpha1, alpha2 at {v0} m/s (jcurve 115, SLIP, constant 115)"
   where: "§3.3, Fig. 5b"
   kind: alpha_widths
   v0: 29
@@ -59,7 +61,7 @@ C6:
   rounding: {jcurve-115: 0.005, slip: 0.05, constant-115: 0.005}
   reason: "printed with two decimals (SLIP's 3.8 with one); one grid cell is 0.952 deg"
 C7:
-  claim: "alpha1, alpha2 at 40 m/s (jcurve 115, jcurve 165)"
+  claim: "alpha1, alpha2 at {v0} m/s (jcurve 115, jcurve 165)"
   where: "§3.3, Fig. 5b"
   kind: alpha_widths
   v0: 40
@@ -68,7 +70,7 @@ C7:
   rounding: 0.005
   reason: "printed with two decimals; one grid cell is 0.952 deg"
 C8:
-  claim: "stable cells at 29 m/s (jcurve 115, SLIP, constant 115)"
+  claim: "stable cells at {v0} m/s (jcurve 115, SLIP, constant 115)"
   where: "§3.3, Fig. 5c, Fig. 6"
   kind: stable_cells
   v0: 29
@@ -77,7 +79,7 @@ C8:
   rounding: 0
   reason: "a count of grid cells; integration details may move a few cells near the border"
 C9:
-  claim: "stable cells at 36 m/s (jcurve 115, jcurve 165)"
+  claim: "stable cells at {v0} m/s (jcurve 115, jcurve 165)"
   where: "§3.3, Fig. 5c, Fig. 6"
   kind: stable_cells
   v0: 36
@@ -86,7 +88,7 @@ C9:
   rounding: 0
   reason: "a count of grid cells; integration details may move a few cells near the border"
 C10:
-  claim: "minimum k~10% at 29 m/s (jcurve 115, SLIP, constant 115: none)"
+  claim: "minimum k~10% at {v0} m/s (jcurve 115, SLIP, constant 115: none)"
   where: "§4 (Running at High Speed)"
   kind: minimum_k_tilde
   v0: 29
@@ -95,15 +97,17 @@ C10:
   rounding: 0.005
   reason: "grid values 23 and 56 (18.254, 44.444) printed with two decimals; null means no stable cell"
 Q1:
-  claim: "Fig. 4: below 10 % compression the jcurve force is below SLIP and constant, above from 10 to 30 %; beta0 ordering in each subinterval (§3.1 and §3.2 disagree: both tested)"
+  claim: "Fig. 4: for dl/l0 below {compression_split} the jcurve force is below SLIP and constant, above from {compression_split} to {compression_max}; beta0 ({beta0} deg) ordering in each subinterval (§3.1 and §3.2 disagree: both tested)"
   where: "§3.1, §3.2, Fig. 4"
   kind: force_ordering
   beta0: [115, 140, 165]
+  compression_split: 0.1     # the normalisation's reference compression (§3.1)
+  compression_max: 0.3       # where the J spring is fully compressed (eq. 14)
   published: true
   rounding: 0
   reason: "a yes/no statement on curves computed in closed form"
 Q2:
-  claim: "at 5-10 m/s jcurve 115 has the smallest stable region of the three models"
+  claim: "at {speeds} m/s jcurve 115 has the smallest stable region of the three models ({configurations})"
   where: "§3.3, Fig. 5c"
   kind: smallest_region
   speeds: [5, 10]
@@ -112,7 +116,7 @@ Q2:
   rounding: 0
   reason: "a yes/no statement on counts at every whole speed in the interval"
 Q3:
-  claim: "at 17 m/s and above, jcurve 115 has the largest stable region"
+  claim: "at {speeds} m/s (the paper: from the lower bound up) jcurve 115 has the largest stable region ({configurations})"
   where: "§3.3, Fig. 5c"
   kind: largest_region
   speeds: [17, 40]
@@ -121,7 +125,7 @@ Q3:
   rounding: 0
   reason: "yes/no at every whole speed from 17 to 40 m/s (the paper: 17 to 40/92 m/s)"
 Q4:
-  claim: "at every speed from 7 to 40 m/s the jcurve minimum k~ is below the other two models'"
+  claim: "at every speed in {speeds} m/s the jcurve minimum k~ is below the other two models' ({configurations})"
   where: "§3.3"
   kind: lowest_k_min
   speeds: [7, 40]
@@ -130,7 +134,7 @@ Q4:
   rounding: 0
   reason: "yes/no at every whole speed; a model with no stable cell has no minimum, which counts as higher"
 Q5:
-  claim: "at 25-40 m/s jcurve 115 has the widest alpha1 and alpha2"
+  claim: "at {speeds} m/s jcurve 115 has the widest alpha1 and alpha2 ({configurations})"
   where: "§3.3, Fig. 5b"
   kind: widest_alpha
   speeds: [25, 40]
@@ -139,7 +143,7 @@ Q5:
   rounding: 0
   reason: "yes/no at every whole speed (ties count as widest)"
 Q6:
-  claim: "at high speed a smaller beta0 gives a larger stable region (36 m/s, 205 vs 10)"
+  claim: "at high speed a smaller beta0 gives a larger stable region ({configurations} at {v0} m/s; the published counts are C9's)"
   where: "§3.3"
   kind: smaller_beta0_larger_region
   v0: 36
@@ -148,26 +152,28 @@ Q6:
   rounding: 0
   reason: "a yes/no statement on two counts"
 Q7:
-  claim: "Fig. 7a (E = 34424.8 J, alpha0 = 50 deg, k~ = 18.75): fixed points exist for beta0 115/140/165; smaller beta0 gives a higher fixed point"
+  claim: "Fig. 7a (E = {map.energy} J, alpha0 = {map.alpha0} deg, k~ = {map.k_tilde}): fixed points exist for beta0 {map.beta0} deg; smaller beta0 gives a higher fixed point"
   where: "§3.4, Fig. 7a"
-  kind: returnmap_fig7a
+  kind: returnmap_fixed_points
   returnmap: fig7a
+  by: beta0
   published: true
   rounding: 0
   reason: "a yes/no statement on fixed points located to 1e-12 m"
 Q8:
-  claim: "Fig. 7b (alpha0 = 47 deg, k~ = 23.8, beta0 = 115): fixed points at several speeds (29, 31 m/s); lower speed gives a higher fixed point"
+  claim: "Fig. 7b (alpha0 = {map.alpha0} deg, k~ = {map.k_tilde}, beta0 = {map.beta0} deg): fixed points at several speeds (here {map.v0} m/s); lower speed gives a higher fixed point"
   where: "§3.4, Fig. 7b"
-  kind: returnmap_fig7b
+  kind: returnmap_fixed_points
   returnmap: fig7b
+  by: v0
   explorations: [fig7b-bound-0.35]
   published: true
   rounding: 0
   reason: "a yes/no statement on fixed points located to 1e-12 m"
 Q9:
-  claim: "Fig. 8 (v0 = 29 m/s, k~ = 40, beta0 = 115): the fixed point and y_i+1 fall as alpha0 rises"
+  claim: "Fig. 8 (v0 = {map.v0} m/s, k~ = {map.k_tilde}, beta0 = {map.beta0} deg, alpha0 = {map.alpha0} deg): the fixed point and y_i+1 fall as alpha0 rises"
   where: "§4, Fig. 8"
-  kind: returnmap_fig8
+  kind: returnmap_alpha0_order
   returnmap: fig8
   published: true
   rounding: 0

@@ -6,9 +6,12 @@ import csv
 import json
 from pathlib import Path
 
+from springlegs.kernels import LIFTOFF_TOL
+from springlegs.models import J_FULL_COMPRESSION, REFERENCE_COMPRESSION
 from springlegs.pipeline.config import load_yaml
 from springlegs.store import SWEEP_HASH_COVERS, config_hash
 
+from .claims import rendered
 from .providers import ResultsProvider
 from .report import evaluate, markdown_html, write_report
 
@@ -36,14 +39,14 @@ def reading_notes(config: dict) -> list[str]:
     return [
         f"Over-compression is a fall: dl/l0 > `max_compression` = {config['max_compression']}"
         " during stance ends the run (paper §2.2.2 read as a failure bound).",
-        "The J spring reaches l_max at 30 % compression (eq. 14; `LegModel.j_full_compression`)"
-        " and every leg is normalised at 10 % compression (eq. 17-19; "
-        "`LegModel.reference_compression`).",
+        f"The J spring reaches l_max at {J_FULL_COMPRESSION:.0%} compression (eq. 14; "
+        "`LegModel.j_full_compression`) and every leg is normalised at "
+        f"{REFERENCE_COMPRESSION:.0%} compression (eq. 17-19; `LegModel.reference_compression`).",
         f"A cell is stable when it completes `max_steps` = {config['max_steps']} apex-to-apex "
         "steps; the apex-above-touchdown condition is checked at the start of each step.",
         "alpha1/alpha2 are counts of grid cells times the alpha0 spacing (docs/methods.md §4).",
         f"Stance integration: DOP853 with rtol = {i['rtol']:g}, atol = {i['atol']:g}, lift-off "
-        "refined to 1e-13 l0 (`integrator`).",
+        f"refined to {LIFTOFF_TOL:g} l0 (`integrator`; `kernels.LIFTOFF_TOL`).",
         "Return-map fixed points are labelled stable both by |s| < 1 (correct) and by the "
         "paper's s < 1; the report's Q7-Q9 details give both.",
     ]
@@ -66,7 +69,7 @@ def check_claims(
     """Measure every claim from the given result files, then write checks.json,
     provenance.json and replication.md. Each store is first checked against the
     configuration (``expected``: name -> sweep parameters, ``speeds`` [m/s])."""
-    registry = load_yaml(registry_path)
+    registry = rendered(load_yaml(registry_path), config)
     variants = [json.loads(Path(p).read_text()) for p in variant_paths]
     provider = ResultsProvider(stores, returnmaps, forces, expected, speeds)
     checks = evaluate(registry, provider, variants)

@@ -6,6 +6,8 @@ sensitivity) and not reproduced. Qualitative kinds are yes/no statements with no
 tolerance: each is shown to yield reproduced and not reproduced.
 """
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -124,7 +126,7 @@ def noise_variant(cid, measured):
 
 def test_every_kind_is_covered():
     assert set(QUANT_CASES) == set(QUANTITATIVE)
-    assert set(QUAL_CASES) == set(QUALITATIVE)
+    assert {case.split("[")[0] for case in QUAL_CASES} == set(QUALITATIVE)
     assert set(KINDS) == set(QUANTITATIVE) | set(QUALITATIVE)
 
 
@@ -239,17 +241,17 @@ QUAL_CASES = {
         FakeProvider(two_models([1, 4, 1], [1, 4, 1])),
     ),
     "force_ordering": (
-        {"beta0": [115]},
+        {"beta0": [115], "compression_split": 0.1, "compression_max": 0.3},
         FakeProvider({}, forces=forces(j_low=True)),
         FakeProvider({}, forces=forces(j_low=False)),
     ),
-    "returnmap_fig7a": (
-        {"returnmap": "m"},
+    "returnmap_fixed_points[beta0]": (
+        {"returnmap": "m", "by": "beta0"},
         FakeProvider({}, {"m": rm_by("beta0", [(115, 1.3), (165, 1.1)])}),
         FakeProvider({}, {"m": rm_by("beta0", [(115, 1.1), (165, 1.3)])}),
     ),
-    "returnmap_fig7b": (
-        {"returnmap": "m"},
+    "returnmap_fixed_points[v0]": (
+        {"returnmap": "m", "by": "v0"},
         FakeProvider({}, {"m": rm_by("v0", [(29, 1.3), (31, 1.1)])}),
         FakeProvider(
             {},
@@ -261,7 +263,7 @@ QUAL_CASES = {
             },
         ),
     ),
-    "returnmap_fig8": (
+    "returnmap_alpha0_order": (
         {"returnmap": "m"},
         FakeProvider({}, {"m": rm_by("alpha0", [(44, 1.3), (50, 1.1)], [[1.2, 1.3], [1.0, 1.1]])}),
         FakeProvider({}, {"m": rm_by("alpha0", [(44, 1.3), (50, 1.1)], [[1.2, 1.3], [1.0, 1.4]])}),
@@ -269,9 +271,10 @@ QUAL_CASES = {
 }
 
 
-@pytest.mark.parametrize("kind", sorted(QUAL_CASES))
-def test_qualitative_kind_yields_reproduced_and_not_reproduced(kind):
-    fields, holds, fails = QUAL_CASES[kind]
+@pytest.mark.parametrize("case", sorted(QUAL_CASES))
+def test_qualitative_kind_yields_reproduced_and_not_reproduced(case):
+    fields, holds, fails = QUAL_CASES[case]
+    kind = case.split("[")[0]
     e = {
         "claim": kind,
         "where": "§0",
@@ -311,11 +314,11 @@ def test_findings_say_how_far_off_and_which_reading_explains_it():
 
 
 def test_a_qualitative_finding_names_what_does_not_hold():
-    fields, _, fails = QUAL_CASES["returnmap_fig7a"]
+    fields, _, fails = QUAL_CASES["returnmap_fixed_points[beta0]"]
     e = {
         "claim": "q",
         "where": "§0",
-        "kind": "returnmap_fig7a",
+        "kind": "returnmap_fixed_points",
         "published": True,
         "rounding": 0,
         "reason": "test",
@@ -323,3 +326,52 @@ def test_a_qualitative_finding_names_what_does_not_hold():
     }
     c = evaluate({"Q0": e}, fails, [])["Q0"]
     assert c["finding"] == "does not hold: smaller beta0, higher fixed point"
+
+
+# ------------------------------------------------------------------ claim texts
+REGISTRY_FILE = Path(__file__).resolve().parents[1] / "paper_checks" / "claims.yaml"
+CONFIG_FILE = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
+
+
+def test_claim_texts_are_rendered_from_the_registry_and_the_config():
+    import copy
+
+    import yaml
+
+    from paper_checks.claims import rendered
+
+    reg = yaml.safe_load(REGISTRY_FILE.read_text())
+    cfg = yaml.safe_load(CONFIG_FILE.read_text())
+    text = rendered(reg, cfg)
+    assert text["Q7"]["claim"].startswith(
+        f"Fig. 7a (E = {cfg['returnmaps']['fig7a']['energy']:g} J, alpha0 = 50 deg"
+    )
+    assert "beta0 115/140/165 deg" in text["Q7"]["claim"]
+    assert "(jcurve-115/jcurve-165 at 36 m/s;" in text["Q6"]["claim"]
+    assert text["Q2"]["claim"].startswith("at 5–10 m/s ")
+    # a change in the config or the registry shows in the text
+    cfg2, reg2 = copy.deepcopy(cfg), copy.deepcopy(reg)
+    cfg2["returnmaps"]["fig8"]["k_tilde"] = 33
+    reg2["C9"]["v0"] = 37
+    text2 = rendered(reg2, cfg2)
+    assert "k~ = 33," in text2["Q9"]["claim"] and "k~ = 40," in text["Q9"]["claim"]
+    assert text2["C9"]["claim"] == text["C9"]["claim"].replace("36 m/s", "37 m/s")
+
+
+def test_no_claim_text_retypes_a_number():
+    """Numbers left in the templates are references (§3.3, Fig. 7a, eq. 14, C9) or the knee
+    angles that name the configurations; every other number comes from a placeholder."""
+    import re
+
+    import yaml
+
+    reg = yaml.safe_load(REGISTRY_FILE.read_text())
+    cfg = yaml.safe_load(CONFIG_FILE.read_text())
+    naming = {str(c["beta0"]) for c in cfg["configurations"].values() if "beta0" in c}
+    for cid, e in reg.items():
+        t = re.sub(r"\{[^}]*\}", "", e["claim"])
+        t = re.sub(r"(§|Fig\. |eq\. |\b[CQ])\d+(\.\d+)?[a-z]?", "", t)
+        # symbols: k~10%, beta0, alpha1, y_i+1
+        t = re.sub(r"[A-Za-z_~]+\d+%?", "", t).replace("y_i+1", "")
+        left = set(re.findall(r"\d+(?:\.\d+)?", t))
+        assert left <= naming, f"{cid}: {sorted(left - naming)} typed in {e['claim']!r}"

@@ -2,18 +2,16 @@
 
 import copy
 import math
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
 
+from paper_checks.claims import RegistryError, check_registry
 from springlegs.pipeline.config import ConfigError, chunks, speeds, validate
+from workflow import snakemake
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-from paper_checks.claims import RegistryError, check_registry  # noqa: E402
-from workflow import snakemake  # noqa: E402
 
 BASE = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 REGISTRY = yaml.safe_load((ROOT / "paper_checks" / "claims.yaml").read_text())
@@ -99,7 +97,14 @@ def test_speeds_and_chunks():
 @pytest.mark.parametrize(
     "mutate,match",
     [
-        (lambda r: r.update({"C11": r["C1"]}), "C11"),
+        (lambda r: r.update({"c11": r["C1"]}), "'c11' is not a capital letter and a number"),
+        (lambda r: r["Q8"].update({"explorashuns": []}), "Q8: unknown key.*'explorashuns'"),
+        (lambda r: r["Q7"].pop("by"), "Q7: kind returnmap_fixed_points needs key 'by'"),
+        (lambda r: r["C8"].update({"v0": "29"}), r"C8\.v0: expected a speed"),
+        (lambda r: r["C9"].update({"published": True}), r"C9\.published: expected configuration"),
+        (lambda r: r["Q6"].update({"published": 205}), r"Q6\.published: expected true or false"),
+        (lambda r: r["Q7"].update({"claim": "E = {map.enrgy} J"}), "Q7.claim: bad placeholder"),
+        (lambda r: r["C1"].update({"claim": "at {k_tilda}"}), "C1.claim: bad placeholder"),
         (lambda r: r["C1"]["published"].update({"jcurve-999": [1, 2]}), "jcurve-999"),
         (lambda r: r["Q2"]["configurations"].append("walker"), "walker"),
         (lambda r: r["Q7"].update({"returnmap": "fig99"}), "fig99"),

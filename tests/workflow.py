@@ -24,7 +24,8 @@ def copy_repo(dest: Path) -> Path:
 def repo_env(repo: Path) -> dict:
     """Environment in which Snakemake and its jobs import the package of ``repo``."""
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(repo / "src"), env.get("PYTHONPATH", "")])
+    # the copy's own packages before the installed ones (springlegs, paper_checks)
+    env["PYTHONPATH"] = os.pathsep.join([str(repo / "src"), str(repo), env.get("PYTHONPATH", "")])
     return env
 
 
@@ -46,11 +47,18 @@ def snakemake(workdir, config, *extra, check=True, snakefile=ROOT / "Snakefile",
         str(config),
         *extra,
     ]
+    # run from the workdir: `python -m` puts the current directory first on sys.path, and
+    # from a checkout that would import its paper_checks instead of the copy's
     if popen:
         return subprocess.Popen(
-            cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, **popen
+            cmd,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            env=env,
+            cwd=workdir,
+            **popen,
         )
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=900, env=env)
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=900, env=env, cwd=workdir)
     if check:
         assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     return r
@@ -83,6 +91,7 @@ def jobs_after_editing(workdir, config, repo: Path, files) -> dict:
         text=True,
         timeout=600,
         env=repo_env(repo),
+        cwd=workdir,
     )
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     got = json.loads(r.stdout)

@@ -8,8 +8,8 @@ import springlegs
 from springlegs.pipeline import config as study
 from springlegs.pipeline.sources import imported_files
 
-sys.path.insert(0, workflow.basedir)  # paper_checks lives at the top level
-from paper_checks.claims import check_registry  # noqa: E402
+import paper_checks
+from paper_checks.claims import check_registry
 
 try:
     study.validate(config, root=workflow.basedir)
@@ -60,10 +60,11 @@ FIGURES = ["fig4", "fig5", "fig6", "fig7", "fig8"]
 
 # The code each job runs (its script and the project modules that script imports,
 # transitively): a rule lists it as input `code`, so that editing any of it reruns
-# exactly the jobs that run it. The package is the one the jobs import.
+# exactly the jobs that run it. The packages are the ones the jobs import (both are
+# installed with the project).
 CODE_ROOTS = {
     "springlegs": Path(springlegs.__file__).parent,
-    "paper_checks": Path(workflow.basedir, "paper_checks"),
+    "paper_checks": Path(paper_checks.__file__).parent,
     "_common": Path(workflow.basedir, "workflow", "scripts", "_common.py"),
 }
 

@@ -1,6 +1,7 @@
-"""Shared glue of the rule scripts: log redirection and the repository on sys.path.
+"""Shared glue of the rule scripts: log redirection, store paths.
 
-Snakemake puts this folder on ``sys.path`` of every script it runs.
+Snakemake puts this folder on ``sys.path`` of every script it runs; ``springlegs`` and
+``paper_checks`` are installed with the project.
 """
 
 import sys
@@ -13,9 +14,6 @@ def store_dir(root_file) -> str:
 
 
 def setup(snakemake):
-    """Send stderr to the rule's log (if any) and make ``paper_checks`` importable."""
-    root = str(Path(snakemake.scriptdir).resolve().parents[1])
-    if root not in sys.path:
-        sys.path.insert(0, root)
+    """Send stderr to the rule's log (if any)."""
     if snakemake.log:
         sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the job
