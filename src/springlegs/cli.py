@@ -15,8 +15,8 @@ import sys
 from pathlib import Path
 
 from . import __version__
-from .models import MAX_COMPRESSION, MODELS, in_interval, interval_text
-from .simulate import MAX_STEPS, MAX_STEPS_LIMIT, Y0, Grid
+from .models import MAX_COMPRESSION, MODELS
+from .simulate import MAX_STEPS, Y0, Grid
 
 
 class _Parser(argparse.ArgumentParser):
@@ -25,32 +25,31 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
-def _number(kind, low=None, high=None, low_open=True, high_open=True, integer=False):
-    rng = interval_text(low, high, low_open, high_open)
+def _number(kind, integer=False):
+    """An argparse type that parses ``kind`` (a float, or an integer). The bounds are the
+    library's own checks (LegModel, Grid, Integrator, the simulate and returnmap calls):
+    their messages name the parameter, and :func:`_as_option_error` names the option."""
 
     def parse(text):
         try:
-            v = int(text) if integer else float(text)
+            return int(text) if integer else float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"expected {kind} in {rng}, got {text!r}") from None
-        if not in_interval(v, low, high, low_open, high_open):
-            raise argparse.ArgumentTypeError(f"expected {kind} in {rng}, got {text!r}")
-        return v
+            raise argparse.ArgumentTypeError(f"expected {kind}, got {text!r}") from None
 
     return parse
 
 
-_BETA0 = _number("an angle [deg]", 0.0, 180.0)
-_SPEED = _number("a speed [m/s]", 0.0)
-_KT = _number("a dimensionless stiffness", 0.0, low_open=False)
-_ALPHA = _number("an angle [deg]", 0.0, 90.0, high_open=False)
-_FRACTION = _number("a fraction", 0.0, 1.0)
-_TOL = _number("a tolerance", 0.0, 1.0)
-_STEPS = _number("an integer", 1, MAX_STEPS_LIMIT, integer=True, low_open=False, high_open=False)
-_THREADS = _number("an integer", 1, integer=True, low_open=False)
-_GRIDN = _number("an integer", 2, integer=True, low_open=False)
-_NONNEG = _number("a number", 0.0, low_open=False)
-_POS = _number("a number", 0.0)
+_BETA0 = _number("an angle [deg]")
+_SPEED = _number("a speed [m/s]")
+_KT = _number("a dimensionless stiffness")
+_ALPHA = _number("an angle [deg]")
+_FRACTION = _number("a fraction")
+_TOL = _number("a tolerance")
+_STEPS = _number("an integer", integer=True)
+_THREADS = _number("an integer", integer=True)
+_GRIDN = _number("an integer", integer=True)
+_NONNEG = _number("a number")
+_POS = _number("a number")
 
 
 def _add_leg(p, k_tilde=True):
@@ -118,7 +117,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_leg(p)
     p.add_argument(
         "--compression",
-        type=_number("a compression dl/l0", 0.0, 1.0, low_open=False),
+        type=_number("a compression dl/l0"),
         required=True,
         metavar="X",
     )
@@ -132,7 +131,7 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--energy", type=_POS, metavar="J", help="total energy [J]")
     p.add_argument(
         "--n",
-        type=_number("an integer", 3, integer=True, low_open=False),
+        type=_number("an integer", integer=True),
         default=None,
         help="number of apex heights on the map",
     )
