@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from ..models import leg
 from ..simulate import Grid, Integrator, check_cells_fit, sweep_parameters
 
 
@@ -98,18 +99,7 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
     except ValueError as e:
         name, _, rest = str(e).partition(" ")
         raise ConfigError(f"config key grid.{name}: {rest}") from None
-    for section in ("configurations", "returnmaps"):
-        for name, c in config[section].items():
-            if c["model"] != "slip" and "beta0" not in c:
-                raise ConfigError(
-                    f"config key {section}.{name}.beta0: required for model "
-                    f"{c['model']!r} (an angle in (0, 180) deg)"
-                )
-            if c["model"] == "slip" and "beta0" in c:
-                raise ConfigError(
-                    f"config key {section}.{name}.beta0: model 'slip' has no knee, so no "
-                    "beta0; remove the key"
-                )
+    _library_checks(config)
     n_grid, n_speeds_all = g["n_k"] * g["n_alpha"], len(speeds(config))
     for key, n_speeds, what in (
         ("speeds_per_job", min(config["speeds_per_job"], n_speeds_all), "a sweep job"),
@@ -123,6 +113,43 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
     if not reg.is_file():
         raise ConfigError(f"config key claims_registry: no such file {str(reg)!r}")
     return config
+
+
+def _as_key(prefix: str, err: ValueError) -> ConfigError:
+    """The library's 'NAME must be ...' as 'config key PREFIX.NAME: must be ...'."""
+    name, _, rest = str(err).partition(" ")
+    return ConfigError(f"config key {prefix}{name}: {rest}")
+
+
+def _library_checks(config: dict) -> None:
+    """Build what the config describes (legs, integrators), so that the library's own
+    checks apply, named after the config key."""
+    try:
+        Integrator(**config["integrator"])
+    except ValueError as e:
+        raise _as_key("integrator.", e) from None
+    for name, v in config["variants"].items():
+        if "integrator" in v:
+            try:
+                Integrator(**v["integrator"])
+            except ValueError as e:
+                raise _as_key(f"variants.{name}.integrator.", e) from None
+    for section in ("configurations", "returnmaps"):
+        for name, c in config[section].items():
+            if c["model"] != "slip" and "beta0" not in c:
+                # the library would take its default; a study names every knee angle
+                raise ConfigError(
+                    f"config key {section}.{name}.beta0: required for model "
+                    f"{c['model']!r} (an angle in (0, 180) deg)"
+                )
+            beta0s = c.get("beta0")
+            beta0s = beta0s if isinstance(beta0s, list) else [beta0s]
+            mc = c.get("max_compression", config["max_compression"])
+            for b in beta0s:
+                try:
+                    leg(c["model"], c.get("k_tilde", 1.0), b, max_compression=mc)
+                except ValueError as e:
+                    raise _as_key(f"{section}.{name}.", e) from None
 
 
 def speeds(config: dict) -> list[float]:
