@@ -23,6 +23,24 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/checks.smk"
 
 
+# Rules that read a few files and write one, in about a second: on a cluster they run where
+# Snakemake runs instead of as cluster jobs (each of which costs 5-12 s of scheduling); a
+# local run is unchanged. The sweeps, the return maps and the variants are cluster jobs.
+localrules:
+    all,
+    merge_sweep,
+    compute_metrics,
+    compute_forces,
+    compute_returnmap,
+    plot_fig4,
+    plot_fig5,
+    plot_fig6,
+    plot_fig7,
+    plot_fig8,
+    check_claims,
+    report_walltime,
+
+
 rule all:
     """Every result of the study: stores, metrics, figures, the checks and the report."""
     input:

@@ -211,12 +211,21 @@ def test_editing_one_configuration_reruns_only_its_sweep_and_what_reads_it(
     }
 
 
+def _localrules() -> set:
+    """The rules the Snakefile's ``localrules:`` directive lists."""
+    text = (ROOT / "Snakefile").read_text().split("localrules:\n", 1)[1].split("\n\n", 1)[0]
+    return {w.strip().rstrip(",") for w in text.split() if w.strip().rstrip(",")}
+
+
 def test_the_slurm_profile_names_only_rules_of_the_workflow():
-    """profiles/slurm/config.yaml: every rule is in a group (one submission per group) and
-    the measured resources name real rules."""
+    """profiles/slurm/config.yaml: every rule either runs where Snakemake runs (localrules)
+    or is a cluster job with measured resources; the heavy stages are cluster jobs."""
     prof = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
-    grouped = {g.split("=")[0] for g in prof["groups"]}
-    assert grouped == ALL_RULES
-    assert set(prof["set-resources"]) <= ALL_RULES
+    local, cluster = _localrules(), set(prof["set-resources"])
+    assert local <= ALL_RULES | {"all"} and cluster <= ALL_RULES
+    assert not local & cluster
+    assert local | cluster == ALL_RULES | {"all"}
+    assert {"sweep_chunk", "compute_variant"} <= cluster
+    assert "groups" not in prof  # measured slower: one srun step and Snakemake start each
     assert prof["slurm-status-command"] == "squeue"  # the CI cluster has no accounting
     assert prof["executor"] == "slurm"
