@@ -1,8 +1,18 @@
 """Test helper: a leg of any model at a knee angle (SLIP takes none)."""
 
 import springlegs as sl
+from springlegs.springs import Spring
+
+#: the knee spring the model "segmented" gets in tests that run every model: a smooth
+#: curve (polynomial) that is neither of the paper's laws. (A pchip curve is only C1: at
+#: its breakpoints DOP853 loses accuracy, and one stance conserves energy to 1.3e-10, not
+#: 1e-10; issue 13's notes.)
+TEST_SPRING = Spring(((0, 0), (0.5, 0.3), (1, 1)), "polynomial")
 
 
 def leg_for(model, k_tilde, beta0, **kw):
-    """``sl.leg`` with ``beta0`` dropped for SLIP, which has no knee."""
+    """``sl.leg`` with ``beta0`` dropped for SLIP, which has no knee, and a data-defined
+    knee spring (:data:`TEST_SPRING`) for "segmented"."""
+    if model == "segmented":
+        kw.setdefault("spring", TEST_SPRING)
     return sl.leg(model, k_tilde, None if model == "slip" else beta0, **kw)

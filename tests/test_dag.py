@@ -53,6 +53,7 @@ CORE = [
     "src/springlegs/kernels.py",
     "src/springlegs/models.py",
     "src/springlegs/simulate.py",
+    "src/springlegs/springs.py",
     "src/springlegs/store.py",
     "src/springlegs/pipeline/__init__.py",
     "workflow/scripts/_common.py",

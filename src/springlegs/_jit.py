@@ -137,6 +137,12 @@ def jit(func=None, **extra):
     return wrap if func is None else wrap(func)
 
 
+#: options of the compiled overloads (``overload``), as the package's kernels
+JIT_OPTIONS = {"fastmath": False, "error_model": "numpy"}
+#: numba's ``overload``: a compiled implementation per argument type (unused when NO_JIT)
+overload = None if NO_JIT else numba.extending.overload
+
+
 def jit_parallel(func):
     """Compile ``func`` as a parallel kernel (``prange`` over cells)."""
     if NO_JIT:

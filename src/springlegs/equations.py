@@ -24,11 +24,15 @@ from collections import namedtuple
 
 import numpy as np
 
-from ._jit import jit
+from ._jit import JIT_OPTIONS, NO_JIT, jit, overload
 
 SLIP = 0
 CONSTANT = 1
 JCURVE = 2
+#: a two-segment leg whose knee spring is a curve given as data (``springs.Spring``)
+KNEE_SPRING = 3
+#: a leg without a knee whose leg spring is a curve given as data
+LEG_SPRING = 4
 
 #: The leg as the compiled kernels receive it (built by ``LegModel.kernel_leg()``).
 #: model: SLIP / CONSTANT / JCURVE; stiffness: k [N/m], c [N m/rad] or T [N m];
@@ -36,14 +40,96 @@ JCURVE = 2
 #: spring's full compression (eq. 14); m [kg]; g [m/s^2]; max_compression [1 of l0],
 #: the stance fall bound (spec §2). SLIP carries the default knee geometry, unused.
 KernelLeg = namedtuple("KernelLeg", "model stiffness l0 L dbeta30 m g max_compression")
+#: A leg whose spring is a curve given as data (KNEE_SPRING, LEG_SPRING): the same
+#: fields, then the curve, ``breaks`` (the piece starts x_i) and ``coefs`` (power
+#: coefficients in x - x_i, highest first, a row per piece; ``springs.Spring.pieces``),
+#: and ``dl_full`` [m], a leg spring's elongation at x = 1 (0.3 l0). A record type of its
+#: own, so that the built-in laws' kernels carry no arrays (which cost them 10-20 %).
+CurveLeg = namedtuple("CurveLeg", KernelLeg._fields + ("breaks", "coefs", "dl_full"))
+
+
+def with_stiffness(leg, stiffness: float):
+    """``leg`` with another stiffness (same units), e.g. k_tilde times the unit leg's."""
+    return leg._replace(stiffness=stiffness)
+
+
+def knee_curve(leg, dbeta: float) -> float:
+    """A data-defined knee spring's normalised force y(dbeta/dbeta30) (CurveLeg only)."""
+    return spring_curve(leg.breaks, leg.coefs, dbeta * (1.0 / leg.dbeta30))
+
+
+def leg_curve(leg, l: float) -> float:
+    """A data-defined leg spring's normalised force y(dl/dl_full) at length l [m]."""
+    return spring_curve(leg.breaks, leg.coefs, (leg.l0 - l) * (1.0 / leg.dl_full))
+
+
+if not NO_JIT:
+    # compiled per record type: a KernelLeg has no curve (its models never ask for one)
+    @overload(with_stiffness, jit_options=JIT_OPTIONS)
+    def _with_stiffness(leg, stiffness):
+        if "breaks" in leg.fields:
+            return lambda leg, stiffness: CurveLeg(
+                leg.model,
+                stiffness,
+                leg.l0,
+                leg.L,
+                leg.dbeta30,
+                leg.m,
+                leg.g,
+                leg.max_compression,
+                leg.breaks,
+                leg.coefs,
+                leg.dl_full,
+            )
+        return lambda leg, stiffness: KernelLeg(
+            leg.model, stiffness, leg.l0, leg.L, leg.dbeta30, leg.m, leg.g, leg.max_compression
+        )
+
+    @overload(knee_curve, jit_options=JIT_OPTIONS)
+    def _knee_curve(leg, dbeta):
+        if "breaks" in leg.fields:
+            return lambda leg, dbeta: spring_curve(
+                leg.breaks, leg.coefs, dbeta * (1.0 / leg.dbeta30)
+            )
+        return lambda leg, dbeta: 0.0
+
+    @overload(leg_curve, jit_options=JIT_OPTIONS)
+    def _leg_curve(leg, l):
+        if "breaks" in leg.fields:
+            return lambda leg, l: spring_curve(
+                leg.breaks, leg.coefs, (leg.l0 - l) * (1.0 / leg.dl_full)
+            )
+        return lambda leg, l: 0.0
 
 
 @jit
-def with_stiffness(leg, stiffness: float):
-    """``leg`` with another stiffness (same units), e.g. k_tilde times the unit leg's."""
-    return KernelLeg(
-        leg.model, stiffness, leg.l0, leg.L, leg.dbeta30, leg.m, leg.g, leg.max_compression
-    )
+def spring_curve(breaks, coefs, x: float) -> float:
+    """A data-defined spring's normalised force y(x) (``springs``): the piece holding x
+    (the first or last one continued outside), evaluated with Horner in x - x_i."""
+    i = 0
+    n = breaks.shape[0]
+    while i + 1 < n and x >= breaks[i + 1]:
+        i += 1
+    t = x - breaks[i]
+    v = 0.0
+    for k in range(coefs.shape[1]):
+        v = v * t + coefs[i, k]
+    return v
+
+
+@jit
+def has_knee(model: int) -> bool:
+    """Whether the leg model is a two-segment leg (its force comes from a knee torque)."""
+    return model != SLIP and model != LEG_SPRING
+
+
+@jit
+def leg_spring_force(leg, l: float) -> float:
+    """Force [N] of a leg without a knee at leg length l [m]: SLIP k*dl (eq. 4), or the
+    data-defined leg spring S*y(dl/dl_full)."""
+    if leg.model == SLIP:
+        return leg.stiffness * (leg.l0 - l)
+    return leg.stiffness * leg_curve(leg, l)
 
 
 @jit
@@ -78,12 +164,15 @@ def flexion_at_compression(compression: float, l0: float, beta0: float) -> float
 def knee_torque(leg, dbeta: float) -> float:
     """Knee spring torque tau [N m] at flexion dbeta [rad] of a two-segment leg.
 
-    CONSTANT: tau = c*dbeta (eq. 5); JCURVE: tau = T*p(dbeta/dbeta30) (eq. 11, 12, 15).
-    The one place the knee law is chosen (:func:`leg_force`, :func:`stance_derivs`).
+    CONSTANT: tau = c*dbeta (eq. 5); JCURVE: tau = T*p(dbeta/dbeta30) (eq. 11, 12, 15);
+    KNEE_SPRING: tau = S*y(dbeta/dbeta30), y the data-defined curve. The one place the
+    knee law is chosen (:func:`leg_force`, :func:`stance_derivs`).
     """
     if leg.model == CONSTANT:
         return leg.stiffness * dbeta
-    return leg.stiffness * j_curve(dbeta * (1.0 / leg.dbeta30))
+    if leg.model == JCURVE:
+        return leg.stiffness * j_curve(dbeta * (1.0 / leg.dbeta30))
+    return leg.stiffness * knee_curve(leg, dbeta)
 
 
 @jit
@@ -94,8 +183,8 @@ def leg_force(leg, l: float) -> float:
     beta0 = beta(l0) (eq. 13), so that the force vanishes at l0. For l > l0 the
     smooth extension of each law is returned (the leg has lifted off by then).
     """
-    if leg.model == SLIP:
-        return leg.stiffness * (leg.l0 - l)
+    if not has_knee(leg.model):
+        return leg_spring_force(leg, l)
     half = l / (2.0 * leg.L)
     tau = knee_torque(leg, knee_angle(leg.l0, leg.L) - 2.0 * math.asin(half))
     # eq. 10: tau*l/(L^2 sin beta) == tau/(L cos(beta/2)), cos(beta/2) = sqrt(1-half^2)
@@ -115,8 +204,8 @@ def stance_derivs(x: float, y: float, u: float, w: float, dbeta: float, leg):
     """
     r2 = x * x + y * y
     l = math.sqrt(r2)
-    if leg.model == SLIP:
-        s = leg.stiffness * (leg.l0 - l) / (leg.m * l)
+    if not has_knee(leg.model):
+        s = leg_spring_force(leg, l) / (leg.m * l)
         return s * x, s * y - leg.g, 0.0
     L = leg.L
     c = math.sqrt(1.0 - r2 * (0.25 / (L * L)))

@@ -13,9 +13,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import equations as eq
+from .springs import Spring, spring_of
 
-MODELS = ("slip", "constant", "jcurve")
-MODEL_IDS = {"slip": eq.SLIP, "constant": eq.CONSTANT, "jcurve": eq.JCURVE}
+#: the paper's three legs, and "segmented": the two-segment leg with a knee spring given
+#: as data (``spring``); "slip" with a ``spring`` is a leg spring given as data
+MODELS = ("slip", "constant", "jcurve", "segmented")
+MODEL_IDS = {
+    "slip": eq.SLIP,
+    "constant": eq.CONSTANT,
+    "jcurve": eq.JCURVE,
+    "segmented": eq.KNEE_SPRING,
+}
 
 #: defaults of the paper (§2.4): body mass [kg], gravity [m/s^2], rest leg length [m]
 MASS = 80.0
@@ -73,12 +81,15 @@ class LegModel:
 
     Parameters
     ----------
-    model : {"slip", "constant", "jcurve"}
+    model : {"slip", "constant", "jcurve", "segmented"}
     k_tilde : float
         Dimensionless reference stiffness k~10% (eq. 19), >= 0.
     beta0 : float or None
         Nominal knee angle beta0 [deg] in (0, 180) of a two-segment leg (None: the
         default, 115). SLIP has no knee: its ``beta0`` is None, and giving one raises.
+    spring : springs.Spring or None
+        The spring curve as data: the knee spring of "segmented" (required there), or
+        the leg spring of "slip" (None: linear); the other models have their own.
     m, g, l0 : float
         Mass [kg], gravity [m/s^2], rest leg length [m].
     max_compression : float
@@ -94,6 +105,7 @@ class LegModel:
     max_compression: float = MAX_COMPRESSION
     reference_compression: float = REFERENCE_COMPRESSION
     j_full_compression: float = J_FULL_COMPRESSION
+    spring: Spring | None = None
     # derived (set in __post_init__)
     model_id: int = field(init=False)
     L: float = field(init=False)
@@ -103,6 +115,16 @@ class LegModel:
     def __post_init__(self):
         check_model_name(self.model)
         set_ = object.__setattr__
+        set_(self, "spring", spring_of(self.spring))
+        if self.model == "segmented" and self.spring is None:
+            raise ValueError(
+                "spring_points is required for model 'segmented' (its knee spring as data)"
+            )
+        if self.model in ("constant", "jcurve") and self.spring is not None:
+            raise ValueError(
+                f"spring_points: model {self.model!r} has its own knee spring; for a curve "
+                "given as data use model 'segmented'"
+            )
         set_(self, "k_tilde", _finite("k_tilde", self.k_tilde, 0.0, None, low_open=False))
         if self.model == "slip":
             if self.beta0 is not None:
@@ -127,7 +149,8 @@ class LegModel:
             "j_full_compression",
             _finite("j_full_compression", self.j_full_compression, 0.0, 1.0),
         )
-        set_(self, "model_id", MODEL_IDS[self.model])
+        leg_spring = self.model == "slip" and self.spring is not None
+        set_(self, "model_id", eq.LEG_SPRING if leg_spring else MODEL_IDS[self.model])
         # SLIP's force does not use the knee geometry; it gets the default one so that
         # the kernels receive plain floats
         b0 = math.radians(BETA0_DEFAULT if self.beta0 is None else self.beta0)
@@ -163,8 +186,8 @@ class LegModel:
         """Leg force at the reference compression, F10% [N] (eq. 17)."""
         return self.k10 * self.reference_compression * self.l0
 
-    def _kernel_leg(self, stiffness: float) -> eq.KernelLeg:
-        return eq.KernelLeg(
+    def _kernel_leg(self, stiffness: float):
+        scalars = (
             self.model_id,
             float(stiffness),
             self.l0,
@@ -174,9 +197,15 @@ class LegModel:
             self.g,
             self.max_compression,
         )
+        if self.spring is None:
+            return eq.KernelLeg(*scalars)
+        breaks, coefs = self.spring.pieces()
+        return eq.CurveLeg(*scalars, breaks, coefs, self.j_full_compression * self.l0)
 
-    def kernel_leg(self) -> eq.KernelLeg:
-        """The leg as the one record the compiled kernels take (:class:`equations.KernelLeg`)."""
+    def kernel_leg(self):
+        """The leg as the one record the compiled kernels take: an
+        :class:`equations.KernelLeg`, or a :class:`equations.CurveLeg` when its spring
+        is a curve given as data."""
         return self._kernel_leg(self.stiffness)
 
     def force(self, compression) -> np.ndarray | float:
@@ -192,18 +221,21 @@ class LegModel:
         return float(f) if f.ndim == 0 else f
 
 
-def leg(model: str, k_tilde: float, beta0: float | None = None, **kw) -> LegModel:
+def leg(model: str, k_tilde: float, beta0: float | None = None, spring=None, **kw) -> LegModel:
     """Build a leg model normalised at 10 % compression (eq. 17-19).
 
     Parameters
     ----------
-    model : {"slip", "constant", "jcurve"}
-        SLIP, or the two-segment leg with a constant or "J"-curve knee spring.
+    model : {"slip", "constant", "jcurve", "segmented"}
+        SLIP, or the two-segment leg with a constant, "J"-curve or data-defined knee spring.
     k_tilde : float
         Dimensionless reference stiffness k~10% [1], >= 0 (eq. 19).
     beta0 : float or None
         Nominal knee angle [deg] in (0, 180) of a two-segment leg; None takes 115.
         SLIP has no knee: giving one raises ValueError.
+    spring : springs.Spring, dict or None
+        A spring curve as data (``{"points": [[x, y], ...], "interpolation": ...}``): the
+        knee spring of "segmented", or the leg spring of "slip".
     **kw
         Other :class:`LegModel` fields: ``m`` [kg], ``g`` [m/s^2], ``l0`` [m],
         ``max_compression`` [1 of l0].
@@ -214,4 +246,4 @@ def leg(model: str, k_tilde: float, beta0: float | None = None, **kw) -> LegMode
         Frozen; ``force(compression)`` gives the leg force [N], ``kernel_leg()`` the
         compiled kernels' leg record.
     """
-    return LegModel(model, k_tilde, beta0, **kw)
+    return LegModel(model, k_tilde, beta0, spring=spring, **kw)

@@ -1,0 +1,137 @@
+"""A spring curve as data: force-elongation points and an interpolation (issue 13).
+
+Units are normalised: x is the elongation over the elongation at the reference full
+compression (30 % virtual-leg compression: the knee spring's l_s/l_max, eq. 14, or
+dl/(0.3 l0) for a leg spring), y the force over the force at x = 1. The paper's legs are
+special cases: the J curve is Table 1's five points with ``polynomial`` (eq. 7-8), the
+constant knee spring and SLIP the points (0, 0), (1, 1).
+
+A curve is a piecewise polynomial in the local coordinate x - x_i of each piece (the
+compiled kernels evaluate it with Horner, ``equations.spring_curve``):
+
+* ``polynomial``: the unique polynomial of degree n-1 through the n points, one piece;
+* ``pchip``: the monotone piecewise cubic (Fritsch-Carlson, scipy's PchipInterpolator),
+  for measured curves.
+
+Extrapolation, the same rule for both: outside [x_0, x_n] the first or last piece is
+continued (a polynomial stays the polynomial; pchip continues its end cubic). The leg
+reaches x > 1 only beyond the 30 % compression (a fall with the default bound) and x < 0
+only beyond its rest length, after lift-off.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+INTERPOLATIONS = ("polynomial", "pchip")
+
+
+class SpringError(ValueError):
+    """A spring curve that cannot be used; the message names the point."""
+
+
+def parse_points(text: str) -> tuple[tuple[float, float], ...]:
+    """``"0,0 0.25,0.04 1,1"`` -> ((0, 0), (0.25, 0.04), (1, 1))."""
+    pts = []
+    for i, item in enumerate(text.split()):
+        xs = item.split(",")
+        try:
+            if len(xs) != 2:
+                raise ValueError
+            pts.append((float(xs[0]), float(xs[1])))
+        except ValueError:
+            raise SpringError(
+                f"spring_points: point {i + 1} {item!r} is not 'x,y' (two numbers)"
+            ) from None
+    return tuple(pts)
+
+
+@dataclass(frozen=True)
+class Spring:
+    """Force-elongation points (x, y) in normalised units and their interpolation."""
+
+    points: tuple[tuple[float, float], ...]
+    interpolation: str = "polynomial"
+
+    def __post_init__(self):
+        try:
+            pts = tuple((float(x), float(y)) for x, y in self.points)
+        except (TypeError, ValueError):
+            raise SpringError(
+                f"spring_points: expected (x, y) pairs of numbers, got {self.points!r}"
+            ) from None
+        object.__setattr__(self, "points", pts)
+        if self.interpolation not in INTERPOLATIONS:
+            raise SpringError(
+                f"interpolation: must be one of {', '.join(INTERPOLATIONS)}, "
+                f"got {self.interpolation!r}"
+            )
+        if len(pts) < 2:
+            raise SpringError(f"spring_points: at least two points are needed, got {len(pts)}")
+        for i, (x, y) in enumerate(pts):
+            if not (math.isfinite(x) and math.isfinite(y)):
+                raise SpringError(f"spring_points: point {i + 1} ({x:g}, {y:g}) is not finite")
+        if pts[0] != (0.0, 0.0):
+            raise SpringError(
+                f"spring_points: the first point must be (0, 0) (no force at rest), "
+                f"got ({pts[0][0]:g}, {pts[0][1]:g})"
+            )
+        for i in range(1, len(pts)):
+            (xa, ya), (xb, yb) = pts[i - 1], pts[i]
+            if not xb > xa:
+                raise SpringError(
+                    f"spring_points: point {i + 1} x = {xb:g} is not above point {i}'s {xa:g} "
+                    "(x must increase strictly)"
+                )
+            if yb < ya:
+                raise SpringError(
+                    f"spring_points: point {i + 1} y = {yb:g} is below point {i}'s {ya:g} "
+                    "(the force must not fall as the spring stretches)"
+                )
+        if (1.0, 1.0) not in pts:
+            raise SpringError(
+                "spring_points: the curve must pass through (1, 1) (y is the force over the "
+                "force at x = 1, the elongation at 30 % compression)"
+            )
+
+    def pieces(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(breaks, coefs)``: the piece starts x_i (n_pieces,) and each piece's power
+        coefficients in x - x_i, highest first (n_pieces, degree + 1), float64."""
+        x = np.array([p[0] for p in self.points])
+        y = np.array([p[1] for p in self.points])
+        if self.interpolation == "polynomial":
+            # Vandermonde solve in x itself: the unique interpolating polynomial
+            coefs = np.linalg.solve(np.vander(x), y)[None, :]
+            return np.zeros(1), np.ascontiguousarray(coefs)
+        from scipy.interpolate import PchipInterpolator
+
+        c = PchipInterpolator(x, y).c  # (4, n - 1), highest power first, local coordinate
+        return np.ascontiguousarray(x[:-1]), np.ascontiguousarray(c.T)
+
+    def __call__(self, x) -> np.ndarray:
+        """The normalised force y(x), vectorised (the kernels' rule, for plots and tests)."""
+        breaks, coefs = self.pieces()
+        x = np.asarray(x, dtype=float)
+        i = np.clip(np.searchsorted(breaks, x, side="right") - 1, 0, len(breaks) - 1)
+        t = x - breaks[i]
+        out = np.zeros_like(t)
+        for k in range(coefs.shape[1]):
+            out = out * t + coefs[i, k]
+        return out
+
+    def as_dict(self) -> dict:
+        """The spring as a config or store attribute holds it."""
+        return {"points": [list(p) for p in self.points], "interpolation": self.interpolation}
+
+
+def spring_of(spec) -> Spring | None:
+    """A :class:`Spring` from a config/attribute mapping ``{points, interpolation}``, a
+    Spring, or None."""
+    if spec is None or isinstance(spec, Spring):
+        return spec
+    if not isinstance(spec, dict) or "points" not in spec:
+        raise SpringError(f"spring: expected {{points: [[x, y], ...]}}, got {spec!r}")
+    return Spring(tuple(tuple(p) for p in spec["points"]), spec.get("interpolation", "polynomial"))

@@ -1,0 +1,101 @@
+"""Issue 13 §1: a spring curve as data, with the paper's legs as special cases."""
+
+import numpy as np
+import pytest
+
+import springlegs as sl
+from springlegs.simulate import cells_at_speeds
+from springlegs.springs import Spring, SpringError, parse_points
+
+#: Table 1 of the paper: the J curve's five points (elongation, force; fractions of max)
+TABLE1 = ((0, 0), (0.25, 0.04), (0.5, 0.17), (0.75, 0.48), (1, 1))
+LINEAR = ((0, 0), (1, 1))
+COMPRESSION = np.linspace(0.0, 0.3, 601)[:-1]  # [0, max_compression)
+
+
+@pytest.mark.parametrize(
+    "points, interpolation, message",
+    [
+        (((0, 0),), "polynomial", "at least two points"),
+        (((0.1, 0), (1, 1)), "polynomial", r"first point must be \(0, 0\)"),
+        (((0, 0), (0.5, 0.2), (0.5, 0.3), (1, 1)), "polynomial", "point 3 x = 0.5 is not above"),
+        (((0, 0), (0.5, 0.6), (0.7, 0.4), (1, 1)), "pchip", "point 3 y = 0.4 is below"),
+        (
+            ((0, 0), (0.5, float("nan")), (1, 1)),
+            "polynomial",
+            r"point 2 \(0.5, nan\) is not finite",
+        ),
+        (((0, 0), (0.5, 0.5), (0.9, 1)), "polynomial", r"pass through \(1, 1\)"),
+        (LINEAR, "spline", "interpolation: must be one of polynomial, pchip"),
+    ],
+)
+def test_a_bad_curve_is_refused_naming_the_point(points, interpolation, message):
+    with pytest.raises(SpringError, match=message) as e:
+        Spring(points, interpolation)
+    assert "\n" not in str(e.value)
+
+
+def test_points_parse_from_the_command_line_form():
+    assert parse_points("0,0 0.25,0.04 1,1") == ((0.0, 0.0), (0.25, 0.04), (1.0, 1.0))
+    with pytest.raises(SpringError, match=r"point 2 '0.5' is not 'x,y'"):
+        parse_points("0,0 0.5 1,1")
+
+
+@pytest.mark.parametrize("interpolation", ["polynomial", "pchip"])
+def test_the_curve_passes_through_its_points_and_continues_its_end_pieces(interpolation):
+    sp = Spring(TABLE1, interpolation)
+    x, y = np.array(TABLE1, dtype=float).T
+    np.testing.assert_allclose(sp(x), y, atol=1e-14)
+    breaks, coefs = sp.pieces()
+    last = np.polyval(coefs[-1], 1.2 - breaks[-1])  # beyond x = 1: the last piece continued
+    assert sp(1.2) == pytest.approx(last, rel=1e-14)
+    if interpolation == "pchip":  # monotone between the points
+        assert np.all(np.diff(sp(np.linspace(0, 1, 1001))) >= -1e-15)
+
+
+@pytest.mark.parametrize("beta0", [115.0, 140.0, 165.0])
+def test_the_paper_legs_are_special_cases_forces(beta0):
+    """Forces equal to 1e-12 relative over the whole compression range."""
+    pairs = [
+        (sl.leg("jcurve", 20.0, beta0), sl.leg("segmented", 20.0, beta0, spring=Spring(TABLE1))),
+        (sl.leg("constant", 20.0, beta0), sl.leg("segmented", 20.0, beta0, spring=Spring(LINEAR))),
+        (sl.leg("slip", 20.0), sl.leg("slip", 20.0, spring=Spring(LINEAR))),
+    ]
+    for builtin, data in pairs:
+        a, b = builtin.force(COMPRESSION), data.force(COMPRESSION)
+        np.testing.assert_allclose(b, a, rtol=1e-12, atol=0)
+        assert data.force(0.1) == pytest.approx(builtin.force_10, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "model, beta0, points",
+    [("jcurve", 115.0, TABLE1), ("constant", 165.0, LINEAR), ("slip", None, LINEAR)],
+)
+def test_the_paper_legs_are_special_cases_grids(model, beta0, points):
+    """Steps-to-fall equal cell for cell on the paper's 64 x 64 grid (three speeds here;
+    the whole default study in BENCHMARKS.md)."""
+    g = sl.Grid()
+    data_model = "slip" if model == "slip" else "segmented"
+    v = [7.0, 29.0, 36.0]
+    a = cells_at_speeds(model, beta0, v, g.k_tilde, g.alpha0)
+    b = cells_at_speeds(data_model, beta0, v, g.k_tilde, g.alpha0, spring=Spring(points))
+    assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+    assert (a[0] == 50).any()  # the speeds hold stable cells, so the test can fail
+
+
+def test_a_new_curve_gives_a_new_leg():
+    """A curve stiffer than J below 10 % (pchip through other points) moves the cells."""
+    g = sl.Grid(n_k=16, n_alpha=16)
+    sp = Spring(((0, 0), (0.2, 0.3), (0.6, 0.5), (1, 1)), "pchip")
+    a = cells_at_speeds("jcurve", 115.0, [29.0], g.k_tilde, g.alpha0)[0]
+    b = cells_at_speeds("segmented", 115.0, [29.0], g.k_tilde, g.alpha0, spring=sp)[0]
+    assert not np.array_equal(a, b)
+
+
+def test_models_and_springs_must_agree():
+    with pytest.raises(ValueError, match="spring_points is required for model 'segmented'"):
+        sl.leg("segmented", 10.0, 115.0)
+    with pytest.raises(ValueError, match="model 'jcurve' has its own knee spring"):
+        sl.leg("jcurve", 10.0, 115.0, spring=Spring(LINEAR))
+    with pytest.raises(ValueError, match="beta0 has no meaning for model 'slip'"):
+        sl.leg("slip", 10.0, 115.0, spring=Spring(LINEAR))
