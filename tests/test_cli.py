@@ -9,6 +9,7 @@ import pytest
 import xarray as xr
 
 import springlegs as sl
+from springlegs import store
 
 CMD = [sys.executable, "-m", "springlegs.cli"]
 
@@ -130,6 +131,14 @@ RM = "returnmap --model jcurve --beta0 115 --k-tilde 18.75 --alpha0 50"
 SW = "sweep --model slip --v0 3 --out x.zarr"
 
 BAD_INPUT = [
+    # issue 13: a spring curve as data
+    ("point --model segmented --beta0 115 --v0 3 --k-tilde 1 --alpha0 50", "--spring-points"),
+    (f"{J} --v0 3 --beta0 115 --spring-points 0,0", "--spring-points"),
+    (f"{J} --v0 3 --spring-points 0,0,1", "--spring-points"),
+    (
+        "force --model segmented --spring-points 0,0_1,1 --k-tilde 1 --compression 0.2",
+        "--spring-points",
+    ),
     (f"{J} --v0 nan", "--v0"),
     (f"{J} --v0 inf", "--v0"),
     (f"{J} --v0 -3", "--v0"),
@@ -265,3 +274,39 @@ def test_sweep_never_replaces_what_is_not_a_store(tmp_path, capsys, kind):
     assert e.value.code == 2
     assert "is not a zarr store" in capsys.readouterr().err
     assert (out.read_text() if kind == "file" else (out / "notes.txt").read_text()) == "my notes"
+
+
+TABLE1 = "0,0 0.25,0.04 0.5,0.17 0.75,0.48 1,1"
+
+
+def test_a_spring_given_as_data_from_the_command_line(tmp_path, capsys):
+    """Table 1's points through --spring-points give the paper's J leg; a falling curve
+    is refused naming the point; a swept store records the curve."""
+    from springlegs import cli
+
+    common = ["--v0", "29", "--k-tilde", "25", "--alpha0", "50", "--json"]
+    cli.main(["point", "--model", "jcurve", "--beta0", "115", *common])
+    builtin = json.loads(capsys.readouterr().out)
+    cli.main(
+        ["point", "--model", "segmented", "--beta0", "115", "--spring-points", TABLE1, *common]
+    )
+    data = json.loads(capsys.readouterr().out)
+    assert data["steps"] == builtin["steps"] == 50
+    np.testing.assert_allclose(data["apex_heights"], builtin["apex_heights"], rtol=1e-12)
+    with pytest.raises(SystemExit):
+        cli.main(["force", "--model", "slip", "--spring-points", "0,0 0.5,0.6 0.7,0.4 1,1",
+                  "--k-tilde", "1", "--compression", "0.2"])  # fmt: skip
+    err = capsys.readouterr().err.strip()
+    assert err == (
+        "springlegs: error: argument --spring-points: point 3 y = 0.4 is below point 2's 0.6 "
+        "(the force must not fall as the spring stretches)"
+    )
+    out = tmp_path / "s.zarr"
+    sweep = "sweep --model segmented --beta0 140 --interpolation pchip --v0 20 --n-k 4 --n-alpha 4"
+    cli.main([*sweep.split(), "--spring-points", "0,0 0.5,0.3 1,1", "--out", str(out)])
+    ds = xr.open_zarr(out, consolidated=False)
+    assert ds.attrs["spring"] == {
+        "points": [[0.0, 0.0], [0.5, 0.3], [1.0, 1.0]],
+        "interpolation": "pchip",
+    }
+    assert store.stored_parameters(ds)["spring"]["interpolation"] == "pchip"

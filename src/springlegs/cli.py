@@ -76,6 +76,21 @@ def _add_leg(p, k_tilde=True):
         metavar="X",
         help=f"fall bound on the compression dl/l0 (default {MAX_COMPRESSION:g})",
     )
+    p.add_argument(
+        "--spring-points",
+        default=None,
+        metavar="'X,Y X,Y ...'",
+        help="the spring curve as data: normalised elongation,force points from 0,0 "
+        "through 1,1 (x: elongation over that at 30%% compression; y: force over the force "
+        "at x = 1); the knee spring of --model segmented, or the leg spring of --model slip",
+    )
+    p.add_argument(
+        "--interpolation",
+        choices=("polynomial", "pchip"),
+        default="polynomial",
+        help="through the spring points: the unique polynomial (as the paper's J curve, "
+        "eq. 7-8) or a monotone cubic (default polynomial)",
+    )
 
 
 def _add_integ(p):
@@ -174,11 +189,25 @@ def _integrator(a):
     return Integrator(**kw)
 
 
-def _cmd_point(a) -> dict:
+def _leg(a):
+    """The leg the options describe (a data-defined spring when --spring-points is given)."""
     from .models import leg
+
+    return leg(a.model, a.k_tilde, a.beta0, spring=_spring(a), max_compression=a.max_compression)
+
+
+def _spring(a):
+    from .springs import Spring, parse_points
+
+    if a.spring_points is None:
+        return None
+    return Spring(parse_points(a.spring_points), a.interpolation)
+
+
+def _cmd_point(a) -> dict:
     from .simulate import steps_to_fall
 
-    m = leg(a.model, a.k_tilde, a.beta0, max_compression=a.max_compression)
+    m = _leg(a)
     r = steps_to_fall(m, a.v0, a.alpha0, a.max_steps, a.y0, _integrator(a))
     return {
         "steps": r.steps,
@@ -188,17 +217,14 @@ def _cmd_point(a) -> dict:
 
 
 def _cmd_force(a) -> dict:
-    from .models import leg
-
-    m = leg(a.model, a.k_tilde, a.beta0, max_compression=a.max_compression)
+    m = _leg(a)
     return {"force": float(m.force(a.compression)), "force_10": m.force_10}
 
 
 def _cmd_returnmap(a) -> dict:
-    from .models import leg
     from .returnmap import N_Y, energy_of, fall_counts, return_map
 
-    m = leg(a.model, a.k_tilde, a.beta0, max_compression=a.max_compression)
+    m = _leg(a)
     energy = a.energy if a.energy is not None else energy_of(m, a.v0)
     rm = return_map(m, a.alpha0, energy, a.y_min, a.y_max, a.n or N_Y, _integrator(a))
     return {
@@ -244,6 +270,7 @@ def _cmd_sweep(a) -> dict:
         threads=a.threads,
         progress=False if a.no_progress else None,
         early_exit=not a.no_early_exit,
+        spring=_spring(a),
     )
     write_store(ds, a.out)
     stable = (ds.steps == a.max_steps).sum(("k_tilde", "alpha0")).values

@@ -14,6 +14,7 @@ import numpy as np
 from . import _jit, kernels
 from .falls import Fall
 from .models import LegModel, _finite, leg
+from .springs import spring_of
 
 #: defaults of the paper / spec §2-3
 MAX_STEPS = 50
@@ -86,13 +87,16 @@ def sweep_parameters(
     y0: float,
     integrator: Integrator,
     max_compression: float,
+    spring=None,
 ) -> dict:
     """The parameters that decide the values of a sweep, in one canonical form.
 
     Numbers are typed (floats as floats), so that ``config_hash`` of the result is the
     same whether it is built from a config file (``beta0: 115``) or from a store's attrs.
+    A spring curve given as data (``springs.Spring`` or its dict) adds the key ``spring``
+    (points and interpolation); the paper's legs have none, so their hash is unchanged.
     """
-    return {
+    out = {
         "model": str(model),
         "beta0": None if beta0 is None else float(beta0),
         "max_compression": float(max_compression),
@@ -108,6 +112,10 @@ def sweep_parameters(
         "y0": float(y0),
         "integrator": {"rtol": float(integrator.rtol), "atol": float(integrator.atol)},
     }
+    curve = spring_of(spring)
+    if curve is not None:
+        out["spring"] = curve.as_dict()
+    return out
 
 
 @dataclass(frozen=True)
@@ -394,4 +402,5 @@ def sweep_cells(
         integrator or Integrator(**params["integrator"]),
         threads=threads,
         max_compression=params["max_compression"],
+        spring=params.get("spring"),
     )

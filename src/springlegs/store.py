@@ -187,7 +187,7 @@ def sweep(
     if progress:
         bar.close()
     params = sweep_parameters(
-        model, unit.beta0, grid, max_steps, y0, integrator, unit.max_compression
+        model, unit.beta0, grid, max_steps, y0, integrator, unit.max_compression, unit.spring
     )
     attrs = {
         "model": model,
@@ -205,6 +205,7 @@ def sweep(
         "atol": integrator.atol,
         "early_exit": bool(early_exit),
         "grid": grid.as_dict(),
+        **({"spring": params["spring"]} if "spring" in params else {}),
         "fall_codes": {str(k): v for k, v in FALL_NAMES.items()},
         **ATTR_UNITS,
         "sweep_hash": config_hash(params),
@@ -357,6 +358,7 @@ def stored_parameters(ds: xr.Dataset) -> dict:
             a["y0"],
             Integrator(a["rtol"], a["atol"]),
             a["max_compression"],
+            a.get("spring"),
         )
     except (KeyError, TypeError, ValueError) as e:
         raise StoreError(f"its parameter attributes are incomplete or invalid ({e})") from None
