@@ -197,3 +197,30 @@ def test_study_work_is_what_the_sweep_jobs_compute(tmp_path):
     # the bound is applied: the loose configuration falls in more cells than at 0.3
     p = dict(work[1][1], max_compression=0.3)
     assert (sweep_cells(work[1][1], work[1][2])[0] < sweep_cells(p, work[1][2])[0]).any()
+
+
+def test_a_configuration_with_a_spring_given_as_data():
+    """A new leg needs no code: model segmented with spring points; its errors name the key."""
+    table1 = [[0, 0], [0.25, 0.04], [0.5, 0.17], [0.75, 0.48], [1, 1]]
+    cfg = copy.deepcopy(BASE)
+    cfg["configurations"]["j-data"] = {
+        "model": "segmented",
+        "beta0": 115,
+        "spring": {"points": table1},
+    }
+    validate(cfg, root=ROOT)
+    from springlegs.pipeline.config import sweep_params
+
+    p = sweep_params(cfg, "j-data")
+    assert p["spring"] == {"points": [[float(x), float(y)] for x, y in table1],
+                           "interpolation": "polynomial"}  # fmt: skip
+    assert "spring" not in sweep_params(cfg, "jcurve-115")
+    bad = copy.deepcopy(cfg)
+    bad["configurations"]["j-data"]["spring"]["points"][2] = [0.5, 0.01]
+    with pytest.raises(ConfigError, match=r"^config key configurations\.j-data\.spring\.points: "
+                       r"point 3 y = 0\.01 is below point 2's 0\.04"):  # fmt: skip
+        validate(bad, root=ROOT)
+    bad = copy.deepcopy(cfg)
+    del bad["configurations"]["j-data"]["spring"]
+    with pytest.raises(ConfigError, match=r"configurations\.j-data\.spring\.points: is required"):
+        validate(bad, root=ROOT)

@@ -82,3 +82,18 @@ def test_fig4_draws_the_configured_knee_angles(tmp_path, monkeypatch, beta0s):
     for b in beta0s:
         want += [f"J-curve, β0 = {b}°", f"constant, β0 = {b}°"]
     assert labels == want
+
+
+def test_a_data_spring_is_named_by_its_configuration():
+    colors = styles.beta0_colors([140])
+    spring = {"points": [[0, 0], [1, 1]], "interpolation": "pchip"}
+    st = styles.configuration_style(
+        "soft", {"model": "segmented", "beta0": 140, "spring": spring}, colors
+    )
+    assert st == {
+        "color": colors[140.0],
+        "ls": "-.",
+        "label": "soft (knee spring as data, pchip), β0 = 140°",
+    }
+    st = styles.configuration_style("slip-nl", {"model": "slip", "spring": spring}, colors)
+    assert st["label"] == "slip-nl (leg spring as data, pchip)" and st["color"] == "black"

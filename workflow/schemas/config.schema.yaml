@@ -7,8 +7,19 @@ required: [configurations, speeds, speeds_per_job, grid, max_steps, y0, max_comp
            claims_registry]
 $defs:
   model:
-    description: leg model
-    enum: [slip, constant, jcurve]
+    description: "leg model: the paper's three, or segmented (a two-segment leg whose knee spring is given as data, `spring`)"
+    enum: [slip, constant, jcurve, segmented]
+  spring:
+    description: "a spring curve as data: normalised (elongation, force) points from [0, 0] through [1, 1] (x: elongation over that at 30 % compression; y: force over the force at x = 1) and their interpolation; the knee spring of model segmented, or the leg spring of model slip"
+    type: object
+    additionalProperties: false
+    required: [points]
+    properties:
+      points:
+        type: array
+        minItems: 2
+        items: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+      interpolation: {enum: [polynomial, pchip], default: polynomial}
   beta0:
     description: nominal knee angle beta0 [deg], in (0, 180)
     type: number
@@ -46,6 +57,7 @@ properties:
       properties:
         model: {$ref: "#/$defs/model"}
         beta0: {$ref: "#/$defs/beta0"}
+        spring: {$ref: "#/$defs/spring"}
         max_compression: {$ref: "#/$defs/fraction",
                           description: "fall bound on dl/l0 for this configuration [1], in (0, 1)"}
   speeds:

@@ -115,10 +115,15 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
     return config
 
 
+#: library parameter names whose config key differs
+_KEY_OF = {"spring_points": "spring.points", "interpolation": "spring.interpolation"}
+
+
 def _as_key(prefix: str, err: ValueError) -> ConfigError:
     """The library's 'NAME must be ...' as 'config key PREFIX.NAME: must be ...'."""
     name, _, rest = str(err).partition(" ")
-    return ConfigError(f"config key {prefix}{name}: {rest}")
+    name = name.rstrip(":")
+    return ConfigError(f"config key {prefix}{_KEY_OF.get(name, name)}: {rest}")
 
 
 def _library_checks(config: dict) -> None:
@@ -147,7 +152,7 @@ def _library_checks(config: dict) -> None:
             mc = c.get("max_compression", config["max_compression"])
             for b in beta0s:
                 try:
-                    leg(c["model"], c.get("k_tilde", 1.0), b, max_compression=mc)
+                    leg(c["model"], c.get("k_tilde", 1.0), b, c.get("spring"), max_compression=mc)
                 except ValueError as e:
                     raise _as_key(f"{section}.{name}.", e) from None
 
@@ -203,6 +208,7 @@ def sweep_params(config: dict, name: str) -> dict:
         config["y0"],
         Integrator(**config["integrator"]),
         c.get("max_compression", config["max_compression"]),
+        c.get("spring"),
     )
 
 

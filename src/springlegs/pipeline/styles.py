@@ -10,9 +10,11 @@ from __future__ import annotations
 from ..models import BETA0_DEFAULT
 
 #: line style per leg model
-MODEL_LINESTYLE = {"slip": ":", "constant": "--", "jcurve": "-"}
+MODEL_LINESTYLE = {"slip": ":", "constant": "--", "jcurve": "-", "segmented": "-."}
 #: legend name per leg model
 MODEL_LABEL = {"slip": "SLIP", "constant": "constant", "jcurve": "J-curve"}
+#: line style of a spring given as data (``spring`` in the configuration)
+DATA_LINESTYLE = "-."
 #: colour of a leg without a knee
 SLIP_COLOR = "black"
 #: colours given to the study's knee angles in increasing order (then repeated)
@@ -48,12 +50,16 @@ def configuration_style(name: str, leg: dict, colors: dict[float, str]) -> dict:
     model = leg["model"]
     b = beta0_of(leg)
     label = MODEL_LABEL.get(model, model)
+    if "spring" in leg:  # a curve given as data: named by its configuration
+        where = "leg" if model == "slip" else "knee"
+        interp = leg["spring"].get("interpolation", "polynomial")
+        label = f"{name} ({where} spring as data, {interp})"
     if b is not None:
         label += f", β0 = {b:g}°"
     label += "".join(f", {text} {leg[k]:g}" for k, text in _EXTRA_LABEL.items() if k in leg)
     return {
         "color": SLIP_COLOR if b is None else colors.get(b, "gray"),
-        "ls": MODEL_LINESTYLE.get(model, "-"),
+        "ls": DATA_LINESTYLE if "spring" in leg else MODEL_LINESTYLE.get(model, "-"),
         "label": label,
     }
 

@@ -20,6 +20,7 @@ def sweep_chunk(out: str, params: dict, speeds: list[float], threads: int = 1) -
         params["y0"],
         Integrator(**params["integrator"]),
         max_compression=params["max_compression"],
+        spring=params.get("spring"),
         threads=threads,
         progress=False,
     )
