@@ -21,6 +21,7 @@ include: "workflow/rules/metrics.smk"
 include: "workflow/rules/returnmaps.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/checks.smk"
+include: "workflow/rules/design.smk"
 
 
 # Rules that read a few files and write one, in about a second: on a cluster they run where
@@ -39,6 +40,9 @@ localrules:
     plot_fig8,
     check_claims,
     report_walltime,
+    design_table,
+    plot_design,
+    design,
 
 
 rule all:

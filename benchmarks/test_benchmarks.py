@@ -22,7 +22,8 @@ from reference import RefLeg, ref_steps_to_fall
 
 import springlegs as sl
 from springlegs import kernels
-from springlegs.pipeline.config import load_yaml, study_work
+from springlegs.pipeline.config import design_points, load_yaml, study_work
+from springlegs.pipeline.config import speeds as study_speeds
 from springlegs.simulate import cells_at_speeds, sweep_cells
 
 GRID = sl.Grid()
@@ -133,6 +134,25 @@ def _whole_study():
         s, f = sweep_cells(params, v)
         total += stance_phases(s, f)
     return total
+
+
+def _design_map():
+    total = 0
+    speeds = study_speeds(DEFAULT_CONFIG)
+    for point in design_points(DEFAULT_CONFIG):
+        s, f = sweep_cells(point["params"], speeds)
+        total += stance_phases(s, f)
+    return total
+
+
+def test_design_map_in_process(benchmark):
+    """The default config's design map (issue 13 §2: 16 knee angles x 2 knee springs, the
+    study's 92 speeds and 64x64 grid; the points the study already has included), in this
+    process (JIT excluded). Target: under 90 s on 2 cores."""
+    sweep_cells(design_points(DEFAULT_CONFIG)[0]["params"], [29.0])
+    n = benchmark.pedantic(_design_map, rounds=1, iterations=1)
+    benchmark.extra_info["stance_phases"] = n
+    benchmark.extra_info["sweeps"] = len(design_points(DEFAULT_CONFIG))
 
 
 def test_whole_default_study_in_process(benchmark):

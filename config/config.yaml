@@ -46,6 +46,14 @@ variants:
   comp-0.31:     {kind: reading, max_compression: 0.31}
   loose-rk:      {kind: reading, integrator: {rtol: 1.0e-6, atol: 1.0e-8}}
 
+# The design map (`snakemake -j2 design`; docs/methods.md §6): each knee spring's metrics
+# over knee angles the paper did not sample. Points equal to a configuration reuse its sweep.
+design:
+  beta0: {start: 100, stop: 175, step: 5}   # knee angles [deg]
+  legs: [constant, jcurve]                  # knee springs: models, or configurations of model segmented
+  k_tilde: 41.2698                          # stiffness row of the speed range (as C1-C3)
+  v0: 29                                    # speed of stable cells, alpha widths, minimum k~ (as C6, C8, C10)
+
 # What the figures show beyond the configurations (each configuration is drawn in
 # every figure, styled by its model and beta0)
 figures:

@@ -22,5 +22,6 @@ returnmap_points: 40
 returnmap_span: 1.0
 variants:
   rtol-1e-9: {kind: noise, integrator: {rtol: 1.0e-9, atol: 1.0e-10}}
+design: {beta0: {start: 115, stop: 165, step: 25}, legs: [jcurve], k_tilde: 41.2698, v0: 7}
 figures: {fig4_beta0: [115, 140, 165], fig6_speeds: [5, 7, 9]}
 claims_registry: paper_checks/claims.yaml

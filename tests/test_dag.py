@@ -28,6 +28,8 @@ ALL_RULES = {
     "check_claims",
     "report_walltime",
 }
+#: the design map's own rules (`snakemake design`; its sweeps are sweep_chunk jobs)
+DESIGN_RULES = {"design_table", "plot_design", "design"}
 PLOTS = {"plot_fig4", "plot_fig5", "plot_fig6", "plot_fig7", "plot_fig8"}
 CHECKS = {"check_claims", "report_walltime"}
 
@@ -98,6 +100,9 @@ RUN_BY = {
     "workflow/scripts/compute_variant.py": {"compute_variant"},
     "workflow/scripts/check_claims.py": {"check_claims"},
     "workflow/scripts/report_walltime.py": {"report_walltime"},
+    # the design map is not part of `all` (snakemake design): editing it reruns none of it
+    "src/springlegs/pipeline/jobs/design.py": set(),
+    "workflow/scripts/design.py": set(),
 }
 
 
@@ -223,9 +228,10 @@ def test_the_slurm_profile_names_only_rules_of_the_workflow():
     or is a cluster job with measured resources; the heavy stages are cluster jobs."""
     prof = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
     local, cluster = _localrules(), set(prof["set-resources"])
-    assert local <= ALL_RULES | {"all"} and cluster <= ALL_RULES
+    rules = ALL_RULES | {"all"} | DESIGN_RULES
+    assert local <= rules and cluster <= rules
     assert not local & cluster
-    assert local | cluster == ALL_RULES | {"all"}
+    assert local | cluster == rules
     assert {"sweep_chunk", "compute_variant"} <= cluster
     assert "groups" not in prof  # measured slower: one srun step and Snakemake start each
     assert prof["slurm-status-command"] == "squeue"  # the CI cluster has no accounting

@@ -137,15 +137,17 @@ def write_csv(rows: list[dict], path: str | Path) -> Path:
 
 
 def read_csv(path: str | Path) -> list[dict]:
-    """Read a metrics CSV back with numbers and booleans typed."""
+    """Read a metrics CSV back with numbers and booleans typed (other text stays text)."""
 
     def conv(s):
         if s in ("true", "false"):
             return s == "true"
-        try:
-            return int(s)
-        except ValueError:
-            return float(s)
+        for typ in (int, float):
+            try:
+                return typ(s)
+            except ValueError:
+                pass
+        return s
 
     with open(path, newline="") as fh:
         return [{k: conv(v) for k, v in r.items()} for r in csv.DictReader(fh)]

@@ -33,6 +33,14 @@ CHUNKS = {n: study.chunks(config) for n in NAMES}
 RETURNMAPS = list(config["returnmaps"])
 VARIANTS = list(config["variants"])
 SWEEP_PARAMS = {n: study.sweep_params(config, n) for n in NAMES}
+# the design map's sweeps (rules/design.smk): extra configurations of the sweep rules
+DESIGN = study.design_points(config)
+for _p in DESIGN:
+    if _p["name"] not in SWEEP_PARAMS:
+        SWEEP_PARAMS[_p["name"]] = _p["params"]
+        CHUNKS[_p["name"]] = study.chunks(config)
+#: the knee angles the study's configurations sample (the design map marks them)
+PAPER_BETA0S = sorted({float(c["beta0"]) for c in config["configurations"].values() if "beta0" in c})
 BETA0S = study.study_beta0s(config)  # knee angles the figures colour, one colour each
 STUDY = study.study_of(config)  # the config less the job size (what the report hashes)
 
@@ -55,6 +63,8 @@ PATHS = {
     "report_html": "results/report/replication.html",
     "walltime": "results/report/walltime.md",
     "walltime_html": "results/report/walltime.html",
+    "design_csv": "results/design/design.csv",
+    "design_md": "results/design/design.md",
 }
 FIGURES = ["fig4", "fig5", "fig6", "fig7", "fig8"]
 

@@ -141,6 +141,25 @@ properties:
         kind: {description: "noise (tolerance) or reading (exploration)", enum: [noise, reading]}
         max_compression: {$ref: "#/$defs/fraction"}
         integrator: {$ref: "#/$defs/integrator"}
+  design:
+    description: "the design map (`snakemake -j2 design`): the study's metrics of each knee spring over a range of knee angles"
+    type: object
+    additionalProperties: false
+    required: [beta0, legs, k_tilde, v0]
+    properties:
+      beta0:
+        description: knee angles [deg] from start to stop (included) in steps of step
+        type: object
+        additionalProperties: false
+        required: [start, stop, step]
+        properties:
+          start: {$ref: "#/$defs/beta0"}
+          stop: {$ref: "#/$defs/beta0"}
+          step: {type: number, exclusiveMinimum: 0}
+      legs: {description: "knee springs mapped: constant, jcurve, or configurations of model segmented",
+             type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+      k_tilde: {description: "the stiffness row [1] whose stable speed range the map gives", type: number, minimum: 0}
+      v0: {description: "the speed [m/s] of the map's stable cells, alpha widths and minimum k_tilde", type: number, exclusiveMinimum: 0}
   figures:
     description: what the figures show beyond the configurations (all of which they draw)
     type: object

@@ -37,5 +37,7 @@ elif rule == "plot_fig7":
     figures.plot_fig7(sm.input.a[0], sm.input.b[0], out, colors, extra[0] if extra else None)
 elif rule == "plot_fig8":
     figures.plot_fig8(sm.input.rm[0], out)
+elif rule == "plot_design":
+    figures.plot_design(sm.input.table, out, list(sm.params.paper_beta0s))
 else:
     raise ValueError(f"plot_figure.py does not know rule {rule!r}")

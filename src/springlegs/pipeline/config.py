@@ -109,6 +109,24 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
             check_cells_fit(n_speeds * n_grid, what)
         except ValueError as e:
             raise ConfigError(f"config key {key} with grid.n_k x grid.n_alpha: {e}") from None
+    if "design" in config:
+        for leg_name in config["design"]["legs"]:
+            c = config["configurations"].get(leg_name)
+            if c is None and leg_name not in ("constant", "jcurve"):
+                raise ConfigError(
+                    f"config key design.legs: {leg_name!r} is neither a knee model (constant, "
+                    "jcurve) nor a configuration"
+                )
+            if c is not None and c["model"] != "segmented":
+                raise ConfigError(
+                    f"config key design.legs: configuration {leg_name!r} has no knee spring "
+                    "given as data (model segmented); name its model instead"
+                )
+        for b in design_beta0s(config):
+            try:
+                leg("jcurve", 1.0, b)
+            except ValueError as e:
+                raise _as_key("design.", e) from None
     reg = Path(root) / config["claims_registry"]
     if not reg.is_file():
         raise ConfigError(f"config key claims_registry: no such file {str(reg)!r}")
@@ -199,7 +217,11 @@ def sweep_params(config: dict, name: str) -> dict:
     """Everything the values of configuration ``name``'s sweep depend on (the ``params``
     of its jobs, and what its store is checked against), as
     :func:`springlegs.simulate.sweep_parameters` gives it."""
-    c = config["configurations"][name]
+    return leg_sweep_params(config, config["configurations"][name])
+
+
+def leg_sweep_params(config: dict, c: dict) -> dict:
+    """:func:`sweep_params` of a leg ``c`` (a configuration's mapping) in this study."""
     return sweep_parameters(
         c["model"],
         c.get("beta0"),
@@ -217,3 +239,41 @@ def study_work(config: dict) -> list[tuple[str, dict, list[float]]]:
     configuration, in the config's order (what the sweep jobs compute between them)."""
     v = speeds(config)
     return [(name, sweep_params(config, name), v) for name in config["configurations"]]
+
+
+def design_beta0s(config: dict) -> list[float]:
+    """The knee angles [deg] of the design map, start..stop inclusive."""
+    b = config["design"]["beta0"]
+    n = int(math.floor((b["stop"] - b["start"]) / b["step"] + 1e-9)) + 1
+    return [float(v) for v in np.round(b["start"] + b["step"] * np.arange(n), 10)]
+
+
+def design_points(config: dict) -> list[dict]:
+    """The design map's sweeps: per knee spring of ``design.legs`` (a model, or the name of
+    a configuration whose spring is given as data) and per knee angle, a dict with
+    ``leg``, ``beta0`` [deg], ``name`` (the sweep's configuration name) and ``params``.
+
+    A point whose sweep parameters equal a configuration of the study reuses that
+    configuration (and its store): the main study's legs are the map's points at their
+    knee angles, computed once.
+    """
+    if "design" not in config:
+        return []
+    import json
+
+    known = {
+        json.dumps(sweep_params(config, n), sort_keys=True): n for n in config["configurations"]
+    }
+    out = []
+    for leg_name in config["design"]["legs"]:
+        if leg_name in config["configurations"]:
+            base = dict(config["configurations"][leg_name])
+        else:
+            base = {"model": leg_name}
+        for b in design_beta0s(config):
+            c = {**base, "beta0": b}
+            params = leg_sweep_params(config, c)
+            name = f"design-{leg_name}-{b:g}".replace(".", "p")
+            name = known.get(json.dumps(params, sort_keys=True), name)
+            out.append({"leg": leg_name, "beta0": b, "name": name, "params": params})
+    return out

@@ -288,3 +288,55 @@ def plot_fig8(rm: str, out: str) -> None:
     )
     fig.tight_layout()
     _save(fig, out)
+
+
+def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
+    """The design map: each knee spring's metrics against beta0 [deg], one curve per spring
+    (``jobs.design`` table), the paper's knee angles ``paper_beta0s`` marked."""
+    plt.rcParams.update(STYLE)
+    rows = metrics.read_csv(design_csv)
+    legs = list(dict.fromkeys(r["leg"] for r in rows))
+    r0 = rows[0]
+    panels = [
+        ("v_highest", "highest stable speed [m/s]"),
+        ("v_lowest", "lowest stable speed [m/s]"),
+        ("range", f"stable speeds at k~ = {r0['k_tilde']:g} [m/s]"),
+        ("stable_cells", f"stable cells at {r0['v0']:g} m/s"),
+        ("alpha", f"α1 (line), α2 (dots) at {r0['v0']:g} m/s [deg]"),
+        ("k_min", f"minimum k~ at {r0['v0']:g} m/s [1]"),
+    ]
+    fig, axs = plt.subplots(2, 3, figsize=(10.5, 6.0), sharex=True)
+    for i, leg in enumerate(legs):
+        rs = [r for r in rows if r["leg"] == leg]
+        b = np.array([r["beta0"] for r in rs])
+        st = {
+            "color": styles.PALETTE[i % len(styles.PALETTE)],
+            "ls": styles.MODEL_LINESTYLE.get(leg, styles.DATA_LINESTYLE),
+            "label": styles.MODEL_LABEL.get(leg, leg),
+            "marker": ".",
+            "ms": 4,
+        }
+        for ax, (key, _title) in zip(axs.ravel(), panels, strict=True):
+            if key == "range":
+                lo = np.array([r["range_low"] for r in rs], dtype=float)
+                hi = np.array([r["range_high"] for r in rs], dtype=float)
+                ax.plot(b, hi, **st)
+                ax.plot(b, lo, color=st["color"], ls=st["ls"], lw=0.8)
+                ax.fill_between(b, lo, hi, color=st["color"], alpha=0.08)
+            elif key == "alpha":
+                ax.plot(b, [r["alpha1_deg"] for r in rs], **st)
+                ax.plot(
+                    b, [r["alpha2_deg"] for r in rs], color=st["color"], ls="", marker="o", ms=2
+                )
+            else:
+                ax.plot(b, np.array([r[key] for r in rs], dtype=float), **st)
+    for ax, (_key, title) in zip(axs.ravel(), panels, strict=True):
+        ax.set_title(title)
+        for pb in paper_beta0s:
+            ax.axvline(pb, color="0.5", lw=0.6, ls=":")
+    for ax in axs[-1]:
+        ax.set_xlabel("knee angle β0 [deg] (dotted: the paper's)")
+    axs[0, 0].legend(loc="best")
+    fig.suptitle("Design map over the knee angle β0", fontsize=9)
+    fig.tight_layout()
+    _save(fig, out)

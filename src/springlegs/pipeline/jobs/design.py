@@ -1,0 +1,185 @@
+"""The design map (issue 13 §2): each knee spring's metrics against the knee angle beta0.
+
+From the metrics CSVs of the map's sweeps (one per knee spring and beta0) only: per point
+the highest and lowest stable speed [m/s], the stable speed range at one k_tilde row,
+and at one speed the stable cells, alpha1/alpha2 [deg] and the minimum k_tilde.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ... import metrics
+
+#: the design table's columns, in order
+COLUMNS = (
+    "leg",
+    "beta0",
+    "configuration",
+    "v_lowest",
+    "v_highest",
+    "v_swept_max",
+    "k_tilde",
+    "range_low",
+    "range_high",
+    "v0",
+    "stable_cells",
+    "alpha1_deg",
+    "alpha2_deg",
+    "k_min",
+)
+
+
+def _nan_none(v):
+    return None if v is None or (isinstance(v, float) and math.isnan(v)) else v
+
+
+def design_row(point: dict, per_speed: str, per_k: str, k_tilde: float, v0: float) -> dict:
+    """One row of the design table from a point's metrics CSVs (``metrics.per_speed`` and
+    ``metrics.per_k_tilde``); NaN where there is no stable cell."""
+    rows = metrics.read_csv(per_speed)
+    stable = [r["v0"] for r in rows if r["stable_cells"] > 0]
+    at = [r for r in rows if r["v0"] == float(v0)]
+    if not at:
+        raise ValueError(f"{per_speed}: no sweep at v0 = {v0:g} m/s (config key design.v0)")
+    ks = metrics.read_csv(per_k)
+    kr = min(ks, key=lambda r: abs(r["k_tilde"] - float(k_tilde)))
+    r = at[0]
+    return {
+        "leg": point["leg"],
+        "beta0": point["beta0"],
+        "configuration": point["name"],
+        "v_lowest": min(stable) if stable else math.nan,
+        "v_highest": max(stable) if stable else math.nan,
+        "v_swept_max": max(r["v0"] for r in rows),
+        "k_tilde": kr["k_tilde"],
+        "range_low": kr["v_low"],
+        "range_high": kr["v_high"],
+        "v0": float(v0),
+        "stable_cells": r["stable_cells"],
+        "alpha1_deg": r["alpha1_deg"],
+        "alpha2_deg": r["alpha2_deg"],
+        "k_min": r["k_min"],
+    }
+
+
+def design_table(points, per_speed, per_k, k_tilde, v0, out_csv) -> list[dict]:
+    """The design table (``points``: :func:`pipeline.config.design_points` order, with the
+    metrics CSVs of each) written to ``out_csv``; returns its rows."""
+    rows = [
+        design_row(p, s, k, k_tilde, v0) for p, s, k in zip(points, per_speed, per_k, strict=True)
+    ]
+    Path(out_csv).parent.mkdir(parents=True, exist_ok=True)
+    metrics.write_csv([{c: r[c] for c in COLUMNS} for r in rows], out_csv)
+    return rows
+
+
+def _by_leg(rows):
+    out = {}
+    for r in rows:
+        out.setdefault(r["leg"], []).append(r)
+    return {k: sorted(v, key=lambda r: r["beta0"]) for k, v in out.items()}
+
+
+def _monotone(rows, key, lo, hi):
+    """Consecutive knee angles in [lo, hi], compared by ``key`` (NaN: lowest): how many
+    steps to a larger beta0 lose, keep and gain, and the first that does not lose."""
+    sel = [r for r in rows if lo <= r["beta0"] <= hi]
+    lose = keep = 0
+    first = None
+    for a, b in zip(sel[:-1], sel[1:], strict=True):
+        va, vb = (np.nan_to_num(float(x), nan=-math.inf) for x in (a[key], b[key]))
+        if va > vb:
+            lose += 1
+        else:
+            keep += va == vb
+            if first is None:
+                first = (a["beta0"], b["beta0"], _nan_none(a[key]), _nan_none(b[key]))
+    n = max(0, len(sel) - 1)
+    return lose, keep, n - lose - keep, first
+
+
+def design_section(rows, paper_beta0s, v0: float, k_tilde: float) -> str:
+    """The report's design section (markdown): what the map shows, computed from ``rows``."""
+    lo, hi = min(paper_beta0s), max(paper_beta0s)
+    lines = [
+        "## Design map over beta0",
+        "",
+        f"Each knee spring swept at beta0 = {rows[0]['beta0']:g}–{rows[-1]['beta0']:g} deg "
+        "on the study's speeds and grid (`results/design/design.csv`, "
+        "`results/figures/design.pdf`). The paper sampled beta0 = "
+        + ", ".join(f"{b:g}" for b in sorted(paper_beta0s))
+        + " deg.",
+        "",
+        f"| spring | beta0 [deg] | highest stable speed [m/s] | stable cells at {v0:g} m/s | "
+        f"speed range at k~ = {k_tilde:g} [m/s] |",
+        "|---|---|---|---|---|",
+    ]
+
+    def fmt(v):
+        v = _nan_none(v)
+        return "none" if v is None else f"{v:g}"
+
+    for leg, rs in _by_leg(rows).items():
+        best = max(rs, key=lambda r: np.nan_to_num(r["v_highest"], nan=-1))
+        most = max(rs, key=lambda r: r["stable_cells"])
+        for r in (best, most) if best is not most else (best,):
+            rng = (
+                "none"
+                if _nan_none(r["range_low"]) is None
+                else f"{fmt(r['range_low'])}–{fmt(r['range_high'])}"
+            )
+            lines.append(
+                f"| {leg} | {r['beta0']:g} | {fmt(r['v_highest'])} | {r['stable_cells']} | {rng} |"
+            )
+    lines += [
+        "",
+        f"Q6 (a smaller beta0 gives a larger stable region) between {lo:g} and {hi:g} deg:",
+    ]
+    for leg, rs in _by_leg(rows).items():
+        for key, what in (
+            ("stable_cells", f"stable cells at {v0:g} m/s"),
+            ("v_highest", "highest stable speed"),
+        ):
+            lose, keep, gain, first = _monotone(rs, key, lo, hi)
+            text = (
+                f"- {leg}, {what}: of {lose + keep + gain} steps of beta0, "
+                f"{lose} lose, {keep} keep, {gain} gain"
+            )
+            if first is not None:
+                text += (
+                    f" (the first that does not lose: {first[0]:g} to {first[1]:g} deg, "
+                    f"{fmt(first[2])} to {fmt(first[3])})"
+                )
+            lines.append(text + ".")
+    censored = [r for r in rows if r["v_highest"] == r["v_swept_max"]]
+    if censored:
+        lines.append(
+            "- Censored: the highest stable speed is the top of the swept speeds "
+            f"({censored[0]['v_swept_max']:g} m/s) for "
+            + ", ".join(f"{r['leg']} at {r['beta0']:g} deg" for r in censored)
+            + "; there the map is flat because the sweep ends, not the leg."
+        )
+    straight = [r for r in rows if r["beta0"] > hi]
+    if straight:
+        lines += ["", f"Near-straight knees (beta0 above {hi:g} deg):"]
+        for leg, rs in _by_leg(straight).items():
+            lines.append(
+                f"- {leg}: "
+                + "; ".join(
+                    f"{r['beta0']:g} deg: top speed {fmt(r['v_highest'])} m/s, "
+                    f"{r['stable_cells']} cells at {v0:g} m/s"
+                    for r in rs
+                )
+                + "."
+            )
+    return "\n".join(lines) + "\n"
+
+
+def write_design(points, per_speed, per_k, k_tilde, v0, paper_beta0s, out_csv, out_md) -> None:
+    """The design table and its report section."""
+    rows = design_table(points, per_speed, per_k, k_tilde, v0, out_csv)
+    Path(out_md).write_text(design_section(rows, paper_beta0s, v0, k_tilde))

@@ -1,0 +1,101 @@
+"""Issue 13 §2: the design map over beta0."""
+
+import copy
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from springlegs import metrics
+from springlegs.pipeline.config import ConfigError, design_points, validate
+from springlegs.pipeline.jobs.design import design_section
+from springlegs.store import read_store
+from workflow import ROOT, snakemake
+
+BASE = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+def test_design_points_reuse_the_study_configurations():
+    pts = design_points(BASE)
+    b = BASE["design"]["beta0"]
+    n = round((b["stop"] - b["start"]) / b["step"]) + 1
+    assert len(pts) == n * len(BASE["design"]["legs"])
+    names = {(p["leg"], p["beta0"]): p["name"] for p in pts}
+    assert names[("jcurve", 115.0)] == "jcurve-115" and names[("constant", 165.0)] == "constant-165"
+    assert names[("jcurve", 140.0)] == "design-jcurve-140"
+    # another compression bound: nothing of the study is reused
+    cfg = copy.deepcopy(BASE)
+    cfg["max_compression"] = 0.31
+    for c in cfg["configurations"].values():
+        c["max_compression"] = 0.3
+    assert all(p["name"].startswith("design-") for p in design_points(cfg))
+
+
+@pytest.mark.parametrize(
+    "legs, message",
+    [
+        (["walker"], "'walker' is neither a knee model"),
+        (["slip"], "configuration 'slip' has no knee spring given as data"),
+    ],
+)
+def test_bad_design_legs_name_the_key(legs, message):
+    cfg = copy.deepcopy(BASE)
+    cfg["design"]["legs"] = legs
+    with pytest.raises(ConfigError, match=f"config key design.legs: {message}"):
+        validate(cfg, root=ROOT)
+
+
+def test_the_section_says_where_a_smaller_beta0_is_not_better():
+    rows = [
+        {
+            "leg": "j",
+            "beta0": b,
+            "stable_cells": c,
+            "v_highest": v,
+            "range_low": 5.0,
+            "range_high": v,
+            "v_swept_max": 41.0,
+        }  # fmt: skip
+        for b, c, v in [(115.0, 9, 40.0), (140.0, 7, 41.0), (165.0, 3, 30.0), (170.0, 0, math.nan)]
+    ]
+    text = design_section(rows, [115.0, 165.0], 29.0, 41.27)
+    assert "- j, stable cells at 29 m/s: of 2 steps of beta0, 2 lose, 0 keep, 0 gain." in text
+    assert (
+        "- j, highest stable speed: of 2 steps of beta0, 1 lose, 0 keep, 1 gain "
+        "(the first that does not lose: 115 to 140 deg, 40 to 41)."
+    ) in text
+    assert "170 deg: top speed none m/s, 0 cells at 29 m/s" in text
+    assert "(41 m/s) for j at 140 deg; there the map is flat" in text
+
+
+def test_snakemake_design_gives_the_study_values_at_its_knee_angles(tmp_path):
+    """`snakemake design` on the smoke study: the rows at the study's knee angles equal the
+    metrics computed from the study's own stores (not from the design's CSVs)."""
+    cfg = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    snakemake(tmp_path, tmp_path / "c.yaml", "-j2", "-q", "--", "design")
+    rows = metrics.read_csv(tmp_path / "results/design/design.csv")
+    assert [r["beta0"] for r in rows] == [115.0, 140.0, 165.0]
+    assert (tmp_path / "results/figures/design.pdf").stat().st_size > 10_000
+    assert "## Design map over beta0" in (tmp_path / "results/design/design.md").read_text()
+    d = cfg["design"]
+    for r in rows:
+        if r["configuration"].startswith("design-"):
+            continue
+        ds = read_store(tmp_path / f"results/sweeps/{r['configuration']}.zarr")
+        n = int(ds.attrs["max_steps"])
+        stable = ds.steps.values == n
+        v = ds.v0.values
+        any_v = v[stable.any(axis=(1, 2))]
+        assert (r["v_lowest"], r["v_highest"]) == (any_v.min(), any_v.max())
+        at = stable[list(v).index(d["v0"])]
+        assert r["stable_cells"] == int(at.sum())
+        _, _, a1, a2 = metrics.alpha_widths(at, metrics.spacing(ds.alpha0.values))
+        assert (r["alpha1_deg"], r["alpha2_deg"]) == (a1, a2)
+        j = int(np.argmin(np.abs(ds.k_tilde.values - d["k_tilde"])))
+        lo, hi, _, cnt = metrics.speed_range(stable[:, j, :], v)
+        if cnt:
+            assert (r["range_low"], r["range_high"]) == (lo, hi)
+        else:
+            assert math.isnan(r["range_low"]) and math.isnan(r["range_high"])

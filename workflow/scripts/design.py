@@ -1,0 +1,19 @@
+"""Glue of a Snakemake rule (see workflow/rules); the work is in the library."""
+
+from _common import setup
+
+sm = snakemake  # noqa: F821
+setup(sm)
+from springlegs.pipeline.jobs.design import write_design  # noqa: E402
+
+p = sm.params
+write_design(
+    list(p.points),
+    list(sm.input.per_speed),
+    list(sm.input.per_k),
+    p.k_tilde,
+    p.v0,
+    list(p.paper_beta0s),
+    sm.output.csv,
+    sm.output.md,
+)
