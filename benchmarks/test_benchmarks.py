@@ -136,6 +136,24 @@ def _whole_study():
     return total
 
 
+def _study_at(n):
+    total = 0
+    for _name, params, v in study_work(DEFAULT_CONFIG):
+        params = {**params, "grid": {**params["grid"], "n_k": n, "n_alpha": n}}
+        s, f = sweep_cells(params, v)
+        total += stance_phases(s, f)
+    return total
+
+
+def test_whole_default_study_256_in_process(benchmark):
+    """The default study at 256 x 256 (16x the cells; issue 13 §3: under 3 minutes on 2
+    cores, cost linear in cells against test_whole_default_study_in_process)."""
+    sweep_cells(study_work(DEFAULT_CONFIG)[0][1], [29.0])
+    n = benchmark.pedantic(_study_at, (256,), rounds=1, iterations=1)
+    benchmark.extra_info["stance_phases"] = n
+    benchmark.extra_info["cells"] = 256 * 256 * 92 * len(DEFAULT_CONFIG["configurations"])
+
+
 def _design_map():
     total = 0
     speeds = study_speeds(DEFAULT_CONFIG)
