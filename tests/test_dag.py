@@ -217,6 +217,12 @@ def test_editing_one_configuration_reruns_only_its_sweep_and_what_reads_it(
     }
 
 
+def test_editing_the_design_map_reruns_nothing_of_the_study(smoke_workflow, tmp_path):
+    """The design map is its own target: its config is not part of the claims' study."""
+    jobs = _dry_run_with(smoke_workflow, tmp_path, lambda c: c["design"]["beta0"].update(start=100))
+    assert jobs == {}
+
+
 def _localrules() -> set:
     """The rules the Snakefile's ``localrules:`` directive lists."""
     text = (ROOT / "Snakefile").read_text().split("localrules:\n", 1)[1].split("\n\n", 1)[0]

@@ -99,3 +99,54 @@ def test_models_and_springs_must_agree():
         sl.leg("jcurve", 10.0, 115.0, spring=Spring(LINEAR))
     with pytest.raises(ValueError, match="beta0 has no meaning for model 'slip'"):
         sl.leg("slip", 10.0, 115.0, spring=Spring(LINEAR))
+
+
+def test_a_pchip_curve_keeps_the_integrators_accuracy_across_its_breakpoints():
+    """A pchip curve is only C1 at its interior points; the stance ends a step at each
+    crossing, so one stance conserves energy as the smooth laws do (1e-10 relative; before
+    the step ends it was 1.3e-10 for a C1 curve, issue 13)."""
+    import math
+
+    from springlegs import kernels
+
+    m = sl.leg("segmented", 30.0, 115.0, spring=Spring(TABLE1, "pchip"))
+    for a0 in (45.0, 50.0, 60.0):
+        a = math.radians(a0)
+        x0, y0, vx0, vy0 = -math.cos(a), math.sin(a), 29.0, -1.0
+        f, x, y, vx, vy, _t = kernels.stance(x0, y0, vx0, vy0, m.kernel_leg(), 1e-11, 1e-12)
+        assert f == 0 and math.hypot(x, y) == pytest.approx(1.0, abs=1e-12)
+        e0 = 0.5 * (vx0**2 + vy0**2) + m.g * y0
+        assert 0.5 * (vx**2 + vy**2) + m.g * y == pytest.approx(e0, rel=1e-10)
+
+
+def test_no_curve_compiles_the_kernels_again():
+    """One compiled kernel per record type, none per curve: another curve (other points,
+    other interpolation, as knee or leg spring) reuses the compiled grid kernel."""
+    from springlegs import kernels
+
+    g = sl.Grid(n_k=3, n_alpha=3)
+    cells_at_speeds("segmented", 115.0, [29.0], g.k_tilde, g.alpha0, spring=Spring(LINEAR))
+    n = len(kernels.steps_to_fall_grid.signatures)
+    for sp in (Spring(TABLE1), Spring(TABLE1, "pchip"), Spring(((0, 0), (0.3, 0.2), (1, 1)))):
+        cells_at_speeds("segmented", 140.0, [29.0], g.k_tilde, g.alpha0, spring=sp)
+        cells_at_speeds("slip", None, [29.0], g.k_tilde, g.alpha0, spring=sp)
+    assert len(kernels.steps_to_fall_grid.signatures) == n
+
+
+@pytest.mark.e2e
+def test_the_paper_legs_as_data_give_the_default_study_cell_for_cell():
+    """Issue 13: the whole default study (every configuration, speed and cell) with each
+    leg given as data equals the built-in study."""
+    import yaml
+
+    from springlegs.pipeline.config import study_work
+    from springlegs.simulate import sweep_cells
+    from workflow import ROOT
+
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    as_data = {"jcurve": ("segmented", TABLE1), "constant": ("segmented", LINEAR)}
+    for name, params, v in study_work(cfg):
+        model, points = as_data.get(params["model"], ("slip", LINEAR))
+        twin = {**params, "model": model, "spring": Spring(points).as_dict()}
+        a, b = sweep_cells(params, v), sweep_cells(twin, v)
+        assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1]), name

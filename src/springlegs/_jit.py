@@ -137,8 +137,9 @@ def jit(func=None, **extra):
     return wrap if func is None else wrap(func)
 
 
-#: options of the compiled overloads (``overload``), as the package's kernels
-JIT_OPTIONS = {"fastmath": False, "error_model": "numpy"}
+#: options of the compiled overloads (``overload``): the kernels' own, less the cache
+#: (an overload is compiled into the cached kernel that calls it)
+JIT_OPTIONS = {k: v for k, v in _OPTIONS.items() if k != "cache"}
 #: numba's ``overload``: a compiled implementation per argument type (unused when NO_JIT)
 overload = None if NO_JIT else numba.extending.overload
 

@@ -55,18 +55,85 @@ def with_stiffness(leg, stiffness: float):
 
 def knee_curve(leg, dbeta: float) -> float:
     """A data-defined knee spring's normalised force y(dbeta/dbeta30) (CurveLeg only)."""
-    return spring_curve(leg.breaks, leg.coefs, dbeta * (1.0 / leg.dbeta30))
+    return _knee_curve(leg, dbeta)
 
 
 def leg_curve(leg, l: float) -> float:
     """A data-defined leg spring's normalised force y(dl/dl_full) at length l [m]."""
+    return _leg_curve(leg, l)
+
+
+@jit(inline="always")
+def _knee_curve(leg, dbeta):
+    return spring_curve(leg.breaks, leg.coefs, dbeta * (1.0 / leg.dbeta30))
+
+
+@jit(inline="always")
+def _leg_curve(leg, l):
     return spring_curve(leg.breaks, leg.coefs, (leg.l0 - l) * (1.0 / leg.dl_full))
+
+
+def curve_break_crossing(leg, a, b, h: float) -> float:
+    """Time [s] into the step from stance point ``a`` to ``b`` (size h) at which the
+    spring coordinate x first crosses an interior breakpoint of a data-defined piecewise
+    curve (cubic Hermite estimate), or inf. A pchip curve is only C1 there, and a DOP853
+    step across it loses its order; ``kernels.stance`` ends a step at the crossing instead.
+    A KernelLeg and a one-piece curve have no breakpoint."""
+    return _break_crossing(leg, a, b, h) if hasattr(leg, "breaks") else math.inf
+
+
+@jit
+def _break_crossing(leg, a, b, h):
+    n = leg.breaks.shape[0]
+    if n < 2:
+        return math.inf
+    if leg.model == KNEE_SPRING:  # x = dbeta/dbeta30, x' = dbeta'/dbeta30
+        k = 1.0 / leg.dbeta30
+        xa, da, xb, db = a[4] * k, a[7] * k, b[4] * k, b[7] * k
+    else:  # leg spring: x = (l0 - l)/dl_full, x' = -l'/dl_full
+        k = 1.0 / leg.dl_full
+        la = math.sqrt(a[0] * a[0] + a[1] * a[1])
+        lb = math.sqrt(b[0] * b[0] + b[1] * b[1])
+        xa = (leg.l0 - la) * k
+        xb = (leg.l0 - lb) * k
+        da = -(a[0] * a[2] + a[1] * a[3]) / la * k
+        db = -(b[0] * b[2] + b[1] * b[3]) / lb * k
+    t = math.inf
+    for i in range(1, n):
+        xi = leg.breaks[i]
+        if xa < xi < xb:
+            t = min(t, hermite_root(xa - xi, da, xb - xi, db, h))
+        elif xb < xi < xa:
+            t = min(t, hermite_root(xi - xa, -da, xi - xb, -db, h))
+    return t
+
+
+@jit
+def hermite_root(ga, da, gb, db, h):
+    """Root in [0, h] of the cubic Hermite interpolant of g (values ga < 0 <= gb, slopes da, db)."""
+    s = h * (-ga) / (gb - ga)  # secant start
+    for _ in range(6):
+        t = s / h
+        h00 = (1 + 2 * t) * (1 - t) ** 2
+        h10 = t * (1 - t) ** 2
+        h01 = t * t * (3 - 2 * t)
+        h11 = t * t * (t - 1)
+        val = h00 * ga + h10 * h * da + h01 * gb + h11 * h * db
+        d00 = 6 * t * t - 6 * t
+        d10 = 3 * t * t - 4 * t + 1
+        d01 = -d00
+        d11 = 3 * t * t - 2 * t
+        der = (d00 * ga + d01 * gb) / h + d10 * da + d11 * db
+        if der == 0.0:
+            break
+        s = min(max(s - val / der, 0.0), h)
+    return s
 
 
 if not NO_JIT:
     # compiled per record type: a KernelLeg has no curve (its models never ask for one)
     @overload(with_stiffness, jit_options=JIT_OPTIONS)
-    def _with_stiffness(leg, stiffness):
+    def _with_stiffness_impl(leg, stiffness):
         if "breaks" in leg.fields:
             return lambda leg, stiffness: CurveLeg(
                 leg.model,
@@ -86,23 +153,25 @@ if not NO_JIT:
         )
 
     @overload(knee_curve, jit_options=JIT_OPTIONS)
-    def _knee_curve(leg, dbeta):
+    def _knee_curve_impl(leg, dbeta):
         if "breaks" in leg.fields:
-            return lambda leg, dbeta: spring_curve(
-                leg.breaks, leg.coefs, dbeta * (1.0 / leg.dbeta30)
-            )
+            return lambda leg, dbeta: _knee_curve(leg, dbeta)
         return lambda leg, dbeta: 0.0
 
-    @overload(leg_curve, jit_options=JIT_OPTIONS)
-    def _leg_curve(leg, l):
+    @overload(curve_break_crossing, jit_options=JIT_OPTIONS)
+    def _break_crossing_impl(leg, a, b, h):
         if "breaks" in leg.fields:
-            return lambda leg, l: spring_curve(
-                leg.breaks, leg.coefs, (leg.l0 - l) * (1.0 / leg.dl_full)
-            )
+            return lambda leg, a, b, h: _break_crossing(leg, a, b, h)
+        return lambda leg, a, b, h: math.inf
+
+    @overload(leg_curve, jit_options=JIT_OPTIONS)
+    def _leg_curve_impl(leg, l):
+        if "breaks" in leg.fields:
+            return lambda leg, l: _leg_curve(leg, l)
         return lambda leg, l: 0.0
 
 
-@jit
+@jit(inline="always")
 def spring_curve(breaks, coefs, x: float) -> float:
     """A data-defined spring's normalised force y(x) (``springs``): the piece holding x
     (the first or last one continued outside), evaluated with Horner in x - x_i."""

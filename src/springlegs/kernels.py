@@ -44,7 +44,7 @@ import numpy as np
 from . import _dop853_tableau as tab
 from ._dop853_step import dop853_step
 from ._jit import jit, jit_parallel, prange
-from .equations import stance_derivs, with_stiffness
+from .equations import curve_break_crossing, hermite_root, stance_derivs, with_stiffness
 from .falls import Fall
 
 _SAFETY = tab.SAFETY
@@ -87,28 +87,6 @@ def _leg_length_rate(x, y, u, w):
     """Leg length l [m] and its rate l' [m/s] of a stance state (x, y, vx, vy)."""
     l = math.sqrt(x * x + y * y)
     return l, (x * u + y * w) / l
-
-
-@jit
-def _hermite_root(ga, da, gb, db, h):
-    """Root in [0, h] of the cubic Hermite interpolant of g (values ga < 0 <= gb, slopes da, db)."""
-    s = h * (-ga) / (gb - ga)  # secant start
-    for _ in range(6):
-        t = s / h
-        h00 = (1 + 2 * t) * (1 - t) ** 2
-        h10 = t * (1 - t) ** 2
-        h01 = t * t * (3 - 2 * t)
-        h11 = t * t * (t - 1)
-        val = h00 * ga + h10 * h * da + h01 * gb + h11 * h * db
-        d00 = 6 * t * t - 6 * t
-        d10 = 3 * t * t - 4 * t + 1
-        d01 = -d00
-        d11 = 3 * t * t - 2 * t
-        der = (d00 * ga + d01 * gb) / h + d10 * da + d11 * db
-        if der == 0.0:
-            break
-        s = min(max(s - val / der, 0.0), h)
-    return s
 
 
 @jit
@@ -191,7 +169,7 @@ def _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, rtol, atol):
     and the crossing bracketed by it.
     """
     if lb < l_bound:
-        return _hermite_root(l_bound - la, -lda, l_bound - lb, -ldb, h), h
+        return hermite_root(l_bound - la, -lda, l_bound - lb, -ldb, h), h
     if not (lda < 0.0 <= ldb and la + lda * h < l_bound):
         return math.inf, h
     sm = h * (-lda) / (ldb - lda)
@@ -207,7 +185,7 @@ def _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, rtol, atol):
     pm, _e = dop853_step(a, sm, leg, rtol, atol)
     lm = math.sqrt(pm[0] * pm[0] + pm[1] * pm[1])
     if lm < l_bound:
-        return _hermite_root(l_bound - la, -lda, l_bound - lm, 0.0, sm), sm
+        return hermite_root(l_bound - la, -lda, l_bound - lm, 0.0, sm), sm
     return math.inf, h
 
 
@@ -273,7 +251,7 @@ def _liftoff(a, sl, h, t, leg, rtol, atol):
     if ut <= 0.0:
         # vx crossed zero before lift-off (beyond l0 the extended leg law would raise
         # it again, hiding the crossing from the step end)
-        return _F_VX, xt, yt, ut, wt, t + _hermite_root(-a[2], -a[5], -ut, -ppt, sl)
+        return _F_VX, xt, yt, ut, wt, t + hermite_root(-a[2], -a[5], -ut, -ppt, sl)
     return _F_NONE, xt, yt, ut, wt, t + sl
 
 
@@ -296,6 +274,7 @@ def stance(x0, y0, vx0, vy0, leg, rtol, atol):
     la, lda = _leg_length_rate(x0, y0, vx0, vy0)
     compressed = False
     rejected = False
+    cut = False
     h_prev = 0.0
     err_prev = 1.0
     n_acc = 0
@@ -303,6 +282,17 @@ def stance(x0, y0, vx0, vy0, leg, rtol, atol):
         if n_acc >= MAX_STANCE_STEPS or h < 1e-14:
             return _F_INTEG, a[0], a[1], a[2], a[3], t
         b, err = dop853_step(a, h, leg, rtol, atol)
+        # a data-defined pchip spring is only C1 at its breakpoints: end the step there,
+        # once (the retried step ends on the Hermite estimate of the crossing, a hair
+        # short or beyond), and not for a crossing within 1e-3 h of either end, where the
+        # kink costs no accuracy
+        if not cut:
+            s_brk = curve_break_crossing(leg, a, b, h)
+            if 1e-3 * h < s_brk < (1.0 - 1e-3) * h:
+                h = s_brk
+                cut = True
+                continue
+        cut = False
         if err >= 1.0 or not math.isfinite(err):
             h = _shrink_rejected(h, err)
             rejected = True
@@ -315,8 +305,8 @@ def stance(x0, y0, vx0, vy0, leg, rtol, atol):
         # events inside (a, b] (the module docstring): each candidate's crossing time
         # from the cubic Hermite interpolant of its event function on the step
         t_comp, s_comp = _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, rtol, atol)
-        t_vx = _hermite_root(-a[2], -a[5], -ub, -pb, h) if ub <= 0.0 else math.inf
-        t_gr = _hermite_root(-a[1], -a[3], -yb, -wb, h) if yb <= 0.0 else math.inf
+        t_vx = hermite_root(-a[2], -a[5], -ub, -pb, h) if ub <= 0.0 else math.inf
+        t_gr = hermite_root(-a[1], -a[3], -yb, -wb, h) if yb <= 0.0 else math.inf
         t_lo = math.inf
         if lb >= l0:
             if not compressed:
@@ -329,7 +319,7 @@ def stance(x0, y0, vx0, vy0, leg, rtol, atol):
                 n_acc -= 1
                 h *= 0.25
                 continue
-            t_lo = _hermite_root(la - l0, lda, lb - l0, ldb, h)
+            t_lo = hermite_root(la - l0, lda, lb - l0, ldb, h)
         ev, t_ev = _earliest_event(
             t_comp, s_comp, t_vx, t_gr, t_lo, h, t, a, leg, l_bound, rtol, atol
         )

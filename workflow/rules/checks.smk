@@ -13,7 +13,7 @@ rule compute_variant:
     params:
         spec=variant_spec,
         names=NAMES,
-        sweep=SWEEP_PARAMS,
+        sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
     threads: 1
     log:
@@ -42,7 +42,7 @@ rule check_claims:
         names=NAMES,
         returnmaps=RETURNMAPS,
         figures=all_of("figure", fig=FIGURES),
-        sweep=SWEEP_PARAMS,
+        sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
         study=STUDY,
     log:

@@ -33,6 +33,7 @@ CHUNKS = {n: study.chunks(config) for n in NAMES}
 RETURNMAPS = list(config["returnmaps"])
 VARIANTS = list(config["variants"])
 SWEEP_PARAMS = {n: study.sweep_params(config, n) for n in NAMES}
+STUDY_SWEEPS = dict(SWEEP_PARAMS)  # the study's own (what figures and checks are given)
 # the design map's sweeps (rules/design.smk): extra configurations of the sweep rules
 DESIGN = study.design_points(config)
 for _p in DESIGN:

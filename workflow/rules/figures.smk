@@ -61,7 +61,7 @@ rule plot_fig6:
         beta0s=BETA0S,
         configurations=config["configurations"],
         fig6_speeds=config["figures"]["fig6_speeds"],
-        sweep=SWEEP_PARAMS,
+        sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
     log:
         "results/logs/plot_fig6.log",

@@ -193,13 +193,15 @@ def chunks(config: dict) -> list[list[float]]:
     return [v[i::n] for i in range(n)]
 
 
-#: config keys that change how the work is split into jobs, never a result
-JOB_LAYOUT_KEYS = ("speeds_per_job",)
+#: config keys that change no claim: how the work is split into jobs (never a result),
+#: and the design map (its own target, `snakemake design`, which the claims do not read)
+JOB_LAYOUT_KEYS = ("speeds_per_job", "design")
 
 
 def study_of(config: dict) -> dict:
-    """The study a config defines: the config less :data:`JOB_LAYOUT_KEYS` (the report's
-    config hash is this one's, so reruns with another job size give the same report)."""
+    """The study whose claims the report checks: the config less :data:`JOB_LAYOUT_KEYS`
+    (the report's config hash is this one's, so reruns with another job size, or another
+    design map, give the same report)."""
     return {k: v for k, v in config.items() if k not in JOB_LAYOUT_KEYS}
 
 
