@@ -59,7 +59,7 @@ def _add_leg(p, k_tilde=True):
         type=_BETA0,
         default=None,
         metavar="DEG",
-        help="nominal knee angle [deg] (two-segment legs; default 115; no effect on slip)",
+        help="nominal knee angle [deg] (two-segment legs; default 115; SLIP has no knee)",
     )
     if k_tilde:
         p.add_argument(
