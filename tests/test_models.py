@@ -122,3 +122,25 @@ def test_stance_derivatives_are_the_same_law(model, beta0):
         ldot = (x * u + y * w) / l
         want = 0.0 if model == "slip" else -ldot / (L * math.sqrt(1.0 - (l / (2.0 * L)) ** 2))
         assert rate == pytest.approx(want, rel=1e-13, abs=1e-15)
+
+
+def test_the_leg_checks_run_without_building_the_leg():
+    """check_leg (what config validation calls) refuses what LegModel refuses, with the same
+    message, and runs no compiled code."""
+    from springlegs.models import check_leg
+
+    bad = [
+        dict(model="slip", k_tilde=1.0, beta0=115.0),
+        dict(model="jcurve", k_tilde=-1.0, beta0=115.0),
+        dict(model="constant", k_tilde=1.0, beta0=180.0),
+        dict(model="segmented", k_tilde=1.0, beta0=115.0),
+        dict(model="jcurve", k_tilde=1.0, beta0=115.0, max_compression=1.0),
+    ]
+    for kw in bad:
+        with pytest.raises(ValueError) as a:
+            check_leg(**kw)
+        with pytest.raises(ValueError) as b:
+            sl.leg(**kw)
+        assert str(a.value) == str(b.value)
+    assert check_leg("jcurve", 2, 115)["beta0"] == 115.0
+    assert check_leg("constant", 1.0)["beta0"] == sl.models.BETA0_DEFAULT

@@ -75,6 +75,50 @@ def check_model_name(model: str) -> str:
     return model
 
 
+#: LegModel's other numeric fields and their open bounds (None: unbounded)
+_FIELD_BOUNDS = {
+    "m": (0.0, None),
+    "g": (0.0, None),
+    "l0": (0.0, None),
+    "max_compression": (0.0, 1.0),
+    "reference_compression": (0.0, 1.0),
+    "j_full_compression": (0.0, 1.0),
+}
+
+
+def check_leg(model: str, k_tilde: float, beta0=None, spring=None, **fields) -> dict:
+    """The checks of a :class:`LegModel`, without building it (no compiled code runs, so a
+    config can be validated cheaply): the checked values by field name, or ValueError naming
+    the first bad one (``beta0`` None takes the default for a knee leg)."""
+    check_model_name(model)
+    spring = spring_of(spring)
+    if model == "segmented" and spring is None:
+        raise ValueError(
+            "spring_points is required for model 'segmented' (its knee spring as data)"
+        )
+    if model in ("constant", "jcurve") and spring is not None:
+        raise ValueError(
+            f"spring_points: model {model!r} has its own knee spring; for a curve "
+            "given as data use model 'segmented'"
+        )
+    out = {"spring": spring, "k_tilde": _finite("k_tilde", k_tilde, 0.0, None, low_open=False)}
+    if model == "slip":
+        if beta0 is not None:
+            raise ValueError(
+                f"beta0 has no meaning for model 'slip' (a leg without a knee), "
+                f"got {beta0!r}; leave it out"
+            )
+        out["beta0"] = None
+    else:
+        out["beta0"] = _finite("beta0", BETA0_DEFAULT if beta0 is None else beta0, 0.0, 180.0)
+    for name, value in fields.items():
+        if name not in _FIELD_BOUNDS:
+            raise TypeError(f"check_leg() got an unexpected field {name!r}")
+        low, high = _FIELD_BOUNDS[name]
+        out[name] = _finite(name, value, low, high)
+    return out
+
+
 @dataclass(frozen=True)
 class LegModel:
     """One leg model with its normalised stiffness.
@@ -113,42 +157,10 @@ class LegModel:
     stiffness: float = field(init=False)
 
     def __post_init__(self):
-        check_model_name(self.model)
         set_ = object.__setattr__
-        set_(self, "spring", spring_of(self.spring))
-        if self.model == "segmented" and self.spring is None:
-            raise ValueError(
-                "spring_points is required for model 'segmented' (its knee spring as data)"
-            )
-        if self.model in ("constant", "jcurve") and self.spring is not None:
-            raise ValueError(
-                f"spring_points: model {self.model!r} has its own knee spring; for a curve "
-                "given as data use model 'segmented'"
-            )
-        set_(self, "k_tilde", _finite("k_tilde", self.k_tilde, 0.0, None, low_open=False))
-        if self.model == "slip":
-            if self.beta0 is not None:
-                raise ValueError(
-                    f"beta0 has no meaning for model 'slip' (a leg without a knee), "
-                    f"got {self.beta0!r}; leave it out"
-                )
-        else:
-            b = BETA0_DEFAULT if self.beta0 is None else self.beta0
-            set_(self, "beta0", _finite("beta0", b, 0.0, 180.0))
-        set_(self, "m", _finite("m", self.m, 0.0))
-        set_(self, "g", _finite("g", self.g, 0.0))
-        set_(self, "l0", _finite("l0", self.l0, 0.0))
-        set_(self, "max_compression", _finite("max_compression", self.max_compression, 0.0, 1.0))
-        set_(
-            self,
-            "reference_compression",
-            _finite("reference_compression", self.reference_compression, 0.0, 1.0),
-        )
-        set_(
-            self,
-            "j_full_compression",
-            _finite("j_full_compression", self.j_full_compression, 0.0, 1.0),
-        )
+        fields = {f: getattr(self, f) for f in _FIELD_BOUNDS}
+        for k, v in check_leg(self.model, self.k_tilde, self.beta0, self.spring, **fields).items():
+            set_(self, k, v)
         leg_spring = self.model == "slip" and self.spring is not None
         set_(self, "model_id", eq.LEG_SPRING if leg_spring else MODEL_IDS[self.model])
         # SLIP's force does not use the knee geometry; it gets the default one so that

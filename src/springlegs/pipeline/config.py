@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..models import leg
+from ..models import check_leg
 from ..simulate import Grid, Integrator, check_cells_fit, sweep_parameters
 
 
@@ -124,7 +124,7 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
                 )
         for b in design_beta0s(config):
             try:
-                leg("jcurve", 1.0, b)
+                check_leg("jcurve", 1.0, b)
             except ValueError as e:
                 raise _as_key("design.", e) from None
     reg = Path(root) / config["claims_registry"]
@@ -170,7 +170,9 @@ def _library_checks(config: dict) -> None:
             mc = c.get("max_compression", config["max_compression"])
             for b in beta0s:
                 try:
-                    leg(c["model"], c.get("k_tilde", 1.0), b, c.get("spring"), max_compression=mc)
+                    check_leg(
+                        c["model"], c.get("k_tilde", 1.0), b, c.get("spring"), max_compression=mc
+                    )
                 except ValueError as e:
                     raise _as_key(f"{section}.{name}.", e) from None
 
