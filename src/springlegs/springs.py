@@ -21,6 +21,7 @@ only beyond its rest length, after lift-off.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -99,7 +100,13 @@ class Spring:
 
     def pieces(self) -> tuple[np.ndarray, np.ndarray]:
         """``(breaks, coefs)``: the piece starts x_i (n_pieces,) and each piece's power
-        coefficients in x - x_i, highest first (n_pieces, degree + 1), float64."""
+        coefficients in x - x_i, highest first (n_pieces, degree + 1), float64. Computed
+        once per curve (every leg built from it, and every kernel call, reuses them; do
+        not modify them)."""
+        return self._pieces
+
+    @functools.cached_property
+    def _pieces(self) -> tuple[np.ndarray, np.ndarray]:
         x = np.array([p[0] for p in self.points])
         y = np.array([p[1] for p in self.points])
         if self.interpolation == "polynomial":
