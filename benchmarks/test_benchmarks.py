@@ -22,6 +22,7 @@ from reference import RefLeg, ref_steps_to_fall
 
 import springlegs as sl
 from springlegs import kernels
+from springlegs.integrators import Dop853
 from springlegs.pipeline.config import design_points, load_yaml, study_work
 from springlegs.pipeline.config import speeds as study_speeds
 from springlegs.simulate import cells_at_speeds, sweep_cells
@@ -50,7 +51,14 @@ def compiled():
 def test_one_stance_phase(benchmark):
     m = sl.leg("jcurve", 30.0, 115.0)
     a = math.radians(50.0)
-    args = (-math.cos(a), math.sin(a), 29.0, -1.0, m.kernel_leg(), kernels.RTOL, kernels.ATOL)
+    args = (
+        -math.cos(a),
+        math.sin(a),
+        29.0,
+        -1.0,
+        m.kernel_leg(),
+        Dop853(kernels.RTOL, kernels.ATOL),
+    )
     r = benchmark(kernels.stance, *args)
     assert r[0] == 0
     benchmark.extra_info["stance_phases"] = 1

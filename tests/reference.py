@@ -50,8 +50,8 @@ class RefLeg:
         return self.scale * self.raw(l)
 
 
-def ref_step(leg: RefLeg, y_apex, vx, alpha0_deg, rtol=1e-10, atol=1e-12):
-    """Return (fall_code, y_next, vx_next) for one apex-to-apex step."""
+def ref_step(leg: RefLeg, y_apex, vx, alpha0_deg, rtol=1e-10, atol=1e-12, method="DOP853"):
+    """Return (fall_code, y_next, vx_next) for one apex-to-apex step (``method``: solve_ivp's)."""
     a = math.radians(alpha0_deg)
     y_td = L0 * math.sin(a)
     if y_apex < y_td:
@@ -90,7 +90,7 @@ def ref_step(leg: RefLeg, y_apex, vx, alpha0_deg, rtol=1e-10, atol=1e-12):
     ground.terminal, ground.direction = True, -1
 
     events = [liftoff, too_short, radial, reverse, ground]
-    sol = solve_ivp(rhs, (0.0, 10.0), s0, method="DOP853", rtol=rtol, atol=atol, events=events)
+    sol = solve_ivp(rhs, (0.0, 10.0), s0, method=method, rtol=rtol, atol=atol, events=events)
     # the earliest terminal event; a compression minimum below the bound counts too
     cand = []
     for name, idx in (("liftoff", 0), ("compression", 1), ("vx", 3), ("ground", 4)):

@@ -16,6 +16,7 @@ from scipy.optimize import brentq
 
 import springlegs as sl
 from springlegs import kernels
+from springlegs.integrators import Dop853
 
 GRID = sl.Grid()
 G = 9.81
@@ -68,8 +69,7 @@ def test_zero_stiffness_falls_match_the_closed_form(v0):
             v0,
             -math.sqrt(2.0 * G * (1.0 - math.sin(a))),
             m.kernel_leg(),
-            kernels.RTOL,
-            kernels.ATOL,
+            Dop853(kernels.RTOL, kernels.ATOL),
         )
         r = sl.apex_step(m, 1.0, v0, a0)
         got.append(int(f) if f else int(r.fall))

@@ -8,6 +8,7 @@ from legs import leg_for
 
 import springlegs as sl
 from springlegs import kernels
+from springlegs.integrators import Dop853
 
 models = st.sampled_from(sl.MODELS)
 beta0s = st.floats(100.0, 170.0)
@@ -50,10 +51,10 @@ def test_stance_is_reversible(model, b, k, a, v):
     ar = math.radians(a)
     vy0 = -math.sqrt(2 * m.g * (1.0 - math.sin(ar)))
     f, x, y, vx, vyl, _ = kernels.stance(
-        -math.cos(ar), math.sin(ar), v, vy0, m.kernel_leg(), 1e-11, 1e-12
+        -math.cos(ar), math.sin(ar), v, vy0, m.kernel_leg(), Dop853(1e-11, 1e-12)
     )
     assume(f == 0 and vyl > 0)
-    f2, x2, y2, vx2, vy2, _ = kernels.stance(-x, y, vx, -vyl, m.kernel_leg(), 1e-11, 1e-12)
+    f2, x2, y2, vx2, vy2, _ = kernels.stance(-x, y, vx, -vyl, m.kernel_leg(), Dop853(1e-11, 1e-12))
     assert f2 == 0
     assert abs(x2 - math.cos(ar)) < 1e-7 and abs(y2 - math.sin(ar)) < 1e-7
     assert abs(vx2 - v) < 1e-6 * max(1, v) and abs(vy2 + vy0) < 1e-6 * max(1, v)

@@ -7,6 +7,7 @@ import pytest
 
 import springlegs as sl
 from springlegs import kernels
+from springlegs.integrators import Dop853
 from springlegs.returnmap import _next_apex, energy_of, return_map
 
 FIG7A = dict(alpha0=50.0, energy=34424.8)
@@ -44,7 +45,7 @@ def test_periodic_stance_is_symmetric():
     vx = math.sqrt(2 * (FIG7A["energy"] / m.m - m.g * fp.y))
     vy = -math.sqrt(2 * m.g * (fp.y - math.sin(a)))
     f, x, y, vxl, vyl, _ = kernels.stance(
-        -math.cos(a), math.sin(a), vx, vy, m.kernel_leg(), 1e-11, 1e-12
+        -math.cos(a), math.sin(a), vx, vy, m.kernel_leg(), Dop853(1e-11, 1e-12)
     )
     assert f == 0
     # mirror image of the touchdown: x -> -x, vy -> -vy

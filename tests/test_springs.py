@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import springlegs as sl
+from springlegs.integrators import Dop853
 from springlegs.simulate import cells_at_speeds
 from springlegs.springs import Spring, SpringError, parse_points
 
@@ -113,7 +114,7 @@ def test_a_pchip_curve_keeps_the_integrators_accuracy_across_its_breakpoints():
     for a0 in (45.0, 50.0, 60.0):
         a = math.radians(a0)
         x0, y0, vx0, vy0 = -math.cos(a), math.sin(a), 29.0, -1.0
-        f, x, y, vx, vy, _t = kernels.stance(x0, y0, vx0, vy0, m.kernel_leg(), 1e-11, 1e-12)
+        f, x, y, vx, vy, _t = kernels.stance(x0, y0, vx0, vy0, m.kernel_leg(), Dop853(1e-11, 1e-12))
         assert f == 0 and math.hypot(x, y) == pytest.approx(1.0, abs=1e-12)
         e0 = 0.5 * (vx0**2 + vy0**2) + m.g * y0
         assert 0.5 * (vx**2 + vy**2) + m.g * y == pytest.approx(e0, rel=1e-10)

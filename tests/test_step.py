@@ -9,6 +9,8 @@ from reference import RefLeg, ref_step, ref_steps_to_fall
 
 import springlegs as sl
 from springlegs import kernels
+from springlegs._dop853_step import dop853_step
+from springlegs.integrators import Dop853
 
 GRID = sl.Grid()
 
@@ -96,7 +98,7 @@ def test_energy_is_conserved_over_one_stance(model):
     m = leg_for(model, 25.0, None if model == "slip" else 115.0)
     a = math.radians(55.0)
     x0, y0, vx0, vy0 = -math.cos(a), math.sin(a), 8.0, -1.5
-    f, x, y, vx, vy, t = kernels.stance(x0, y0, vx0, vy0, m.kernel_leg(), 1e-11, 1e-12)
+    f, x, y, vx, vy, t = kernels.stance(x0, y0, vx0, vy0, m.kernel_leg(), Dop853(1e-11, 1e-12))
     assert f == 0 and t > 0
     # lift-off at l = l0, where no energy is left in the spring
     assert math.hypot(x, y) == pytest.approx(1.0, abs=1e-12)
@@ -190,7 +192,7 @@ def test_unrolled_step_matches_tableau_step():
         K.append(f(s0 + h * sum(tab.A[i, j] * K[j] for j in range(i))))
     y1 = s0 + h * sum(tab.B[j] * K[j] for j in range(tab.N_STAGES))
     rtol, atol = 1e-11, 1e-12
-    end, err = kernels.dop853_step((*s0[:5], *K[0][2:]), h, leg, rtol, atol)
+    end, err = dop853_step((*s0[:5], *K[0][2:]), h, leg, rtol, atol)
     got = (*end, err)
     np.testing.assert_allclose(got[:5], y1, rtol=1e-14, atol=1e-15)
     np.testing.assert_allclose(got[5:8], f(y1)[2:], rtol=1e-13)

@@ -8,13 +8,14 @@ Stance (spec §1): the foot is a frictionless pivot at the origin and
 ``m*a = F_leg(l)*r/l - m*g*y_hat``. The state is (x, y, vx, vy, dbeta): the knee
 legs carry their flexion dbeta (0 at touchdown, dbeta' = -l'/(L cos(beta/2)),
 ``equations.stance_derivs``), which spares an asin per force evaluation (SLIP:
-dbeta' = 0). It is integrated with an embedded
-Dormand-Prince 8(5,3) pair (DOP853, adaptive step; the step itself is
-generated straight-line code, ``_dop853_step.py``). Step sizes come from a
-predictive (Gustafsson) controller, which follows the steadily shrinking steps
-as a knee leg straightens towards lift-off without a rejection every other step,
-and are at most H_MAX_FACTOR*l0/|v|, so that a stance is never one step (with no
-leg force the error estimate is zero).
+dbeta' = 0). It is integrated by the method of the integrator record ``integ``
+(``integrators``): by default an embedded Dormand-Prince 8(5,3) pair (DOP853,
+adaptive step; the step itself is generated straight-line code, ``_dop853_step.py``)
+with a predictive (Gustafsson) controller, which follows the steadily shrinking steps
+as a knee leg straightens towards lift-off without a rejection every other step; steps
+are at most H_MAX_FACTOR*l0/|v|, so that a stance is never one step (with no leg force
+the error estimate is zero). The readings study also runs ode45's Dormand-Prince 5(4)
+and fixed-step RK4 through the same stance code.
 
 Events inside an accepted step [a, b] (spec §2 falls and lift-off) each get a
 crossing time from the cubic Hermite interpolant of their event function on the
@@ -41,16 +42,10 @@ import math
 
 import numpy as np
 
-from . import _dop853_tableau as tab
-from ._dop853_step import dop853_step
 from ._jit import jit, jit_parallel, prange
 from .equations import curve_break_crossing, hermite_root, stance_derivs, with_stiffness
 from .falls import Fall
-
-_SAFETY = tab.SAFETY
-_MIN_FACTOR = tab.MIN_FACTOR
-_MAX_FACTOR = tab.MAX_FACTOR
-_ERR_EXP = tab.ERROR_EXPONENT
+from .integrators import first_step, max_step, next_step, rk_step, shrink_rejected
 
 #: default relative / absolute tolerance of the stance integrator
 RTOL = 1e-11
@@ -59,10 +54,6 @@ ATOL = 1e-12
 MAX_STANCE_STEPS = 20000
 #: lift-off located to |l - l0| <= LIFTOFF_TOL*l0
 LIFTOFF_TOL = 1e-13
-#: first trial step of a stance: H0_FACTOR * l0 / |v| [s]
-H0_FACTOR = 0.03
-#: largest stance step: H_MAX_FACTOR * l0 / |v| [s] (a stance is never one step)
-H_MAX_FACTOR = 0.3
 #: early exit: apex heights repeating within this [m] count as a converged run
 EARLY_EXIT_TOL = 1e-12
 
@@ -107,7 +98,7 @@ def _event_value(ev, pt, l0, l_bound):
 
 
 @jit
-def _refine_crossing(ev, s, hi, tol, a, leg, l_bound, rtol, atol):
+def _refine_crossing(ev, s, hi, tol, a, leg, l_bound, integ):
     """Crossing time in (0, hi] of an event function (g(0) < 0 <= g(hi)) on the real solution.
 
     Safeguarded Newton from the estimate ``s``: each iterate is a real integrator step
@@ -116,7 +107,7 @@ def _refine_crossing(ev, s, hi, tol, a, leg, l_bound, rtol, atol):
     """
     lo = 0.0
     for _it in range(60):
-        pt, _e = dop853_step(a, s, leg, rtol, atol)
+        pt, _e = rk_step(a, s, leg, integ)
         gv, dg = _event_value(ev, pt, leg.l0, l_bound)
         if gv >= 0.0:
             hi = s
@@ -135,32 +126,7 @@ def _refine_crossing(ev, s, hi, tol, a, leg, l_bound, rtol, atol):
 
 
 @jit
-def _shrink_rejected(h, err):
-    """Next trial step [s] after a step rejected with scaled error ``err`` (>= 1 or not finite)."""
-    fac = _SAFETY * err**_ERR_EXP if math.isfinite(err) else _MIN_FACTOR
-    return h * max(_MIN_FACTOR, fac)
-
-
-@jit
-def _next_step_size(h, err, h_prev, err_prev, rejected, h_max):
-    """Predictive (Gustafsson) step control after an accepted step of size h [s].
-
-    Returns ``(h_next, h_prev, err_prev)`` for the next step.
-    """
-    if err == 0.0:
-        fac = _MAX_FACTOR
-    else:
-        fac = min(_MAX_FACTOR, _SAFETY * err**_ERR_EXP)
-    err_c = max(err, 1e-2)
-    if h_prev > 0.0:
-        fac = min(fac, _SAFETY * err_c**_ERR_EXP * (h / h_prev) * (err_prev / err_c) ** (-_ERR_EXP))
-    if rejected:
-        fac = min(1.0, fac)
-    return min(h * max(_MIN_FACTOR, fac), h_max), h, err_c
-
-
-@jit
-def _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, rtol, atol):
+def _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, integ):
     """Over-compression inside the accepted step [a, a + h]: ``(t_cross, bracket_end)``.
 
     t_cross is inf when l stays above the bound. When l ends above it but has a minimum
@@ -174,7 +140,7 @@ def _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, rtol, atol):
         return math.inf, h
     sm = h * (-lda) / (ldb - lda)
     for _it in range(8):
-        pm, _e = dop853_step(a, sm, leg, rtol, atol)
+        pm, _e = rk_step(a, sm, leg, integ)
         xm, ym, um, wm, _bm, ppm, qm, _rm = pm
         lm, ldm = _leg_length_rate(xm, ym, um, wm)
         ldd = (um * um + wm * wm - ldm * ldm) / lm + (xm * ppm + ym * qm) / lm
@@ -182,7 +148,7 @@ def _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, rtol, atol):
         sm = min(max(sm + ds, 0.0), h)
         if abs(ds) <= 1e-15 * (t + h):
             break
-    pm, _e = dop853_step(a, sm, leg, rtol, atol)
+    pm, _e = rk_step(a, sm, leg, integ)
     lm = math.sqrt(pm[0] * pm[0] + pm[1] * pm[1])
     if lm < l_bound:
         return hermite_root(l_bound - la, -lda, l_bound - lm, 0.0, sm), sm
@@ -190,7 +156,7 @@ def _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, rtol, atol):
 
 
 @jit
-def _earliest_event(t_comp, s_comp, t_vx, t_gr, t_lo, h, t, a, leg, l_bound, rtol, atol):
+def _earliest_event(t_comp, s_comp, t_vx, t_gr, t_lo, h, t, a, leg, l_bound, integ):
     """The event that comes first inside the step: ``(code, time [s] from its start)``.
 
     Candidates (inf: none) in the order over-compression, horizontal reversal, ground
@@ -211,7 +177,7 @@ def _earliest_event(t_comp, s_comp, t_vx, t_gr, t_lo, h, t, a, leg, l_bound, rto
     for i in range(4):
         ti = times[i]
         if ti < math.inf and n_ev >= 2:
-            ti = _refine_crossing(codes[i], ti, ends[i], tol, a, leg, l_bound, rtol, atol)
+            ti = _refine_crossing(codes[i], ti, ends[i], tol, a, leg, l_bound, integ)
         if ti < t_ev:
             t_ev = ti
             ev = codes[i]
@@ -219,7 +185,7 @@ def _earliest_event(t_comp, s_comp, t_vx, t_gr, t_lo, h, t, a, leg, l_bound, rto
 
 
 @jit
-def _liftoff(a, sl, h, t, leg, rtol, atol):
+def _liftoff(a, sl, h, t, leg, integ):
     """Polish the lift-off l = l0 near ``sl`` [s] into the step from ``a`` (a stance point).
 
     One real step to the root, then Newton corrections of the remaining tiny interval d
@@ -228,7 +194,7 @@ def _liftoff(a, sl, h, t, leg, rtol, atol):
     Returns ``(fall, x, y, vx, vy, t)`` as :func:`stance` does.
     """
     l0 = leg.l0
-    pt, _e = dop853_step(a, sl, leg, rtol, atol)
+    pt, _e = rk_step(a, sl, leg, integ)
     xt, yt, ut, wt, bt, ppt, qt, rt = pt
     for _it in range(12):
         lt, ldt = _leg_length_rate(xt, yt, ut, wt)
@@ -246,7 +212,7 @@ def _liftoff(a, sl, h, t, leg, rtol, atol):
             _, _, ppt, qt, rt = stance_rhs(xt, yt, ut, wt, bt, leg)
         else:
             sl = min(max(sl + d, 0.0), h)
-            pt, _e = dop853_step(a, sl, leg, rtol, atol)
+            pt, _e = rk_step(a, sl, leg, integ)
             xt, yt, ut, wt, bt, ppt, qt, rt = pt
     if ut <= 0.0:
         # vx crossed zero before lift-off (beyond l0 the extended leg law would raise
@@ -256,7 +222,7 @@ def _liftoff(a, sl, h, t, leg, rtol, atol):
 
 
 @jit
-def stance(x0, y0, vx0, vy0, leg, rtol, atol):
+def stance(x0, y0, vx0, vy0, leg, integ):
     """Integrate one stance from touchdown (l = l0) to lift-off (spec §2).
 
     ``leg`` is the :class:`equations.KernelLeg`; (x0, y0) [m] the mass relative to
@@ -268,8 +234,8 @@ def stance(x0, y0, vx0, vy0, leg, rtol, atol):
     l_bound = (1.0 - leg.max_compression) * l0
     a = (x0, y0, vx0, vy0, 0.0) + stance_derivs(x0, y0, vx0, vy0, 0.0, leg)  # dbeta(l0) = 0
     speed = math.sqrt(vx0 * vx0 + vy0 * vy0 + leg.g * l0)  # [m/s]
-    h_max = H_MAX_FACTOR * l0 / speed
-    h = H0_FACTOR * l0 / speed
+    h_max = max_step(l0, speed, integ)
+    h = first_step(a, l0, speed, integ)
     t = 0.0
     la, lda = _leg_length_rate(x0, y0, vx0, vy0)
     compressed = False
@@ -281,7 +247,7 @@ def stance(x0, y0, vx0, vy0, leg, rtol, atol):
     while True:
         if n_acc >= MAX_STANCE_STEPS or h < 1e-14:
             return _F_INTEG, a[0], a[1], a[2], a[3], t
-        b, err = dop853_step(a, h, leg, rtol, atol)
+        b, err = rk_step(a, h, leg, integ)
         # a data-defined pchip spring is only C1 at its breakpoints: end the step there,
         # once (the retried step ends on the Hermite estimate of the crossing, a hair
         # short or beyond), and not for a crossing within 1e-3 h of either end, where the
@@ -294,7 +260,7 @@ def stance(x0, y0, vx0, vy0, leg, rtol, atol):
                 continue
         cut = False
         if err >= 1.0 or not math.isfinite(err):
-            h = _shrink_rejected(h, err)
+            h = shrink_rejected(h, err, rejected, integ)
             rejected = True
             continue
         n_acc += 1
@@ -304,7 +270,7 @@ def stance(x0, y0, vx0, vy0, leg, rtol, atol):
             compressed = True
         # events inside (a, b] (the module docstring): each candidate's crossing time
         # from the cubic Hermite interpolant of its event function on the step
-        t_comp, s_comp = _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, rtol, atol)
+        t_comp, s_comp = _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, integ)
         t_vx = hermite_root(-a[2], -a[5], -ub, -pb, h) if ub <= 0.0 else math.inf
         t_gr = hermite_root(-a[1], -a[3], -yb, -wb, h) if yb <= 0.0 else math.inf
         t_lo = math.inf
@@ -320,24 +286,22 @@ def stance(x0, y0, vx0, vy0, leg, rtol, atol):
                 h *= 0.25
                 continue
             t_lo = hermite_root(la - l0, lda, lb - l0, ldb, h)
-        ev, t_ev = _earliest_event(
-            t_comp, s_comp, t_vx, t_gr, t_lo, h, t, a, leg, l_bound, rtol, atol
-        )
+        ev, t_ev = _earliest_event(t_comp, s_comp, t_vx, t_gr, t_lo, h, t, a, leg, l_bound, integ)
         if t_ev < math.inf:
             if ev == _F_NONE:
-                return _liftoff(a, t_ev, h, t, leg, rtol, atol)
+                return _liftoff(a, t_ev, h, t, leg, integ)
             return ev, xb, yb, ub, wb, t + t_ev
         # accept
         t += h
         a = b
         la = lb
         lda = ldb
-        h, h_prev, err_prev = _next_step_size(h, err, h_prev, err_prev, rejected, h_max)
+        h, h_prev, err_prev = next_step(h, err, h_prev, err_prev, rejected, h_max, integ)
         rejected = False
 
 
 @jit
-def apex_step(y_apex, vx, alpha0, leg, rtol, atol):
+def apex_step(y_apex, vx, alpha0, leg, integ):
     """One step from apex (height y_apex [m], speed vx [m/s]) to the next apex.
 
     Flight is closed-form (ballistic): touchdown at y_td = l0*sin(alpha0) with the
@@ -350,7 +314,7 @@ def apex_step(y_apex, vx, alpha0, leg, rtol, atol):
     if y_apex < y_td:
         return _F_APEX, math.nan, math.nan
     vy_td = -math.sqrt(2.0 * g * (y_apex - y_td))
-    fall, x, y, vxl, vyl, _t = stance(-l0 * math.cos(alpha0), y_td, vx, vy_td, leg, rtol, atol)
+    fall, x, y, vxl, vyl, _t = stance(-l0 * math.cos(alpha0), y_td, vx, vy_td, leg, integ)
     if fall != _F_NONE:
         return fall, math.nan, math.nan
     if vyl <= 0.0:
@@ -359,34 +323,43 @@ def apex_step(y_apex, vx, alpha0, leg, rtol, atol):
 
 
 @jit
-def steps_to_fall(y0, v0, alpha0, leg, rtol, atol, max_steps, early_exit, apex_out):
+def steps_to_fall(y0, v0, alpha0, leg, integ, max_steps, early_exit, apex_out):
     """Count successful steps from apex (y0 [m], v0 [m/s]) up to ``max_steps``.
 
-    ``apex_out`` (length >= max_steps + 1, or 0 to skip) receives the apex
-    heights [m], ``apex_out[0] = y0``; unreached entries are NaN. With
-    ``early_exit`` a run whose apex repeats within EARLY_EXIT_TOL is counted as
-    reaching ``max_steps`` (the apex state is then a fixed point).
-    Returns ``(steps, fall)``.
+    ``integ`` is the stance integrator record (``integrators``). ``apex_out``
+    (length >= max_steps + 1, or 0 to skip) receives the apex heights [m],
+    ``apex_out[0] = y0``; unreached entries are NaN. With ``early_exit`` a run whose
+    apex repeats within EARLY_EXIT_TOL is counted as reaching ``max_steps`` (the apex
+    state is then a fixed point).
+    Returns ``(steps, fall, d1, d2)``: with the last three apex heights y_N, y_N-1,
+    y_N-2 of a run that reached max_steps, d1 = |y_N - y_N-1| and d2 = |y_N - y_N-2| [m]
+    (how far the apex is from a period-1 and a period-2 orbit; an early exit has both
+    equal to its repeat), NaN when it fell.
     """
     record = apex_out.shape[0] > 0
     if record:
         apex_out[:] = math.nan
         apex_out[0] = y0
     y = y0
+    y1 = math.nan  # the apex before y
+    y2 = math.nan  # and the one before that
     vx = v0
     for i in range(max_steps):
-        fall, yn, vxn = apex_step(y, vx, alpha0, leg, rtol, atol)
+        fall, yn, vxn = apex_step(y, vx, alpha0, leg, integ)
         if fall != _F_NONE:
-            return i, fall
-        if early_exit and abs(yn - y) <= EARLY_EXIT_TOL:
+            return i, fall, math.nan, math.nan
+        d = abs(yn - y)
+        if early_exit and d <= EARLY_EXIT_TOL:
             if record:
                 apex_out[i + 1 : max_steps + 1] = yn
-            return max_steps, _F_NONE
+            return max_steps, _F_NONE, d, d
+        y2 = y1
+        y1 = y
         y = yn
         vx = vxn
         if record:
             apex_out[i + 1] = y
-    return max_steps, _F_NONE
+    return max_steps, _F_NONE, abs(y - y1), abs(y - y2)
 
 
 @jit
@@ -408,14 +381,25 @@ def scramble_stride(n):
 
 @jit_parallel
 def steps_to_fall_grid(
-    y0, v0s, alpha0s, unit_leg, k_tildes, rtol, atol, max_steps, early_exit, steps_out, fall_out
+    y0,
+    v0s,
+    alpha0s,
+    unit_leg,
+    k_tildes,
+    integ,
+    max_steps,
+    early_exit,
+    steps_out,
+    fall_out,
+    conv_out,
 ):
     """Steps-to-fall on a (v0 x k_tilde x alpha0) grid, parallel over all cells.
 
     ``unit_leg`` is the leg at k_tilde = 1 (the normalisation is linear in k_tilde,
     so a cell's stiffness is k_tilde times its stiffness); alpha0s in radians.
     Writes ``steps_out[v, i, j]`` and ``fall_out[v, i, j]`` for v0s[v], k_tildes[i],
-    alpha0s[j]. Cells cost from
+    alpha0s[j], and unless it is empty ``conv_out[v, i, j] = (d1, d2)``, the apex's
+    distance from a period-1 / period-2 orbit at the end (:func:`steps_to_fall`). Cells cost from
     one to thousands of stance phases; they are visited in a scrambled order
     (:func:`scramble_stride`) so that the threads' shares are balanced.
     """
@@ -423,6 +407,7 @@ def steps_to_fall_grid(
     nk = k_tildes.shape[0]
     na = alpha0s.shape[0]
     empty = np.empty(0)
+    conv = conv_out.shape[0] > 0
     ncell = nv * nk * na
     stride = scramble_stride(ncell)
     for cc in prange(ncell):
@@ -431,13 +416,18 @@ def steps_to_fall_grid(
         i = (c // na) % nk
         j = c % na
         leg = with_stiffness(unit_leg, unit_leg.stiffness * k_tildes[i])
-        n, f = steps_to_fall(y0, v0s[v], alpha0s[j], leg, rtol, atol, max_steps, early_exit, empty)
+        n, f, d1, d2 = steps_to_fall(
+            y0, v0s[v], alpha0s[j], leg, integ, max_steps, early_exit, empty
+        )
         steps_out[v, i, j] = n
         fall_out[v, i, j] = f
+        if conv:
+            conv_out[v, i, j, 0] = d1
+            conv_out[v, i, j, 1] = d2
 
 
 @jit_parallel
-def return_map_kernel(energy, ys, alpha0, leg, rtol, atol, y_out, fall_out):
+def return_map_kernel(energy, ys, alpha0, leg, integ, y_out, fall_out):
     """Apex return map y_{i+1}(y_i) at fixed energy [J] for the apex heights ``ys`` [m].
 
     The horizontal apex speed is vx = sqrt(2*(E/m - g*y)); NaN where it falls.
@@ -448,6 +438,6 @@ def return_map_kernel(energy, ys, alpha0, leg, rtol, atol, y_out, fall_out):
             y_out[c] = math.nan
             fall_out[c] = _F_VX
             continue
-        f, yn, _vx = apex_step(ys[c], math.sqrt(v2), alpha0, leg, rtol, atol)
+        f, yn, _vx = apex_step(ys[c], math.sqrt(v2), alpha0, leg, integ)
         y_out[c] = yn
         fall_out[c] = f

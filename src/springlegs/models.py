@@ -114,6 +114,9 @@ def check_leg(model: str, k_tilde: float, beta0=None, spring=None, **fields) -> 
     for name, value in fields.items():
         if name not in _FIELD_BOUNDS:
             raise TypeError(f"check_leg() got an unexpected field {name!r}")
+        if name == "max_compression" and value is None:
+            out[name] = None  # no over-compression bound (a reading of the methods)
+            continue
         low, high = _FIELD_BOUNDS[name]
         out[name] = _finite(name, value, low, high)
     return out
@@ -136,8 +139,9 @@ class LegModel:
         the leg spring of "slip" (None: linear); the other models have their own.
     m, g, l0 : float
         Mass [kg], gravity [m/s^2], rest leg length [m].
-    max_compression : float
-        Fall bound on dl/l0 during stance, in (0, 1).
+    max_compression : float or None
+        Fall bound on dl/l0 during stance, in (0, 1); None: no bound (the stance then
+        ends only by lift-off or another fall, e.g. the mass reaching the ground).
     """
 
     model: str
@@ -146,7 +150,7 @@ class LegModel:
     m: float = MASS
     g: float = GRAVITY
     l0: float = L0
-    max_compression: float = MAX_COMPRESSION
+    max_compression: float | None = MAX_COMPRESSION
     reference_compression: float = REFERENCE_COMPRESSION
     j_full_compression: float = J_FULL_COMPRESSION
     spring: Spring | None = None
@@ -207,7 +211,7 @@ class LegModel:
             self.dbeta30,
             self.m,
             self.g,
-            self.max_compression,
+            math.inf if self.max_compression is None else self.max_compression,
         )
         if self.spring is None:
             return eq.KernelLeg(*scalars)

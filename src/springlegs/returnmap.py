@@ -51,9 +51,7 @@ def _next_apex(
     v2 = 2.0 * (energy / model.m - model.g * y)
     if v2 <= 0.0:
         return math.nan
-    f, yn, _ = kernels.apex_step(
-        y, math.sqrt(v2), alpha0_rad, model.kernel_leg(), integ.rtol, integ.atol
-    )
+    f, yn, _ = kernels.apex_step(y, math.sqrt(v2), alpha0_rad, model.kernel_leg(), integ.kernel())
     return yn if f == 0 else math.nan
 
 
@@ -144,9 +142,7 @@ def return_map(
     ys = np.linspace(lo, hi, n)
     y_next = np.empty(n)
     fall = np.empty(n, dtype=np.int8)
-    kernels.return_map_kernel(
-        energy, ys, a, model.kernel_leg(), integrator.rtol, integrator.atol, y_next, fall
-    )
+    kernels.return_map_kernel(energy, ys, a, model.kernel_leg(), integrator.kernel(), y_next, fall)
     g = y_next - ys
     fps = []
     for i in range(n - 1):

@@ -13,6 +13,7 @@ import numpy as np
 
 from . import _jit, kernels
 from .falls import Fall
+from .integrators import METHODS, Rk4
 from .models import LegModel, _finite, leg
 from .springs import spring_of
 
@@ -32,14 +33,48 @@ MEMORY_FRACTION = 0.5
 
 @dataclass(frozen=True)
 class Integrator:
-    """Stance integrator settings (DOP853): relative and absolute tolerance."""
+    """Stance integrator settings: the method and its tolerances or step.
+
+    ``method`` "dop853" (the default: DOP853, rtol/atol as scipy's), "dp54"
+    (Dormand-Prince 5(4) with MATLAB ode45's error control: rtol/atol are RelTol/AbsTol)
+    or "rk4" (classical fixed-step RK4 with step ``dt`` [s]; rtol/atol unused). See
+    ``integrators`` for each method's error norm and step control.
+    """
 
     rtol: float = kernels.RTOL
     atol: float = kernels.ATOL
+    method: str = "dop853"
+    dt: float | None = None
 
     def __post_init__(self):
+        if self.method not in METHODS:
+            raise ValueError(
+                f"integrator method must be one of {', '.join(METHODS)}, got {self.method!r}"
+            )
+        if self.method == "rk4":
+            if self.dt is None:
+                raise ValueError("integrator method rk4 needs its fixed step dt [s]")
+            _finite("dt", self.dt, 0.0, 1.0)
+        elif self.dt is not None:
+            raise ValueError(f"dt is the fixed step of rk4; method {self.method} adapts its step")
         _finite("rtol", self.rtol, 0.0, 1.0)
         _finite("atol", self.atol, 0.0, 1.0)
+
+    def kernel(self):
+        """The record the compiled kernels take (``integrators.Dop853``, ``Dp54``, ``Rk4``)."""
+        if self.method == "rk4":
+            return Rk4(float(self.dt))
+        return METHODS[self.method](float(self.rtol), float(self.atol))
+
+    def as_dict(self) -> dict:
+        """rtol and atol, plus method and dt when not the default DOP853 (so the default's
+        sweep hashes are those of before the other methods existed)."""
+        out = {"rtol": float(self.rtol), "atol": float(self.atol)}
+        if self.method != "dop853":
+            out["method"] = self.method
+        if self.dt is not None:
+            out["dt"] = float(self.dt)
+        return out
 
 
 @dataclass(frozen=True)
@@ -99,7 +134,7 @@ def sweep_parameters(
     out = {
         "model": str(model),
         "beta0": None if beta0 is None else float(beta0),
-        "max_compression": float(max_compression),
+        "max_compression": None if max_compression is None else float(max_compression),
         "grid": {
             "k_min": float(grid.k_min),
             "k_max": float(grid.k_max),
@@ -110,7 +145,7 @@ def sweep_parameters(
         },
         "max_steps": int(max_steps),
         "y0": float(y0),
-        "integrator": {"rtol": float(integrator.rtol), "atol": float(integrator.atol)},
+        "integrator": integrator.as_dict(),
     }
     curve = spring_of(spring)
     if curve is not None:
@@ -199,7 +234,7 @@ def apex_step(
     y_apex = _finite("y_apex", y_apex, 0.0)
     vx = _finite("vx", vx, 0.0)
     a = math.radians(_check_alpha0(alpha0))
-    f, y, v = kernels.apex_step(y_apex, vx, a, model.kernel_leg(), integrator.rtol, integrator.atol)
+    f, y, v = kernels.apex_step(y_apex, vx, a, model.kernel_leg(), integrator.kernel())
     return StepResult(Fall(f), y, v)
 
 
@@ -242,13 +277,12 @@ def steps_to_fall(
     max_steps = _check_max_steps(max_steps)
     a = math.radians(_check_alpha0(alpha0))
     apex = np.empty(max_steps + 1)
-    n, f = kernels.steps_to_fall(
+    n, f, _d1, _d2 = kernels.steps_to_fall(
         y0,
         v0,
         a,
         model.kernel_leg(),
-        integrator.rtol,
-        integrator.atol,
+        integrator.kernel(),
         max_steps,
         early_exit,
         apex,
@@ -318,10 +352,12 @@ def cells_at_speed(
     integrator: Integrator = Integrator(),
     early_exit: bool = True,
     threads: int | None = None,
+    convergence: bool = False,
     **leg_kw,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Steps-to-fall on the outer product of the values ``k_tilde`` x ``alpha0`` [deg]."""
-    steps, fall = cells_at_speeds(
+) -> tuple[np.ndarray, ...]:
+    """Steps-to-fall on the outer product of the values ``k_tilde`` x ``alpha0`` [deg]:
+    :func:`cells_at_speeds` at one speed (its arrays without the v0 axis)."""
+    out = cells_at_speeds(
         model_name,
         beta0,
         [v0],
@@ -332,9 +368,10 @@ def cells_at_speed(
         integrator,
         early_exit,
         threads,
+        convergence,
         **leg_kw,
     )
-    return steps[0], fall[0]
+    return tuple(x[0] for x in out)
 
 
 def cells_at_speeds(
@@ -348,11 +385,14 @@ def cells_at_speeds(
     integrator: Integrator = Integrator(),
     early_exit: bool = True,
     threads: int | None = None,
+    convergence: bool = False,
     **leg_kw,
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, ...]:
     """Steps-to-fall on speeds [m/s] x ``k_tilde`` x ``alpha0`` [deg], one parallel call.
 
-    Returns ``(steps, fall)``, int16 / int8 arrays of shape (n_v0, n_k, n_alpha).
+    Returns ``(steps, fall)``, int16 / int8 arrays of shape (n_v0, n_k, n_alpha); with
+    ``convergence`` also ``conv`` (n_v0, n_k, n_alpha, 2) [m]: each cell's final apex
+    distance from a period-1 and a period-2 orbit (``kernels.steps_to_fall``).
     """
     v0s = check_speeds(v0s)
     y0 = _finite("y0", y0, 0.0)
@@ -366,20 +406,21 @@ def cells_at_speeds(
         _jit.set_threads(threads)
     steps = np.empty(shape, dtype=STEPS_DTYPE)
     fall = np.empty(shape, dtype=FALL_DTYPE)
+    conv = np.full(shape + (2,), np.nan) if convergence else np.empty((0, 0, 0, 2))
     kernels.steps_to_fall_grid(
         y0,
         v0s,
         np.radians(alpha0),
         unit.kernel_leg(),
         k_tilde,
-        integrator.rtol,
-        integrator.atol,
+        integrator.kernel(),
         max_steps,
         early_exit,
         steps,
         fall,
+        conv,
     )
-    return steps, fall
+    return (steps, fall, conv) if convergence else (steps, fall)
 
 
 def sweep_cells(

@@ -201,8 +201,7 @@ def sweep(
         "j_full_compression": unit.j_full_compression,
         "max_steps": max_steps,
         "y0": y0,
-        "rtol": integrator.rtol,
-        "atol": integrator.atol,
+        **integrator.as_dict(),  # rtol, atol (and method, dt unless DOP853)
         "early_exit": bool(early_exit),
         "grid": grid.as_dict(),
         **({"spring": params["spring"]} if "spring" in params else {}),
@@ -356,7 +355,7 @@ def stored_parameters(ds: xr.Dataset) -> dict:
             Grid(**a["grid"]),
             a["max_steps"],
             a["y0"],
-            Integrator(a["rtol"], a["atol"]),
+            Integrator(a["rtol"], a["atol"], a.get("method", "dop853"), a.get("dt")),
             a["max_compression"],
             a.get("spring"),
         )
@@ -433,7 +432,8 @@ def merge_stores(
     parts = [read_store(p) for p in paths]
     if not parts:
         raise ValueError("merge_stores needs at least one store")
-    keys = ("model", "beta0", "max_steps", "grid", "max_compression", "rtol", "atol", "y0")
+    keys = ("model", "beta0", "max_steps", "grid", "max_compression", "rtol", "atol", "method")
+    keys += ("dt", "y0")
     for p, ds in zip(paths, parts, strict=True):
         if expected is not None:
             check_store(ds, p, expected)
