@@ -22,11 +22,13 @@ include: "workflow/rules/returnmaps.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/checks.smk"
 include: "workflow/rules/design.smk"
+include: "workflow/rules/readings.smk"
 
 
 # Rules that read a few files and write one, in about a second: on a cluster they run where
 # Snakemake runs instead of as cluster jobs (each of which costs 5-12 s of scheduling); a
-# local run is unchanged. The sweeps, the return maps and the variants are cluster jobs.
+# local run is unchanged. The sweeps, the return maps, the variants and the readings'
+# computations are cluster jobs.
 localrules:
     all,
     merge_sweep,
@@ -43,6 +45,9 @@ localrules:
     design_table,
     plot_design,
     design,
+    readings_matrix,
+    plot_readings,
+    readings,
 
 
 rule all:

@@ -61,3 +61,26 @@ figures:
   fig6_speeds: [7, 29, 36]              # speeds [m/s] of the steps-to-fall maps (Fig. 6)
 
 claims_registry: paper_checks/claims.yaml
+
+# The readings study (`snakemake -j2 readings`; docs/methods.md §7): every claim recomputed
+# under other plausible readings of the methods. A reading is one value per knob; the
+# design is the one-at-a-time set around `today` (the study's own reading, which stays the
+# default) plus the full factorial of the knobs that move a claim one at a time.
+readings:
+  max_compression: [0.29, 0.295, 0.297, 0.3, 0.303, 0.305, 0.31, none]  # fall bound on dl/l0; none: no bound
+  stability:                              # when a cell that survived max_steps counts as stable
+    survive: {rule: survive}
+    period1-1mm: {rule: period1, tol: 1.0e-3}     # and |y_N - y_N-1| <= tol [m]
+    period1-1um: {rule: period1, tol: 1.0e-6}
+    period12-1mm: {rule: period12, tol: 1.0e-3}   # or a period-2 orbit, |y_N - y_N-2| <= tol
+  integrator:                             # the stance integrator (docs/methods.md §7)
+    dop853: {method: dop853, rtol: 1.0e-11, atol: 1.0e-12}
+    ode45: {method: dp54, rtol: 1.0e-3, atol: 1.0e-6}        # MATLAB's defaults
+    ode45-rtol1e-6: {method: dp54, rtol: 1.0e-6, atol: 1.0e-6}
+    rk4-1ms: {method: rk4, dt: 1.0e-3}
+    rk4-0.1ms: {method: rk4, dt: 1.0e-4}
+  g: [9.81, 9.8]                          # gravity [m/s^2]
+  grid: [64, 128, 256]                    # n x n cells over the study's k_tilde and alpha0 ranges
+  today: {max_compression: 0.3, stability: survive, integrator: dop853, g: 9.81, grid: 64}
+  factorial_exclude: [grid]               # the grid is the resolution study: one at a time
+  chunks: 4                               # jobs the factorial is split into

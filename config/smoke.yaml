@@ -23,5 +23,16 @@ returnmap_span: 1.0
 variants:
   rtol-1e-9: {kind: noise, integrator: {rtol: 1.0e-9, atol: 1.0e-10}}
 design: {beta0: {start: 115, stop: 165, step: 25}, legs: [jcurve], k_tilde: 41.2698, v0: 7}
+readings:
+  max_compression: [0.3, 0.31, none]
+  stability: {survive: {rule: survive}, period1-1mm: {rule: period1, tol: 1.0e-3}}
+  integrator:
+    study: {method: dop853, rtol: 1.0e-10, atol: 1.0e-12}
+    rk4-1ms: {method: rk4, dt: 1.0e-3}
+  g: [9.81, 9.8]
+  grid: [8, 12]
+  today: {max_compression: 0.3, stability: survive, integrator: study, g: 9.81, grid: 8}
+  factorial_exclude: [grid]
+  chunks: 2
 figures: {fig4_beta0: [115, 140, 165], fig6_speeds: [5, 7, 9]}
 claims_registry: paper_checks/claims.yaml

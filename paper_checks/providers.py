@@ -56,21 +56,65 @@ class ResultsProvider:
         return {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
-class ComputeProvider:
-    """Recomputes stable maps on demand with a variant's knobs, on given speeds only."""
+#: how a cell that completed max_steps counts as stable (a reading's ``stability``):
+#: "survive" (today), "period1" (its last two apex heights within ``tol`` [m]), or
+#: "period12" (the last two, or the last and the one before it, within ``tol``)
+STABILITY_RULES = ("survive", "period1", "period12")
 
-    def __init__(self, sweep_params: dict, variant: dict, k_tilde, alpha0, speeds):
+
+def stable_cells(steps, conv, max_steps: int, stability: dict | None):
+    """Boolean map of the stable cells under a stability criterion (``STABILITY_RULES``).
+
+    ``steps``: steps-to-fall; ``conv``: the kernel's period-1 / period-2 distances of the
+    final apex [m] (``simulate.cells_at_speeds(convergence=True)``), last axis 2."""
+    done = np.asarray(steps) == max_steps
+    rule = "survive" if not stability else stability["rule"]
+    if rule == "survive":
+        return done
+    d1, d2 = conv[..., 0], conv[..., 1]
+    if rule == "period1":
+        return done & (d1 <= stability["tol"])
+    if rule == "period12":
+        return done & ((d1 <= stability["tol"]) | (d2 <= stability["tol"]))
+    raise ValueError(f"stability rule must be one of {', '.join(STABILITY_RULES)}, got {rule!r}")
+
+
+def simulation_knobs(params: dict, knobs: dict) -> tuple:
+    """The knobs that decide a recomputation of one configuration: integrator (a dict for
+    ``simulate.Integrator``), max_compression (None: no bound) and g [m/s^2] (None: the
+    model's). ``knobs`` (a variant's or a reading's) replace the configuration's."""
+    integ = {**params["integrator"], **knobs.get("integrator", {})}
+    mc = knobs.get("max_compression", params["max_compression"])
+    return (
+        tuple(sorted(integ.items())),
+        mc,
+        knobs.get("g"),
+    )
+
+
+class ComputeProvider:
+    """Recomputes stable maps on demand with a variant's (or a reading's) knobs, on given
+    speeds only.
+
+    ``variant`` may set ``integrator`` (rtol, atol, method, dt), ``max_compression``
+    (None: no over-compression bound), ``g`` [m/s^2] and ``stability`` (``{rule, tol}``,
+    :func:`stable_cells`). Maps are cached per (configuration, simulation knobs, v0,
+    k_tilde row) in ``cache`` (shared by :meth:`with_speeds` and by readings that differ
+    only in their stability criterion: the kernels return what every criterion needs).
+    """
+
+    def __init__(self, sweep_params: dict, variant: dict, k_tilde, alpha0, speeds, cache=None):
         self.params = sweep_params  # name -> springlegs.pipeline.config.sweep_params(...)
         self.variant = variant
         self._k = np.asarray(k_tilde, dtype=float)
         self._a = np.asarray(alpha0, dtype=float)
         self._speeds = speeds  # name -> list of speeds visible to the claim
-        self._cache = {}
+        self._cache = {} if cache is None else cache
+        #: number of cells computed by this provider and those sharing its cache
+        self.cells = self._cache.setdefault("__cells__", [0])
 
     def with_speeds(self, speeds):
-        p = ComputeProvider(self.params, self.variant, self._k, self._a, speeds)
-        p._cache = self._cache
-        return p
+        return ComputeProvider(self.params, self.variant, self._k, self._a, speeds, self._cache)
 
     def speeds(self, name):
         return sorted(self._speeds.get(name, []))
@@ -83,11 +127,18 @@ class ComputeProvider:
 
     def stable(self, name, v0, rows=None):
         rows = tuple(range(self._k.size)) if rows is None else tuple(rows)
-        missing = [j for j in rows if (name, float(v0), j) not in self._cache]
+        p = self.params[name]
+        sim = simulation_knobs(p, self.variant)
+        key = (name, sim, self._k.size, self._a.size, float(v0))
+        missing = [j for j in rows if key + (j,) not in self._cache]
         if missing:
-            p = self.params[name]
-            integ = {**p["integrator"], **self.variant.get("integrator", {})}
-            steps, _ = cells_at_speed(
+            integ, mc, g = sim
+            leg_kw = {"max_compression": mc}
+            if g is not None:
+                leg_kw["g"] = g
+            if p.get("spring") is not None:
+                leg_kw["spring"] = p["spring"]
+            steps, _fall, conv = cells_at_speed(
                 p["model"],
                 p["beta0"],
                 float(v0),
@@ -95,9 +146,17 @@ class ComputeProvider:
                 self._a,
                 p["max_steps"],
                 p["y0"],
-                Integrator(integ["rtol"], integ["atol"]),
-                max_compression=self.variant.get("max_compression", p["max_compression"]),
+                Integrator(**dict(integ)),
+                convergence=True,
+                **leg_kw,
             )
+            self.cells[0] += steps.size
             for r, j in enumerate(missing):
-                self._cache[(name, float(v0), j)] = steps[r] == p["max_steps"]
-        return np.stack([self._cache[(name, float(v0), j)] for j in rows])
+                self._cache[key + (j,)] = (steps[r], conv[r])
+        st = [self._cache[key + (j,)] for j in rows]
+        return stable_cells(
+            np.stack([s for s, _ in st]),
+            np.stack([c for _, c in st]),
+            p["max_steps"],
+            self.variant.get("stability"),
+        )

@@ -30,6 +30,14 @@ ALL_RULES = {
 }
 #: the design map's own rules (`snakemake design`; its sweeps are sweep_chunk jobs)
 DESIGN_RULES = {"design_table", "plot_design", "design"}
+#: the readings study's rules (`snakemake readings`)
+READINGS_RULES = {
+    "readings_one_at_a_time",
+    "readings_factorial",
+    "readings_matrix",
+    "plot_readings",
+    "readings",
+}
 PLOTS = {"plot_fig4", "plot_fig5", "plot_fig6", "plot_fig7", "plot_fig8"}
 CHECKS = {"check_claims", "report_walltime"}
 
@@ -52,6 +60,7 @@ CORE = [
     "src/springlegs/_jit.py",
     "src/springlegs/equations.py",
     "src/springlegs/falls.py",
+    "src/springlegs/integrators.py",
     "src/springlegs/kernels.py",
     "src/springlegs/models.py",
     "src/springlegs/simulate.py",
@@ -103,6 +112,9 @@ RUN_BY = {
     # the design map is not part of `all` (snakemake design): editing it reruns none of it
     "src/springlegs/pipeline/jobs/design.py": set(),
     "workflow/scripts/design.py": set(),
+    # nor is the readings study (snakemake readings)
+    "paper_checks/readings.py": set(),
+    "workflow/scripts/readings.py": set(),
 }
 
 
@@ -234,11 +246,11 @@ def test_the_slurm_profile_names_only_rules_of_the_workflow():
     or is a cluster job with measured resources; the heavy stages are cluster jobs."""
     prof = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
     local, cluster = _localrules(), set(prof["set-resources"])
-    rules = ALL_RULES | {"all"} | DESIGN_RULES
+    rules = ALL_RULES | {"all"} | DESIGN_RULES | READINGS_RULES
     assert local <= rules and cluster <= rules
     assert not local & cluster
     assert local | cluster == rules
-    assert {"sweep_chunk", "compute_variant"} <= cluster
+    assert {"sweep_chunk", "compute_variant", "readings_factorial"} <= cluster
     assert "groups" not in prof  # measured slower: one srun step and Snakemake start each
     assert prof["slurm-status-command"] == "squeue"  # the CI cluster has no accounting
     assert prof["executor"] == "slurm"

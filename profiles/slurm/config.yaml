@@ -29,3 +29,6 @@ seconds-between-status-checks: 2
 set-resources:
   compute_variant: {runtime: 2, mem_mb: 500}
   sweep_chunk: {runtime: 2, mem_mb: 500}
+  # the readings study (`snakemake --profile profiles/slurm readings`)
+  readings_one_at_a_time: {runtime: 3, mem_mb: 700, cpus_per_task: 2}
+  readings_factorial: {runtime: 3, mem_mb: 500}

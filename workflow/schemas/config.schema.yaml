@@ -160,6 +160,73 @@ properties:
              type: array, minItems: 1, uniqueItems: true, items: {type: string}}
       k_tilde: {description: "the stiffness row [1] whose stable speed range the map gives", type: number, minimum: 0}
       v0: {description: "the speed [m/s] of the map's stable cells, alpha widths and minimum k_tilde", type: number, exclusiveMinimum: 0}
+  readings:
+    description: "the readings study (`snakemake -j2 readings`): the claims under other readings of the methods, one knob at a time around today's and in the factorial of the knobs that move a claim"
+    type: object
+    additionalProperties: false
+    required: [max_compression, stability, integrator, g, grid, today, factorial_exclude, chunks]
+    properties:
+      max_compression:
+        description: "fall bounds on dl/l0 [1] in (0, 1), or none (no bound)"
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {anyOf: [{$ref: "#/$defs/fraction"}, {const: none}]}
+      stability:
+        description: "criteria for a cell that survived max_steps: name -> rule survive | period1 (|y_N - y_N-1| <= tol [m]) | period12 (or |y_N - y_N-2| <= tol)"
+        type: object
+        minProperties: 1
+        propertyNames: {pattern: "^[a-z0-9][a-z0-9.+-]*$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [rule]
+          properties:
+            rule: {enum: [survive, period1, period12]}
+            tol: {description: "apex-height tolerance [m]", type: number, exclusiveMinimum: 0}
+      integrator:
+        description: "stance integrators: name -> method dop853 | dp54 (ode45's Dormand-Prince 5(4); rtol/atol are RelTol/AbsTol) with rtol, atol; or rk4 with its fixed step dt [s]"
+        type: object
+        minProperties: 1
+        propertyNames: {pattern: "^[a-z0-9][a-z0-9.+-]*$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [method]
+          properties:
+            method: {enum: [dop853, dp54, rk4]}
+            rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+            atol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+            dt: {description: "fixed step [s]", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      g:
+        description: "gravity [m/s^2]"
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0}
+      grid:
+        description: "grid resolutions: n x n cells over the study's k_tilde and alpha0 ranges"
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 2, maximum: 1024}
+      today:
+        description: "today's reading (the study's own): one value of each knob"
+        type: object
+        additionalProperties: false
+        required: [max_compression, stability, integrator, g, grid]
+        properties:
+          max_compression: {anyOf: [{type: number}, {const: none}]}
+          stability: {type: string}
+          integrator: {type: string}
+          g: {type: number}
+          grid: {type: integer}
+      factorial_exclude:
+        description: "knobs varied one at a time only (grid: the resolution study)"
+        type: array
+        uniqueItems: true
+        items: {enum: [max_compression, stability, integrator, g, grid]}
+      chunks: {description: "jobs the factorial readings are split into", type: integer, minimum: 1, maximum: 64}
   figures:
     description: what the figures show beyond the configurations (all of which they draw)
     type: object

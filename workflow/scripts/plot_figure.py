@@ -39,5 +39,8 @@ elif rule == "plot_fig8":
     figures.plot_fig8(sm.input.rm[0], out)
 elif rule == "plot_design":
     figures.plot_design(sm.input.table, out, list(sm.params.paper_beta0s))
+elif rule == "plot_readings":
+    figures.plot_readings(sm.input.matrix, sm.output.readings)
+    figures.plot_resolution(sm.input.summary, sm.output.resolution)
 else:
     raise ValueError(f"plot_figure.py does not know rule {rule!r}")

@@ -157,6 +157,11 @@ def _library_checks(config: dict) -> None:
                 Integrator(**v["integrator"])
             except ValueError as e:
                 raise _as_key(f"variants.{name}.integrator.", e) from None
+    for name, v in config.get("readings", {}).get("integrator", {}).items():
+        try:
+            Integrator(**v)
+        except ValueError as e:
+            raise _as_key(f"readings.integrator.{name}.", e) from None
     for section in ("configurations", "returnmaps"):
         for name, c in config[section].items():
             if c["model"] != "slip" and "beta0" not in c:
@@ -197,7 +202,7 @@ def chunks(config: dict) -> list[list[float]]:
 
 #: config keys that change no claim: how the work is split into jobs (never a result),
 #: and the design map (its own target, `snakemake design`, which the claims do not read)
-JOB_LAYOUT_KEYS = ("speeds_per_job", "design")
+JOB_LAYOUT_KEYS = ("speeds_per_job", "design", "readings")
 
 
 def study_of(config: dict) -> dict:

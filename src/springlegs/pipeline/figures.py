@@ -340,3 +340,115 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
     fig.suptitle("Design map over the knee angle β0", fontsize=9)
     fig.tight_layout()
     _save(fig, out)
+
+
+#: verdict -> colour of the readings matrix
+VERDICT_COLORS = {
+    "reproduced": "#1a9850",
+    "reproduced within tolerance": "#a6d96a",
+    "not reproduced": "#d73027",
+    "not evaluated": "#bdbdbd",
+}
+
+
+def plot_readings(matrix_csv: str, out: str) -> None:
+    """Claims x readings (matrix.csv), coloured by each claim's verdict (the worst of its
+    configurations'); readings ordered by the number of claims they reproduce, each row
+    labelled with its knob values."""
+    import csv
+
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    with open(matrix_csv, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    order = list(VERDICT_COLORS)
+    claims = list(dict.fromkeys(r["claim"] for r in rows))
+    readings = {}
+    for r in rows:
+        d = readings.setdefault(r["reading"], {"row": r, "v": {}})
+        prev = d["v"].get(r["claim"])
+        v = r["verdict"]
+        d["v"][r["claim"]] = v if prev is None else max(prev, v, key=order.index)
+    good = ("reproduced", "reproduced within tolerance")
+    names = sorted(readings, key=lambda n: (-sum(v in good for v in readings[n]["v"].values()), n))
+    z = np.array(
+        [[order.index(readings[n]["v"].get(c, "not evaluated")) for c in claims] for n in names]
+    )
+    knobs = ("max_compression", "stability", "integrator", "g", "grid")
+    labels = [
+        " ".join(readings[n]["row"][k] for k in knobs)
+        + f"  ({sum(v in good for v in readings[n]['v'].values())})"
+        for n in names
+    ]
+    h = max(3.0, 0.6 + 0.13 * len(names))
+    fig, ax = plt.subplots(figsize=(5.5 + 0.35 * len(claims), h), layout="constrained")
+    ax.imshow(z, cmap=ListedColormap(list(VERDICT_COLORS.values())), vmin=0, vmax=3, aspect="auto")
+    ax.set_xticks(range(len(claims)), claims)
+    ax.xaxis.tick_top()
+    ax.set_yticks(range(len(names)), labels, fontsize=5, family="monospace")
+    ax.set_title(
+        "Claims x readings (" + ", ".join(knobs) + "; claims reproduced)", fontsize=7, pad=18
+    )
+    ax.legend(
+        handles=[Patch(color=c, label=v) for v, c in VERDICT_COLORS.items()],
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.0),
+        ncol=2,
+        fontsize=6,
+        frameon=False,
+    )
+    _save(fig, out)
+
+
+def plot_resolution(summary_json: str, out: str) -> None:
+    """Each quantitative claim (grid-free units) against the grid resolution at today's
+    reading; dashed: the published value."""
+    res = json.loads(Path(summary_json).read_text())["resolution"]
+    panels = [(cid, name, x) for cid, c in res.items() for name, x in c.items()]
+    ncol = 4
+    nrow = -(-len(panels) // ncol)
+    fig, axes = plt.subplots(
+        nrow, ncol, figsize=(10, 2.2 * nrow), squeeze=False, layout="constrained"
+    )
+    for ax, (cid, name, x) in zip(axes.flat, panels, strict=False):
+        ns = sorted(x["values"], key=int)
+        n = list(range(len(ns)))  # evenly spaced: the grids double
+        vals = [x["values"][k] for k in ns]
+        width = max(
+            (
+                (len(v) if isinstance(v, list) else 1)
+                for v in vals + [x["published"]]
+                if v is not None
+            ),
+            default=0,
+        )
+        if width == 0:
+            ax.text(
+                0.5,
+                0.5,
+                "none at any grid\n(published: none)",
+                ha="center",
+                va="center",
+                transform=ax.transAxes,
+                fontsize=7,
+            )
+        for i in range(width):
+
+            def pick(v, i=i):
+                if v is None:
+                    return np.nan
+                return float(v[i] if isinstance(v, list) else v)
+
+            ax.plot(n, [pick(v) for v in vals], "o-", color=f"C{i}", ms=3)
+            if x["published"] is not None:
+                ax.axhline(pick(x["published"]), color=f"C{i}", ls="--", lw=0.8)
+        ax.set_xticks(n, [f"{k}²" for k in ns])
+        ax.set_xlim(-0.3, len(ns) - 0.7)
+        ax.set_title(f"{cid} {name}", fontsize=8)
+        ax.set_ylabel(x["units"], fontsize=7)
+        ax.tick_params(labelsize=7)
+    for ax in list(axes.flat)[len(panels) :]:
+        ax.axis("off")
+    fig.suptitle("Claims against grid resolution (today's reading; dashed: published)", fontsize=9)
+    _save(fig, out)

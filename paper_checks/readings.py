@@ -1,0 +1,702 @@
+"""The readings study: every claim recomputed under other plausible readings of the methods.
+
+A *reading* is one value per knob (config ``readings``): the over-compression bound, the
+stability criterion, the stance integrator, g and the grid resolution. The design is the
+one-at-a-time set around today's reading (the study's own, which stays the default) plus a
+full factorial of the knobs that move any claim in the one-at-a-time set (less those in
+``factorial_exclude``: the grid is the resolution study, varied one at a time).
+
+Each reading recomputes only what its claims need (``ComputeProvider``): the claim's own
+speed for the per-speed claims, one k_tilde row at every speed for the speed ranges, and
+for the highest / lowest stable speed a walk from today's value to the reading's
+boundary (full maps at the speeds walked). Verdicts use the tolerances of checks.json
+(rounding + the noise variants' sensitivity); claims counted in grid cells are compared
+in grid-free units (stable region as an area in deg x k_tilde), so that readings on
+other grids are comparable.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from springlegs.models import GRAVITY
+from springlegs.simulate import Grid
+
+from .claims import QUANTITATIVE, difference, measure
+from .providers import STABILITY_RULES, ComputeProvider
+
+#: the knobs, in the order the matrix shows them
+KNOBS = ("max_compression", "stability", "integrator", "g", "grid")
+#: the qualitative claims a reading also decides (from what its quantitative claims compute)
+QUALITATIVE_KINDS = ("smaller_beta0_larger_region",)
+#: a claim's verdicts, best first
+VERDICTS = ("reproduced", "reproduced within tolerance", "not reproduced", "not evaluated")
+
+
+class ReadingsError(ValueError):
+    """A ``readings`` config section that is malformed or disagrees with the study."""
+
+
+def _label(v) -> str:
+    if v is None:
+        return "none"
+    return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def check_readings(config: dict) -> dict:
+    """The ``readings`` section, checked: today's reading must be the study's own (so the
+    default study keeps it) and every value must be usable. Returns the section."""
+    r = config["readings"]
+    for k in KNOBS:
+        if k not in r["today"]:
+            raise ReadingsError(f"config key readings.today: missing knob {k!r}")
+        values = list(r[k]) if isinstance(r[k], dict) else r[k]
+        if r["today"][k] not in values:
+            raise ReadingsError(
+                f"config key readings.today.{k}: {r['today'][k]!r} is not one of the "
+                f"knob's values ({', '.join(map(_label, values))})"
+            )
+    for name, s in r["stability"].items():
+        if s["rule"] not in STABILITY_RULES:
+            raise ReadingsError(f"config key readings.stability.{name}.rule: unknown")
+        if s["rule"] != "survive" and "tol" not in s:
+            raise ReadingsError(f"config key readings.stability.{name}: rule {s['rule']} needs tol")
+    t = r["today"]
+    mc = t["max_compression"]
+    if (None if mc == "none" else float(mc)) != float(config["max_compression"]):
+        raise ReadingsError(
+            f"config key readings.today.max_compression: {mc!r} is not the study's "
+            f"max_compression {config['max_compression']!r}"
+        )
+    ti = r["integrator"][t["integrator"]]
+    study_i = {"method": "dop853", **config["integrator"]}
+    if {k: v for k, v in ti.items()} != study_i:
+        raise ReadingsError(
+            f"config key readings.today.integrator: {t['integrator']} is not the study's "
+            f"integrator ({study_i})"
+        )
+    if r["stability"][t["stability"]]["rule"] != "survive":
+        raise ReadingsError(
+            "config key readings.today.stability: the study counts a cell stable when it "
+            "survives max_steps (rule survive)"
+        )
+    if float(t["g"]) != GRAVITY:
+        raise ReadingsError(f"config key readings.today.g: the study's g is {GRAVITY:g} m/s^2")
+    g = config["grid"]
+    if not (g["n_k"] == g["n_alpha"] == t["grid"]):
+        raise ReadingsError(
+            f"config key readings.today.grid: {t['grid']} is not the study's "
+            f"{g['n_k']} x {g['n_alpha']} grid"
+        )
+    for k in r["factorial_exclude"]:
+        if k not in KNOBS:
+            raise ReadingsError(f"config key readings.factorial_exclude: unknown knob {k!r}")
+    return r
+
+
+def knob_values(section: dict, knob: str) -> list:
+    """A knob's values as the readings name them (names for stability and integrator)."""
+    v = section[knob]
+    return list(v) if isinstance(v, dict) else list(v)
+
+
+def _key(reading: dict) -> tuple:
+    return tuple(_label(reading[k]) for k in KNOBS)
+
+
+def reading_name(reading: dict, today: dict) -> str:
+    """A reading's name: the knobs it moves from today's, ``today`` when none."""
+    moved = [f"{k}={_label(reading[k])}" for k in KNOBS if reading[k] != today[k]]
+    return ", ".join(moved) if moved else "today"
+
+
+def one_at_a_time(section: dict) -> list[dict]:
+    """Today's reading, then each other value of each knob with the rest at today's."""
+    today = dict(section["today"])
+    out = [today]
+    for k in KNOBS:
+        for v in knob_values(section, k):
+            if v != today[k]:
+                out.append({**today, k: v})
+    return out
+
+
+def moving_knobs(oat_doc: dict) -> list[str]:
+    """Knobs whose one-at-a-time readings change some claim's measured value (grid-free
+    units) from today's."""
+    today = next(r for r in oat_doc["readings"] if r["name"] == "today")
+    moved = []
+    for r in oat_doc["readings"]:
+        if r["name"] == "today":
+            continue
+        k = next(k for k in KNOBS if r["knobs"][k] != today["knobs"][k])
+        if k in moved:
+            continue
+        for cid, c in r["claims"].items():
+            if any(
+                c[n]["gridfree"] != today["claims"][cid][n]["gridfree"]
+                for n in c
+                if n in today["claims"][cid]
+            ):
+                moved.append(k)
+                break
+    return [k for k in KNOBS if k in moved]
+
+
+def factorial(section: dict, knobs: list[str]) -> list[dict]:
+    """Every combination of the given knobs' values (less ``factorial_exclude``), the rest
+    at today's value; readings of the one-at-a-time set are left out (computed there)."""
+    today = dict(section["today"])
+    ks = [k for k in knobs if k not in section["factorial_exclude"]]
+    oat = {_key(r) for r in one_at_a_time(section)}
+    out = []
+    for combo in itertools.product(*(knob_values(section, k) for k in ks)):
+        r = {**today, **dict(zip(ks, combo, strict=True))}
+        if _key(r) not in oat:
+            out.append(r)
+    return out
+
+
+def simulation_key(reading: dict) -> tuple:
+    """What a reading recomputes (all but the stability criterion, which the kernels'
+    outputs decide for every criterion at once)."""
+    return tuple(_label(reading[k]) for k in KNOBS if k != "stability")
+
+
+def chunk(readings: list[dict], i: int, n: int) -> list[dict]:
+    """The ``i``-th of ``n`` shares of ``readings``, whole simulations per share (readings
+    that differ only in their stability criterion stay together)."""
+    sims = sorted({simulation_key(r) for r in readings})
+    mine = {s for j, s in enumerate(sims) if j % n == i}
+    return [r for r in readings if simulation_key(r) in mine]
+
+
+def variant_of(section: dict, reading: dict) -> dict:
+    """A reading as ComputeProvider knobs."""
+    mc = reading["max_compression"]
+    return {
+        "max_compression": None if mc == "none" else float(mc),
+        "integrator": dict(section["integrator"][reading["integrator"]]),
+        "g": float(reading["g"]),
+        "stability": dict(section["stability"][reading["stability"]]),
+    }
+
+
+# ------------------------------------------------------------------------ measuring
+def _walk(p, name, start, allowed, up):
+    """Speeds from ``start`` towards the reading's highest (``up``) or lowest stable speed:
+    outward while stable, inward until stable. Returns the speeds visited."""
+    v = sorted(allowed)
+    i = v.index(start) if start in v else (len(v) - 1 if up else 0)
+    step = 1 if up else -1
+    seen = [v[i]]
+    if p.stable(name, v[i]).any():
+        while 0 <= i + step < len(v):
+            i += step
+            seen.append(v[i])
+            if not p.stable(name, v[i]).any():
+                break
+    else:
+        while 0 <= i - step < len(v):
+            i -= step
+            seen.append(v[i])
+            if p.stable(name, v[i]).any():
+                break
+    return sorted(seen)
+
+
+def probes(entry: dict, p, base: dict, allowed: list[float]) -> dict:
+    """Speeds per configuration a claim needs under a reading (module docstring);
+    ``base``: the claim's measured values today (checks.json), the walks' start."""
+    out = {}
+    for name in entry["published"]:
+        if "v0" in entry:
+            out[name] = [float(entry["v0"])] if float(entry["v0"]) in allowed else []
+        elif entry["kind"] == "speed_range":
+            out[name] = list(allowed)
+        else:
+            up = entry["kind"] == "highest_speed"
+            start = base.get(name)
+            start = (allowed[-1] if up else allowed[0]) if start is None else float(start)
+            out[name] = _walk(p, name, start, allowed, up)
+    return out
+
+
+def grid_free(kind: str, value, cell_area: float):
+    """A claim value in grid-free units: stable cells as an area [deg x k_tilde]."""
+    if value is None:
+        return None
+    if kind == "stable_cells":
+        return float(value) * cell_area
+    return value
+
+
+def verdict(measured, published, rounding: float, tol: float) -> str:
+    """The report's verdict rule (``report.evaluate``): within rounding, within the
+    tolerance (rounding + noise), or not."""
+    d = difference(measured, published)
+    if d <= rounding + 1e-9:
+        return "reproduced"
+    if d <= tol + 1e-9:
+        return "reproduced within tolerance"
+    return "not reproduced"
+
+
+def _worst(verdicts) -> str:
+    return max(verdicts, key=VERDICTS.index)
+
+
+def measure_reading(
+    section: dict,
+    reading: dict,
+    registry: dict,
+    checks: dict,
+    params: dict,
+    speeds: list[float],
+    study_grid: dict,
+    cache: dict,
+) -> dict:
+    """Every quantitative claim (and :data:`QUALITATIVE_KINDS`) under one reading.
+
+    ``checks``: today's checks.json claims (tolerances, the walks' start); ``params``:
+    configuration -> sweep parameters; ``cache``: shared between readings of one
+    simulation. Returns ``{name, knobs, claims: {cid: {configuration: {...}}}, cells}``."""
+    n = int(reading["grid"])
+    grid = Grid(**{**study_grid, "n_k": n, "n_alpha": n})
+    g0 = Grid(**study_grid)
+    area0 = metrics_area(g0)
+    area = metrics_area(grid)
+    base = ComputeProvider(
+        params, variant_of(section, reading), grid.k_tilde, grid.alpha0, {}, cache
+    )
+    cells0 = base.cells[0]
+    allowed = [float(v) for v in speeds]
+    claims = {}
+    for cid, e in registry.items():
+        if e["kind"] in QUANTITATIVE:
+            c = checks[cid]
+            pr = probes(e, base, c.get("measured") or {}, allowed)
+            m = measure(base.with_speeds(pr), cid, e)
+            rec = {}
+            for name, pub in e["published"].items():
+                meas = None if m["measured"] is None else m["measured"][name]
+                rounding = float(
+                    e["rounding"][name] if isinstance(e["rounding"], dict) else e["rounding"]
+                )
+                tol = c["tolerance"][name] if c.get("tolerance") else rounding
+                gf = grid_free(e["kind"], meas, area)
+                pub_gf = grid_free(e["kind"], pub, area0)
+                scale = area0 if e["kind"] == "stable_cells" else 1.0
+                rec[name] = {
+                    "measured": meas,
+                    "gridfree": gf,
+                    "published_gridfree": pub_gf,
+                    "verdict": "not evaluated"
+                    if "not_evaluated" in m
+                    else verdict(gf, pub_gf, rounding * scale, tol * scale),
+                    "distance": None if "not_evaluated" in m else difference(gf, pub_gf),
+                }
+            claims[cid] = rec
+        elif e["kind"] in QUALITATIVE_KINDS:
+            needed = {n_: [float(e["v0"])] for n_ in e["configurations"]}
+            m = measure(base.with_speeds(needed), cid, e)
+            ok = m["measured"] == e["published"]
+            claims[cid] = {
+                "all": {
+                    "measured": m["measured"],
+                    "gridfree": m["measured"],
+                    "published_gridfree": e["published"],
+                    "verdict": "not evaluated"
+                    if "not_evaluated" in m
+                    else ("reproduced" if ok else "not reproduced"),
+                    "distance": 0.0 if ok else 1.0,
+                }
+            }
+    return {
+        "name": reading_name(reading, section["today"]),
+        "knobs": {k: reading[k] for k in KNOBS},
+        "claims": claims,
+        "cells": base.cells[0] - cells0,
+    }
+
+
+def metrics_area(grid: Grid) -> float:
+    """Area of one grid cell [deg x k_tilde]."""
+    return float((grid.alpha_max - grid.alpha_min) / (grid.n_alpha - 1)) * float(
+        (grid.k_max - grid.k_min) / (grid.n_k - 1)
+    )
+
+
+def run_readings(
+    section, readings, registry, checks, params, speeds, study_grid, out, progress=None
+) -> dict:
+    """Measure ``readings`` (sorted by simulation, so each shares its maps) and write JSON."""
+    docs = []
+    by_sim = {}
+    for r in readings:
+        by_sim.setdefault(simulation_key(r), []).append(r)
+    for i, (_sim, rs) in enumerate(sorted(by_sim.items())):
+        cache = {}
+        for r in rs:
+            docs.append(
+                measure_reading(section, r, registry, checks, params, speeds, study_grid, cache)
+            )
+        if progress:
+            progress(i + 1, len(by_sim), rs[0])
+    doc = {"readings": docs}
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    Path(out).write_text(json.dumps(doc, indent=1, sort_keys=True, default=_json) + "\n")
+    return doc
+
+
+def _json(o):
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, np.bool_):
+        return bool(o)
+    raise TypeError(type(o))
+
+
+# ------------------------------------------------------------------------ the matrix
+#: matrix.csv columns (the knobs after ``design``)
+MATRIX_COLUMNS = (
+    ("reading", "design")
+    + KNOBS
+    + ("claim", "configuration", "measured", "gridfree", "published_gridfree", "verdict")
+)
+#: units of a claim kind's grid-free value
+GRIDFREE_UNITS = {
+    "speed_range": "m/s",
+    "highest_speed": "m/s",
+    "lowest_speed": "m/s",
+    "alpha_widths": "deg",
+    "stable_cells": "deg x k~ (area)",
+    "minimum_k_tilde": "1",
+}
+
+
+def _cell(v) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (list, tuple)):
+        return "/".join(_cell(x) for x in v)
+    if isinstance(v, float):
+        return f"{v:.10g}"
+    return str(v)
+
+
+def claim_verdict(c: dict) -> str:
+    """A claim's verdict under one reading: the worst of its configurations'."""
+    return _worst(x["verdict"] for x in c.values())
+
+
+def _reproduced(v: str) -> bool:
+    return v in ("reproduced", "reproduced within tolerance")
+
+
+def combine(oat: dict, factorial_docs: list[dict]) -> list[dict]:
+    """The design's readings in order (one-at-a-time, then factorial), each tagged."""
+    out = [{**r, "design": "one-at-a-time"} for r in oat["readings"]]
+    for d in factorial_docs:
+        out += [{**r, "design": "factorial"} for r in d["readings"]]
+    return out
+
+
+def summarize(readings: list[dict], registry: dict) -> dict:
+    """Per claim: under how many readings it holds, the knobs it is sensitive to (one at a
+    time), and for a deviation the readings that reproduce it or the closest value; and
+    whether one reading reproduces every quantitative claim."""
+    today = next(r for r in readings if r["name"] == "today")
+    oat = [r for r in readings if r["design"] == "one-at-a-time" and r["name"] != "today"]
+    cids = [c for c in registry if c in today["claims"]]  # the registry's order
+    quantitative = [c for c in cids if registry[c]["kind"] in QUANTITATIVE]
+    claims = {}
+    for cid in cids:
+        verdicts = [(r, claim_verdict(r["claims"][cid])) for r in readings]
+        sens = []
+        for r in oat:
+            k = next(k for k in KNOBS if r["knobs"][k] != today["knobs"][k])
+            moved = any(
+                r["claims"][cid][n]["gridfree"] != today["claims"][cid][n]["gridfree"]
+                for n in today["claims"][cid]
+            )
+            if moved and k not in sens:
+                sens.append(k)
+        rec = {
+            "today": claim_verdict(today["claims"][cid]),
+            "reproduced": sum(_reproduced(v) for _, v in verdicts),
+            "of": len(verdicts),
+            "sensitive_to": [k for k in KNOBS if k in sens],
+        }
+        if not _reproduced(rec["today"]):
+            by = [r["name"] for r, v in verdicts if _reproduced(v)]
+            rec["reproduced_by"] = by
+            if not by:
+                best = min(
+                    readings,
+                    key=lambda r: (
+                        sum(
+                            x["distance"] if x["distance"] is not None else math.inf
+                            for x in r["claims"][cid].values()
+                        ),
+                        r["name"],
+                    ),
+                )
+                rec["closest"] = {
+                    "reading": best["name"],
+                    "values": {
+                        n: {"measured": x["gridfree"], "published": x["published_gridfree"]}
+                        for n, x in best["claims"][cid].items()
+                    },
+                }
+        claims[cid] = rec
+
+    def score(r):
+        return sum(_reproduced(claim_verdict(r["claims"][c])) for c in quantitative)
+
+    def moved(r):
+        return sum(r["knobs"][k] != today["knobs"][k] for k in KNOBS)
+
+    # most claims reproduced; of those, the fewest knobs moved from today's
+    ranked = sorted(readings, key=lambda r: (-score(r), moved(r), r["name"]))
+    best = ranked[0]
+    return {
+        "readings": len(readings),
+        "one_at_a_time": sum(r["design"] == "one-at-a-time" for r in readings),
+        "factorial": sum(r["design"] == "factorial" for r in readings),
+        "claims": claims,
+        "quantitative": quantitative,
+        "all_quantitative": {
+            "any_reading": score(best) == len(quantitative),
+            "closest": best["name"],
+            "reproduced": score(best),
+            "of": len(quantitative),
+            "missing": [
+                c for c in quantitative if not _reproduced(claim_verdict(best["claims"][c]))
+            ],
+        },
+    }
+
+
+def _math_name(x):
+    return "none" if x is None else x
+
+
+def matrix_rows(readings: list[dict], registry: dict) -> list[dict]:
+    """One row per reading, claim and configuration (:data:`MATRIX_COLUMNS`), claims in
+    the registry's order."""
+    rows = []
+    for r in readings:
+        for cid in (c for c in registry if c in r["claims"]):
+            for name, x in r["claims"][cid].items():
+                rows.append(
+                    {
+                        "reading": r["name"],
+                        "design": r["design"],
+                        **{k: _label(_math_name(r["knobs"][k])) for k in KNOBS},
+                        "claim": cid,
+                        "configuration": name,
+                        "measured": _cell(x["measured"]),
+                        "gridfree": _cell(x["gridfree"]),
+                        "published_gridfree": _cell(x["published_gridfree"]),
+                        "verdict": x["verdict"],
+                    }
+                )
+    return rows
+
+
+def resolution(readings: list[dict], registry: dict) -> dict:
+    """Each quantitative claim's grid-free value against the grid (the grid's readings
+    one at a time, today's included): claim -> configuration -> {n: value}."""
+    today = next(r for r in readings if r["name"] == "today")
+    by_n = {int(today["knobs"]["grid"]): today}
+    for r in readings:
+        if r["design"] != "one-at-a-time":
+            continue
+        moved = [k for k in KNOBS if r["knobs"][k] != today["knobs"][k]]
+        if moved == ["grid"]:
+            by_n[int(r["knobs"]["grid"])] = r
+    out = {}
+    for cid in registry:
+        c = today["claims"].get(cid)
+        if c is None or registry[cid]["kind"] not in QUANTITATIVE:
+            continue
+        out[cid] = {
+            name: {
+                "values": {str(n): by_n[n]["claims"][cid][name]["gridfree"] for n in sorted(by_n)},
+                "published": x["published_gridfree"],
+                "units": GRIDFREE_UNITS[registry[cid]["kind"]],
+            }
+            for name, x in c.items()
+        }
+    return out
+
+
+def _fmt(v) -> str:
+    if v is None:
+        return "none"
+    if isinstance(v, (list, tuple)):
+        return "–".join(_fmt(x) for x in v) if len(v) == 2 else "/".join(_fmt(x) for x in v)
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
+
+
+def report_md(summary: dict, res: dict, section: dict, registry: dict, knobs_moving) -> str:
+    """The report section: per claim "reproduced under N of M readings", its knobs, and a
+    computed finding for every deviation; the resolution table."""
+    s = summary
+    aq = s["all_quantitative"]
+    L = [
+        "# How robust is each claim? The readings study",
+        "",
+        f"{s['readings']} readings of the methods: {s['one_at_a_time']} one at a time around "
+        f"today's reading (the study's, which stays the default) and {s['factorial']} more in "
+        "the full factorial of the knobs that moved a claim one at a time "
+        f"({', '.join(knobs_moving) or 'none'}"
+        + (
+            f"; {', '.join(section['factorial_exclude'])} varied one at a time only"
+            if section["factorial_exclude"]
+            else ""
+        )
+        + "). Tolerances are today's (rounding + noise variants); claims counted in grid "
+        "cells are compared as areas (deg x k~).",
+        "",
+        "Knobs and values (today's in bold):",
+        "",
+    ]
+    for k in KNOBS:
+        vals = [
+            f"**{_label(v)}**" if v == section["today"][k] else _label(v)
+            for v in knob_values(section, k)
+        ]
+        L.append(f"- `{k}`: {', '.join(vals)}")
+    L += [
+        "",
+        "| claim | today | reproduced under | sensitive to | finding |",
+        "|---|---|---|---|---|",
+    ]
+    for cid, c in s["claims"].items():
+        if _reproduced(c["today"]):
+            f = ""
+        elif c.get("reproduced_by"):
+            by = c["reproduced_by"]
+            shown = "; ".join(by[:3]) + (f"; and {len(by) - 3} more" if len(by) > 3 else "")
+            f = f"reproduced under {len(by)} reading(s): {shown}"
+        else:
+            cl = c["closest"]
+            vals = "; ".join(
+                f"{n} {_fmt(v['measured'])} (published {_fmt(v['published'])})"
+                for n, v in cl["values"].items()
+            )
+            f = f"no reading reproduces it; closest: {cl['reading']}: {vals}"
+        L.append(
+            f"| {cid} | {c['today']} | {c['reproduced']} of {c['of']} | "
+            f"{', '.join(c['sensitive_to']) or 'nothing'} | {f} |"
+        )
+    L += [
+        "",
+        (
+            f"One reading reproduces all {aq['of']} quantitative claims: {aq['closest']}."
+            if aq["any_reading"]
+            else f"No single reading reproduces all {aq['of']} quantitative claims. The "
+            f"closest, {aq['closest']}, reproduces {aq['reproduced']} of them "
+            f"(not: {', '.join(aq['missing'])})."
+        ),
+        "",
+        "## Resolution",
+        "",
+        "Each quantitative claim at today's reading on finer grids (grid-free units):",
+        "",
+    ]
+    ns = sorted({n for c in res.values() for x in c.values() for n in x["values"]}, key=int)
+    L.append(
+        "| claim | configuration | units | " + " | ".join(f"{n}²" for n in ns) + " | published |"
+    )
+    L.append("|---|---|---|" + "---|" * (len(ns) + 1))
+    for cid, c in res.items():
+        for name, x in c.items():
+            vals = " | ".join(_fmt(x["values"].get(n)) for n in ns)
+            L.append(f"| {cid} | {name} | {x['units']} | {vals} | {_fmt(x['published'])} |")
+    L.append("")
+    return "\n".join(L)
+
+
+def write_matrix(oat_path, factorial_paths, registry, section, out_csv, out_summary, out_md):
+    """matrix.csv, summary.json and the report section from the readings' JSON files."""
+    import csv
+
+    oat = json.loads(Path(oat_path).read_text())
+    fac = [json.loads(Path(p).read_text()) for p in factorial_paths]
+    readings = combine(oat, fac)
+    summary = summarize(readings, registry)
+    summary["moving_knobs"] = oat.get("moving_knobs", moving_knobs(oat))
+    summary["resolution"] = resolution(readings, registry)
+    Path(out_csv).parent.mkdir(parents=True, exist_ok=True)
+    with open(out_csv, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=MATRIX_COLUMNS, lineterminator="\n")
+        w.writeheader()
+        w.writerows(matrix_rows(readings, registry))
+    Path(out_summary).write_text(json.dumps(summary, indent=1, sort_keys=True) + "\n")
+    Path(out_md).write_text(
+        report_md(summary, summary["resolution"], section, registry, summary["moving_knobs"])
+    )
+    return summary
+
+
+# ------------------------------------------------------------------------ the jobs
+def _progress(what):
+    def report(i, n, r):
+        sys.stderr.write(f"{what}: simulation {i}/{n} done ({simulation_key(r)})\n")
+        sys.stderr.flush()
+
+    return report
+
+
+def run_one_at_a_time(section, registry, checks_path, params, speeds, study_grid, out):
+    """The one-at-a-time readings, and the knobs that move a claim (for the factorial)."""
+    checks = json.loads(Path(checks_path).read_text())
+    doc = run_readings(
+        section,
+        one_at_a_time(section),
+        registry,
+        checks,
+        params,
+        speeds,
+        study_grid,
+        out,
+        _progress("one-at-a-time"),
+    )
+    doc["moving_knobs"] = moving_knobs(doc)
+    Path(out).write_text(json.dumps(doc, indent=1, sort_keys=True, default=_json) + "\n")
+    return doc
+
+
+def run_factorial_chunk(
+    section, registry, checks_path, oat_path, i, n, params, speeds, study_grid, out
+):
+    """Share ``i`` of ``n`` of the factorial readings (knobs from the one-at-a-time set)."""
+    checks = json.loads(Path(checks_path).read_text())
+    knobs = json.loads(Path(oat_path).read_text())["moving_knobs"]
+    mine = chunk(factorial(section, knobs), i, n)
+    return run_readings(
+        section,
+        mine,
+        registry,
+        checks,
+        params,
+        speeds,
+        study_grid,
+        out,
+        _progress(f"factorial share {i + 1}/{n}"),
+    )

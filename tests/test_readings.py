@@ -1,0 +1,343 @@
+"""The readings study: its design, the stability criteria against apex heights computed
+independently, the knobs reaching the kernels, and the matrix's summary logic."""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+import springlegs as sl
+from paper_checks import readings as R
+from paper_checks.providers import ComputeProvider, stable_cells
+from springlegs.pipeline.config import sweep_params
+from springlegs.simulate import cells_at_speed, cells_at_speeds
+
+ROOT = Path(__file__).resolve().parents[1]
+BASE = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+REGISTRY = yaml.safe_load((ROOT / "paper_checks" / "claims.yaml").read_text())
+
+
+def section():
+    return R.check_readings(copy.deepcopy(BASE))
+
+
+# ----------------------------------------------------------------- the design
+def test_one_at_a_time_moves_one_knob_from_today():
+    s = section()
+    oat = R.one_at_a_time(s)
+    n_values = sum(len(R.knob_values(s, k)) - 1 for k in R.KNOBS)
+    assert len(oat) == 1 + n_values
+    assert oat[0] == s["today"]
+    for r in oat[1:]:
+        moved = [k for k in R.KNOBS if r[k] != s["today"][k]]
+        assert len(moved) == 1
+    names = [R.reading_name(r, s["today"]) for r in oat]
+    assert names[0] == "today" and len(set(names)) == len(names)
+    assert "max_compression=none" in names
+
+
+def test_factorial_leaves_out_excluded_knobs_and_the_one_at_a_time_set():
+    s = section()
+    knobs = ["max_compression", "integrator", "grid"]
+    fac = R.factorial(s, knobs)
+    n_mc, n_int = len(s["max_compression"]), len(s["integrator"])
+    # grid is excluded (the resolution study); the 1 + (n_mc-1) + (n_int-1) readings with
+    # at most one knob moved are the one-at-a-time set's
+    assert len(fac) == n_mc * n_int - (1 + (n_mc - 1) + (n_int - 1))
+    assert all(r["grid"] == s["today"]["grid"] for r in fac)
+    assert all(sum(r[k] != s["today"][k] for k in R.KNOBS) == 2 for r in fac)
+
+
+def test_shares_partition_the_readings_keeping_simulations_whole():
+    s = section()
+    fac = R.factorial(s, ["max_compression", "stability", "integrator", "g"])
+    shares = [R.chunk(fac, i, 4) for i in range(4)]
+    keys = [R._key(r) for sh in shares for r in sh]
+    assert sorted(keys) == sorted(R._key(r) for r in fac)  # every reading exactly once
+    sims = [{R.simulation_key(r) for r in sh} for sh in shares]
+    for i in range(4):
+        for j in range(i + 1, 4):
+            assert not sims[i] & sims[j]  # a simulation's criteria stay in one share
+    assert min(len(sh) for sh in shares) > 0
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda r: r["today"].update(max_compression=0.31), "not the study's max_compression"),
+        (lambda r: r["today"].update(integrator="ode45"), "not the study's integrator"),
+        (lambda r: r["today"].update(stability="period1-1mm"), "rule survive"),
+        (lambda r: r["today"].update(g=9.8), "the study's g is 9.81"),
+        (lambda r: r["today"].update(grid=128), "not the study's 64 x 64 grid"),
+        (lambda r: r["today"].update(grid=32), "is not one of the knob's values"),
+        (lambda r: r["stability"].update(bad={"rule": "period1"}), "needs tol"),
+        (lambda r: r.update(factorial_exclude=["speed"]), "unknown knob 'speed'"),
+    ],
+)
+def test_a_reading_section_that_is_not_the_studys_is_refused(edit, message):
+    cfg = copy.deepcopy(BASE)
+    edit(cfg["readings"])
+    with pytest.raises(R.ReadingsError, match=message):
+        R.check_readings(cfg)
+
+
+def test_the_schema_refuses_an_unknown_integrator_method(tmp_path):
+    from springlegs.pipeline.config import ConfigError, validate
+
+    cfg = copy.deepcopy(BASE)
+    cfg["readings"]["integrator"]["euler"] = {"method": "euler", "dt": 1e-3}
+    with pytest.raises(ConfigError, match="readings.integrator.euler.method"):
+        validate(cfg, root=ROOT)
+    cfg = copy.deepcopy(BASE)
+    cfg["readings"]["integrator"]["rk"] = {"method": "rk4"}
+    with pytest.raises(ConfigError, match="readings.integrator.rk.*dt"):
+        validate(cfg, root=ROOT)
+
+
+# ----------------------------------------------------------------- the criteria
+def _apex_distances(model, k, beta0, v0, alpha0):
+    r = sl.steps_to_fall(sl.leg(model, k, beta0), v0, alpha0, early_exit=False)
+    y = r.apex_heights
+    if r.steps < 50:
+        return r.steps, math.nan, math.nan
+    return r.steps, abs(y[-1] - y[-2]), abs(y[-1] - y[-3])
+
+
+def test_kernel_orbit_distances_are_those_of_the_apex_heights():
+    """The kernel's period-1 / period-2 distances against the apex heights the point API
+    records (run to 50 steps, no early exit), cell for cell."""
+    k = np.array([20.0, 30.0, 41.0])
+    a = np.array([44.0, 46.0, 48.0, 52.0, 60.0])
+    steps, fall, conv = cells_at_speed(
+        "jcurve", 115.0, 29.0, k, a, early_exit=False, convergence=True
+    )
+    n_stable = 0
+    for i, kk in enumerate(k):
+        for j, aa in enumerate(a):
+            n, d1, d2 = _apex_distances("jcurve", kk, 115.0, 29.0, aa)
+            assert steps[i, j] == n
+            if n == 50:
+                n_stable += 1
+                assert conv[i, j, 0] == d1 and conv[i, j, 1] == d2
+            else:
+                assert np.isnan(conv[i, j]).all()
+    assert n_stable >= 3
+
+
+def test_orbit_distance_matches_the_scipy_reference():
+    """SLIP at 29 m/s, a cell that survives 50 steps on a slowly damped oscillation (not yet
+    a period-1 orbit): the kernel's distances against solve_ivp's apex heights."""
+    from reference import RefLeg, ref_steps_to_fall
+
+    g = sl.Grid()
+    k, a = g.k_tilde[56], g.alpha0[19]
+    n, f, y = ref_steps_to_fall(RefLeg("slip", k, None), 29.0, a, rtol=1e-11)
+    assert n == 50
+    _s, _f, conv = cells_at_speed("slip", None, 29.0, [k], [a], convergence=True)
+    d1, d2 = abs(y[-1] - y[-2]), abs(y[-1] - y[-3])
+    assert d1 > 1e-3  # not converged: the criteria disagree here
+    assert conv[0, 0, 0] == pytest.approx(d1, rel=1e-6)
+    assert conv[0, 0, 1] == pytest.approx(d2, rel=1e-5)
+
+
+def test_a_damped_two_cycle_is_stable_only_for_the_period_two_rule():
+    g = sl.Grid()
+    k, a = g.k_tilde[17], g.alpha0[30]
+    steps, _f, conv = cells_at_speed("jcurve", 115.0, 10.0, [k], [a], convergence=True)
+    assert steps[0, 0] == 50
+    assert conv[0, 0, 1] < 1e-6 < conv[0, 0, 0]  # y_N close to y_N-2, not to y_N-1
+    p1 = stable_cells(steps, conv, 50, {"rule": "period1", "tol": 1e-6})
+    p12 = stable_cells(steps, conv, 50, {"rule": "period12", "tol": 1e-6})
+    assert not p1[0, 0] and p12[0, 0]
+
+
+def test_stability_rules():
+    steps = np.array([50, 50, 50, 50, 12])
+    conv = np.array([[1e-9, 1e-9], [1e-2, 1e-9], [1e-4, 2e-2], [1e-2, 1e-2], [np.nan, np.nan]])
+    assert stable_cells(steps, conv, 50, None).tolist() == [1, 1, 1, 1, 0]
+    p1 = {"rule": "period1", "tol": 1e-3}
+    assert stable_cells(steps, conv, 50, p1).tolist() == [1, 0, 1, 0, 0]
+    p1b = {"rule": "period1", "tol": 1e-6}
+    assert stable_cells(steps, conv, 50, p1b).tolist() == [1, 0, 0, 0, 0]
+    p12 = {"rule": "period12", "tol": 1e-3}
+    assert stable_cells(steps, conv, 50, p12).tolist() == [1, 1, 1, 0, 0]
+    with pytest.raises(ValueError, match="stability rule"):
+        stable_cells(steps, conv, 50, {"rule": "period3", "tol": 1.0})
+
+
+def test_early_exit_counts_as_a_converged_orbit():
+    # jcurve 115 at 29 m/s, k~ 30, alpha0 52: the apex repeats within 1e-12 m early on
+    s, _f, conv = cells_at_speed("jcurve", 115.0, 29.0, [30.0], [52.0], convergence=True)
+    assert s[0, 0] == 50
+    assert conv[0, 0, 0] == conv[0, 0, 1] <= 1e-12
+
+
+# ----------------------------------------------------------------- knobs in the kernels
+def test_no_compression_bound_has_no_over_compression_fall():
+    kw = dict(k_tilde=np.linspace(5, 50, 6), alpha0=np.linspace(40, 70, 7))
+    _s, fall = cells_at_speeds("jcurve", 115.0, [10.0, 29.0], **kw)
+    assert (fall == int(sl.Fall.OVER_COMPRESSION)).any()
+    _s, fall = cells_at_speeds("jcurve", 115.0, [10.0, 29.0], max_compression=None, **kw)
+    assert not (fall == int(sl.Fall.OVER_COMPRESSION)).any()
+
+
+def test_provider_knobs_reach_the_kernels():
+    params = {"jcurve-115": sweep_params(BASE, "jcurve-115")}
+    k, a = np.array([25.0, 40.0]), np.linspace(40, 60, 11)
+    knobs = {
+        "g": 9.8,
+        "max_compression": 0.31,
+        "integrator": {"method": "rk4", "dt": 1e-4},
+    }
+    p = ComputeProvider(params, knobs, k, a, {"jcurve-115": [29.0]})
+    got = p.stable("jcurve-115", 29.0)
+    steps, _f = cells_at_speed(
+        "jcurve",
+        115.0,
+        29.0,
+        k,
+        a,
+        integrator=sl.Integrator(method="rk4", dt=1e-4),
+        g=9.8,
+        max_compression=0.31,
+    )
+    np.testing.assert_array_equal(got, steps == 50)
+    assert p.cells[0] == steps.size
+    p.stable("jcurve-115", 29.0, rows=[1])  # cached: nothing recomputed
+    assert p.cells[0] == steps.size
+
+
+def test_todays_reading_measures_what_the_study_computes():
+    """A cheap slice of the real study: C8 (stable cells at 29 m/s) under today's reading
+    equals the count of the sweep's own cells at 29 m/s."""
+    s = section()
+    params = {n: sweep_params(BASE, n) for n in BASE["configurations"]}
+    reg = {"C8": REGISTRY["C8"]}
+    checks = {"C8": {"measured": None, "tolerance": {n: 3.0 for n in reg["C8"]["published"]}}}
+    doc = R.measure_reading(s, s["today"], reg, checks, params, [29.0], BASE["grid"], {})
+    g = sl.Grid(**BASE["grid"])
+    area = R.metrics_area(g)
+    for name in reg["C8"]["published"]:
+        steps, _f = cells_at_speed(
+            params[name]["model"], params[name]["beta0"], 29.0, g.k_tilde, g.alpha0
+        )
+        n = int((steps == 50).sum())
+        c = doc["claims"]["C8"][name]
+        assert c["measured"] == n
+        assert c["gridfree"] == pytest.approx(n * area)
+        pub = reg["C8"]["published"][name]
+        want = "reproduced" if n == pub else ("not reproduced" if abs(n - pub) > 3 else None)
+        if want:
+            assert c["verdict"].startswith(want[:7])
+
+
+# ----------------------------------------------------------------- the summary
+def _reading(name, design, knobs, c1, c2):
+    def rec(v, pub):
+        ok = v == pub
+        return {
+            "measured": v,
+            "gridfree": v,
+            "published_gridfree": pub,
+            "verdict": "reproduced" if ok else "not reproduced",
+            "distance": abs(v - pub),
+        }
+
+    return {
+        "name": name,
+        "design": design,
+        "knobs": knobs,
+        "claims": {"C4": {"a": rec(c1, 40.0)}, "C8": {"a": rec(c2, 10.0)}},
+    }
+
+
+def test_summary_counts_sensitivity_and_findings():
+    today = {"max_compression": 0.3, "stability": "s", "integrator": "i", "g": 9.81, "grid": 64}
+    rs = [
+        _reading("today", "one-at-a-time", today, 40.0, 12.0),
+        _reading("g=9.8", "one-at-a-time", {**today, "g": 9.8}, 40.0, 11.0),
+        _reading("mc=0.31", "one-at-a-time", {**today, "max_compression": 0.31}, 42.0, 12.0),
+        _reading("both", "factorial", {**today, "g": 9.8, "max_compression": 0.31}, 41.0, 10.0),
+    ]
+    reg = {"C4": {"kind": "highest_speed"}, "C8": {"kind": "stable_cells"}}
+    s = R.summarize(rs, reg)
+    assert s["claims"]["C4"]["reproduced"] == 2 and s["claims"]["C4"]["of"] == 4
+    assert s["claims"]["C4"]["sensitive_to"] == ["max_compression"]
+    assert s["claims"]["C8"]["sensitive_to"] == ["g"]
+    assert s["claims"]["C8"]["reproduced_by"] == ["both"]
+    assert s["all_quantitative"]["any_reading"] is False
+    assert s["all_quantitative"]["closest"] in ("g=9.8", "today", "both")
+    # no reading reproduces C8 when "both" misses too: the closest value is reported
+    rs[3]["claims"]["C8"]["a"].update(verdict="not reproduced", gridfree=10.5, distance=0.5)
+    s = R.summarize(rs, reg)
+    assert s["claims"]["C8"]["reproduced_by"] == []
+    assert s["claims"]["C8"]["closest"]["reading"] == "both"
+    assert s["claims"]["C8"]["closest"]["values"]["a"]["measured"] == 10.5
+
+
+def test_verdict_is_the_reports_rule():
+    assert R.verdict(5.0, 5.0, 0.0, 0.0) == "reproduced"
+    assert R.verdict(5.004, 5.0, 0.005, 0.5) == "reproduced"
+    assert R.verdict(5.3, 5.0, 0.005, 0.5) == "reproduced within tolerance"
+    assert R.verdict(5.6, 5.0, 0.005, 0.5) == "not reproduced"
+    assert R.verdict(None, 5.0, 0.0, 1.0) == "not reproduced"
+    assert R.verdict([1.0, 2.0], [1.0, 2.0], 0.0, 0.0) == "reproduced"
+
+
+# ----------------------------------------------------------------- the workflow
+def test_snakemake_readings_on_the_smoke_study(smoke_workflow):
+    """`snakemake readings` on the smoke study: today's reading measures what checks.json
+    measured from the full sweeps (so computing only what each claim needs changes
+    nothing), and every output is there and consistent."""
+    import csv
+    import json
+
+    from workflow import snakemake
+
+    w = smoke_workflow
+    snakemake(
+        w.workdir,
+        w.config,
+        "-j2",
+        "-q",
+        "--",
+        "readings",
+        snakefile=w.repo / "Snakefile",
+        env=w.env,
+    )
+    res = w.workdir / "results"
+    checks = json.loads((res / "report/checks.json").read_text())
+    oat = json.loads((res / "readings/one-at-a-time.json").read_text())
+    today = next(r for r in oat["readings"] if r["name"] == "today")
+    evaluated = 0
+    for cid, c in today["claims"].items():
+        if REGISTRY[cid]["kind"] not in R.QUANTITATIVE:
+            continue
+        for name, x in c.items():
+            if checks[cid]["verdict"] == "not evaluated":
+                assert x["verdict"] == "not evaluated"
+                continue
+            evaluated += 1
+            assert x["measured"] == checks[cid]["measured"][name], (cid, name)
+            assert x["verdict"] == checks[cid]["verdict_per_configuration"][name], (cid, name)
+    assert evaluated >= 4
+    sec = w.study["readings"]
+    n_oat = 1 + sum(len(R.knob_values(sec, k)) - 1 for k in R.KNOBS)
+    summary = json.loads((res / "readings/summary.json").read_text())
+    assert summary["one_at_a_time"] == n_oat
+    moving = oat["moving_knobs"]
+    assert summary["factorial"] == len(R.factorial(sec, moving))
+    with open(res / "readings/matrix.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    per_reading = sum(len(c) for c in today["claims"].values())
+    assert len(rows) == summary["readings"] * per_reading
+    md = (res / "readings/readings.md").read_text()
+    for cid in today["claims"]:
+        assert f"| {cid} | " in md
+    for f in ("readings", "resolution"):
+        assert (res / f"figures/{f}.pdf").stat().st_size > 10_000

@@ -1,0 +1,124 @@
+# The readings study (`snakemake -j2 readings`; docs/methods.md §7): the claims recomputed
+# under every reading of config `readings`, one at a time and then the factorial of the
+# knobs that moved a claim. Tolerances and the walks' starting speeds come from checks.json.
+
+READINGS = config.get("readings", {})
+READING_CHUNKS = [f"f{i}" for i in range(READINGS.get("chunks", 0))]
+READING_PATHS = {
+    "oat": "results/readings/one-at-a-time.json",
+    "factorial": "results/readings/factorial/{share}.json",
+    "matrix": "results/readings/matrix.csv",
+    "summary": "results/readings/summary.json",
+    "md": "results/readings/readings.md",
+}
+
+
+rule readings_one_at_a_time:
+    """Every claim under each reading one knob away from today's (and today's)."""
+    input:
+        code=code_of("readings.py"),
+        checks=PATHS["checks"],
+        registry=REGISTRY_PATH,
+    output:
+        READING_PATHS["oat"],
+    params:
+        section=READINGS,
+        sweep=STUDY_SWEEPS,
+        speeds=SPEEDS,
+        grid=config["grid"],
+    threads: 2  # runs alone: the factorial's shares wait for it
+    log:
+        "results/logs/readings/one-at-a-time.log",
+    benchmark:
+        "results/benchmarks/rules/readings_one_at_a_time/one-at-a-time.tsv"
+    script:
+        "../scripts/readings.py"
+
+
+rule readings_factorial:
+    """One share of the factorial readings (the knobs that moved a claim one at a time)."""
+    input:
+        code=code_of("readings.py"),
+        checks=PATHS["checks"],
+        registry=REGISTRY_PATH,
+        oat=READING_PATHS["oat"],
+    output:
+        READING_PATHS["factorial"],
+    wildcard_constraints:
+        share="f[0-9]+",
+    params:
+        section=READINGS,
+        sweep=STUDY_SWEEPS,
+        speeds=SPEEDS,
+        grid=config["grid"],
+    threads: 1
+    log:
+        "results/logs/readings/{share}.log",
+    benchmark:
+        "results/benchmarks/rules/readings_factorial/{share}.tsv"
+    script:
+        "../scripts/readings.py"
+
+
+rule readings_matrix:
+    """The claims x readings matrix, its summary and the report section."""
+    input:
+        code=code_of("readings.py"),
+        registry=REGISTRY_PATH,
+        oat=READING_PATHS["oat"],
+        factorial=expand(READING_PATHS["factorial"], share=READING_CHUNKS),
+    output:
+        csv=report(READING_PATHS["matrix"], caption="../report/readings.rst", category="Readings"),
+        summary=READING_PATHS["summary"],
+        md=report(READING_PATHS["md"], caption="../report/readings.rst", category="Readings"),
+    params:
+        section=READINGS,
+    log:
+        "results/logs/readings/matrix.log",
+    script:
+        "../scripts/readings.py"
+
+
+rule plot_readings:
+    """Claims x readings coloured by verdict; each claim against the grid resolution."""
+    input:
+        code=code_of("plot_figure.py"),
+        matrix=READING_PATHS["matrix"],
+        summary=READING_PATHS["summary"],
+    output:
+        readings=report(
+            PATHS["figure"].format(fig="readings"),
+            caption="../report/readings.rst",
+            category="Readings",
+        ),
+        resolution=report(
+            PATHS["figure"].format(fig="resolution"),
+            caption="../report/readings.rst",
+            category="Readings",
+        ),
+    params:
+        beta0s=BETA0S,
+    log:
+        "results/logs/plot_readings.log",
+    script:
+        "../scripts/plot_figure.py"
+
+
+def readings_targets(wildcards):
+    if not READINGS:
+        raise WorkflowError(
+            "the config has no `readings` section (see config/config.yaml): nothing to study"
+        )
+    return [
+        READING_PATHS["matrix"],
+        READING_PATHS["summary"],
+        READING_PATHS["md"],
+        PATHS["figure"].format(fig="readings"),
+        PATHS["figure"].format(fig="resolution"),
+    ]
+
+
+rule readings:
+    """The readings study: matrix, summary, report section and figures."""
+    input:
+        readings_targets,
