@@ -8,6 +8,7 @@ implementation needs for its work (successful steps + the failing stance), so
 that throughputs and the speed-up over the scipy reference come from one run.
 """
 
+import json
 import math
 import resource
 import subprocess
@@ -23,12 +24,13 @@ from reference import RefLeg, ref_steps_to_fall
 import springlegs as sl
 from springlegs import kernels
 from springlegs.integrators import Dop853
-from springlegs.pipeline.config import design_points, load_yaml, study_work
+from springlegs.pipeline.config import design_points, load_yaml, study_work, sweep_params
 from springlegs.pipeline.config import speeds as study_speeds
 from springlegs.simulate import cells_at_speeds, sweep_cells
 
 GRID = sl.Grid()
-DEFAULT_CONFIG = load_yaml(Path(__file__).resolve().parents[1] / "config" / "config.yaml")
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_CONFIG = load_yaml(ROOT / "config" / "config.yaml")
 APEX = int(sl.Fall.APEX_BELOW_TOUCHDOWN)
 
 
@@ -190,3 +192,59 @@ def test_whole_default_study_in_process(benchmark):
         )
     n = benchmark.pedantic(_whole_study, rounds=1, iterations=1)
     benchmark.extra_info["stance_phases"] = n
+
+
+#: Table 1 of the paper as data (issue 13 §1)
+TABLE1 = ((0, 0), (0.25, 0.04), (0.5, 0.17), (0.75, 0.48), (1, 1))
+SPRINGS = {
+    "builtin-jcurve": ("jcurve", None),
+    "table1-polynomial": ("segmented", {"points": TABLE1, "interpolation": "polynomial"}),
+    "table1-pchip": ("segmented", {"points": TABLE1, "interpolation": "pchip"}),
+}
+
+
+@pytest.mark.parametrize("spring", list(SPRINGS))
+def test_stance_cost_of_a_data_spring(benchmark, spring):
+    """Cost per stance of a knee spring given as data against the built-in J (issue 13 §1:
+    at most 1.3x): a 32 x 32 grid at 29 m/s, beta0 115, one thread, no early exit; the
+    time per stance is in extra_info (compare the three back to back)."""
+    model, curve = SPRINGS[spring]
+    g = sl.Grid(n_k=32, n_alpha=32)
+    kw = dict(threads=1, early_exit=False, spring=curve)
+    cells_at_speeds(model, 115.0, [29.0], g.k_tilde[:2], g.alpha0[:2], **kw)
+    s, f = benchmark(cells_at_speeds, model, 115.0, [29.0], g.k_tilde, g.alpha0, **kw)
+    n = stance_phases(s, f)
+    benchmark.extra_info["stance_phases"] = n
+    if benchmark.stats is not None:
+        benchmark.extra_info["us_per_stance"] = benchmark.stats.stats.min / n * 1e6
+
+
+def _one_at_a_time():
+    from paper_checks import readings
+    from paper_checks.claims import rendered
+
+    base = json.loads((ROOT / "paper_checks" / "baseline.json").read_text())["measured"]
+    checks = {cid: {"measured": m, "tolerance": None} for cid, m in base.items()}
+    sec = readings.check_readings(DEFAULT_CONFIG)
+    reg = rendered(load_yaml(ROOT / "paper_checks" / "claims.yaml"), DEFAULT_CONFIG)
+    params = {n: sweep_params(DEFAULT_CONFIG, n) for n in DEFAULT_CONFIG["configurations"]}
+    with tempfile.TemporaryDirectory() as d:
+        doc = readings.run_readings(
+            sec,
+            readings.one_at_a_time(sec),
+            reg,
+            checks,
+            params,
+            study_speeds(DEFAULT_CONFIG),
+            DEFAULT_CONFIG["grid"],
+            Path(d) / "oat.json",
+        )
+    return sum(r["cells"] for r in doc["readings"])
+
+
+def test_readings_one_at_a_time_in_process(benchmark):
+    """The default config's one-at-a-time readings (issue 14 §2: under 3 minutes on 2
+    cores; `snakemake -j2 readings` runs it as one job), JIT of the DOP853 kernels excluded
+    (the other integrators compile on first use, as in the workflow)."""
+    n = benchmark.pedantic(_one_at_a_time, rounds=1, iterations=1)
+    benchmark.extra_info["cells"] = n

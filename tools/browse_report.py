@@ -58,8 +58,11 @@ def _wait(find, what: str, timeout: float = 20.0):
         time.sleep(0.1)
 
 
-def browse(report: str | Path, checks: dict, screenshot: str | Path | None = None) -> dict:
-    """Check the rendered report; return what was seen (figure paths, claim rows)."""
+def browse(
+    report: str | Path, checks: dict, screenshot: str | Path | None = None, categories=()
+) -> dict:
+    """Check the rendered report; return what was seen (figure paths, claim rows, and the
+    files listed under each of ``categories``)."""
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
     from selenium.webdriver.common.by import By
@@ -87,6 +90,14 @@ def browse(report: str | Path, checks: dict, screenshot: str | Path | None = Non
         )
         if screenshot:
             driver.save_screenshot(str(Path(screenshot).with_suffix(".figures.png")))
+        seen["categories"] = {}
+        for cat in categories:
+            driver.find_element(By.XPATH, "//*[normalize-space(text())='Results']").click()
+            click(cat)
+            _wait(lambda: "results/" in body(), f"{cat} file list")
+            seen["categories"][cat] = sorted(
+                line for line in body().splitlines() if line.startswith("results/")
+            )
         driver.find_element(By.XPATH, "//*[normalize-space(text())='Results']").click()
         click("Replication")
         row = _wait(
@@ -120,21 +131,39 @@ def main(argv=None) -> int:
     ap.add_argument("report")
     ap.add_argument("--checks", required=True)
     ap.add_argument("--figures", nargs="*", default=None, help="figure paths that must be listed")
+    ap.add_argument(
+        "--category",
+        action="append",
+        default=[],
+        metavar="NAME=FILE,FILE",
+        help="a report category and the result files it must list (repeatable)",
+    )
     ap.add_argument("--screenshot", default=None)
     a = ap.parse_args(argv)
+    cats = dict(c.split("=", 1) for c in a.category)
     why = available()
     if why:
         print(f"browse_report: cannot run: {why}", file=sys.stderr)
         return 1
     checks = json.loads(Path(a.checks).read_text())
     try:
-        seen = browse(a.report, checks, a.screenshot)
+        seen = browse(a.report, checks, a.screenshot, list(cats))
         if a.figures is not None and seen["figures"] != sorted(a.figures):
             raise AssertionError(f"figures listed {seen['figures']}, expected {sorted(a.figures)}")
+        for cat, files in cats.items():
+            want = sorted(files.split(","))
+            if seen["categories"][cat] != want:
+                raise AssertionError(
+                    f"category {cat} lists {seen['categories'][cat]}, expected {want}"
+                )
     except AssertionError as e:
         print(f"browse_report: {e}", file=sys.stderr)
         return 1
-    print(f"browse_report: {len(seen['figures'])} figures and {len(seen['claims'])} claims shown")
+    extra = "".join(f", {len(v)} files under {k}" for k, v in seen["categories"].items())
+    print(
+        f"browse_report: {len(seen['figures'])} figures and {len(seen['claims'])} claims shown"
+        + extra
+    )
     return 0
 
 

@@ -82,22 +82,24 @@ def curve_break_crossing(leg, a, b, h: float) -> float:
     return _break_crossing(leg, a, b, h) if hasattr(leg, "breaks") else math.inf
 
 
+@jit(inline="always")
+def _spring_coordinate(leg, pt):
+    """A data-defined spring's coordinate x and its rate x' [1/s] at a stance point."""
+    if leg.model == KNEE_SPRING:  # x = dbeta/dbeta30, x' = dbeta'/dbeta30
+        k = 1.0 / leg.dbeta30
+        return pt[4] * k, pt[7] * k
+    k = 1.0 / leg.dl_full  # leg spring: x = (l0 - l)/dl_full, x' = -l'/dl_full
+    l = math.sqrt(pt[0] * pt[0] + pt[1] * pt[1])
+    return (leg.l0 - l) * k, -(pt[0] * pt[2] + pt[1] * pt[3]) / l * k
+
+
 @jit
 def _break_crossing(leg, a, b, h):
     n = leg.breaks.shape[0]
     if n < 2:
         return math.inf
-    if leg.model == KNEE_SPRING:  # x = dbeta/dbeta30, x' = dbeta'/dbeta30
-        k = 1.0 / leg.dbeta30
-        xa, da, xb, db = a[4] * k, a[7] * k, b[4] * k, b[7] * k
-    else:  # leg spring: x = (l0 - l)/dl_full, x' = -l'/dl_full
-        k = 1.0 / leg.dl_full
-        la = math.sqrt(a[0] * a[0] + a[1] * a[1])
-        lb = math.sqrt(b[0] * b[0] + b[1] * b[1])
-        xa = (leg.l0 - la) * k
-        xb = (leg.l0 - lb) * k
-        da = -(a[0] * a[2] + a[1] * a[3]) / la * k
-        db = -(b[0] * b[2] + b[1] * b[3]) / lb * k
+    xa, da = _spring_coordinate(leg, a)
+    xb, db = _spring_coordinate(leg, b)
     t = math.inf
     for i in range(1, n):
         xi = leg.breaks[i]
@@ -260,7 +262,7 @@ def leg_force(leg, l: float) -> float:
     return tau / (leg.L * math.sqrt(1.0 - half * half))
 
 
-@jit
+@jit(inline="always")
 def stance_derivs(x: float, y: float, u: float, w: float, dbeta: float, leg):
     """Stance accelerations (ax, ay) [m/s^2] and knee flexion rate dbeta' [rad/s].
 

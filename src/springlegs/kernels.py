@@ -43,7 +43,12 @@ import math
 import numpy as np
 
 from ._jit import jit, jit_parallel, prange
-from .equations import curve_break_crossing, hermite_root, stance_derivs, with_stiffness
+from .equations import (
+    curve_break_crossing,
+    hermite_root,
+    stance_derivs,
+    with_stiffness,
+)
 from .falls import Fall
 from .integrators import first_step, max_step, next_step, rk_step, shrink_rejected
 
@@ -240,24 +245,28 @@ def stance(x0, y0, vx0, vy0, leg, integ):
     la, lda = _leg_length_rate(x0, y0, vx0, vy0)
     compressed = False
     rejected = False
-    cut = False
+    cut = False  # this trial step ends at a spring breakpoint
+    h_want = 0.0  # the step the controller asked for before the cut
     h_prev = 0.0
     err_prev = 1.0
     n_acc = 0
     while True:
         if n_acc >= MAX_STANCE_STEPS or h < 1e-14:
             return _F_INTEG, a[0], a[1], a[2], a[3], t
-        b, err = rk_step(a, h, leg, integ)
         # a data-defined pchip spring is only C1 at its breakpoints: end the step there,
         # once (the retried step ends on the Hermite estimate of the crossing, a hair
         # short or beyond), and not for a crossing within 1e-3 h of either end, where the
-        # kink costs no accuracy
+        # kink costs no accuracy. (Aiming the step at a crossing predicted from the last
+        # step saves the trial but, at ~1e-4 h from the kink, costs energy: 1e-12 -> 2e-11.)
+        b, err = rk_step(a, h, leg, integ)
         if not cut:
             s_brk = curve_break_crossing(leg, a, b, h)
             if 1e-3 * h < s_brk < (1.0 - 1e-3) * h:
+                h_want = h
                 h = s_brk
                 cut = True
                 continue
+        was_cut = cut
         cut = False
         if err >= 1.0 or not math.isfinite(err):
             h = shrink_rejected(h, err, rejected, integ)
@@ -296,7 +305,12 @@ def stance(x0, y0, vx0, vy0, leg, integ):
         a = b
         la = lb
         lda = ldb
-        h, h_prev, err_prev = next_step(h, err, h_prev, err_prev, rejected, h_max, integ)
+        if was_cut:
+            # the breakpoint, not the error, set this step: go on with the step the
+            # controller had asked for, and keep its history
+            h = h_want
+        else:
+            h, h_prev, err_prev = next_step(h, err, h_prev, err_prev, rejected, h_max, integ)
         rejected = False
 
 
