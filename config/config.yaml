@@ -64,8 +64,9 @@ claims_registry: paper_checks/claims.yaml
 
 # The readings study (`snakemake -j2 readings`; docs/methods.md §7): every claim recomputed
 # under other plausible readings of the methods. A reading is one value per knob; the
-# design is the one-at-a-time set around `today` (the study's own reading, which stays the
-# default) plus the full factorial of the knobs that move a claim one at a time.
+# design is the one-at-a-time set around today's reading (the study's own, taken from the
+# keys above: max_compression, integrator, grid, g = 9.81, "survive"; it stays the default)
+# plus the full factorial of the knobs that move a claim one at a time.
 readings:
   max_compression: [0.29, 0.295, 0.297, 0.3, 0.303, 0.305, 0.31, none]  # fall bound on dl/l0; none: no bound
   stability:                              # when a cell that survived max_steps counts as stable
@@ -81,6 +82,5 @@ readings:
     rk4-0.1ms: {method: rk4, dt: 1.0e-4}
   g: [9.81, 9.8]                          # gravity [m/s^2]
   grid: [64, 128, 256]                    # n x n cells over the study's k_tilde and alpha0 ranges
-  today: {max_compression: 0.3, stability: survive, integrator: dop853, g: 9.81, grid: 64}
   factorial_exclude: [grid]               # the grid is the resolution study: one at a time
   chunks: 4                               # jobs the factorial is split into

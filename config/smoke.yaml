@@ -31,7 +31,6 @@ readings:
     rk4-1ms: {method: rk4, dt: 1.0e-3}
   g: [9.81, 9.8]
   grid: [8, 12]
-  today: {max_compression: 0.3, stability: survive, integrator: study, g: 9.81, grid: 8}
   factorial_exclude: [grid]
   chunks: 2
 figures: {fig4_beta0: [115, 140, 165], fig6_speeds: [5, 7, 9]}

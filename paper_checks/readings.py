@@ -17,6 +17,7 @@ other grids are comparable.
 
 from __future__ import annotations
 
+import copy
 import itertools
 import json
 import math
@@ -33,8 +34,72 @@ from .providers import STABILITY_RULES, ComputeProvider
 
 #: the knobs, in the order the matrix shows them
 KNOBS = ("max_compression", "stability", "integrator", "g", "grid")
-#: the qualitative claims a reading also decides (from what its quantitative claims compute)
-QUALITATIVE_KINDS = ("smaller_beta0_larger_region",)
+#: the qualitative claims a reading decides from stable maps: comparisons over a speed
+#: interval (Q2-Q5: full maps at every speed in it) and at one speed (Q6)
+QUALITATIVE_KINDS = (
+    "smallest_region",
+    "largest_region",
+    "lowest_k_min",
+    "widest_alpha",
+    "smaller_beta0_larger_region",
+)
+#: ... and from curves: the forces of Fig. 4 (Q1; closed form, g the only knob that reaches
+#: them, and it cancels in F/F10%) and the return maps of Fig. 7 and 8 (Q7-Q9; the
+#: integrator, the compression bound, unless the map sets its own, and g reach them)
+CURVE_KINDS = ("force_ordering", "returnmap_fixed_points", "returnmap_alpha0_order")
+
+
+class CurveProvider:
+    """Fig. 4's forces and the return maps of the study, recomputed under a reading's knobs
+    (``variant_of``): the provider interface of the curve claims (``forces``,
+    ``returnmap``). ``study``: the config's returnmaps, returnmap_points, returnmap_span,
+    max_compression. Maps are cached in ``cache`` per knobs (the grid and the stability
+    criterion do not reach them)."""
+
+    def __init__(self, study: dict, knobs: dict, cache: dict):
+        self.study = study
+        self.knobs = knobs
+        self.cache = cache
+
+    def _leg_kw(self) -> dict:
+        return {"g": self.knobs["g"]}
+
+    def forces(self):
+        from springlegs.pipeline.jobs.metrics import fig4_force_table
+
+        key = ("forces", self.knobs["g"])
+        if key not in self.cache:
+            beta0s = self.study["fig4_beta0"]
+            cols = fig4_force_table(beta0s, self.study["max_compression"], **self._leg_kw())
+            self.cache[key] = {k: [float(x) for x in v] for k, v in cols.items()}
+        return self.cache[key]
+
+    def returnmap(self, name):
+        from springlegs.pipeline.jobs.returnmap import returnmap_curves
+        from springlegs.simulate import Integrator
+
+        integ = self.knobs["integrator"]
+        mc = self.knobs.get("max_compression", self.study["max_compression"])
+        key = (
+            "returnmap",
+            name,
+            tuple(sorted(integ.items())),
+            mc,
+            self.knobs["g"],
+        )
+        if key not in self.cache:
+            curves = returnmap_curves(
+                self.study["returnmaps"][name],
+                self.study["returnmap_points"],
+                self.study["returnmap_span"],
+                Integrator(**integ),
+                max_compression=mc,
+                **self._leg_kw(),
+            )
+            self.cache[key] = {"name": name, "curves": curves}
+        return self.cache[key]
+
+
 #: a claim's verdicts, best first
 VERDICTS = ("reproduced", "reproduced within tolerance", "not reproduced", "not evaluated")
 
@@ -50,53 +115,58 @@ def _label(v) -> str:
 
 
 def check_readings(config: dict) -> dict:
-    """The ``readings`` section, checked: today's reading must be the study's own (so the
-    default study keeps it) and every value must be usable. Returns the section."""
-    r = config["readings"]
-    for k in KNOBS:
-        if k not in r["today"]:
-            raise ReadingsError(f"config key readings.today: missing knob {k!r}")
-        values = list(r[k]) if isinstance(r[k], dict) else r[k]
-        if r["today"][k] not in values:
-            raise ReadingsError(
-                f"config key readings.today.{k}: {r['today'][k]!r} is not one of the "
-                f"knob's values ({', '.join(map(_label, values))})"
-            )
-    for name, s in r["stability"].items():
-        if s["rule"] not in STABILITY_RULES:
+    """The ``readings`` section with today's reading, the study's own, derived from the
+    study (so the default study keeps it, whatever the config says): its compression bound,
+    "survive" as the stability rule, its integrator (named ``study`` unless the section
+    names it) and g, and its grid (which must be square). Today's values join the knobs'
+    values when missing. Returns a new section; ReadingsError names a bad key."""
+    r = copy.deepcopy(config["readings"])
+    for name, st in r["stability"].items():
+        if st["rule"] not in STABILITY_RULES:
             raise ReadingsError(f"config key readings.stability.{name}.rule: unknown")
-        if s["rule"] != "survive" and "tol" not in s:
-            raise ReadingsError(f"config key readings.stability.{name}: rule {s['rule']} needs tol")
-    t = r["today"]
-    mc = t["max_compression"]
-    if (None if mc == "none" else float(mc)) != float(config["max_compression"]):
-        raise ReadingsError(
-            f"config key readings.today.max_compression: {mc!r} is not the study's "
-            f"max_compression {config['max_compression']!r}"
-        )
-    ti = r["integrator"][t["integrator"]]
-    study_i = {"method": "dop853", **config["integrator"]}
-    if {k: v for k, v in ti.items()} != study_i:
-        raise ReadingsError(
-            f"config key readings.today.integrator: {t['integrator']} is not the study's "
-            f"integrator ({study_i})"
-        )
-    if r["stability"][t["stability"]]["rule"] != "survive":
-        raise ReadingsError(
-            "config key readings.today.stability: the study counts a cell stable when it "
-            "survives max_steps (rule survive)"
-        )
-    if float(t["g"]) != GRAVITY:
-        raise ReadingsError(f"config key readings.today.g: the study's g is {GRAVITY:g} m/s^2")
-    g = config["grid"]
-    if not (g["n_k"] == g["n_alpha"] == t["grid"]):
-        raise ReadingsError(
-            f"config key readings.today.grid: {t['grid']} is not the study's "
-            f"{g['n_k']} x {g['n_alpha']} grid"
-        )
+        if st["rule"] != "survive" and "tol" not in st:
+            raise ReadingsError(
+                f"config key readings.stability.{name}: rule {st['rule']} needs tol"
+            )
     for k in r["factorial_exclude"]:
         if k not in KNOBS:
             raise ReadingsError(f"config key readings.factorial_exclude: unknown knob {k!r}")
+    g = config["grid"]
+    if g["n_k"] != g["n_alpha"]:
+        raise ReadingsError(
+            f"config key grid: the readings study refines square grids; the study's is "
+            f"{g['n_k']} x {g['n_alpha']}"
+        )
+    mc = float(config["max_compression"])
+    if mc not in [v for v in r["max_compression"] if v != "none"]:
+        r["max_compression"] = sorted([v for v in r["max_compression"] if v != "none"] + [mc]) + (
+            ["none"] if "none" in r["max_compression"] else []
+        )
+    survive = [n for n, st in r["stability"].items() if st["rule"] == "survive"]
+    if not survive:
+        r["stability"] = {"survive": {"rule": "survive"}, **r["stability"]}
+        survive = ["survive"]
+    study_i = {"method": "dop853", **config["integrator"]}
+    same = [n for n, v in r["integrator"].items() if v == study_i]
+    if not same:
+        if "study" in r["integrator"]:
+            raise ReadingsError(
+                "config key readings.integrator.study: the name of the study's own "
+                f"integrator ({study_i}), which it is not"
+            )
+        r["integrator"] = {"study": study_i, **r["integrator"]}
+        same = ["study"]
+    if GRAVITY not in [float(v) for v in r["g"]]:
+        r["g"] = [GRAVITY] + list(r["g"])
+    if g["n_k"] not in r["grid"]:
+        r["grid"] = sorted([g["n_k"]] + list(r["grid"]))
+    r["today"] = {
+        "max_compression": mc,
+        "stability": survive[0],
+        "integrator": same[0],
+        "g": GRAVITY,
+        "grid": g["n_k"],
+    }
     return r
 
 
@@ -178,14 +248,17 @@ def chunk(readings: list[dict], i: int, n: int) -> list[dict]:
 
 
 def variant_of(section: dict, reading: dict) -> dict:
-    """A reading as ComputeProvider knobs."""
+    """A reading as ComputeProvider knobs. Today's compression bound is left to each
+    configuration (one may set its own), so that today's reading is the study's."""
     mc = reading["max_compression"]
-    return {
-        "max_compression": None if mc == "none" else float(mc),
+    out = {
         "integrator": dict(section["integrator"][reading["integrator"]]),
         "g": float(reading["g"]),
         "stability": dict(section["stability"][reading["stability"]]),
     }
+    if mc != section["today"]["max_compression"]:
+        out["max_compression"] = None if mc == "none" else float(mc)
+    return out
 
 
 # ------------------------------------------------------------------------ measuring
@@ -261,8 +334,11 @@ def measure_reading(
     speeds: list[float],
     study_grid: dict,
     cache: dict,
+    study: dict | None = None,
 ) -> dict:
-    """Every quantitative claim (and :data:`QUALITATIVE_KINDS`) under one reading.
+    """Every claim of the registry under one reading: the quantitative ones, those of
+    :data:`QUALITATIVE_KINDS` and, given ``study`` (:class:`CurveProvider`), those of
+    :data:`CURVE_KINDS`.
 
     ``checks``: today's checks.json claims (tolerances, the walks' start); ``params``:
     configuration -> sweep parameters; ``cache``: shared between readings of one
@@ -304,25 +380,38 @@ def measure_reading(
                 }
             claims[cid] = rec
         elif e["kind"] in QUALITATIVE_KINDS:
-            needed = {n_: [float(e["v0"])] for n_ in e["configurations"]}
+            if "v0" in e:  # only speeds the study sweeps, as for the quantitative claims
+                vs = [float(e["v0"])] if float(e["v0"]) in allowed else []
+            else:
+                lo, hi = e["speeds"]
+                vs = [v for v in allowed if lo <= v <= hi]
+            needed = {n_: vs for n_ in e["configurations"]}
             m = measure(base.with_speeds(needed), cid, e)
-            ok = m["measured"] == e["published"]
-            claims[cid] = {
-                "all": {
-                    "measured": m["measured"],
-                    "gridfree": m["measured"],
-                    "published_gridfree": e["published"],
-                    "verdict": "not evaluated"
-                    if "not_evaluated" in m
-                    else ("reproduced" if ok else "not reproduced"),
-                    "distance": 0.0 if ok else 1.0,
-                }
-            }
+            claims[cid] = _yes_no(m, e)
+        elif e["kind"] in CURVE_KINDS and study is not None:
+            m = measure(CurveProvider(study, variant_of(section, reading), cache), cid, e)
+            claims[cid] = _yes_no(m, e)
     return {
         "name": reading_name(reading, section["today"]),
         "knobs": {k: reading[k] for k in KNOBS},
         "claims": claims,
         "cells": base.cells[0] - cells0,
+    }
+
+
+def _yes_no(m: dict, e: dict) -> dict:
+    """A qualitative claim's record under a reading (its value is yes / no)."""
+    ok = m["measured"] == e["published"]
+    return {
+        "all": {
+            "measured": m["measured"],
+            "gridfree": m["measured"],
+            "published_gridfree": e["published"],
+            "verdict": "not evaluated"
+            if "not_evaluated" in m
+            else ("reproduced" if ok else "not reproduced"),
+            "distance": 0.0 if ok else 1.0,
+        }
     }
 
 
@@ -334,7 +423,7 @@ def metrics_area(grid: Grid) -> float:
 
 
 def run_readings(
-    section, readings, registry, checks, params, speeds, study_grid, out, progress=None
+    section, readings, registry, checks, params, speeds, study_grid, out, progress=None, study=None
 ) -> dict:
     """Measure ``readings`` (sorted by simulation, so each shares its maps) and write JSON."""
     docs = []
@@ -345,7 +434,9 @@ def run_readings(
         cache = {}
         for r in rs:
             docs.append(
-                measure_reading(section, r, registry, checks, params, speeds, study_grid, cache)
+                measure_reading(
+                    section, r, registry, checks, params, speeds, study_grid, cache, study
+                )
             )
         if progress:
             progress(i + 1, len(by_sim), rs[0])
@@ -439,7 +530,15 @@ def summarize(readings: list[dict], registry: dict) -> dict:
         if not _reproduced(rec["today"]):
             by = [r["name"] for r, v in verdicts if _reproduced(v)]
             rec["reproduced_by"] = by
-            if not by:
+            if not by and len({_values_key(r["claims"][cid]) for r in readings}) == 1:
+                rec["closest"] = {
+                    "reading": "every reading alike",
+                    "values": {
+                        n: {"measured": x["gridfree"], "published": x["published_gridfree"]}
+                        for n, x in today["claims"][cid].items()
+                    },
+                }
+            elif not by:
                 best = min(
                     readings,
                     key=lambda r: (
@@ -484,6 +583,11 @@ def summarize(readings: list[dict], registry: dict) -> dict:
             ],
         },
     }
+
+
+def _values_key(c: dict) -> str:
+    """A claim's grid-free values under one reading, as a comparable text."""
+    return json.dumps({n: x["gridfree"] for n, x in c.items()}, sort_keys=True)
 
 
 def _math_name(x):
@@ -561,13 +665,18 @@ def report_md(summary: dict, res: dict, section: dict, registry: dict, knobs_mov
         "# How robust is each claim? The readings study",
         "",
         f"{s['readings']} readings of the methods: {s['one_at_a_time']} one at a time around "
-        f"today's reading (the study's, which stays the default) and {s['factorial']} more in "
-        "the full factorial of the knobs that moved a claim one at a time "
-        f"({', '.join(knobs_moving) or 'none'}"
+        "today's reading (the study's, which stays the default) and "
         + (
-            f"; {', '.join(section['factorial_exclude'])} varied one at a time only"
-            if section["factorial_exclude"]
-            else ""
+            f"{s['factorial']} more in the full factorial of the knobs that moved a claim one "
+            f"at a time ({', '.join(knobs_moving) or 'none'}"
+            + (
+                f"; {', '.join(section['factorial_exclude'])} varied one at a time only"
+                if section["factorial_exclude"]
+                else ""
+            )
+            if section["chunks"] > 0
+            else "no factorial (config readings.chunks = 0; the knobs that moved a claim one "
+            f"at a time: {', '.join(knobs_moving) or 'none'}"
         )
         + "). Tolerances are today's (rounding + noise variants); claims counted in grid "
         "cells are compared as areas (deg x k~).",
@@ -599,7 +708,10 @@ def report_md(summary: dict, res: dict, section: dict, registry: dict, knobs_mov
                 f"{n} {_fmt(v['measured'])} (published {_fmt(v['published'])})"
                 for n, v in cl["values"].items()
             )
-            f = f"no reading reproduces it; closest: {cl['reading']}: {vals}"
+            if cl["reading"] == "every reading alike":
+                f = f"no reading reproduces it: every reading gives {vals}"
+            else:
+                f = f"no reading reproduces it; closest: {cl['reading']}: {vals}"
         L.append(
             f"| {cid} | {c['today']} | {c['reproduced']} of {c['of']} | "
             f"{', '.join(c['sensitive_to']) or 'nothing'} | {f} |"
@@ -663,7 +775,7 @@ def _progress(what):
     return report
 
 
-def run_one_at_a_time(section, registry, checks_path, params, speeds, study_grid, out):
+def run_one_at_a_time(section, registry, checks_path, params, speeds, study_grid, out, study=None):
     """The one-at-a-time readings, and the knobs that move a claim (for the factorial)."""
     checks = json.loads(Path(checks_path).read_text())
     doc = run_readings(
@@ -676,6 +788,7 @@ def run_one_at_a_time(section, registry, checks_path, params, speeds, study_grid
         study_grid,
         out,
         _progress("one-at-a-time"),
+        study,
     )
     doc["moving_knobs"] = moving_knobs(doc)
     Path(out).write_text(json.dumps(doc, indent=1, sort_keys=True, default=_json) + "\n")
@@ -683,7 +796,7 @@ def run_one_at_a_time(section, registry, checks_path, params, speeds, study_grid
 
 
 def run_factorial_chunk(
-    section, registry, checks_path, oat_path, i, n, params, speeds, study_grid, out
+    section, registry, checks_path, oat_path, i, n, params, speeds, study_grid, out, study=None
 ):
     """Share ``i`` of ``n`` of the factorial readings (knobs from the one-at-a-time set)."""
     checks = json.loads(Path(checks_path).read_text())
@@ -699,4 +812,5 @@ def run_factorial_chunk(
         study_grid,
         out,
         _progress(f"factorial share {i + 1}/{n}"),
+        study,
     )

@@ -235,6 +235,27 @@ def test_editing_the_design_map_reruns_nothing_of_the_study(smoke_workflow, tmp_
     assert jobs == {}
 
 
+def test_editing_the_readings_study_reruns_nothing_of_the_study(smoke_workflow, tmp_path):
+    """The readings study is its own target too (`snakemake readings`)."""
+    jobs = _dry_run_with(smoke_workflow, tmp_path, lambda c: c["readings"].update(chunks=3))
+    assert jobs == {}
+
+
+def test_the_return_maps_follow_the_configs_integrator(smoke_workflow, tmp_path):
+    """The config's stance integrator reaches every stance: the sweeps and the return maps
+    (which used the library's default before; the default config's are the same)."""
+
+    def change(c):
+        c["integrator"].update(rtol=2.0e-10)
+        c["readings"]["integrator"]["study"].update(rtol=2.0e-10)  # today's must follow
+
+    jobs = _dry_run_with(smoke_workflow, tmp_path, change)
+    assert jobs["compute_returnmap"] == len(smoke_workflow.study["returnmaps"])
+    assert jobs["sweep_chunk"] == len(chunks(smoke_workflow.study)) * len(
+        smoke_workflow.study["configurations"]
+    )
+
+
 def _localrules() -> set:
     """The rules the Snakefile's ``localrules:`` directive lists."""
     text = (ROOT / "Snakefile").read_text().split("localrules:\n", 1)[1].split("\n\n", 1)[0]

@@ -66,24 +66,69 @@ def test_shares_partition_the_readings_keeping_simulations_whole():
     assert min(len(sh) for sh in shares) > 0
 
 
+def test_todays_reading_is_the_studys_whatever_the_section_says():
+    """Today's reading is derived from the study (compression bound, integrator, grid; g
+    9.81; survive), and joins the knobs' values when the section lacks it."""
+    s = section()
+    assert s["today"] == {
+        "max_compression": 0.3,
+        "stability": "survive",
+        "integrator": "dop853",
+        "g": 9.81,
+        "grid": 64,
+    }
+    cfg = copy.deepcopy(BASE)
+    cfg.update(max_compression=0.301, integrator={"rtol": 1e-10, "atol": 1e-12})
+    cfg["grid"].update(n_k=48, n_alpha=48)
+    cfg["readings"]["stability"].pop("survive")
+    cfg["readings"]["g"] = [9.8]
+    s = R.check_readings(cfg)
+    t = s["today"]
+    assert t["max_compression"] == 0.301 and 0.301 in s["max_compression"]
+    assert s["max_compression"][-1] == "none"
+    assert s["integrator"][t["integrator"]] == {"method": "dop853", "rtol": 1e-10, "atol": 1e-12}
+    assert t["integrator"] == "study"
+    assert s["stability"][t["stability"]] == {"rule": "survive"}
+    assert s["g"] == [9.81, 9.8] and s["grid"] == [48, 64, 128, 256]
+    assert cfg["readings"]["g"] == [9.8]  # the config itself is left as it is
+
+
 @pytest.mark.parametrize(
     "edit, message",
     [
-        (lambda r: r["today"].update(max_compression=0.31), "not the study's max_compression"),
-        (lambda r: r["today"].update(integrator="ode45"), "not the study's integrator"),
-        (lambda r: r["today"].update(stability="period1-1mm"), "rule survive"),
-        (lambda r: r["today"].update(g=9.8), "the study's g is 9.81"),
-        (lambda r: r["today"].update(grid=128), "not the study's 64 x 64 grid"),
-        (lambda r: r["today"].update(grid=32), "is not one of the knob's values"),
-        (lambda r: r["stability"].update(bad={"rule": "period1"}), "needs tol"),
-        (lambda r: r.update(factorial_exclude=["speed"]), "unknown knob 'speed'"),
+        (lambda c: c["readings"]["stability"].update(bad={"rule": "period1"}), "needs tol"),
+        (lambda c: c["readings"].update(factorial_exclude=["speed"]), "unknown knob 'speed'"),
+        (lambda c: c["grid"].update(n_k=32), "refines square grids"),
+        (
+            lambda c: (
+                c["integrator"].update(rtol=1e-9),
+                c["readings"]["integrator"].update(study={"method": "rk4", "dt": 1e-3}),
+            ),
+            "readings.integrator.study: the name of the study's own integrator",
+        ),
     ],
 )
-def test_a_reading_section_that_is_not_the_studys_is_refused(edit, message):
+def test_a_bad_readings_section_is_refused(edit, message):
     cfg = copy.deepcopy(BASE)
-    edit(cfg["readings"])
+    edit(cfg)
     with pytest.raises(R.ReadingsError, match=message):
         R.check_readings(cfg)
+
+
+def test_a_bad_readings_section_fails_only_the_readings_target(tmp_path):
+    """`snakemake` of the study does not read the section; `snakemake readings` names the
+    key."""
+    from workflow import snakemake
+
+    cfg = copy.deepcopy(yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text()))
+    cfg["readings"]["stability"]["bad"] = {"rule": "period1"}
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    ok = snakemake(tmp_path, path, "-n", "-q")
+    assert ok.returncode == 0
+    bad = snakemake(tmp_path, path, "-n", "-q", "--", "readings", check=False)
+    assert bad.returncode != 0
+    assert "readings.stability.bad: rule period1 needs tol" in bad.stdout + bad.stderr
 
 
 def test_the_schema_refuses_an_unknown_integrator_method(tmp_path):
@@ -315,18 +360,21 @@ def test_snakemake_readings_on_the_smoke_study(smoke_workflow):
     oat = json.loads((res / "readings/one-at-a-time.json").read_text())
     today = next(r for r in oat["readings"] if r["name"] == "today")
     evaluated = 0
+    assert set(today["claims"]) == set(REGISTRY)  # every claim of the registry
     for cid, c in today["claims"].items():
-        if REGISTRY[cid]["kind"] not in R.QUANTITATIVE:
+        if checks[cid]["verdict"] == "not evaluated":
+            assert all(x["verdict"] == "not evaluated" for x in c.values()), cid
             continue
-        for name, x in c.items():
-            if checks[cid]["verdict"] == "not evaluated":
-                assert x["verdict"] == "not evaluated"
-                continue
-            evaluated += 1
-            assert x["measured"] == checks[cid]["measured"][name], (cid, name)
-            assert x["verdict"] == checks[cid]["verdict_per_configuration"][name], (cid, name)
-    assert evaluated >= 4
-    sec = w.study["readings"]
+        evaluated += 1
+        if REGISTRY[cid]["kind"] in R.QUANTITATIVE:
+            for name, x in c.items():
+                assert x["measured"] == checks[cid]["measured"][name], (cid, name)
+                assert x["verdict"] == checks[cid]["verdict_per_configuration"][name], (cid, name)
+        else:
+            assert c["all"]["measured"] == checks[cid]["measured"], cid
+            assert c["all"]["verdict"] == checks[cid]["verdict"], cid
+    assert evaluated >= 8
+    sec = R.check_readings(w.study)
     n_oat = 1 + sum(len(R.knob_values(sec, k)) - 1 for k in R.KNOBS)
     summary = json.loads((res / "readings/summary.json").read_text())
     assert summary["one_at_a_time"] == n_oat

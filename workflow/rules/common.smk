@@ -10,15 +10,12 @@ from springlegs.pipeline.sources import imported_files
 
 import paper_checks
 from paper_checks.claims import check_registry
-from paper_checks.readings import check_readings
 
 try:
     study.validate(config, root=workflow.basedir)
     REGISTRY_PATH = str(Path(workflow.basedir) / config["claims_registry"])
     REGISTRY = study.load_yaml(REGISTRY_PATH)
     check_registry(REGISTRY, config)
-    if "readings" in config:
-        check_readings(config)
 except ValueError as err:
     raise WorkflowError(f"invalid configuration: {err}") from None
 

@@ -2,8 +2,27 @@
 # under every reading of config `readings`, one at a time and then the factorial of the
 # knobs that moved a claim. Tolerances and the walks' starting speeds come from checks.json.
 
-READINGS = config.get("readings", {})
-READING_CHUNKS = [f"f{i}" for i in range(READINGS.get("chunks", 0))]
+from paper_checks.readings import check_readings
+
+
+def readings_section(wildcards=None):
+    """The config's `readings` with today's reading (the study's), checked only when a
+    readings job is asked for: a study edit never fails on it."""
+    try:
+        return check_readings(config)
+    except (KeyError, ValueError) as err:
+        raise WorkflowError(f"invalid configuration: {err}") from None
+
+
+READING_CHUNKS = [f"f{i}" for i in range(config.get("readings", {}).get("chunks", 0))]
+#: what the curve claims (Q1, Q7-Q9) are recomputed from
+READING_STUDY = {
+    "returnmaps": config["returnmaps"],
+    "returnmap_points": config["returnmap_points"],
+    "returnmap_span": config["returnmap_span"],
+    "max_compression": config["max_compression"],
+    "fig4_beta0": config["figures"]["fig4_beta0"],
+}
 READING_PATHS = {
     "oat": "results/readings/one-at-a-time.json",
     "factorial": "results/readings/factorial/{share}.json",
@@ -22,10 +41,11 @@ rule readings_one_at_a_time:
     output:
         READING_PATHS["oat"],
     params:
-        section=READINGS,
+        section=readings_section,
         sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
         grid=config["grid"],
+        study=READING_STUDY,
     threads: 2  # runs alone: the factorial's shares wait for it
     log:
         "results/logs/readings/one-at-a-time.log",
@@ -47,10 +67,11 @@ rule readings_factorial:
     wildcard_constraints:
         share="f[0-9]+",
     params:
-        section=READINGS,
+        section=readings_section,
         sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
         grid=config["grid"],
+        study=READING_STUDY,
     threads: 1
     log:
         "results/logs/readings/{share}.log",
@@ -72,7 +93,7 @@ rule readings_matrix:
         summary=READING_PATHS["summary"],
         md=report(READING_PATHS["md"], caption="../report/readings.rst", category="Readings"),
     params:
-        section=READINGS,
+        section=readings_section,
     log:
         "results/logs/readings/matrix.log",
     script:
@@ -105,10 +126,11 @@ rule plot_readings:
 
 
 def readings_targets(wildcards):
-    if not READINGS:
+    if "readings" not in config:
         raise WorkflowError(
             "the config has no `readings` section (see config/config.yaml): nothing to study"
         )
+    readings_section()
     return [
         READING_PATHS["matrix"],
         READING_PATHS["summary"],

@@ -11,6 +11,8 @@ rule compute_returnmap:
         spec=returnmap_spec,
         n_points=config["returnmap_points"],
         span=config["returnmap_span"],
+        integrator=config["integrator"],
+        max_compression=config["max_compression"],
     log:
         "results/logs/compute_returnmap/{rm}.log",
     benchmark:

@@ -161,10 +161,10 @@ properties:
       k_tilde: {description: "the stiffness row [1] whose stable speed range the map gives", type: number, minimum: 0}
       v0: {description: "the speed [m/s] of the map's stable cells, alpha widths and minimum k_tilde", type: number, exclusiveMinimum: 0}
   readings:
-    description: "the readings study (`snakemake -j2 readings`): the claims under other readings of the methods, one knob at a time around today's and in the factorial of the knobs that move a claim"
+    description: "the readings study (`snakemake -j2 readings`): the claims under other readings of the methods, one knob at a time around today's (the study's own: its max_compression, integrator and grid, g = 9.81, rule survive; added to the values when missing) and in the factorial of the knobs that move a claim"
     type: object
     additionalProperties: false
-    required: [max_compression, stability, integrator, g, grid, today, factorial_exclude, chunks]
+    required: [max_compression, stability, integrator, g, grid, factorial_exclude, chunks]
     properties:
       max_compression:
         description: "fall bounds on dl/l0 [1] in (0, 1), or none (no bound)"
@@ -210,23 +210,12 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {type: integer, minimum: 2, maximum: 1024}
-      today:
-        description: "today's reading (the study's own): one value of each knob"
-        type: object
-        additionalProperties: false
-        required: [max_compression, stability, integrator, g, grid]
-        properties:
-          max_compression: {anyOf: [{type: number}, {const: none}]}
-          stability: {type: string}
-          integrator: {type: string}
-          g: {type: number}
-          grid: {type: integer}
       factorial_exclude:
         description: "knobs varied one at a time only (grid: the resolution study)"
         type: array
         uniqueItems: true
         items: {enum: [max_compression, stability, integrator, g, grid]}
-      chunks: {description: "jobs the factorial readings are split into", type: integer, minimum: 1, maximum: 64}
+      chunks: {description: "jobs the factorial readings are split into; 0: the one-at-a-time set only", type: integer, minimum: 0, maximum: 64}
   figures:
     description: what the figures show beyond the configurations (all of which they draw)
     type: object

@@ -7,4 +7,12 @@ setup(sm)
 from springlegs.pipeline.jobs.returnmap import returnmap_job  # noqa: E402
 
 p = sm.params
-returnmap_job(sm.wildcards.rm, dict(p.spec), p.n_points, p.span, sm.output[0])
+returnmap_job(
+    sm.wildcards.rm,
+    dict(p.spec),
+    p.n_points,
+    p.span,
+    sm.output[0],
+    dict(p.integrator),
+    p.max_compression,
+)

@@ -21,6 +21,7 @@ if sm.rule == "readings_one_at_a_time":
         list(p.speeds),
         dict(p.grid),
         sm.output[0],
+        dict(p.study),
     )
 elif sm.rule == "readings_factorial":
     i = int(sm.wildcards.share[1:])
@@ -35,6 +36,7 @@ elif sm.rule == "readings_factorial":
         list(p.speeds),
         dict(p.grid),
         sm.output[0],
+        dict(p.study),
     )
 elif sm.rule == "readings_matrix":
     readings.write_matrix(

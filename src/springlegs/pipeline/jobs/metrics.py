@@ -21,17 +21,24 @@ def sweep_metrics(
     metrics.write_csv(metrics.per_k_tilde(ds), out_per_k)
 
 
-def fig4_forces(out: str, beta0s, max_compression: float = 0.3, n: int = 301) -> None:
-    """Normalised force F/F10% vs compression dl/l0 in [0, max] for every model and beta0 [deg].
+def fig4_force_table(beta0s, max_compression: float = 0.3, n: int = 301, **leg_kw) -> dict:
+    """Normalised force F/F10% vs compression dl/l0 in [0, max] for every model and beta0
+    [deg]: column name -> values (``compression``, ``{model}-{beta0}``).
 
     SLIP has no knee: its column is the same for every beta0 (kept per beta0 so that
-    each beta0 has its three curves side by side).
+    each beta0 has its three curves side by side). ``leg_kw``: other leg fields (e.g. g).
     """
     x = np.linspace(0.0, max_compression, n)
     cols = {"compression": x}
     for b in beta0s:
         for model in ("slip", "constant", "jcurve"):
-            m = leg(model, 1.0, None if model == "slip" else b)
+            m = leg(model, 1.0, None if model == "slip" else b, **leg_kw)
             cols[f"{model}-{b:g}"] = m.force(x) / m.force_10
+    return cols
+
+
+def fig4_forces(out: str, beta0s, max_compression: float = 0.3, n: int = 301) -> None:
+    """The Fig. 4 table (:func:`fig4_force_table`) as CSV at ``out``."""
+    cols = fig4_force_table(beta0s, max_compression, n)
     rows = [{k: float(v[i]) for k, v in cols.items()} for i in range(n)]
     metrics.write_csv(rows, out)

@@ -6,14 +6,17 @@ import json
 import math
 from pathlib import Path
 
-from ...models import leg
+from ...models import MAX_COMPRESSION, leg
 from ...returnmap import energy_of, fall_counts, return_map
+from ...simulate import Integrator
 from ...store import config_hash, provenance
 
 #: what a return map's ``returnmap_hash`` is a digest of
 RETURNMAP_HASH_COVERS = (
     "sha256 (16 hex) of the sorted JSON of the map's spec (the config's "
-    "returnmaps entry), returnmap_points (n) and returnmap_span (span)"
+    "returnmaps entry), returnmap_points (n) and returnmap_span (span), and the study's "
+    "stance integrator (integrator) and compression bound (max_compression) when they are "
+    "not the library's defaults"
 )
 
 
@@ -21,21 +24,25 @@ def _clean(a):
     return [None if (isinstance(v, float) and math.isnan(v)) else v for v in a]
 
 
-def returnmap_job(name: str, spec: dict, n_points: int, span: float, out: str) -> None:
-    """All curves of one return-map figure (each beta0 x alpha0 x speed) and fixed points."""
+def returnmap_curves(
+    spec: dict, n_points: int, span: float, integrator: Integrator | None = None, **leg_kw
+) -> list[dict]:
+    """Every curve of one return-map figure (each beta0 x alpha0 x speed) with its fixed
+    points. ``integrator`` and ``leg_kw`` (e.g. ``max_compression``, ``g``; the spec's own
+    ``max_compression`` wins) are the readings study's knobs; by default the library's."""
     curves = []
     energies = [("energy", spec["energy"])] if "energy" in spec else [("v0", v) for v in spec["v0"]]
+    kw = dict(leg_kw)
+    if "max_compression" in spec:
+        kw["max_compression"] = spec["max_compression"]
     for b in spec.get("beta0") or [None]:  # SLIP has no knee angle
-        m = leg(
-            spec["model"],
-            spec["k_tilde"],
-            b,
-            **({"max_compression": spec["max_compression"]} if "max_compression" in spec else {}),
-        )
+        m = leg(spec["model"], spec["k_tilde"], b, **kw)
         for a in spec["alpha0"]:
             for kind, val in energies:
                 e = val if kind == "energy" else energy_of(m, val)
-                rm = return_map(m, a, e, n=n_points, span=span)
+                rm = return_map(
+                    m, a, e, n=n_points, span=span, integrator=integrator or Integrator()
+                )
                 curves.append(
                     {
                         "beta0": None if b is None else float(b),
@@ -51,13 +58,35 @@ def returnmap_job(name: str, spec: dict, n_points: int, span: float, out: str) -
                         "falls": fall_counts(rm),
                     }
                 )
+    return curves
+
+
+def returnmap_job(
+    name: str,
+    spec: dict,
+    n_points: int,
+    span: float,
+    out: str,
+    integrator: dict | None = None,
+    max_compression: float = MAX_COMPRESSION,
+) -> None:
+    """All curves of one return-map figure and their fixed points, as JSON at ``out``;
+    ``integrator`` (rtol, atol; None: the default) and ``max_compression`` (unless the
+    spec sets its own): the study's."""
+    integ = Integrator(**(integrator or {}))
+    curves = returnmap_curves(spec, n_points, span, integ, max_compression=max_compression)
+    covered = {"spec": spec, "n": n_points, "span": span}
+    if integ != Integrator():
+        covered["integrator"] = integ.as_dict()
+    if float(max_compression) != MAX_COMPRESSION:
+        covered["max_compression"] = float(max_compression)
     doc = {
         "name": name,
         "spec": spec,
         "curves": curves,
         "provenance": {
             **provenance(),
-            "returnmap_hash": config_hash({"spec": spec, "n": n_points, "span": span}),
+            "returnmap_hash": config_hash(covered),
             "returnmap_hash_covers": RETURNMAP_HASH_COVERS,
         },
     }
