@@ -238,13 +238,20 @@ def _one_at_a_time():
             study_speeds(DEFAULT_CONFIG),
             DEFAULT_CONFIG["grid"],
             Path(d) / "oat.json",
+            study={
+                "returnmaps": DEFAULT_CONFIG["returnmaps"],
+                "returnmap_points": DEFAULT_CONFIG["returnmap_points"],
+                "returnmap_span": DEFAULT_CONFIG["returnmap_span"],
+                "max_compression": DEFAULT_CONFIG["max_compression"],
+                "fig4_beta0": DEFAULT_CONFIG["figures"]["fig4_beta0"],
+            },
         )
     return sum(r["cells"] for r in doc["readings"])
 
 
 def test_readings_one_at_a_time_in_process(benchmark):
-    """The default config's one-at-a-time readings (issue 14 §2: under 3 minutes on 2
-    cores; `snakemake -j2 readings` runs it as one job), JIT of the DOP853 kernels excluded
-    (the other integrators compile on first use, as in the workflow)."""
+    """The default config's one-at-a-time readings, every claim (issue 14 §2: under 3
+    minutes on 2 cores; `snakemake -j2 readings` runs it as one job), JIT of the DOP853
+    kernels excluded (the other integrators compile on first use, as in the workflow)."""
     n = benchmark.pedantic(_one_at_a_time, rounds=1, iterations=1)
     benchmark.extra_info["cells"] = n

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from springlegs import metrics
 from springlegs.models import GRAVITY
 from springlegs.simulate import Grid
 
@@ -172,8 +173,7 @@ def check_readings(config: dict) -> dict:
 
 def knob_values(section: dict, knob: str) -> list:
     """A knob's values as the readings name them (names for stability and integrator)."""
-    v = section[knob]
-    return list(v) if isinstance(v, dict) else list(v)
+    return list(section[knob])
 
 
 def _key(reading: dict) -> tuple:
@@ -416,10 +416,8 @@ def _yes_no(m: dict, e: dict) -> dict:
 
 
 def metrics_area(grid: Grid) -> float:
-    """Area of one grid cell [deg x k_tilde]."""
-    return float((grid.alpha_max - grid.alpha_min) / (grid.n_alpha - 1)) * float(
-        (grid.k_max - grid.k_min) / (grid.n_k - 1)
-    )
+    """Area of one grid cell [deg x k_tilde] (the grid spacings of ``metrics.spacing``)."""
+    return metrics.spacing(grid.alpha0) * metrics.spacing(grid.k_tilde)
 
 
 def run_readings(
@@ -590,10 +588,6 @@ def _values_key(c: dict) -> str:
     return json.dumps({n: x["gridfree"] for n, x in c.items()}, sort_keys=True)
 
 
-def _math_name(x):
-    return "none" if x is None else x
-
-
 def matrix_rows(readings: list[dict], registry: dict) -> list[dict]:
     """One row per reading, claim and configuration (:data:`MATRIX_COLUMNS`), claims in
     the registry's order."""
@@ -605,7 +599,7 @@ def matrix_rows(readings: list[dict], registry: dict) -> list[dict]:
                     {
                         "reading": r["name"],
                         "design": r["design"],
-                        **{k: _label(_math_name(r["knobs"][k])) for k in KNOBS},
+                        **{k: _label(r["knobs"][k]) for k in KNOBS},
                         "claim": cid,
                         "configuration": name,
                         "measured": _cell(x["measured"]),
@@ -775,20 +769,18 @@ def _progress(what):
     return report
 
 
+def _run_job(what, section, readings, registry, checks_path, params, speeds, grid, out, study):
+    """A readings job: today's checks.json, then :func:`run_readings` with progress lines."""
+    checks = json.loads(Path(checks_path).read_text())
+    args = (section, readings, registry, checks, params, speeds, grid, out)
+    return run_readings(*args, _progress(what), study)
+
+
 def run_one_at_a_time(section, registry, checks_path, params, speeds, study_grid, out, study=None):
     """The one-at-a-time readings, and the knobs that move a claim (for the factorial)."""
-    checks = json.loads(Path(checks_path).read_text())
-    doc = run_readings(
-        section,
-        one_at_a_time(section),
-        registry,
-        checks,
-        params,
-        speeds,
-        study_grid,
-        out,
-        _progress("one-at-a-time"),
-        study,
+    oat = one_at_a_time(section)
+    doc = _run_job(
+        "one-at-a-time", section, oat, registry, checks_path, params, speeds, study_grid, out, study
     )
     doc["moving_knobs"] = moving_knobs(doc)
     Path(out).write_text(json.dumps(doc, indent=1, sort_keys=True, default=_json) + "\n")
@@ -799,18 +791,9 @@ def run_factorial_chunk(
     section, registry, checks_path, oat_path, i, n, params, speeds, study_grid, out, study=None
 ):
     """Share ``i`` of ``n`` of the factorial readings (knobs from the one-at-a-time set)."""
-    checks = json.loads(Path(checks_path).read_text())
     knobs = json.loads(Path(oat_path).read_text())["moving_knobs"]
     mine = chunk(factorial(section, knobs), i, n)
-    return run_readings(
-        section,
-        mine,
-        registry,
-        checks,
-        params,
-        speeds,
-        study_grid,
-        out,
-        _progress(f"factorial share {i + 1}/{n}"),
-        study,
+    what = f"factorial share {i + 1}/{n}"
+    return _run_job(
+        what, section, mine, registry, checks_path, params, speeds, study_grid, out, study
     )

@@ -361,7 +361,10 @@ def plot_readings(matrix_csv: str, out: str) -> None:
     from matplotlib.patches import Patch
 
     with open(matrix_csv, newline="") as fh:
-        rows = list(csv.DictReader(fh))
+        reader = csv.DictReader(fh)
+        rows = list(reader)
+        cols = list(reader.fieldnames)
+    knobs = cols[cols.index("design") + 1 : cols.index("claim")]  # the matrix's knob columns
     order = list(VERDICT_COLORS)
     claims = list(dict.fromkeys(r["claim"] for r in rows))
     readings = {}
@@ -375,7 +378,6 @@ def plot_readings(matrix_csv: str, out: str) -> None:
     z = np.array(
         [[order.index(readings[n]["v"].get(c, "not evaluated")) for c in claims] for n in names]
     )
-    knobs = ("max_compression", "stability", "integrator", "g", "grid")
     labels = [
         " ".join(readings[n]["row"][k] for k in knobs)
         + f"  ({sum(v in good for v in readings[n]['v'].values())})"
