@@ -222,6 +222,9 @@ def test_stance_cost_of_a_data_spring(benchmark, spring):
 def _one_at_a_time():
     from paper_checks import readings
     from paper_checks.claims import rendered
+    from springlegs import _jit
+
+    _jit.set_threads(None)  # both cores, as the workflow's job (earlier benchmarks set one)
 
     base = json.loads((ROOT / "paper_checks" / "baseline.json").read_text())["measured"]
     checks = {cid: {"measured": m, "tolerance": None} for cid, m in base.items()}
@@ -253,5 +256,7 @@ def test_readings_one_at_a_time_in_process(benchmark):
     """The default config's one-at-a-time readings, every claim (issue 14 §2: under 3
     minutes on 2 cores; `snakemake -j2 readings` runs it as one job), JIT of the DOP853
     kernels excluded (the other integrators compile on first use, as in the workflow)."""
+    if benchmark.disabled:  # quick mode (CI): .ci/run runs the same set through snakemake
+        pytest.skip("quick mode: CI times this set as `snakemake -j2 readings` instead")
     n = benchmark.pedantic(_one_at_a_time, rounds=1, iterations=1)
     benchmark.extra_info["cells"] = n
