@@ -32,6 +32,7 @@ from springlegs.simulate import Grid
 
 from .claims import QUANTITATIVE, difference, measure
 from .providers import STABILITY_RULES, ComputeProvider
+from .report import VERDICT_ORDER, rounding_of, verdict
 
 #: the knobs, in the order the matrix shows them
 KNOBS = ("max_compression", "stability", "integrator", "g", "grid")
@@ -99,10 +100,6 @@ class CurveProvider:
             )
             self.cache[key] = {"name": name, "curves": curves}
         return self.cache[key]
-
-
-#: a claim's verdicts, best first
-VERDICTS = ("reproduced", "reproduced within tolerance", "not reproduced", "not evaluated")
 
 
 class ReadingsError(ValueError):
@@ -197,25 +194,25 @@ def one_at_a_time(section: dict) -> list[dict]:
     return out
 
 
+def sensitivity(readings: list[dict]) -> dict:
+    """Claim -> the knobs whose one-at-a-time readings change its grid-free value from
+    today's (in :data:`KNOBS` order). ``readings``: today's and one-at-a-time readings
+    (others are ignored)."""
+    today = next(r for r in readings if r["name"] == "today")
+    out = {cid: [] for cid in today["claims"]}
+    for r in readings:
+        moved = [k for k in KNOBS if r["knobs"][k] != today["knobs"][k]]
+        if r.get("design", "one-at-a-time") != "one-at-a-time" or len(moved) != 1:
+            continue
+        for cid, c in today["claims"].items():
+            if moved[0] not in out[cid] and _values_key(r["claims"][cid]) != _values_key(c):
+                out[cid].append(moved[0])
+    return {cid: [k for k in KNOBS if k in ks] for cid, ks in out.items()}
+
+
 def moving_knobs(oat_doc: dict) -> list[str]:
-    """Knobs whose one-at-a-time readings change some claim's measured value (grid-free
-    units) from today's."""
-    today = next(r for r in oat_doc["readings"] if r["name"] == "today")
-    moved = []
-    for r in oat_doc["readings"]:
-        if r["name"] == "today":
-            continue
-        k = next(k for k in KNOBS if r["knobs"][k] != today["knobs"][k])
-        if k in moved:
-            continue
-        for cid, c in r["claims"].items():
-            if any(
-                c[n]["gridfree"] != today["claims"][cid][n]["gridfree"]
-                for n in c
-                if n in today["claims"][cid]
-            ):
-                moved.append(k)
-                break
+    """Knobs whose one-at-a-time readings change some claim's value (grid-free units)."""
+    moved = {k for ks in sensitivity(oat_doc["readings"]).values() for k in ks}
     return [k for k in KNOBS if k in moved]
 
 
@@ -310,19 +307,8 @@ def grid_free(kind: str, value, cell_area: float):
     return value
 
 
-def verdict(measured, published, rounding: float, tol: float) -> str:
-    """The report's verdict rule (``report.evaluate``): within rounding, within the
-    tolerance (rounding + noise), or not."""
-    d = difference(measured, published)
-    if d <= rounding + 1e-9:
-        return "reproduced"
-    if d <= tol + 1e-9:
-        return "reproduced within tolerance"
-    return "not reproduced"
-
-
 def _worst(verdicts) -> str:
-    return max(verdicts, key=VERDICTS.index)
+    return max(verdicts, key=VERDICT_ORDER.index)
 
 
 def measure_reading(
@@ -348,9 +334,8 @@ def measure_reading(
     g0 = Grid(**study_grid)
     area0 = metrics_area(g0)
     area = metrics_area(grid)
-    base = ComputeProvider(
-        params, variant_of(section, reading), grid.k_tilde, grid.alpha0, {}, cache
-    )
+    knobs = variant_of(section, reading)
+    base = ComputeProvider(params, knobs, grid.k_tilde, grid.alpha0, {}, cache)
     cells0 = base.cells[0]
     allowed = [float(v) for v in speeds]
     claims = {}
@@ -362,9 +347,7 @@ def measure_reading(
             rec = {}
             for name, pub in e["published"].items():
                 meas = None if m["measured"] is None else m["measured"][name]
-                rounding = float(
-                    e["rounding"][name] if isinstance(e["rounding"], dict) else e["rounding"]
-                )
+                rounding = rounding_of(e, name)
                 tol = c["tolerance"][name] if c.get("tolerance") else rounding
                 gf = grid_free(e["kind"], meas, area)
                 pub_gf = grid_free(e["kind"], pub, area0)
@@ -389,7 +372,7 @@ def measure_reading(
             m = measure(base.with_speeds(needed), cid, e)
             claims[cid] = _yes_no(m, e)
         elif e["kind"] in CURVE_KINDS and study is not None:
-            m = measure(CurveProvider(study, variant_of(section, reading), cache), cid, e)
+            m = measure(CurveProvider(study, knobs, cache), cid, e)
             claims[cid] = _yes_no(m, e)
     return {
         "name": reading_name(reading, section["today"]),
@@ -423,7 +406,8 @@ def metrics_area(grid: Grid) -> float:
 def run_readings(
     section, readings, registry, checks, params, speeds, study_grid, out, progress=None, study=None
 ) -> dict:
-    """Measure ``readings`` (sorted by simulation, so each shares its maps) and write JSON."""
+    """Measure ``readings`` (sorted by simulation, so each shares its maps); the JSON
+    document, also written to ``out`` unless it is None."""
     docs = []
     by_sim = {}
     for r in readings:
@@ -439,9 +423,14 @@ def run_readings(
         if progress:
             progress(i + 1, len(by_sim), rs[0])
     doc = {"readings": docs}
+    if out is not None:
+        _write(doc, out)
+    return doc
+
+
+def _write(doc: dict, out) -> None:
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     Path(out).write_text(json.dumps(doc, indent=1, sort_keys=True, default=_json) + "\n")
-    return doc
 
 
 def _json(o):
@@ -504,38 +493,23 @@ def summarize(readings: list[dict], registry: dict) -> dict:
     time), and for a deviation the readings that reproduce it or the closest value; and
     whether one reading reproduces every quantitative claim."""
     today = next(r for r in readings if r["name"] == "today")
-    oat = [r for r in readings if r["design"] == "one-at-a-time" and r["name"] != "today"]
+    sens = sensitivity(readings)
     cids = [c for c in registry if c in today["claims"]]  # the registry's order
     quantitative = [c for c in cids if registry[c]["kind"] in QUANTITATIVE]
     claims = {}
     for cid in cids:
         verdicts = [(r, claim_verdict(r["claims"][cid])) for r in readings]
-        sens = []
-        for r in oat:
-            k = next(k for k in KNOBS if r["knobs"][k] != today["knobs"][k])
-            moved = any(
-                r["claims"][cid][n]["gridfree"] != today["claims"][cid][n]["gridfree"]
-                for n in today["claims"][cid]
-            )
-            if moved and k not in sens:
-                sens.append(k)
         rec = {
             "today": claim_verdict(today["claims"][cid]),
             "reproduced": sum(_reproduced(v) for _, v in verdicts),
             "of": len(verdicts),
-            "sensitive_to": [k for k in KNOBS if k in sens],
+            "sensitive_to": sens[cid],
         }
         if not _reproduced(rec["today"]):
             by = [r["name"] for r, v in verdicts if _reproduced(v)]
             rec["reproduced_by"] = by
             if not by and len({_values_key(r["claims"][cid]) for r in readings}) == 1:
-                rec["closest"] = {
-                    "reading": "every reading alike",
-                    "values": {
-                        n: {"measured": x["gridfree"], "published": x["published_gridfree"]}
-                        for n, x in today["claims"][cid].items()
-                    },
-                }
+                rec["closest"] = _closest("every reading alike", today["claims"][cid])
             elif not by:
                 best = min(
                     readings,
@@ -547,13 +521,7 @@ def summarize(readings: list[dict], registry: dict) -> dict:
                         r["name"],
                     ),
                 )
-                rec["closest"] = {
-                    "reading": best["name"],
-                    "values": {
-                        n: {"measured": x["gridfree"], "published": x["published_gridfree"]}
-                        for n, x in best["claims"][cid].items()
-                    },
-                }
+                rec["closest"] = _closest(best["name"], best["claims"][cid])
         claims[cid] = rec
 
     def score(r):
@@ -583,9 +551,20 @@ def summarize(readings: list[dict], registry: dict) -> dict:
     }
 
 
+def _closest(reading: str, c: dict) -> dict:
+    """The summary's closest reading of a deviation and its values against the published."""
+    return {
+        "reading": reading,
+        "values": {
+            n: {"measured": x["gridfree"], "published": x["published_gridfree"]}
+            for n, x in c.items()
+        },
+    }
+
+
 def _values_key(c: dict) -> str:
     """A claim's grid-free values under one reading, as a comparable text."""
-    return json.dumps({n: x["gridfree"] for n, x in c.items()}, sort_keys=True)
+    return json.dumps({n: x["gridfree"] for n, x in c.items()}, sort_keys=True, default=_json)
 
 
 def matrix_rows(readings: list[dict], registry: dict) -> list[dict]:
@@ -780,10 +759,19 @@ def run_one_at_a_time(section, registry, checks_path, params, speeds, study_grid
     """The one-at-a-time readings, and the knobs that move a claim (for the factorial)."""
     oat = one_at_a_time(section)
     doc = _run_job(
-        "one-at-a-time", section, oat, registry, checks_path, params, speeds, study_grid, out, study
+        "one-at-a-time",
+        section,
+        oat,
+        registry,
+        checks_path,
+        params,
+        speeds,
+        study_grid,
+        None,
+        study,
     )
     doc["moving_knobs"] = moving_knobs(doc)
-    Path(out).write_text(json.dumps(doc, indent=1, sort_keys=True, default=_json) + "\n")
+    _write(doc, out)
     return doc
 
 

@@ -79,17 +79,9 @@ def evaluate(registry: dict, provider, variant_docs: list[dict]):
                     if vm.get("measured") is not None:
                         s = max(s, difference(vm["measured"].get(name), meas))
                 sens[name] = s
-                rounding = float(
-                    e["rounding"][name] if isinstance(e["rounding"], dict) else e["rounding"]
-                )
+                rounding = rounding_of(e, name)
                 tol[name] = rounding + s
-                diff = difference(meas, pub)
-                if diff <= rounding + 1e-9:
-                    verdicts[name] = "reproduced"
-                elif diff <= tol[name] + 1e-9:
-                    verdicts[name] = "reproduced within tolerance"
-                else:
-                    verdicts[name] = "not reproduced"
+                verdicts[name] = verdict(meas, pub, rounding, tol[name])
             rec["tolerance"] = tol
             rec["noise_sensitivity"] = sens
             rec["verdict_per_configuration"] = verdicts
@@ -110,9 +102,21 @@ def evaluate(registry: dict, provider, variant_docs: list[dict]):
     return checks
 
 
-def _rounding_of(c, name) -> float:
+def rounding_of(c, name) -> float:
+    """The printed rounding of a claim (registry entry or check) for one configuration."""
     r = c["rounding"]
     return float(r[name] if isinstance(r, dict) else r)
+
+
+def verdict(measured, published, rounding: float, tol: float) -> str:
+    """A quantitative claim's verdict for one configuration: within the printed rounding,
+    within the tolerance (rounding + the noise variants' sensitivity), or not."""
+    d = difference(measured, published)
+    if d <= rounding + 1e-9:
+        return "reproduced"
+    if d <= tol + 1e-9:
+        return "reproduced within tolerance"
+    return "not reproduced"
 
 
 def _off_by(c, name) -> str:
@@ -150,7 +154,7 @@ def finding(c) -> str | None:
     for name, v in c["verdict_per_configuration"].items():
         if v != "not reproduced":
             continue
-        pub, rounding = c["published"][name], _rounding_of(c, name)
+        pub, rounding = c["published"][name], rounding_of(c, name)
         tried = {
             r: difference((x["measured"] or {}).get(name), pub)
             for r, x in c.get("readings", {}).items()
@@ -212,7 +216,7 @@ def _section(cid, c) -> list[str]:
         for n in c["published"]:
             out.append(
                 f"- Tolerance, {n}: ±{_fmt(c['tolerance'][n])} = printed rounding "
-                f"{_fmt(_rounding_of(c, n))} + noise sensitivity "
+                f"{_fmt(rounding_of(c, n))} + noise sensitivity "
                 f"{_fmt(c['noise_sensitivity'][n])} (from "
                 f"{', '.join(f'`{v}`' for v in c['noise_variants']) or 'no noise variant'}); "
                 f"{c['verdict_per_configuration'][n]}"
