@@ -10,6 +10,8 @@ that throughputs and the speed-up over the scipy reference come from one run.
 
 import json
 import math
+import os
+import re
 import resource
 import subprocess
 import sys
@@ -260,3 +262,72 @@ def test_readings_one_at_a_time_in_process(benchmark):
         pytest.skip("quick mode: CI times this set as `snakemake -j2 readings` instead")
     n = benchmark.pedantic(_one_at_a_time, rounds=1, iterations=1)
     benchmark.extra_info["cells"] = n
+
+
+# ------------------------------------------------ the workflow, whole process (issue 11 §3)
+@pytest.fixture(scope="module")
+def fresh_clone(tmp_path_factory):
+    """The checkout's files as a fresh clone has them (tracked and new files, no results,
+    no .snakemake) and an empty kernel cache: the jobs import the copy's packages."""
+    d = tmp_path_factory.mktemp("clone")
+    files = subprocess.run(
+        ["git", "ls-files", "-co", "--exclude-standard", "-z"],
+        cwd=ROOT,
+        check=True,
+        capture_output=True,
+    ).stdout.split(b"\0")
+    for f in filter(None, files):
+        src = ROOT / f.decode()
+        if src.is_file():
+            (d / f.decode()).parent.mkdir(parents=True, exist_ok=True)
+            (d / f.decode()).write_bytes(src.read_bytes())
+    env = {
+        **os.environ,
+        "NUMBA_CACHE_DIR": str(tmp_path_factory.mktemp("numba-cache")),
+        "PYTHONPATH": os.pathsep.join([str(d / "src"), str(d)]),
+    }
+    return d, env
+
+
+def _snakemake(clone, *args):
+    d, env = clone
+    cmd = [sys.executable, "-m", "snakemake", "-j2", "-q", *args]
+    subprocess.run(cmd, cwd=d, env=env, check=True, capture_output=True)
+
+
+def _jobs_run(clone) -> int:
+    """Jobs of the last run (``all`` included), from Snakemake's log."""
+    log = max((clone[0] / ".snakemake" / "log").glob("*.snakemake.log"))
+    return sum(int(m) for m in re.findall(r"^Execute (\d+) jobs", log.read_text(), re.M))
+
+
+def test_fresh_clone_snakemake_j2(benchmark, fresh_clone):
+    """`snakemake -j2` of the default study from a fresh clone, the kernels' compilation
+    included (empty cache): the README's first command less the install (issue 11 §3:
+    under 30 s on 2 cores)."""
+    benchmark.pedantic(_snakemake, (fresh_clone,), rounds=1, iterations=1)
+    benchmark.extra_info["jobs"] = _jobs_run(fresh_clone)
+    assert (fresh_clone[0] / "results" / "report" / "checks.json").is_file()
+
+
+def _edit(path: Path, old: str, new: str) -> None:
+    text = path.read_text()
+    assert old in text, f"{path}: no {old!r}"
+    path.write_text(text.replace(old, new, 1))
+
+
+@pytest.mark.parametrize("edit", ["config", "code"])
+def test_rerun_after_editing_one_figure(benchmark, fresh_clone, edit):
+    """After the study: edit Fig. 6's speeds in the config (reruns plot_fig6 and the
+    report, whose hash covers the config) or the figures' code (reruns the five plots);
+    time `snakemake -j2` (issue 11 §3: under 8 s)."""
+    d = fresh_clone[0]
+    if not (d / "results" / "report" / "checks.json").is_file():
+        _snakemake(fresh_clone)  # the study first, untimed
+    if edit == "config":
+        _edit(d / "config" / "config.yaml", "fig6_speeds: [7, 29, 36]", "fig6_speeds: [7, 29]")
+    else:
+        fig = d / "src" / "springlegs" / "pipeline" / "figures.py"
+        fig.write_text(fig.read_text() + "\n# edited\n")
+    benchmark.pedantic(_snakemake, (fresh_clone,), rounds=1, iterations=1)
+    benchmark.extra_info["jobs"] = _jobs_run(fresh_clone)

@@ -169,14 +169,24 @@ def test_damaged_store_stops_a_later_stage(tmp_path):
 # ---------------------------------------------------------------- pipeline runs
 @pytest.mark.e2e
 def test_j1_and_j2_and_job_size_give_identical_results(smoke_workflow, tmp_path):
-    """A second run from scratch, with -j1 and one speed per job, gives the same stores
-    and byte-identical metrics, return maps, figures and report as the -j2 run."""
+    """A second run from scratch, with -j1, one speed per job and each job a process of its
+    own (``--workflow-profile none``: no threads of the Snakemake process), gives the same
+    stores and byte-identical metrics, return maps, figures and report as the -j2 run."""
     w = smoke_workflow
     wd1 = tmp_path / "j1"
     wd1.mkdir()
     cfg1 = tmp_path / "smoke-size1.yaml"
     write_config(cfg1, speeds_per_job=1)
-    snakemake(wd1, cfg1, "-j1", "-q", snakefile=w.repo / "Snakefile", env=w.env)
+    snakemake(
+        wd1,
+        cfg1,
+        "-j1",
+        "-q",
+        "--workflow-profile",
+        "none",
+        snakefile=w.repo / "Snakefile",
+        env=w.env,
+    )
     for name in SMOKE["configurations"]:
         a = store.read_store(wd1 / "results" / "sweeps" / f"{name}.zarr")
         b = store.read_store(w.workdir / "results" / "sweeps" / f"{name}.zarr")

@@ -25,6 +25,7 @@ import numbers
 import os
 import sys
 import tempfile
+import threading
 from pathlib import Path
 
 import numba
@@ -153,6 +154,31 @@ def jit_parallel(func):
 
 
 prange = range if NO_JIT else numba.prange
+
+_LAUNCH = threading.Lock()
+
+
+def one_thread() -> bool:
+    """Whether this thread's kernels run on one thread (numba's count is per thread)."""
+    return NO_JIT or numba.get_num_threads() == 1
+
+
+@contextlib.contextmanager
+def parallel_launch():
+    """Around a call of a parallel kernel: Python threads calling parallel kernels side by
+    side (the workflow's jobs) is safe with numba's ``tbb`` and ``omp`` threading layers
+    but not with ``workqueue`` (numba aborts the process); so the calls take turns unless
+    the layer is known to be one of the first two. The first call (which picks the layer)
+    always takes its turn."""
+    try:
+        layer = None if NO_JIT else numba.threading_layer()
+    except ValueError:  # no parallel kernel has run yet
+        layer = None
+    if NO_JIT or layer in ("tbb", "omp"):
+        yield
+        return
+    with _LAUNCH:
+        yield
 
 
 def set_threads(n: int | None) -> int:

@@ -393,6 +393,27 @@ def scramble_stride(n):
     return 1
 
 
+@jit
+def _grid_cell(c, y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out):
+    """Cell ``c`` (flat index over v0 x k_tilde x alpha0) of :func:`steps_to_fall_grid`;
+    ``out`` is (steps_out, fall_out, conv_out)."""
+    steps_out, fall_out, conv_out = out
+    nk = k_tildes.shape[0]
+    na = alpha0s.shape[0]
+    v = c // (nk * na)
+    i = (c // na) % nk
+    j = c % na
+    leg = with_stiffness(unit_leg, unit_leg.stiffness * k_tildes[i])
+    n, f, d1, d2 = steps_to_fall(
+        y0, v0s[v], alpha0s[j], leg, integ, max_steps, early_exit, np.empty(0)
+    )
+    steps_out[v, i, j] = n
+    fall_out[v, i, j] = f
+    if conv_out.shape[0] > 0:
+        conv_out[v, i, j, 0] = d1
+        conv_out[v, i, j, 1] = d2
+
+
 @jit_parallel
 def steps_to_fall_grid(
     y0,
@@ -417,27 +438,47 @@ def steps_to_fall_grid(
     one to thousands of stance phases; they are visited in a scrambled order
     (:func:`scramble_stride`) so that the threads' shares are balanced.
     """
-    nv = v0s.shape[0]
-    nk = k_tildes.shape[0]
-    na = alpha0s.shape[0]
-    empty = np.empty(0)
-    conv = conv_out.shape[0] > 0
-    ncell = nv * nk * na
+    ncell = v0s.shape[0] * k_tildes.shape[0] * alpha0s.shape[0]
     stride = scramble_stride(ncell)
+    out = (steps_out, fall_out, conv_out)
     for cc in prange(ncell):
         c = (cc * stride) % ncell
-        v = c // (nk * na)
-        i = (c // na) % nk
-        j = c % na
-        leg = with_stiffness(unit_leg, unit_leg.stiffness * k_tildes[i])
-        n, f, d1, d2 = steps_to_fall(
-            y0, v0s[v], alpha0s[j], leg, integ, max_steps, early_exit, empty
-        )
-        steps_out[v, i, j] = n
-        fall_out[v, i, j] = f
-        if conv:
-            conv_out[v, i, j, 0] = d1
-            conv_out[v, i, j, 1] = d2
+        _grid_cell(c, y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out)
+
+
+@jit
+def steps_to_fall_grid_serial(
+    y0,
+    v0s,
+    alpha0s,
+    unit_leg,
+    k_tildes,
+    integ,
+    max_steps,
+    early_exit,
+    steps_out,
+    fall_out,
+    conv_out,
+):
+    """:func:`steps_to_fall_grid` on the calling thread (the same cells, the same values):
+    for one thread it spares the parallel kernel's compilation (about 2 s of a cold start)."""
+    ncell = v0s.shape[0] * k_tildes.shape[0] * alpha0s.shape[0]
+    out = (steps_out, fall_out, conv_out)
+    for c in range(ncell):
+        _grid_cell(c, y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out)
+
+
+@jit
+def _return_map_point(c, energy, ys, alpha0, leg, integ, y_out, fall_out):
+    """Point ``c`` of :func:`return_map_kernel`."""
+    v2 = 2.0 * (energy / leg.m - leg.g * ys[c])
+    if v2 <= 0.0:
+        y_out[c] = math.nan
+        fall_out[c] = _F_VX
+        return
+    f, yn, _vx = apex_step(ys[c], math.sqrt(v2), alpha0, leg, integ)
+    y_out[c] = yn
+    fall_out[c] = f
 
 
 @jit_parallel
@@ -447,11 +488,11 @@ def return_map_kernel(energy, ys, alpha0, leg, integ, y_out, fall_out):
     The horizontal apex speed is vx = sqrt(2*(E/m - g*y)); NaN where it falls.
     """
     for c in prange(ys.shape[0]):
-        v2 = 2.0 * (energy / leg.m - leg.g * ys[c])
-        if v2 <= 0.0:
-            y_out[c] = math.nan
-            fall_out[c] = _F_VX
-            continue
-        f, yn, _vx = apex_step(ys[c], math.sqrt(v2), alpha0, leg, integ)
-        y_out[c] = yn
-        fall_out[c] = f
+        _return_map_point(c, energy, ys, alpha0, leg, integ, y_out, fall_out)
+
+
+@jit
+def return_map_kernel_serial(energy, ys, alpha0, leg, integ, y_out, fall_out):
+    """:func:`return_map_kernel` on the calling thread (the same points, the same values)."""
+    for c in range(ys.shape[0]):
+        _return_map_point(c, energy, ys, alpha0, leg, integ, y_out, fall_out)

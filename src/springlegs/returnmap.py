@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from . import kernels
+from . import _jit, kernels
 from .falls import Fall
 from .models import LegModel, _finite
 from .simulate import Y0, Integrator, _check_alpha0
@@ -142,7 +142,12 @@ def return_map(
     ys = np.linspace(lo, hi, n)
     y_next = np.empty(n)
     fall = np.empty(n, dtype=np.int8)
-    kernels.return_map_kernel(energy, ys, a, model.kernel_leg(), integrator.kernel(), y_next, fall)
+    args = (energy, ys, a, model.kernel_leg(), integrator.kernel(), y_next, fall)
+    if _jit.one_thread():  # the workflow's jobs: no parallel kernel to compile
+        kernels.return_map_kernel_serial(*args)
+    else:
+        with _jit.parallel_launch():
+            kernels.return_map_kernel(*args)
     g = y_next - ys
     fps = []
     for i in range(n - 1):

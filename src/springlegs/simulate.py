@@ -407,7 +407,7 @@ def cells_at_speeds(
     steps = np.empty(shape, dtype=STEPS_DTYPE)
     fall = np.empty(shape, dtype=FALL_DTYPE)
     conv = np.full(shape + (2,), np.nan) if convergence else np.empty((0, 0, 0, 2))
-    kernels.steps_to_fall_grid(
+    args = (
         y0,
         v0s,
         np.radians(alpha0),
@@ -420,6 +420,11 @@ def cells_at_speeds(
         fall,
         conv,
     )
+    if _jit.one_thread():  # the workflow's jobs: no parallel kernel to compile
+        kernels.steps_to_fall_grid_serial(*args)
+    else:
+        with _jit.parallel_launch():
+            kernels.steps_to_fall_grid(*args)
     return (steps, fall, conv) if convergence else (steps, fall)
 
 

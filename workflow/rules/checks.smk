@@ -20,8 +20,8 @@ rule compute_variant:
         "results/logs/compute_variant/{variant}.log",
     benchmark:
         "results/benchmarks/rules/compute_variant/{variant}.tsv"
-    script:
-        "../scripts/compute_variant.py"
+    run:
+        run_script("compute_variant.py", rule, input, output, params, wildcards, threads, log)
 
 
 rule check_claims:
@@ -47,8 +47,8 @@ rule check_claims:
         study=STUDY,
     log:
         "results/logs/check_claims.log",
-    script:
-        "../scripts/check_claims.py"
+    run:
+        run_script("check_claims.py", rule, input, output, params, wildcards, threads, log)
 
 
 rule report_walltime:
@@ -62,5 +62,5 @@ rule report_walltime:
         html=report(PATHS["walltime_html"], caption="../report/walltime.rst", category="Replication"),
     log:
         "results/logs/report_walltime.log",
-    script:
-        "../scripts/report_walltime.py"
+    run:
+        run_script("report_walltime.py", rule, input, output, params, wildcards, threads, log)

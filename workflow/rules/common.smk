@@ -11,6 +11,11 @@ from springlegs.pipeline.sources import imported_files
 import paper_checks
 from paper_checks.claims import check_registry
 
+# every rule runs its script with _common.run_script, in this process's threads when
+# Snakemake runs with --force-use-threads (profiles/default sets it)
+sys.path.insert(0, str(Path(workflow.basedir, "workflow", "scripts")))
+from _common import run_script
+
 try:
     study.validate(config, root=workflow.basedir)
     REGISTRY_PATH = str(Path(workflow.basedir) / config["claims_registry"])
@@ -81,7 +86,10 @@ CODE_ROOTS = {
 
 
 def code_of(script):
-    return imported_files(Path(workflow.basedir, "workflow", "scripts", script), CODE_ROOTS)
+    """The script's code and the runner's (_common.run_script runs every job)."""
+    scripts = Path(workflow.basedir, "workflow", "scripts")
+    runner = imported_files(scripts / "_common.py", CODE_ROOTS)
+    return sorted({*imported_files(scripts / script, CODE_ROOTS), *runner})
 
 
 def chunk_ids(name):

@@ -20,8 +20,8 @@ rule design_table:
         paper_beta0s=PAPER_BETA0S,
     log:
         "results/logs/design_table.log",
-    script:
-        "../scripts/design.py"
+    run:
+        run_script("design.py", rule, input, output, params, wildcards, threads, log)
 
 
 rule plot_design:
@@ -40,8 +40,8 @@ rule plot_design:
         paper_beta0s=PAPER_BETA0S,
     log:
         "results/logs/plot_design.log",
-    script:
-        "../scripts/plot_figure.py"
+    run:
+        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
 
 
 rule design:

@@ -17,8 +17,8 @@ rule plot_fig4:
         fig4_beta0=config["figures"]["fig4_beta0"],
     log:
         "results/logs/plot_fig4.log",
-    script:
-        "../scripts/plot_figure.py"
+    run:
+        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
 
 
 rule plot_fig5:
@@ -41,8 +41,8 @@ rule plot_fig5:
         grid_shape=[config["grid"]["n_k"], config["grid"]["n_alpha"]],
     log:
         "results/logs/plot_fig5.log",
-    script:
-        "../scripts/plot_figure.py"
+    run:
+        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
 
 
 rule plot_fig6:
@@ -65,8 +65,8 @@ rule plot_fig6:
         speeds=SPEEDS,
     log:
         "results/logs/plot_fig6.log",
-    script:
-        "../scripts/plot_figure.py"
+    run:
+        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
 
 
 rule plot_fig7:
@@ -86,8 +86,8 @@ rule plot_fig7:
         beta0s=BETA0S,
     log:
         "results/logs/plot_fig7.log",
-    script:
-        "../scripts/plot_figure.py"
+    run:
+        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
 
 
 rule plot_fig8:
@@ -105,5 +105,5 @@ rule plot_fig8:
         beta0s=BETA0S,
     log:
         "results/logs/plot_fig8.log",
-    script:
-        "../scripts/plot_figure.py"
+    run:
+        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)

@@ -51,8 +51,8 @@ rule readings_one_at_a_time:
         "results/logs/readings/one-at-a-time.log",
     benchmark:
         "results/benchmarks/rules/readings_one_at_a_time/one-at-a-time.tsv"
-    script:
-        "../scripts/readings.py"
+    run:
+        run_script("readings.py", rule, input, output, params, wildcards, threads, log)
 
 
 rule readings_factorial:
@@ -77,8 +77,8 @@ rule readings_factorial:
         "results/logs/readings/{share}.log",
     benchmark:
         "results/benchmarks/rules/readings_factorial/{share}.tsv"
-    script:
-        "../scripts/readings.py"
+    run:
+        run_script("readings.py", rule, input, output, params, wildcards, threads, log)
 
 
 rule readings_matrix:
@@ -96,8 +96,8 @@ rule readings_matrix:
         section=readings_section,
     log:
         "results/logs/readings/matrix.log",
-    script:
-        "../scripts/readings.py"
+    run:
+        run_script("readings.py", rule, input, output, params, wildcards, threads, log)
 
 
 rule plot_readings:
@@ -121,8 +121,8 @@ rule plot_readings:
         beta0s=BETA0S,
     log:
         "results/logs/plot_readings.log",
-    script:
-        "../scripts/plot_figure.py"
+    run:
+        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
 
 
 def readings_targets(wildcards):

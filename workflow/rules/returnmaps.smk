@@ -17,5 +17,5 @@ rule compute_returnmap:
         "results/logs/compute_returnmap/{rm}.log",
     benchmark:
         "results/benchmarks/rules/compute_returnmap/{rm}.tsv"
-    script:
-        "../scripts/compute_returnmap.py"
+    run:
+        run_script("compute_returnmap.py", rule, input, output, params, wildcards, threads, log)

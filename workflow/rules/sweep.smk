@@ -15,8 +15,8 @@ rule sweep_chunk:
         "results/logs/sweep_chunk/{name}/{chunk}.log",
     benchmark:
         "results/benchmarks/rules/sweep_chunk/{name}/{chunk}.tsv"
-    script:
-        "../scripts/sweep_chunk.py"
+    run:
+        run_script("sweep_chunk.py", rule, input, output, params, wildcards, threads, log)
 
 
 rule merge_sweep:
@@ -33,5 +33,5 @@ rule merge_sweep:
         "results/logs/merge_sweep/{name}.log",
     benchmark:
         "results/benchmarks/rules/merge_sweep/{name}.tsv"
-    script:
-        "../scripts/merge_sweep.py"
+    run:
+        run_script("merge_sweep.py", rule, input, output, params, wildcards, threads, log)

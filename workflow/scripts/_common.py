@@ -1,11 +1,27 @@
-"""Shared glue of the rule scripts: log redirection, store paths.
+"""Shared glue of the rule scripts: running one in the Snakemake process, store paths.
 
-Snakemake puts this folder on ``sys.path`` of every script it runs; ``springlegs`` and
-``paper_checks`` are installed with the project.
+Every rule runs its script through :func:`run_script` (a ``run:`` block). With
+``--force-use-threads``, which the workflow's default profile (``profiles/default``)
+sets, Snakemake runs such a block in one of its own threads: the jobs of a run then
+share one Python process, so the packages are imported and the compiled kernels loaded
+once per run instead of once per job (about a second each), and the kernels are
+compiled once on a fresh machine instead of by the first jobs in parallel. Without it
+(``--workflow-profile none``) or on a cluster node, each job runs in a Snakemake process
+of its own, as Snakemake does for ``run:`` blocks. The scripts see the same
+``snakemake`` object either way (its ``input``, ``output``, ``params``, ``wildcards``,
+``threads``, ``log`` and ``rule``); ``springlegs`` and ``paper_checks`` are installed
+with the project.
 """
 
+import io
+import runpy
 import sys
+import threading
+import traceback
 from pathlib import Path
+from types import SimpleNamespace
+
+SCRIPTS = Path(__file__).resolve().parent
 
 
 def store_dir(root_file) -> str:
@@ -13,7 +29,70 @@ def store_dir(root_file) -> str:
     return str(Path(root_file).parent)
 
 
-def setup(snakemake):
-    """Send stderr to the rule's log (if any)."""
-    if snakemake.log:
-        sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the job
+class _ThreadStderr(io.TextIOBase):
+    """``sys.stderr`` that writes, in a thread running a job, to that job's log, and
+    elsewhere to the stream it replaced (jobs running side by side keep their logs apart)."""
+
+    def __init__(self, default):
+        self.default = default
+        self._local = threading.local()
+
+    @property
+    def target(self):
+        return getattr(self._local, "stream", None) or self.default
+
+    def write(self, s):
+        return self.target.write(s)
+
+    def flush(self):
+        self.target.flush()
+
+    def isatty(self):
+        return False
+
+    def fileno(self):
+        return self.target.fileno()
+
+    def redirect(self, stream):
+        self._local.stream = stream
+
+
+_STDERR_LOCK = threading.Lock()
+
+
+def _thread_stderr() -> _ThreadStderr:
+    with _STDERR_LOCK:
+        if not isinstance(sys.stderr, _ThreadStderr):
+            sys.stderr = _ThreadStderr(sys.stderr)
+        return sys.stderr
+
+
+def run_script(script, rule, input, output, params, wildcards, threads, log):  # noqa: A002
+    """Run ``workflow/scripts/SCRIPT`` for one job, its stderr in the job's log (if any),
+    its numba kernels on the job's ``threads``."""
+    from springlegs import _jit
+
+    sm = SimpleNamespace(
+        rule=rule,
+        input=input,
+        output=output,
+        params=params,
+        wildcards=wildcards,
+        threads=threads,
+        log=log,
+    )
+    err = _thread_stderr()
+    stream = open(log[0], "w") if log else None  # noqa: SIM115 - closed below
+    err.redirect(stream)
+    try:
+        # numba's thread count is per calling thread: this job's, not its neighbour's
+        _jit.set_threads(min(max(int(threads), 1), _jit.numba.config.NUMBA_NUM_THREADS))
+        runpy.run_path(str(SCRIPTS / script), init_globals={"snakemake": sm}, run_name="__job__")
+    except BaseException:
+        if stream is not None:
+            traceback.print_exc(file=stream)
+        raise
+    finally:
+        err.redirect(None)
+        if stream is not None:
+            stream.close()

@@ -1,10 +1,10 @@
 """Glue of a Snakemake rule (see workflow/rules); the work is in the library."""
 
-from _common import setup, store_dir
+from _common import store_dir
+
+from paper_checks.run import check_claims
 
 sm = snakemake  # noqa: F821
-setup(sm)
-from paper_checks.run import check_claims  # noqa: E402
 
 p, i, o = sm.params, sm.input, sm.output
 check_claims(

@@ -1,10 +1,8 @@
 """Glue of a Snakemake rule (see workflow/rules); the work is in the library."""
 
-from _common import setup
+from springlegs.pipeline.jobs.returnmap import returnmap_job
 
 sm = snakemake  # noqa: F821
-setup(sm)
-from springlegs.pipeline.jobs.returnmap import returnmap_job  # noqa: E402
 
 p = sm.params
 returnmap_job(

@@ -1,11 +1,9 @@
 """Glue of a Snakemake rule (see workflow/rules); the work is in the library."""
 
-from _common import setup
+from paper_checks.variants import run_variant
+from springlegs.pipeline.config import load_yaml
 
 sm = snakemake  # noqa: F821
-setup(sm)
-from paper_checks.variants import run_variant  # noqa: E402
-from springlegs.pipeline.config import load_yaml  # noqa: E402
 
 p, i = sm.params, sm.input
 run_variant(

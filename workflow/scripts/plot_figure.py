@@ -1,10 +1,10 @@
 """Glue of a Snakemake rule (see workflow/rules); the work is in the library."""
 
-from _common import setup, store_dir
+from _common import store_dir
+
+from springlegs.pipeline import figures, styles
 
 sm = snakemake  # noqa: F821
-setup(sm)
-from springlegs.pipeline import figures, styles  # noqa: E402
 
 out = sm.output[0]
 rule = sm.rule

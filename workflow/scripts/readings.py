@@ -1,14 +1,9 @@
 """Glue of a Snakemake rule (see workflow/rules/readings.smk); the work is in the library."""
 
-from _common import setup
+from paper_checks import readings
+from springlegs.pipeline.config import load_yaml
 
 sm = snakemake  # noqa: F821
-setup(sm)
-from paper_checks import readings  # noqa: E402
-from springlegs import _jit  # noqa: E402
-from springlegs.pipeline.config import load_yaml  # noqa: E402
-
-_jit.set_threads(min(sm.threads, _jit.numba.config.NUMBA_NUM_THREADS))
 
 p = sm.params
 registry = load_yaml(sm.input.registry)
