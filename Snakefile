@@ -25,16 +25,17 @@ include: "workflow/rules/design.smk"
 include: "workflow/rules/readings.smk"
 
 
-# Rules that read a few files and write one, in about a second: on a cluster they run where
-# Snakemake runs instead of as cluster jobs (each of which costs 5-12 s of scheduling); a
-# local run is unchanged. The sweeps, the return maps, the variants and the readings'
-# computations are cluster jobs.
+# Rules that read a few files and write one, in at most a few seconds: on a cluster they run
+# where Snakemake runs (as threads of its process) instead of as cluster jobs, each of which
+# costs two Snakemake starts and its scheduling (7-9 s on the CI cluster for ~1 s of work); a
+# local run is unchanged. The sweeps and the readings' computations are cluster jobs.
 localrules:
     all,
     merge_sweep,
     compute_metrics,
     compute_forces,
     compute_returnmap,
+    compute_variant,
     plot_fig4,
     plot_fig5,
     plot_fig6,

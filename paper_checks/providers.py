@@ -10,7 +10,6 @@ import numpy as np
 
 from springlegs import metrics
 from springlegs.simulate import Integrator, cells_at_speed
-from springlegs.store import check_store, read_store
 
 
 class ResultsProvider:
@@ -21,6 +20,10 @@ class ResultsProvider:
     """
 
     def __init__(self, stores: dict, returnmaps: dict, forces, expected=None, speeds=None):
+        # xarray and zarr only where stores are read (the workflow imports this module's
+        # callers at every Snakemake start, where none is)
+        from springlegs.store import check_store, read_store
+
         self.ds = {n: read_store(p) for n, p in stores.items()}
         if expected is not None:
             for n, d in self.ds.items():

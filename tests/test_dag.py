@@ -271,7 +271,7 @@ def test_the_slurm_profile_names_only_rules_of_the_workflow():
     assert local <= rules and cluster <= rules
     assert not local & cluster
     assert local | cluster == rules
-    assert {"sweep_chunk", "compute_variant", "readings_factorial"} <= cluster
+    assert {"sweep_chunk", "readings_one_at_a_time", "readings_factorial"} <= cluster
     assert "groups" not in prof  # measured slower: one srun step and Snakemake start each
     assert prof["slurm-status-command"] == "squeue"  # the CI cluster has no accounting
     assert prof["executor"] == "slurm"

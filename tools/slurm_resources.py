@@ -6,6 +6,10 @@ Prints the `set-resources` block of profiles/slurm/config.yaml: for each timed r
 largest wall time and resident memory of its jobs in the last run, with headroom (runtime:
 3x the longest job, at least 2 min; memory: 2x the largest, at least 500 MB), so that a
 cluster run of a study like the measured one does not hit its limits.
+
+Measure a run with ``--workflow-profile none``: by default (profiles/default) the jobs are
+threads of the Snakemake process, and a thread's benchmark file records that whole
+process's memory, not the job's.
 """
 
 import csv

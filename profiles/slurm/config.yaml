@@ -20,14 +20,21 @@ slurm-status-command: squeue
 # job from waiting up to 15 s to be seen (smoke study: 98-103 s with 5, 68-81 s with 1).
 slurm-init-seconds-before-status-checks: 1
 seconds-between-status-checks: 2
-# Measured from the default study's benchmark files with tools/slurm_resources.py
+# Only the sweeps and the readings' computations are cluster jobs: the Snakefile's
+# `localrules` (merge, metrics, return maps, variants, figures, checks; 0.1-4 s of work each)
+# run where Snakemake runs, as threads of its process, since a cluster job costs two
+# Snakemake starts (the sbatch step and the srun step) and its scheduling: 7-9 s on the CI
+# cluster for about a second of work. Job groups were slower (each member is its own srun
+# step with its own Snakemake start): 102 s against 68-81 s for the smoke study.
+# One sweep job per configuration (the paper's study has 92 speeds), for the same reason:
+# the smoke study took 67-78 s as 10 sweep jobs and a variant job, 41-42 s as 5 and 1, and
+# 31-32 s as 5 sweep jobs with the variant local (local -j2: 12 s). The job size changes no
+# result (it is in no hash, and CI compares every file with a local run's). Drop it on a
+# cluster with many free cores, or for finer grids, to spread a configuration over jobs.
+config: ["speeds_per_job=92"]
+# Resources measured from the default study's benchmark files with tools/slurm_resources.py
 # (3x the longest job, at least 2 min; 2x the largest memory, at least 500 MB).
-# Only the sweeps and the variants are cluster jobs: the Snakefile's `localrules` (merge,
-# metrics, return maps, figures, checks; each about a second of work) run where Snakemake
-# runs, as a job costs 5-12 s of scheduling and two Snakemake starts on SLURM. Job groups
-# were slower (each member is its own srun step with its own Snakemake start): 102 s.
 set-resources:
-  compute_variant: {runtime: 2, mem_mb: 500}
   sweep_chunk: {runtime: 2, mem_mb: 500}
   # the readings study (`snakemake --profile profiles/slurm readings`)
   readings_one_at_a_time: {runtime: 3, mem_mb: 700, cpus_per_task: 2}
