@@ -55,3 +55,7 @@ rule all:
     """Every result of the study: stores, metrics, figures, the checks and the report."""
     input:
         final_targets(),
+
+
+onsuccess:
+    end_of_run()

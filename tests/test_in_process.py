@@ -172,3 +172,18 @@ def test_the_one_thread_kernels_give_the_parallel_kernels_values():
     two = return_map(m, 50.0, 34424.8, n=40)
     np.testing.assert_array_equal(one.y_next, two.y_next)
     assert one.fixed_points == two.fixed_points
+
+
+def test_the_end_of_a_run_leaves_no_timer_for_the_exit_to_wait_for():
+    fired = threading.Event()
+    timer = threading.Timer(60, fired.set)  # like the scheduler's re-evaluation timer
+    timer.start()
+    try:
+        _common.end_of_run()
+        timer.join(timeout=5)
+        assert not timer.is_alive() and not fired.is_set()
+    finally:
+        timer.cancel()
+        import gc
+
+        gc.unfreeze()

@@ -96,3 +96,19 @@ def run_script(script, rule, input, output, params, wildcards, threads, log):  #
         err.redirect(None)
         if stream is not None:
             stream.close()
+
+
+def end_of_run():
+    """After a successful run (the Snakefile's ``onsuccess``), spare the exit ~2 s.
+
+    Snakemake's scheduler re-evaluates its job-rate limit with a ``threading.Timer`` of
+    1 s, which is not a daemon thread, so the interpreter waits for the last one before it
+    exits; the run is over, so they are cancelled. The heap is frozen so that the exit does
+    not collect it (0.6 s after a run of the default study).
+    """
+    import gc
+
+    for t in threading.enumerate():
+        if isinstance(t, threading.Timer):
+            t.cancel()
+    gc.freeze()
