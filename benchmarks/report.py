@@ -31,14 +31,17 @@ def summarise(rows):
     ref = rows["test_scipy_reference_sample"]
     ref_tp = ref["stance_phases"] / ref["seconds"]
     for name, r in rows.items():
-        tp = r["stance_phases"] / r["seconds"]
+        # the workflow's whole-process runs count jobs, not stance phases
+        tp = r["stance_phases"] / r["seconds"] if "stance_phases" in r else None
         out.append(
             {
                 "benchmark": name,
                 "seconds": r["seconds"],
-                "stance_phases": r["stance_phases"],
+                "stance_phases": r.get(
+                    "stance_phases", f"({r['jobs']} jobs)" if "jobs" in r else ""
+                ),
                 "stances_per_s": tp,
-                "speedup_vs_scipy": tp / ref_tp,
+                "speedup_vs_scipy": None if tp is None else tp / ref_tp,
                 "peak_rss_mb": r.get("peak_rss_mb"),
             }
         )
@@ -76,9 +79,10 @@ def markdown(doc, summary):
     ]
     for r in summary:
         rss = "" if r["peak_rss_mb"] is None else f"{r['peak_rss_mb']:.0f}"
+        tp = "" if r["stances_per_s"] is None else f"{r['stances_per_s']:.3g}"
+        x = "" if r["speedup_vs_scipy"] is None else f"{r['speedup_vs_scipy']:.0f}"
         lines.append(
-            f"| {r['benchmark']} | {r['seconds']:.4g} | {r['stance_phases']} | "
-            f"{r['stances_per_s']:.3g} | {r['speedup_vs_scipy']:.0f} | {rss} |"
+            f"| {r['benchmark']} | {r['seconds']:.4g} | {r['stance_phases']} | {tp} | {x} | {rss} |"
         )
     return "\n".join(lines) + "\n"
 
