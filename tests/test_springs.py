@@ -123,15 +123,30 @@ def test_a_pchip_curve_keeps_the_integrators_accuracy_across_its_breakpoints():
 def test_no_curve_compiles_the_kernels_again():
     """One compiled kernel per record type, none per curve: another curve (other points,
     other interpolation, as knee or leg spring) reuses the compiled grid kernel."""
-    from springlegs import kernels
+    from springlegs import _jit, kernels
+
+    if _jit.numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("the parallel kernel needs two cores")
+
+    def compiled():  # the grid kernels' signatures (one thread calls the serial one)
+        return {
+            k: len(getattr(kernels, k).signatures)
+            for k in ("steps_to_fall_grid", "steps_to_fall_grid_serial")
+        }
 
     g = sl.Grid(n_k=3, n_alpha=3)
-    cells_at_speeds("segmented", 115.0, [29.0], g.k_tilde, g.alpha0, spring=Spring(LINEAR))
-    n = len(kernels.steps_to_fall_grid.signatures)
+    for threads in (1, 2):
+        cells_at_speeds(
+            "segmented", 115.0, [29.0], g.k_tilde, g.alpha0, spring=Spring(LINEAR), threads=threads
+        )
+    n = compiled()
+    assert all(n.values()), n
     for sp in (Spring(TABLE1), Spring(TABLE1, "pchip"), Spring(((0, 0), (0.3, 0.2), (1, 1)))):
-        cells_at_speeds("segmented", 140.0, [29.0], g.k_tilde, g.alpha0, spring=sp)
-        cells_at_speeds("slip", None, [29.0], g.k_tilde, g.alpha0, spring=sp)
-    assert len(kernels.steps_to_fall_grid.signatures) == n
+        for threads in (1, 2):
+            kw = dict(spring=sp, threads=threads)
+            cells_at_speeds("segmented", 140.0, [29.0], g.k_tilde, g.alpha0, **kw)
+            cells_at_speeds("slip", None, [29.0], g.k_tilde, g.alpha0, **kw)
+    assert compiled() == n
 
 
 @pytest.mark.e2e

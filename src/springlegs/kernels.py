@@ -415,32 +415,20 @@ def _grid_cell(c, y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_
 
 
 @jit_parallel
-def steps_to_fall_grid(
-    y0,
-    v0s,
-    alpha0s,
-    unit_leg,
-    k_tildes,
-    integ,
-    max_steps,
-    early_exit,
-    steps_out,
-    fall_out,
-    conv_out,
-):
+def steps_to_fall_grid(y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out):
     """Steps-to-fall on a (v0 x k_tilde x alpha0) grid, parallel over all cells.
 
     ``unit_leg`` is the leg at k_tilde = 1 (the normalisation is linear in k_tilde,
     so a cell's stiffness is k_tilde times its stiffness); alpha0s in radians.
-    Writes ``steps_out[v, i, j]`` and ``fall_out[v, i, j]`` for v0s[v], k_tildes[i],
-    alpha0s[j], and unless it is empty ``conv_out[v, i, j] = (d1, d2)``, the apex's
-    distance from a period-1 / period-2 orbit at the end (:func:`steps_to_fall`). Cells cost from
-    one to thousands of stance phases; they are visited in a scrambled order
-    (:func:`scramble_stride`) so that the threads' shares are balanced.
+    ``out = (steps_out, fall_out, conv_out)``: writes ``steps_out[v, i, j]`` and
+    ``fall_out[v, i, j]`` for v0s[v], k_tildes[i], alpha0s[j], and unless it is empty
+    ``conv_out[v, i, j] = (d1, d2)``, the apex's distance from a period-1 / period-2 orbit
+    at the end (:func:`steps_to_fall`). Cells cost from one to thousands of stance phases;
+    they are visited in a scrambled order (:func:`scramble_stride`) so that the threads'
+    shares are balanced.
     """
     ncell = v0s.shape[0] * k_tildes.shape[0] * alpha0s.shape[0]
     stride = scramble_stride(ncell)
-    out = (steps_out, fall_out, conv_out)
     for cc in prange(ncell):
         c = (cc * stride) % ncell
         _grid_cell(c, y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out)
@@ -448,23 +436,11 @@ def steps_to_fall_grid(
 
 @jit
 def steps_to_fall_grid_serial(
-    y0,
-    v0s,
-    alpha0s,
-    unit_leg,
-    k_tildes,
-    integ,
-    max_steps,
-    early_exit,
-    steps_out,
-    fall_out,
-    conv_out,
+    y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out
 ):
     """:func:`steps_to_fall_grid` on the calling thread (the same cells, the same values):
-    for one thread it spares the parallel kernel's compilation (about 2 s of a cold start)."""
-    ncell = v0s.shape[0] * k_tildes.shape[0] * alpha0s.shape[0]
-    out = (steps_out, fall_out, conv_out)
-    for c in range(ncell):
+    for one thread it spares compiling the parallel kernel (0.5-1 s of a cold start)."""
+    for c in range(v0s.shape[0] * k_tildes.shape[0] * alpha0s.shape[0]):
         _grid_cell(c, y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out)
 
 

@@ -416,9 +416,7 @@ def cells_at_speeds(
         integrator.kernel(),
         max_steps,
         early_exit,
-        steps,
-        fall,
-        conv,
+        (steps, fall, conv),
     )
     if _jit.one_thread():  # the workflow's jobs: no parallel kernel to compile
         kernels.steps_to_fall_grid_serial(*args)
