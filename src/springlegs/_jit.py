@@ -163,6 +163,16 @@ def one_thread() -> bool:
     return NO_JIT or numba.get_num_threads() == 1
 
 
+def call_kernel(parallel, serial, *args):
+    """``parallel(*args)``, or its one-thread twin ``serial(*args)`` where this thread's
+    kernels run on one thread (the workflow's jobs: no parallel kernel to compile, 0.5-1 s
+    less of a cold start per kernel)."""
+    if one_thread():
+        return serial(*args)
+    with parallel_launch():
+        return parallel(*args)
+
+
 @contextlib.contextmanager
 def parallel_launch():
     """Around a call of a parallel kernel: Python threads calling parallel kernels side by

@@ -143,11 +143,7 @@ def return_map(
     y_next = np.empty(n)
     fall = np.empty(n, dtype=np.int8)
     args = (energy, ys, a, model.kernel_leg(), integrator.kernel(), y_next, fall)
-    if _jit.one_thread():  # the workflow's jobs: no parallel kernel to compile
-        kernels.return_map_kernel_serial(*args)
-    else:
-        with _jit.parallel_launch():
-            kernels.return_map_kernel(*args)
+    _jit.call_kernel(kernels.return_map_kernel, kernels.return_map_kernel_serial, *args)
     g = y_next - ys
     fps = []
     for i in range(n - 1):

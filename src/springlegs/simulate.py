@@ -418,11 +418,7 @@ def cells_at_speeds(
         early_exit,
         (steps, fall, conv),
     )
-    if _jit.one_thread():  # the workflow's jobs: no parallel kernel to compile
-        kernels.steps_to_fall_grid_serial(*args)
-    else:
-        with _jit.parallel_launch():
-            kernels.steps_to_fall_grid(*args)
+    _jit.call_kernel(kernels.steps_to_fall_grid, kernels.steps_to_fall_grid_serial, *args)
     return (steps, fall, conv) if convergence else (steps, fall)
 
 
