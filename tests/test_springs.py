@@ -166,3 +166,53 @@ def test_the_paper_legs_as_data_give_the_default_study_cell_for_cell():
         twin = {**params, "model": model, "spring": Spring(points).as_dict()}
         a, b = sweep_cells(params, v), sweep_cells(twin, v)
         assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1]), name
+
+
+def test_a_curve_reaches_the_kernels_as_an_interned_read_only_buffer():
+    """The kernels read a data spring's pieces through an address (no arrays in the leg
+    record, whose reference counts cost 20-30 % of a stance): equal curves share one
+    buffer, the buffer cannot be written, and the compiled load reads it back."""
+    from springlegs import _jit
+
+    a = sl.leg("segmented", 20.0, 115.0, spring=Spring(TABLE1, "pchip")).kernel_leg()
+    b = sl.leg("segmented", 30.0, 140.0, spring=Spring(TABLE1, "pchip")).kernel_leg()
+    c = sl.leg("segmented", 20.0, 115.0, spring=Spring(TABLE1)).kernel_leg()
+    assert a.curve == b.curve != c.curve
+    breaks, coefs = Spring(TABLE1, "pchip").pieces()
+    assert (a.n_pieces, a.n_coefs) == coefs.shape == (4, 4)
+    buf = _jit._BUFFERS[a.curve]
+    assert not buf.flags.writeable
+    want = np.concatenate([breaks, coefs.ravel()])
+    got = [_jit.load(a.curve, i) for i in range(want.size)]
+    np.testing.assert_array_equal(got, want)
+    with pytest.raises(ValueError, match="no values"):
+        _jit.constant_buffer([])
+
+
+def test_data_springs_give_the_same_forces_without_numba():
+    """SPRINGLEGS_NO_JIT=1 (plain Python, the buffer read from the registry) gives the
+    compiled forces of a pchip knee spring and a polynomial leg spring."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import json, numpy as np, springlegs as sl\n"
+        "from springlegs.springs import Spring\n"
+        f"T = {TABLE1!r}\n"
+        "x = np.linspace(0, 0.3, 31)\n"
+        "k = sl.leg('segmented', 20.0, 115.0, spring=Spring(T, 'pchip')).force(x)\n"
+        "s = sl.leg('slip', 20.0, spring=Spring(T)).force(x)\n"
+        "print(json.dumps([k.tolist(), s.tolist()]))\n"
+    )
+    env = {**os.environ, "SPRINGLEGS_NO_JIT": "1"}
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    )
+    k, s = json.loads(out.stdout)
+    x = np.linspace(0, 0.3, 31)
+    np.testing.assert_allclose(
+        k, sl.leg("segmented", 20.0, 115.0, spring=Spring(TABLE1, "pchip")).force(x), rtol=1e-13
+    )
+    np.testing.assert_allclose(s, sl.leg("slip", 20.0, spring=Spring(TABLE1)).force(x), rtol=1e-13)

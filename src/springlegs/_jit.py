@@ -28,8 +28,11 @@ import tempfile
 import threading
 from pathlib import Path
 
+import llvmlite.ir
 import numba
 import numba.core.caching
+import numba.extending
+import numpy as np
 
 NO_JIT = os.environ.get("SPRINGLEGS_NO_JIT", "0") not in ("", "0", "false", "False")
 
@@ -143,6 +146,63 @@ def jit(func=None, **extra):
 JIT_OPTIONS = {k: v for k, v in _OPTIONS.items() if k != "cache"}
 #: numba's ``overload``: a compiled implementation per argument type (unused when NO_JIT)
 overload = None if NO_JIT else numba.extending.overload
+
+
+#: every buffer handed to the kernels by address (:func:`constant_buffer`), by address;
+#: kept for the life of the process, so an address never dangles
+_BUFFERS: dict[int, np.ndarray] = {}
+_BUFFER_OF: dict[bytes, int] = {}
+_BUFFER_LOCK = threading.Lock()
+
+
+def constant_buffer(values) -> int:
+    """The address of a read-only float64 copy of ``values`` that lives as long as the
+    process (equal contents share one copy), for :func:`load` in the kernels.
+
+    Why an address and not an array: numba reference-counts every array in a record
+    each time the record is passed or taken apart (an atomic add on each), and a leg
+    with its spring curve is passed a dozen times per integrator step; measured, 20-30 %
+    of a data-defined spring's stance time went to ``NRT_incref``/``NRT_decref``. An
+    address is a plain integer. Buffers are few and small (a spring curve's pieces)."""
+    a = np.array(values, dtype=np.float64).ravel()
+    if a.size == 0:
+        raise ValueError("constant_buffer: no values")
+    key = a.tobytes()
+    with _BUFFER_LOCK:
+        addr = _BUFFER_OF.get(key)
+        if addr is None:
+            a.flags.writeable = False
+            addr = int(a.ctypes.data)
+            _BUFFERS[addr] = a
+            _BUFFER_OF[key] = addr
+    return addr
+
+
+if NO_JIT:
+
+    def load(address: int, i: int) -> float:
+        """Element ``i`` of the buffer at ``address`` (:func:`constant_buffer`)."""
+        return float(_BUFFERS[address][i])
+
+else:
+
+    @numba.extending.intrinsic
+    def _load(typingctx, address, i):
+        if not (isinstance(address, numba.types.Integer) and isinstance(i, numba.types.Integer)):
+            return None
+
+        def codegen(context, builder, sig, args):
+            addr = context.cast(builder, args[0], sig.args[0], numba.types.int64)
+            idx = context.cast(builder, args[1], sig.args[1], numba.types.int64)
+            ptr = builder.inttoptr(addr, llvmlite.ir.DoubleType().as_pointer())
+            return builder.load(builder.gep(ptr, [idx]))
+
+        return numba.types.float64(address, i), codegen
+
+    @numba.njit(inline="always", **{k: v for k, v in _OPTIONS.items() if k != "cache"})
+    def load(address, i):
+        """Element ``i`` of the buffer at ``address`` (:func:`constant_buffer`)."""
+        return _load(address, i)
 
 
 def jit_parallel(func):

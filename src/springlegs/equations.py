@@ -24,7 +24,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from ._jit import JIT_OPTIONS, NO_JIT, jit, overload
+from ._jit import JIT_OPTIONS, NO_JIT, jit, load, overload
 
 SLIP = 0
 CONSTANT = 1
@@ -41,11 +41,14 @@ LEG_SPRING = 4
 #: the stance fall bound (spec §2). SLIP carries the default knee geometry, unused.
 KernelLeg = namedtuple("KernelLeg", "model stiffness l0 L dbeta30 m g max_compression")
 #: A leg whose spring is a curve given as data (KNEE_SPRING, LEG_SPRING): the same
-#: fields, then the curve, ``breaks`` (the piece starts x_i) and ``coefs`` (power
-#: coefficients in x - x_i, highest first, a row per piece; ``springs.Spring.pieces``),
-#: and ``dl_full`` [m], a leg spring's elongation at x = 1 (0.3 l0). A record type of its
-#: own, so that the built-in laws' kernels carry no arrays (which cost them 10-20 %).
-CurveLeg = namedtuple("CurveLeg", KernelLeg._fields + ("breaks", "coefs", "dl_full"))
+#: fields, then the curve: ``curve``, the address of its pieces (``_jit.constant_buffer``
+#: of ``springs.Spring.pieces``: the n_pieces piece starts x_i, then a row of n_coefs
+#: power coefficients in x - x_i per piece, highest first), ``n_pieces``, ``n_coefs``;
+#: and ``dl_full`` [m], a leg spring's elongation at x = 1 (0.3 l0). An address, not
+#: arrays: numba reference-counts the arrays of a record at every call it is passed to
+#: (20-30 % of a stance's time, measured). A record type of its own, so that the
+#: built-in laws' kernels carry none of it.
+CurveLeg = namedtuple("CurveLeg", KernelLeg._fields + ("curve", "n_pieces", "n_coefs", "dl_full"))
 
 
 def with_stiffness(leg, stiffness: float):
@@ -65,12 +68,12 @@ def leg_curve(leg, l: float) -> float:
 
 @jit(inline="always")
 def _knee_curve(leg, dbeta):
-    return spring_curve(leg.breaks, leg.coefs, dbeta * (1.0 / leg.dbeta30))
+    return spring_curve(leg, dbeta * (1.0 / leg.dbeta30))
 
 
 @jit(inline="always")
 def _leg_curve(leg, l):
-    return spring_curve(leg.breaks, leg.coefs, (leg.l0 - l) * (1.0 / leg.dl_full))
+    return spring_curve(leg, (leg.l0 - l) * (1.0 / leg.dl_full))
 
 
 def curve_break_crossing(leg, a, b, h: float) -> float:
@@ -79,7 +82,7 @@ def curve_break_crossing(leg, a, b, h: float) -> float:
     curve (cubic Hermite estimate), or inf. A pchip curve is only C1 there, and a DOP853
     step across it loses its order; ``kernels.stance`` ends a step at the crossing instead.
     A KernelLeg and a one-piece curve have no breakpoint."""
-    return _break_crossing(leg, a, b, h) if hasattr(leg, "breaks") else math.inf
+    return _break_crossing(leg, a, b, h) if hasattr(leg, "curve") else math.inf
 
 
 @jit(inline="always")
@@ -95,14 +98,14 @@ def _spring_coordinate(leg, pt):
 
 @jit
 def _break_crossing(leg, a, b, h):
-    n = leg.breaks.shape[0]
+    n = leg.n_pieces
     if n < 2:
         return math.inf
     xa, da = _spring_coordinate(leg, a)
     xb, db = _spring_coordinate(leg, b)
     t = math.inf
     for i in range(1, n):
-        xi = leg.breaks[i]
+        xi = load(leg.curve, i)
         if xa < xi < xb:
             t = min(t, hermite_root(xa - xi, da, xb - xi, db, h))
         elif xb < xi < xa:
@@ -136,7 +139,7 @@ if not NO_JIT:
     # compiled per record type: a KernelLeg has no curve (its models never ask for one)
     @overload(with_stiffness, jit_options=JIT_OPTIONS)
     def _with_stiffness_impl(leg, stiffness):
-        if "breaks" in leg.fields:
+        if "curve" in leg.fields:
             return lambda leg, stiffness: CurveLeg(
                 leg.model,
                 stiffness,
@@ -146,8 +149,9 @@ if not NO_JIT:
                 leg.m,
                 leg.g,
                 leg.max_compression,
-                leg.breaks,
-                leg.coefs,
+                leg.curve,
+                leg.n_pieces,
+                leg.n_coefs,
                 leg.dl_full,
             )
         return lambda leg, stiffness: KernelLeg(
@@ -156,35 +160,38 @@ if not NO_JIT:
 
     @overload(knee_curve, jit_options=JIT_OPTIONS)
     def _knee_curve_impl(leg, dbeta):
-        if "breaks" in leg.fields:
+        if "curve" in leg.fields:
             return lambda leg, dbeta: _knee_curve(leg, dbeta)
         return lambda leg, dbeta: 0.0
 
     @overload(curve_break_crossing, jit_options=JIT_OPTIONS)
     def _break_crossing_impl(leg, a, b, h):
-        if "breaks" in leg.fields:
+        if "curve" in leg.fields:
             return lambda leg, a, b, h: _break_crossing(leg, a, b, h)
         return lambda leg, a, b, h: math.inf
 
     @overload(leg_curve, jit_options=JIT_OPTIONS)
     def _leg_curve_impl(leg, l):
-        if "breaks" in leg.fields:
+        if "curve" in leg.fields:
             return lambda leg, l: _leg_curve(leg, l)
         return lambda leg, l: 0.0
 
 
 @jit(inline="always")
-def spring_curve(breaks, coefs, x: float) -> float:
-    """A data-defined spring's normalised force y(x) (``springs``): the piece holding x
-    (the first or last one continued outside), evaluated with Horner in x - x_i."""
+def spring_curve(leg, x: float) -> float:
+    """A data-defined spring's normalised force y(x) (``springs``; a CurveLeg's curve):
+    the piece holding x (the first or last one continued outside), evaluated with
+    Horner in x - x_i."""
+    c = leg.curve
+    n = leg.n_pieces
     i = 0
-    n = breaks.shape[0]
-    while i + 1 < n and x >= breaks[i + 1]:
+    while i + 1 < n and x >= load(c, i + 1):
         i += 1
-    t = x - breaks[i]
+    t = x - load(c, i)
     v = 0.0
-    for k in range(coefs.shape[1]):
-        v = v * t + coefs[i, k]
+    row = n + i * leg.n_coefs
+    for k in range(leg.n_coefs):
+        v = v * t + load(c, row + k)
     return v
 
 
