@@ -269,7 +269,7 @@ def leg_force(leg, l: float) -> float:
     return tau / (leg.L * math.sqrt(1.0 - half * half))
 
 
-@jit(inline="always")
+@jit
 def stance_derivs(x: float, y: float, u: float, w: float, dbeta: float, leg):
     """Stance accelerations (ax, ay) [m/s^2] and knee flexion rate dbeta' [rad/s].
 

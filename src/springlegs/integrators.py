@@ -194,13 +194,13 @@ def next_step(h, err, h_prev, err_prev, rejected, h_max, integ):
     return _dop853_next(h, err, h_prev, err_prev, rejected, h_max)
 
 
-@jit
+@jit(inline="always")
 def _dop853_shrink(h, err):
     fac = tab.SAFETY * err**tab.ERROR_EXPONENT if math.isfinite(err) else tab.MIN_FACTOR
     return h * max(tab.MIN_FACTOR, fac)
 
 
-@jit
+@jit(inline="always")
 def _dop853_next(h, err, h_prev, err_prev, rejected, h_max):
     """Predictive (Gustafsson) step control."""
     e = tab.ERROR_EXPONENT

@@ -34,6 +34,15 @@ interpolation error:
   corrections (second-order Taylor steps) until |l - l0| <= 1e-13*l0. A first step
   that ends extended either had l' >= 0 at touchdown (no stance: no upward push) or
   holds the whole compression, and is then retried smaller.
+
+Compile time (a cold start compiles all of this once): every separately compiled
+function links, and optimizes again, the DOP853 step it calls, so the stance's helpers,
+the apex step and ``steps_to_fall`` are inlined into their callers (``inline="always"``),
+while ``equations.stance_derivs`` stays a call (LLVM inlines it where it pays). Measured:
+the cold compile of the serial grid kernel 7.6-7.9 s -> 5.8-6.0 s, the kernels' speed
+unchanged. The grid's cell stays a call: inlined into the parallel kernel's ``prange``
+loop, it changed which convergence outputs came out NaN (numba's parfors; a test compares
+the parallel and the serial kernel).
 """
 
 from __future__ import annotations
@@ -71,21 +80,21 @@ _F_NOFLY = int(Fall.NO_UPWARD_SPEED_AT_LIFTOFF)
 _F_INTEG = int(Fall.INTEGRATION_FAILURE)
 
 
-@jit
+@jit(inline="always")
 def stance_rhs(x, y, vx, vy, dbeta, leg):
     """Time derivative of the stance state (x, y, vx, vy, dbeta) [m, m/s, rad]."""
     ax, ay, db = stance_derivs(x, y, vx, vy, dbeta, leg)
     return vx, vy, ax, ay, db
 
 
-@jit
+@jit(inline="always")
 def _leg_length_rate(x, y, u, w):
     """Leg length l [m] and its rate l' [m/s] of a stance state (x, y, vx, vy)."""
     l = math.sqrt(x * x + y * y)
     return l, (x * u + y * w) / l
 
 
-@jit
+@jit(inline="always")
 def _event_value(ev, pt, l0, l_bound):
     """Event function g and its time derivative at a stance point; g crosses 0 upwards.
 
@@ -102,7 +111,7 @@ def _event_value(ev, pt, l0, l_bound):
     return l - l0, ld
 
 
-@jit
+@jit(inline="always")
 def _refine_crossing(ev, s, hi, tol, a, leg, l_bound, integ):
     """Crossing time in (0, hi] of an event function (g(0) < 0 <= g(hi)) on the real solution.
 
@@ -130,7 +139,7 @@ def _refine_crossing(ev, s, hi, tol, a, leg, l_bound, integ):
     return s
 
 
-@jit
+@jit(inline="always")
 def _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, integ):
     """Over-compression inside the accepted step [a, a + h]: ``(t_cross, bracket_end)``.
 
@@ -160,7 +169,7 @@ def _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, integ):
     return math.inf, h
 
 
-@jit
+@jit(inline="always")
 def _earliest_event(t_comp, s_comp, t_vx, t_gr, t_lo, h, t, a, leg, l_bound, integ):
     """The event that comes first inside the step: ``(code, time [s] from its start)``.
 
@@ -189,7 +198,7 @@ def _earliest_event(t_comp, s_comp, t_vx, t_gr, t_lo, h, t, a, leg, l_bound, int
     return ev, t_ev
 
 
-@jit
+@jit(inline="always")
 def _liftoff(a, sl, h, t, leg, integ):
     """Polish the lift-off l = l0 near ``sl`` [s] into the step from ``a`` (a stance point).
 
@@ -314,7 +323,7 @@ def stance(x0, y0, vx0, vy0, leg, integ):
         rejected = False
 
 
-@jit
+@jit(inline="always")
 def apex_step(y_apex, vx, alpha0, leg, integ):
     """One step from apex (height y_apex [m], speed vx [m/s]) to the next apex.
 
@@ -336,7 +345,7 @@ def apex_step(y_apex, vx, alpha0, leg, integ):
     return _F_NONE, y + vyl * vyl / (2.0 * g), vxl
 
 
-@jit
+@jit(inline="always")
 def steps_to_fall(y0, v0, alpha0, leg, integ, max_steps, early_exit, apex_out):
     """Count successful steps from apex (y0 [m], v0 [m/s]) up to ``max_steps``.
 
