@@ -216,3 +216,65 @@ def test_data_springs_give_the_same_forces_without_numba():
         k, sl.leg("segmented", 20.0, 115.0, spring=Spring(TABLE1, "pchip")).force(x), rtol=1e-13
     )
     np.testing.assert_allclose(s, sl.leg("slip", 20.0, spring=Spring(TABLE1)).force(x), rtol=1e-13)
+
+
+def _stance_reference(m, x0, y0, vx0, vy0):
+    """The stance of leg model ``m`` (a pchip knee spring) by scipy's DOP853 at rtol 1e-13,
+    restarted at every breakpoint crossing (each piece is smooth), to the lift-off."""
+    from scipy.integrate import solve_ivp
+
+    from springlegs import equations as eq
+
+    leg = m.kernel_leg()
+    breaks = m.spring.pieces()[0][1:]
+
+    def rhs(_t, s):
+        ax, ay, db = eq.stance_derivs(s[0], s[1], s[2], s[3], s[4], leg)
+        return [s[2], s[3], ax, ay, db]
+
+    def liftoff(_t, s):
+        return np.hypot(s[0], s[1]) - leg.l0
+
+    liftoff.terminal, liftoff.direction = True, 1.0
+    directions = [1.0] * len(breaks)  # the knee flexes first, then extends
+    t0, s = 0.0, [x0, y0, vx0, vy0, 0.0]
+    for _ in range(4 * len(breaks) + 1):
+        events = [liftoff]
+        for xi, d in zip(breaks, directions, strict=True):
+
+            def crossing(_t, s, xi=xi):
+                return s[4] / leg.dbeta30 - xi
+
+            crossing.terminal, crossing.direction = True, d
+            events.append(crossing)
+        r = solve_ivp(
+            rhs, (t0, t0 + 1.0), s, method="DOP853", rtol=1e-13, atol=1e-15, events=events
+        )
+        t0, s = r.t[-1], r.y[:, -1]
+        if len(r.t_events[0]):
+            return s, t0
+        for i in range(len(breaks)):
+            if len(r.t_events[i + 1]):
+                directions[i] = -directions[i]
+    raise AssertionError("no lift-off")
+
+
+@pytest.mark.parametrize("v", [7.0, 29.0])
+def test_a_pchip_stance_matches_a_reference_restarted_at_each_breakpoint(v):
+    """The lift-off state and time of stances across a pchip curve's breakpoints agree with
+    scipy's DOP853 at rtol 1e-13 restarted at each crossing, to 1e-10 (m, s; velocities
+    relative to the speed): the kinks cost the stance no accuracy."""
+    import math
+
+    from springlegs import kernels
+
+    m = sl.leg("segmented", 30.0, 115.0, spring=Spring(TABLE1, "pchip"))
+    for a0 in (50.0, 60.0, 70.0):
+        a = math.radians(a0)
+        x0, y0 = -math.cos(a) * m.l0, math.sin(a) * m.l0
+        f, x, y, vx, vy, t = kernels.stance(x0, y0, v, -0.5, m.kernel_leg(), Dop853(1e-11, 1e-12))
+        assert f == 0
+        ref, t_ref = _stance_reference(m, x0, y0, v, -0.5)
+        assert abs(x - ref[0]) < 1e-10 and abs(y - ref[1]) < 1e-10
+        assert abs(vx - ref[2]) < 1e-10 * v and abs(vy - ref[3]) < 1e-10 * v
+        assert t == pytest.approx(t_ref, abs=1e-10)
