@@ -264,9 +264,11 @@ def stance(x0, y0, vx0, vy0, leg, integ):
             return _F_INTEG, a[0], a[1], a[2], a[3], t
         # a data-defined pchip spring is only C1 at its breakpoints: end the step there,
         # once (the retried step ends on the Hermite estimate of the crossing, a hair
-        # short or beyond), and not for a crossing within 1e-3 h of either end, where the
-        # kink costs no accuracy. (Aiming the step at a crossing predicted from the last
-        # step saves the trial but, at ~1e-4 h from the kink, costs energy: 1e-12 -> 2e-11.)
+        # short or beyond). A crossing within 1e-3 h of either end of a trial step (rare)
+        # is left inside it; that is not free, only rare: aiming every step at the
+        # crossing predicted from the last step, which lands 1e-5..7e-4 h from it, raised
+        # the worst lift-off error from 7.7e-12 to 6.4e-11 (63 stances against scipy
+        # restarted at each breakpoint; BENCHMARKS.md, issue 13).
         b, err = rk_step(a, h, leg, integ)
         if not cut:
             s_brk = curve_break_crossing(leg, a, b, h)
