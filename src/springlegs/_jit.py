@@ -1,4 +1,5 @@
-"""Every numba setting of the package, in one place.
+"""Every numba setting of the package, in one place, and the one way constant data reaches
+the compiled kernels without numba's reference counting (:func:`constant_buffer`, :func:`load`).
 
 Set ``SPRINGLEGS_NO_JIT=1`` in the environment to run the kernels as plain
 Python (slow; for debugging and coverage). Compiled kernels are cached on disk

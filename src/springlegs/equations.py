@@ -46,8 +46,9 @@ KernelLeg = namedtuple("KernelLeg", "model stiffness l0 L dbeta30 m g max_compre
 #: power coefficients in x - x_i per piece, highest first), ``n_pieces``, ``n_coefs``;
 #: and ``dl_full`` [m], a leg spring's elongation at x = 1 (0.3 l0). An address, not
 #: arrays: numba reference-counts the arrays of a record at every call it is passed to
-#: (20-30 % of a stance's time, measured). A record type of its own, so that the
-#: built-in laws' kernels carry none of it.
+#: (20-30 % of a stance's time, measured). The address is valid in the process that built
+#: the record (``LegModel.kernel_leg()``, the only builder); never pickle one. A record type
+#: of its own, so that the built-in laws' kernels carry none of it.
 CurveLeg = namedtuple("CurveLeg", KernelLeg._fields + ("curve", "n_pieces", "n_coefs", "dl_full"))
 
 
