@@ -24,7 +24,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from ._jit import JIT_OPTIONS, NO_JIT, jit, load, overload
+from ._jit import JIT_OPTIONS, NO_JIT, constant_buffer, jit, load, overload
 
 SLIP = 0
 CONSTANT = 1
@@ -50,6 +50,13 @@ KernelLeg = namedtuple("KernelLeg", "model stiffness l0 L dbeta30 m g max_compre
 #: the record (``LegModel.kernel_leg()``, the only builder); never pickle one. A record type
 #: of its own, so that the built-in laws' kernels carry none of it.
 CurveLeg = namedtuple("CurveLeg", KernelLeg._fields + ("curve", "n_pieces", "n_coefs", "dl_full"))
+
+
+def curve_fields(breaks: np.ndarray, coefs: np.ndarray) -> tuple[int, int, int]:
+    """CurveLeg's ``(curve, n_pieces, n_coefs)`` for a curve's pieces
+    (``springs.Spring.pieces``): the buffer laid out as :func:`spring_curve` reads it."""
+    curve = constant_buffer(np.concatenate([breaks, coefs.ravel()]))
+    return curve, breaks.shape[0], coefs.shape[1]
 
 
 def with_stiffness(leg, stiffness: float):

@@ -13,7 +13,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import equations as eq
-from ._jit import constant_buffer
 from .springs import Spring, spring_of
 
 #: the paper's three legs, and "segmented": the two-segment leg with a knee spring given
@@ -216,11 +215,8 @@ class LegModel:
         )
         if self.spring is None:
             return eq.KernelLeg(*scalars)
-        breaks, coefs = self.spring.pieces()
-        curve = constant_buffer(np.concatenate([breaks, coefs.ravel()]))
-        return eq.CurveLeg(
-            *scalars, curve, len(breaks), coefs.shape[1], self.j_full_compression * self.l0
-        )
+        curve = eq.curve_fields(*self.spring.pieces())
+        return eq.CurveLeg(*scalars, *curve, self.j_full_compression * self.l0)
 
     def kernel_leg(self):
         """The leg as the one record the compiled kernels take: an
