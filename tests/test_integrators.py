@@ -136,3 +136,51 @@ def test_integrator_records_and_checks():
         sl.Integrator(dt=1e-3)
     with pytest.raises(ValueError, match="dt must be"):
         sl.Integrator(method="rk4", dt=0.0)
+
+
+def _dop853_next_three_pows(h, err, h_prev, err_prev, rejected, h_max):
+    """The predictive step control as first written (three pows a step): the reference
+    :func:`integrators._dop853_next` must reproduce bit for bit."""
+    from springlegs import _dop853_tableau as tab
+
+    e = tab.ERROR_EXPONENT
+    if err == 0.0:
+        fac = tab.MAX_FACTOR
+    else:
+        fac = min(tab.MAX_FACTOR, tab.SAFETY * err**e)
+    err_c = max(err, 1e-2)
+    if h_prev > 0.0:
+        fac = min(fac, tab.SAFETY * err_c**e * (h / h_prev) * (err_prev / err_c) ** (-e))
+    if rejected:
+        fac = min(1.0, fac)
+    return min(h * max(tab.MIN_FACTOR, fac), h_max), h, err_c
+
+
+def test_the_step_control_is_the_three_pow_formula_bit_for_bit():
+    """One pow fewer per step (the error's, shared by the two factors when err >= 1e-2)
+    changes no step size: 20 000 random controller inputs, errors from 0 and 1e-6 to 1, and
+    the compiled controller through a kernel, both bit-identical to the formula."""
+    from springlegs._jit import jit
+    from springlegs.integrators import Dop853, _dop853_next, next_step
+
+    @jit
+    def compiled(h, err, h_prev, err_prev, rejected, h_max):
+        return next_step(h, err, h_prev, err_prev, rejected, h_max, Dop853(1e-11, 1e-12))
+
+    rng = np.random.default_rng(13)
+    n = 20_000
+    errs = np.where(rng.random(n) < 0.05, 0.0, 10.0 ** rng.uniform(-6, 0, n))
+    errs[:3] = (1e-2, np.nextafter(1e-2, 0.0), np.nextafter(1e-2, 1.0))
+    for i in range(n):
+        args = (
+            10.0 ** rng.uniform(-5, -2),
+            float(errs[i]),
+            0.0 if i % 7 == 0 else 10.0 ** rng.uniform(-5, -2),
+            10.0 ** rng.uniform(-4, 0),
+            bool(i % 5 == 0),
+            3e-3,
+        )
+        want = _dop853_next_three_pows(*args)
+        assert _dop853_next(*args) == want
+        if i < 2000:
+            assert compiled(*args) == want

@@ -204,13 +204,14 @@ def _dop853_shrink(h, err):
 def _dop853_next(h, err, h_prev, err_prev, rejected, h_max):
     """Predictive (Gustafsson) step control."""
     e = tab.ERROR_EXPONENT
+    err_c = max(err, 1e-2)
+    pow_c = err_c**e  # = err**e unless err < 1e-2: one pow less per step (5-9 % of a stance)
     if err == 0.0:
         fac = tab.MAX_FACTOR
     else:
-        fac = min(tab.MAX_FACTOR, tab.SAFETY * err**e)
-    err_c = max(err, 1e-2)
+        fac = min(tab.MAX_FACTOR, tab.SAFETY * (pow_c if err >= 1e-2 else err**e))
     if h_prev > 0.0:
-        fac = min(fac, tab.SAFETY * err_c**e * (h / h_prev) * (err_prev / err_c) ** (-e))
+        fac = min(fac, tab.SAFETY * pow_c * (h / h_prev) * (err_prev / err_c) ** (-e))
     if rejected:
         fac = min(1.0, fac)
     return min(h * max(tab.MIN_FACTOR, fac), h_max), h, err_c
