@@ -4,9 +4,8 @@ import springlegs as sl
 from springlegs.springs import Spring
 
 #: the knee spring the model "segmented" gets in tests that run every model: a smooth
-#: curve (polynomial) that is neither of the paper's laws. (A pchip curve is only C1: at
-#: its breakpoints DOP853 loses accuracy, and one stance conserves energy to 1.3e-10, not
-#: 1e-10; issue 13's notes.)
+#: curve (polynomial) that is neither of the paper's laws. (A pchip curve is only C1; its
+#: stances, each step on one piece, have tests of their own in test_springs.py.)
 TEST_SPRING = Spring(((0, 0), (0.5, 0.3), (1, 1)), "polynomial")
 
 

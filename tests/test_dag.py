@@ -63,6 +63,7 @@ CORE = [
     "src/springlegs/integrators.py",
     "src/springlegs/kernels.py",
     "src/springlegs/models.py",
+    "src/springlegs/pieces.py",
     "src/springlegs/simulate.py",
     "src/springlegs/springs.py",
     "src/springlegs/store.py",

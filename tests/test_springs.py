@@ -278,3 +278,120 @@ def test_a_pchip_stance_matches_a_reference_restarted_at_each_breakpoint(v):
         assert abs(x - ref[0]) < 1e-10 and abs(y - ref[1]) < 1e-10
         assert abs(vx - ref[2]) < 1e-10 * v and abs(vy - ref[3]) < 1e-10 * v
         assert t == pytest.approx(t_ref, abs=1e-10)
+
+
+def _touchdown_point(m, a0=60.0, v=29.0):
+    """The stance point at touchdown (state and derivatives) of leg model ``m``."""
+    import math
+
+    from springlegs import equations as eq
+
+    a = math.radians(a0)
+    x0, y0 = -math.cos(a) * m.l0, math.sin(a) * m.l0
+    leg = m.kernel_leg()
+    return (x0, y0, v, -0.5, 0.0) + eq.stance_derivs(x0, y0, v, -0.5, 0.0, leg)
+
+
+def _before_the_first_breakpoint(m):
+    """The stance point 4 ms after touchdown (x = 0.217, on the first piece) of ``m``."""
+    from springlegs.integrators import rk_step
+
+    a = _touchdown_point(m)
+    for _ in range(4):
+        a, _err = rk_step(a, 1e-3, _locked(m, 0), Dop853(1e-11, 1e-12))
+    return a
+
+
+def _locked(m, piece):
+    from springlegs import equations as eq
+
+    return eq.with_piece(m.kernel_leg(), piece)
+
+
+def test_a_dop853_step_that_leaves_its_curve_piece_ends_where_it_leaves():
+    """A DOP853 step locked on a pchip curve's first piece that runs past x = 0.25 is cut
+    there, on its dense output: the end's x is the breakpoint to 1e-14, the state there is
+    a real step of that size on the same piece to 1e-12 (of l0, the speed and 1 rad), and
+    the next piece is 1."""
+    from springlegs import equations as eq
+    from springlegs.integrators import rk_step, rk_step_piece
+
+    m = sl.leg("segmented", 30.0, 115.0, spring=Spring(TABLE1, "pchip"))
+    a = _before_the_first_breakpoint(m)
+    leg0 = _locked(m, 0)
+    integ = Dop853(1e-11, 1e-12)
+    h = 1.5e-3  # x reaches about 0.28
+    b_full, _err = rk_step(a, h, leg0, integ)
+    assert eq.spring_coordinate(leg0, b_full) > 0.25
+    b, err, s, piece = rk_step_piece(a, h, leg0, integ)
+    assert err < 1.0 and 0.0 < s < h and piece == 1
+    assert eq.spring_coordinate(leg0, b) == pytest.approx(0.25, abs=1e-14)
+    b_real, _e = rk_step(a, s, leg0, integ)
+    scale = np.array([m.l0, m.l0, 29.0, 29.0, 1.0])  # m, m, m/s, m/s, rad
+    assert np.all(np.abs(np.subtract(b[:5], b_real[:5])) <= 1e-12 * scale)
+    # its derivatives are the next piece's (pchip is C1: the same force to rounding)
+    d = eq.stance_derivs(*b[:5], _locked(m, 1))
+    np.testing.assert_array_equal(b[5:], d)
+    # a step that stays on the piece is not cut
+    b2, _err, s2, piece2 = rk_step_piece(a, 5e-4, leg0, integ)
+    assert s2 == float("inf") and piece2 == 0
+    np.testing.assert_array_equal(b2, rk_step(a, 5e-4, leg0, integ)[0])
+
+
+@pytest.mark.parametrize("method", ["dp54", "rk4"])
+def test_the_other_integrators_redo_a_step_that_leaves_its_curve_piece(method):
+    """DP5(4) and RK4 have no dense output: a step that runs past the breakpoint is done
+    again from its start to the crossing's cubic Hermite estimate, on the same piece."""
+    from springlegs import equations as eq
+    from springlegs.integrators import Dp54, Rk4, rk_step, rk_step_piece
+
+    m = sl.leg("segmented", 30.0, 115.0, spring=Spring(TABLE1, "pchip"))
+    a = _before_the_first_breakpoint(m)
+    leg0 = _locked(m, 0)
+    integ = Dp54(1e-6, 1e-9) if method == "dp54" else Rk4(1.5e-3)
+    b, err, s, piece = rk_step_piece(a, 1.5e-3, leg0, integ)
+    assert err < 1.0 and 0.0 < s < 1.5e-3 and piece == 1
+    assert eq.spring_coordinate(leg0, b) == pytest.approx(0.25, abs=1e-6)
+    np.testing.assert_array_equal(b, rk_step(a, s, leg0, integ)[0])
+
+
+def test_a_step_that_starts_on_the_end_it_leaves_by_goes_on_on_the_piece_it_ends_on():
+    """A step that starts at a breakpoint and runs straight off its piece through it (it
+    turned there) is not cut: it ends on the piece below, which the next step takes."""
+    import math
+
+    from springlegs import equations as eq
+    from springlegs.integrators import rk_step_piece
+
+    m = sl.leg("segmented", 30.0, 115.0, spring=Spring(TABLE1, "pchip"))
+    leg1 = _locked(m, 1)  # x in [0.25, 0.5)
+    x0, y0, u0, w0 = 0.3, 0.85, 5.0, 25.0  # the leg extending: dbeta falls
+    b0 = 0.25 * m.dbeta30
+    a = (x0, y0, u0, w0, b0) + eq.stance_derivs(x0, y0, u0, w0, b0, leg1)
+    assert a[7] < 0.0
+    b, err, s, piece = rk_step_piece(a, 2e-4, leg1, Dop853(1e-11, 1e-12))
+    assert err < 1.0 and s == math.inf and piece == 0
+    assert eq.spring_coordinate(leg1, b) < 0.25
+
+
+@pytest.mark.parametrize("method", ["dp54", "rk4"])
+def test_a_pchip_stance_by_the_other_integrators_agrees_with_the_reference(method):
+    """The stance of a pchip knee spring by DP5(4) at tight tolerances and by RK4 with a
+    small step (both cutting their steps at the breakpoints) agrees with scipy's DOP853
+    restarted at each crossing: lift-off state to 1e-8 (DP5(4)) and 1e-6 (RK4)."""
+    import math
+
+    from springlegs import kernels
+    from springlegs.integrators import Dp54, Rk4
+
+    m = sl.leg("segmented", 30.0, 115.0, spring=Spring(TABLE1, "pchip"))
+    integ, tol = (Dp54(1e-10, 1e-12), 1e-8) if method == "dp54" else (Rk4(2e-5), 1e-6)
+    for a0 in (50.0, 60.0):
+        a = math.radians(a0)
+        x0, y0 = -math.cos(a) * m.l0, math.sin(a) * m.l0
+        f, x, y, vx, vy, t = kernels.stance(x0, y0, 29.0, -0.5, m.kernel_leg(), integ)
+        ref, t_ref = _stance_reference(m, x0, y0, 29.0, -0.5)
+        assert f == 0
+        np.testing.assert_allclose(
+            [x, y, vx / 29.0, vy / 29.0, t], [*ref[:2], *(ref[2:4] / 29.0), t_ref], atol=tol
+        )

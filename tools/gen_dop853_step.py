@@ -39,19 +39,13 @@ def generate() -> str:
         "import math",
         "",
         "from ._jit import jit",
-        "from .equations import stance_derivs",
+        "from .equations import stance_derivs, stance_derivs_inlined",
+        "from .pieces import dense_exit, piece_exit",
         "",
         "",
         "@jit",
-        "def dop853_step(s0, h, leg, rtol, atol):",
-        '    """One DOP853 step of size h [s] of the stance ODE',
-        "    (x, y, vx, vy, dbeta)' = (vx, vy, ax, ay, dbeta') (spec §1; dbeta: knee flexion).",
-        "",
-        "    ``s0`` is the stance point (x, y, vx, vy, dbeta, ax, ay, dbeta') at the start",
-        "    (state and its derivatives), ``leg`` the :class:`equations.KernelLeg`. Returns",
-        "    the stance point at the end and the scaled error norm (root mean square over",
-        "    the five components; the flexion's scale is atol + rtol * 1 rad): (s1, err).",
-        '    """',
+        HEAD,
+        *DOC,
         "    x0, y0, u0, w0, b0, ax0, ay0, db0 = s0",
         "    u_0 = u0",
         "    w_0 = w0",
@@ -102,10 +96,81 @@ def generate() -> str:
         "        err = 0.0",
         "    else:",
         "        err = abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * 5.0)",
-        f"    return (x1, y1, u_{n}, w_{n}, b1, p_{n}, q_{n}, r_{n}), err",
+    ]
+    end = f"(x1, y1, u_{n}, w_{n}, b1, p_{n}, q_{n}, r_{n})"
+    body = L[L.index(HEAD) + len(DOC) + 1 :]
+    L += [f"    return {end}, err", "", ""]
+    # the piece-locked step of a data-defined spring: the same stages with the force
+    # inlined, and the exit from the piece located on the dense output
+    L += ["@jit", PIECE_HEAD, *PIECE_DOC]
+    L += [line.replace("stance_derivs(", "stance_derivs_inlined(") for line in body]
+    L += [
+        f"    end = {end}",
+        "    if not err < 1.0:",
+        "        return end, err, math.inf, leg.piece",
+        "    left, up, xe, nxt = piece_exit(leg, end)",
+        "    if not left:",
+        "        return end, err, math.inf, leg.piece",
+        *dense(n),
+        "    b, s, piece = dense_exit(leg, s0, end, h, F, up, xe, nxt)",
+        "    return b, err, s, piece",
         "",
     ]
     return "\n".join(L)
+
+
+HEAD = "def dop853_step(s0, h, leg, rtol, atol):"
+DOC = [
+    '    """One DOP853 step of size h [s] of the stance ODE',
+    "    (x, y, vx, vy, dbeta)' = (vx, vy, ax, ay, dbeta') (spec §1; dbeta: knee flexion).",
+    "",
+    "    ``s0`` is the stance point (x, y, vx, vy, dbeta, ax, ay, dbeta') at the start",
+    "    (state and its derivatives), ``leg`` the :class:`equations.KernelLeg`. Returns",
+    "    the stance point at the end and the scaled error norm (root mean square over",
+    "    the five components; the flexion's scale is atol + rtol * 1 rad): (s1, err).",
+    '    """',
+]
+PIECE_HEAD = "def dop853_step_piece(s0, h, leg, rtol, atol):"
+PIECE_DOC = [
+    '    """:func:`dop853_step` for a leg locked on one piece of its data-defined spring',
+    "    curve (``equations.with_piece``; ``pieces``): ``(s1, err, s, piece)``. When the",
+    "    accepted step (err < 1) ends beyond the piece, s1 is the stance point where x",
+    "    leaves it, s [s] the time into the step and ``piece`` the piece entered",
+    "    (``pieces.dense_exit``, on the step's dense output); otherwise s is inf and",
+    "    ``piece`` the leg's.",
+    '    """',
+]
+
+
+def dense(n: int) -> list[str]:
+    """Lines computing ``F``, the dense output's coefficients of the step (scipy's): three
+    more stages, each from the 13 of the step (the 12 and the derivative at its end)."""
+    L = []
+    for e in range(3):
+        s = n + 1 + e  # stage 13, 14, 15
+        coeffs = tab.A_EXTRA[e, :s]
+        terms = {c: _lin(coeffs, [f"{c}_{j}" for j in range(s)]) for c in "uwpqr"}
+        L += [
+            f"    xs = x0 + h * ({terms['u']})",
+            f"    ys = y0 + h * ({terms['w']})",
+            f"    u_{s} = u0 + h * ({terms['p']})",
+            f"    w_{s} = w0 + h * ({terms['q']})",
+            f"    bs = b0 + h * ({terms['r']})",
+            f"    p_{s}, q_{s}, r_{s} = stance_derivs_inlined(xs, ys, u_{s}, w_{s}, bs, leg)",
+        ]
+    m = n + 4  # 16 stages
+    comps = (("x", "u", "x1"), ("y", "w", "y1"), ("u", "p", f"u_{n}"), ("w", "q", f"w_{n}"))
+    comps += (("b", "r", "b1"),)
+    for c, d, last in comps:
+        names = [f"{d}_{j}" for j in range(m)]
+        L += [
+            f"    {c}f0 = {last} - {c}0",
+            f"    {c}f1 = h * {d}_0 - {c}f0",
+            f"    {c}f2 = 2.0 * {c}f0 - h * ({d}_{n} + {d}_0)",
+        ]
+        L += [f"    {c}f{r + 3} = h * ({_lin(tab.D[r, :m], names)})" for r in range(4)]
+    F = ", ".join("(" + ", ".join(f"{c}f{r}" for c, _, _ in comps) + ")" for r in range(7))
+    return [*L, f"    F = ({F})"]
 
 
 if __name__ == "__main__":

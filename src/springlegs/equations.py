@@ -44,12 +44,18 @@ KernelLeg = namedtuple("KernelLeg", "model stiffness l0 L dbeta30 m g max_compre
 #: fields, then the curve: ``curve``, the address of its pieces (``_jit.constant_buffer``
 #: of ``springs.Spring.pieces``: the n_pieces piece starts x_i, then a row of n_coefs
 #: power coefficients in x - x_i per piece, highest first), ``n_pieces``, ``n_coefs``;
-#: and ``dl_full`` [m], a leg spring's elongation at x = 1 (0.3 l0). An address, not
+#: ``x_scale``, x per unit of the spring's elongation (1/dbeta30 [1/rad] for a knee
+#: spring, 1/(0.3 l0) [1/m] for a leg spring: x = dbeta x_scale, or (l0 - l) x_scale;
+#: a product, not a division, in the force); and ``piece``, the piece
+#: the force is evaluated on (-1: the one holding x; ``kernels.stance`` locks it for each
+#: integrator step, see :func:`with_piece`). An address, not
 #: arrays: numba reference-counts the arrays of a record at every call it is passed to
 #: (20-30 % of a stance's time, measured). The address is valid in the process that built
 #: the record (``LegModel.kernel_leg()``, the only builder); never pickle one. A record type
 #: of its own, so that the built-in laws' kernels carry none of it.
-CurveLeg = namedtuple("CurveLeg", KernelLeg._fields + ("curve", "n_pieces", "n_coefs", "dl_full"))
+CurveLeg = namedtuple(
+    "CurveLeg", KernelLeg._fields + ("curve", "n_pieces", "n_coefs", "x_scale", "piece")
+)
 
 
 def curve_fields(breaks: np.ndarray, coefs: np.ndarray) -> tuple[int, int, int]:
@@ -70,55 +76,83 @@ def knee_curve(leg, dbeta: float) -> float:
 
 
 def leg_curve(leg, l: float) -> float:
-    """A data-defined leg spring's normalised force y(dl/dl_full) at length l [m]."""
+    """A data-defined leg spring's normalised force y(dl/(0.3 l0)) at length l [m]."""
     return _leg_curve(leg, l)
 
 
 @jit(inline="always")
 def _knee_curve(leg, dbeta):
-    return spring_curve(leg, dbeta * (1.0 / leg.dbeta30))
+    return spring_curve(leg, dbeta * leg.x_scale)
 
 
 @jit(inline="always")
 def _leg_curve(leg, l):
-    return spring_curve(leg, (leg.l0 - l) * (1.0 / leg.dl_full))
+    return spring_curve(leg, (leg.l0 - l) * leg.x_scale)
 
 
-def curve_break_crossing(leg, a, b, h: float) -> float:
-    """Time [s] into the step from stance point ``a`` to ``b`` (size h) at which the
-    spring coordinate x first crosses an interior breakpoint of a data-defined piecewise
-    curve (cubic Hermite estimate), or inf. A pchip curve is only C1 there, and a DOP853
-    step across it loses its order; ``kernels.stance`` ends a step at the crossing instead.
-    A KernelLeg and a one-piece curve have no breakpoint."""
-    return _break_crossing(leg, a, b, h) if hasattr(leg, "curve") else math.inf
+def with_piece(leg, piece: int):
+    """``leg`` with its spring's force evaluated on piece ``piece`` of its curve alone,
+    continued past the piece's ends (-1: on the piece holding x); a KernelLeg has no
+    pieces and is returned as it is. ``kernels.stance`` locks the piece for each
+    integrator step, so that a step sees a smooth force even where the curve is only C1
+    (pchip's breakpoints), and ends the step where x leaves the piece (``pieces``)."""
+    return leg._replace(piece=piece) if hasattr(leg, "curve") else leg
 
 
 @jit(inline="always")
-def _spring_coordinate(leg, pt):
-    """A data-defined spring's coordinate x and its rate x' [1/s] at a stance point."""
-    if leg.model == KNEE_SPRING:  # x = dbeta/dbeta30, x' = dbeta'/dbeta30
-        k = 1.0 / leg.dbeta30
-        return pt[4] * k, pt[7] * k
-    k = 1.0 / leg.dl_full  # leg spring: x = (l0 - l)/dl_full, x' = -l'/dl_full
+def _with_piece(leg, piece):
+    return CurveLeg(
+        leg.model,
+        leg.stiffness,
+        leg.l0,
+        leg.L,
+        leg.dbeta30,
+        leg.m,
+        leg.g,
+        leg.max_compression,
+        leg.curve,
+        leg.n_pieces,
+        leg.n_coefs,
+        leg.x_scale,
+        piece,
+    )
+
+
+@jit(inline="always")
+def piece_of(leg, x):
+    """The piece of a CurveLeg's curve that holds x (the first or the last beyond the
+    curve's ends; at a breakpoint the piece that starts there)."""
+    i = 0
+    while i + 1 < leg.n_pieces and x >= load(leg.curve, i + 1):
+        i += 1
+    return i
+
+
+@jit(inline="always")
+def piece_bounds(leg, piece):
+    """The x range ``(lo, hi)`` of a CurveLeg's curve piece; the first piece reaches down
+    to -inf and the last up to +inf (each is continued beyond the curve's ends)."""
+    lo = load(leg.curve, piece) if piece > 0 else -math.inf
+    hi = load(leg.curve, piece + 1) if piece + 1 < leg.n_pieces else math.inf
+    return lo, hi
+
+
+@jit(inline="always")
+def spring_rate(leg, pt):
+    """The rate x' [1/s] of a data-defined spring's coordinate at a stance point."""
+    if leg.model == KNEE_SPRING:
+        return pt[7] * leg.x_scale
     l = math.sqrt(pt[0] * pt[0] + pt[1] * pt[1])
-    return (leg.l0 - l) * k, -(pt[0] * pt[2] + pt[1] * pt[3]) / l * k
+    return -(pt[0] * pt[2] + pt[1] * pt[3]) / l * leg.x_scale
 
 
-@jit
-def _break_crossing(leg, a, b, h):
-    n = leg.n_pieces
-    if n < 2:
-        return math.inf
-    xa, da = _spring_coordinate(leg, a)
-    xb, db = _spring_coordinate(leg, b)
-    t = math.inf
-    for i in range(1, n):
-        xi = load(leg.curve, i)
-        if xa < xi < xb:
-            t = min(t, hermite_root(xa - xi, da, xb - xi, db, h))
-        elif xb < xi < xa:
-            t = min(t, hermite_root(xi - xa, -da, xi - xb, -db, h))
-    return t
+@jit(inline="always")
+def spring_coordinate(leg, s):
+    """A data-defined spring's coordinate x at a stance state or point ``s`` (x, y, vx,
+    vy, dbeta, ...): dbeta/dbeta30 for a knee spring, (l0 - l)/(0.3 l0) for a leg spring."""
+    if leg.model == KNEE_SPRING:
+        return s[4] * leg.x_scale
+    return (leg.l0 - math.sqrt(s[0] * s[0] + s[1] * s[1])) * leg.x_scale
 
 
 @jit
@@ -160,7 +194,8 @@ if not NO_JIT:
                 leg.curve,
                 leg.n_pieces,
                 leg.n_coefs,
-                leg.dl_full,
+                leg.x_scale,
+                leg.piece,
             )
         return lambda leg, stiffness: KernelLeg(
             leg.model, stiffness, leg.l0, leg.L, leg.dbeta30, leg.m, leg.g, leg.max_compression
@@ -172,11 +207,11 @@ if not NO_JIT:
             return lambda leg, dbeta: _knee_curve(leg, dbeta)
         return lambda leg, dbeta: 0.0
 
-    @overload(curve_break_crossing, jit_options=JIT_OPTIONS)
-    def _break_crossing_impl(leg, a, b, h):
+    @overload(with_piece, jit_options=JIT_OPTIONS)
+    def _with_piece_impl(leg, piece):
         if "curve" in leg.fields:
-            return lambda leg, a, b, h: _break_crossing(leg, a, b, h)
-        return lambda leg, a, b, h: math.inf
+            return lambda leg, piece: _with_piece(leg, piece)
+        return lambda leg, piece: leg
 
     @overload(leg_curve, jit_options=JIT_OPTIONS)
     def _leg_curve_impl(leg, l):
@@ -188,17 +223,32 @@ if not NO_JIT:
 @jit(inline="always")
 def spring_curve(leg, x: float) -> float:
     """A data-defined spring's normalised force y(x) (``springs``; a CurveLeg's curve):
-    the piece holding x (the first or last one continued outside), evaluated with
-    Horner in x - x_i."""
+    the piece holding x (the first or last one continued outside), or the leg's locked
+    ``piece`` continued past its ends, a polynomial in x - x_i."""
     c = leg.curve
     n = leg.n_pieces
-    i = 0
-    while i + 1 < n and x >= load(c, i + 1):
-        i += 1
+    i = leg.piece
+    if i < 0:
+        i = piece_of(leg, x)
     t = x - load(c, i)
+    nc = leg.n_coefs
+    row = n + i * nc
+    # Estrin's scheme for the common degrees (pchip's cubics, the quartic through five
+    # points): the force is on the critical path of every integrator stage, and Horner's
+    # chain of dependent multiply-adds is twice as long (measured: a polynomial curve's
+    # stance 1.10x -> 1.02x the built-in J's; BENCHMARKS.md, issue 13)
+    if nc == 4:
+        t2 = t * t
+        return (load(c, row) * t + load(c, row + 1)) * t2 + (
+            load(c, row + 2) * t + load(c, row + 3)
+        )
+    if nc == 5:
+        t2 = t * t
+        return (
+            (load(c, row) * t + load(c, row + 1)) * t2 + (load(c, row + 2) * t + load(c, row + 3))
+        ) * t + load(c, row + 4)
     v = 0.0
-    row = n + i * leg.n_coefs
-    for k in range(leg.n_coefs):
+    for k in range(nc):
         v = v * t + load(c, row + k)
     return v
 
@@ -212,7 +262,7 @@ def has_knee(model: int) -> bool:
 @jit
 def leg_spring_force(leg, l: float) -> float:
     """Force [N] of a leg without a knee at leg length l [m]: SLIP k*dl (eq. 4), or the
-    data-defined leg spring S*y(dl/dl_full)."""
+    data-defined leg spring S*y(dl/(0.3 l0))."""
     if leg.model == SLIP:
         return leg.stiffness * (leg.l0 - l)
     return leg.stiffness * leg_curve(leg, l)
@@ -279,6 +329,13 @@ def leg_force(leg, l: float) -> float:
 
 @jit
 def stance_derivs(x: float, y: float, u: float, w: float, dbeta: float, leg):
+    """Stance accelerations (ax, ay) [m/s^2] and knee flexion rate dbeta' [rad/s]
+    (:func:`stance_derivs_inlined`, as a call)."""
+    return stance_derivs_inlined(x, y, u, w, dbeta, leg)
+
+
+@jit(inline="always")
+def stance_derivs_inlined(x: float, y: float, u: float, w: float, dbeta: float, leg):
     """Stance accelerations (ax, ay) [m/s^2] and knee flexion rate dbeta' [rad/s].
 
     The mass at (x, y) [m] relative to the foot, velocity (u, w) [m/s]:
@@ -287,6 +344,10 @@ def stance_derivs(x: float, y: float, u: float, w: float, dbeta: float, leg):
     l = 2 L sin(beta/2), eq. 13), so that no asin is needed; the force is then
     F = tau(dbeta)/(L cos(beta/2)), cos(beta/2) = sqrt(1 - l^2/(4 L^2)). Same law as
     :func:`leg_force` when dbeta is the geometric flexion. SLIP: dbeta' = 0.
+
+    Inlined into its callers (the DOP853 step for a data-defined spring, where it pays
+    5 %); the built-in legs' step calls :func:`stance_derivs`, which keeps their cold
+    compile short.
     """
     r2 = x * x + y * y
     l = math.sqrt(r2)

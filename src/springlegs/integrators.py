@@ -18,8 +18,10 @@ DOP853 contains no other method and the default study pays nothing for the other
 
 For all three, events inside a step (lift-off, falls) are located on the cubic Hermite
 interpolant of the step and refined with partial steps of the same method
-(``kernels``). DP5(4) starts and is bounded as ode45 is: its first step from the scaled
-size of the derivative, its largest step ode45's default MaxStep for tspan = [0, 1] s.
+(``kernels``). A data-defined spring's steps are taken on one piece of its curve
+(:func:`rk_step_piece`, ``pieces``) and end where the spring leaves the piece. DP5(4)
+starts and is bounded as ode45 is: its first step from the scaled size of the derivative,
+its largest step ode45's default MaxStep for tspan = [0, 1] s.
 """
 
 from __future__ import annotations
@@ -28,9 +30,16 @@ import math
 from collections import namedtuple
 
 from . import _dop853_tableau as tab
-from ._dop853_step import dop853_step
+from ._dop853_step import dop853_step, dop853_step_piece
 from ._jit import JIT_OPTIONS, NO_JIT, jit, overload
-from .equations import stance_derivs
+from .equations import (
+    hermite_root,
+    piece_of,
+    spring_coordinate,
+    spring_rate,
+    stance_derivs,
+)
+from .pieces import piece_exit
 
 #: DOP853 with relative / absolute tolerance (scipy's norm)
 Dop853 = namedtuple("Dop853", "rtol atol")
@@ -149,6 +158,40 @@ def rk_step(a, h, leg, integ):
     return dop853_step(a, h, leg, integ.rtol, integ.atol)
 
 
+def rk_step_piece(a, h, leg, integ):
+    """:func:`rk_step` for a leg locked on one piece of its data-defined spring curve
+    (``equations.with_piece``; ``pieces``): ``(end point, scaled error, s, piece)``.
+    When the accepted step ends beyond the piece, the end point is where x leaves it, s
+    [s] the time into the step and ``piece`` the piece entered; otherwise s is inf and
+    ``piece`` the leg's (0 for a KernelLeg). DOP853 locates the exit on its dense output
+    (``_dop853_step.dop853_step_piece``); DP5(4) and RK4 redo the step to the exit's
+    cubic Hermite estimate (:func:`_restep_exit`)."""
+    if not hasattr(leg, "curve"):
+        b, err = rk_step(a, h, leg, integ)
+        return b, err, math.inf, 0
+    if isinstance(integ, Dop853):
+        return dop853_step_piece(a, h, leg, integ.rtol, integ.atol)
+    return _restep_exit(a, h, leg, integ)
+
+
+@jit(inline="always")
+def _restep_exit(a, h, leg, integ):
+    b, err = rk_step(a, h, leg, integ)
+    if not err < 1.0:
+        return b, err, math.inf, leg.piece
+    left, up, xe, nxt = piece_exit(leg, b)
+    if not left:
+        return b, err, math.inf, leg.piece
+    sg = 1.0 if up else -1.0  # g = sg (x - xe): < 0 on the piece
+    ga = sg * (spring_coordinate(leg, a) - xe)
+    if ga >= 0.0:  # it starts on the end it leaves by: go on on the piece it ends on
+        return b, err, math.inf, piece_of(leg, spring_coordinate(leg, b))
+    gb = sg * (spring_coordinate(leg, b) - xe)
+    s = hermite_root(ga, sg * spring_rate(leg, a), gb, sg * spring_rate(leg, b), h)
+    bs, _e = rk_step(a, s, leg, integ)
+    return bs, err, s, nxt
+
+
 def first_step(a, l0, speed, integ):
     """First trial step of a stance [s] from stance point ``a`` (l0 [m], speed [m/s])."""
     if isinstance(integ, Rk4):
@@ -245,9 +288,32 @@ if not NO_JIT:
             return lambda a, h, leg, integ: rk4_step(a, h, leg)
         if c is Dp54:
             return lambda a, h, leg, integ: dp54_step(a, h, leg, integ.rtol, integ.atol)
+        if c is Dop853 and "curve" in leg.fields:
+            # a data-defined spring's steps are all piece-locked ones (one compiled DOP853
+            # step, the largest function to compile, not two); the stance takes these
+            # steps inside its piece only (events: at most to the step's cut), so the
+            # end is the step's
+            def curve_step(a, h, leg, integ):
+                b, err, _s, _p = dop853_step_piece(a, h, leg, integ.rtol, integ.atol)
+                return b, err
+
+            return curve_step
         if c is Dop853:
             return lambda a, h, leg, integ: dop853_step(a, h, leg, integ.rtol, integ.atol)
         return None
+
+    @overload(rk_step_piece, jit_options=JIT_OPTIONS)
+    def _rk_step_piece_impl(a, h, leg, integ):
+        if "curve" not in leg.fields:
+
+            def plain(a, h, leg, integ):
+                b, err = rk_step(a, h, leg, integ)
+                return b, err, math.inf, 0
+
+            return plain
+        if _cls(integ) is Dop853:
+            return lambda a, h, leg, integ: dop853_step_piece(a, h, leg, integ.rtol, integ.atol)
+        return lambda a, h, leg, integ: _restep_exit(a, h, leg, integ)
 
     @overload(first_step, jit_options=JIT_OPTIONS)
     def _first_step_impl(a, l0, speed, integ):

@@ -52,14 +52,16 @@ import math
 import numpy as np
 
 from ._jit import jit, jit_parallel, prange
-from .equations import (
-    curve_break_crossing,
-    hermite_root,
-    stance_derivs,
-    with_stiffness,
-)
+from .equations import hermite_root, stance_derivs, with_piece, with_stiffness
 from .falls import Fall
-from .integrators import first_step, max_step, next_step, rk_step, shrink_rejected
+from .integrators import (
+    first_step,
+    max_step,
+    next_step,
+    rk_step,
+    rk_step_piece,
+    shrink_rejected,
+)
 
 #: default relative / absolute tolerance of the stance integrator
 RTOL = 1e-11
@@ -254,45 +256,34 @@ def stance(x0, y0, vx0, vy0, leg, integ):
     la, lda = _leg_length_rate(x0, y0, vx0, vy0)
     compressed = False
     rejected = False
-    cut = False  # this trial step ends at a spring breakpoint
-    h_want = 0.0  # the step the controller asked for before the cut
     h_prev = 0.0
     err_prev = 1.0
     n_acc = 0
+    # a data-defined spring's force is evaluated on one piece of its curve per step (a
+    # pchip curve is only C1 at its breakpoints, and a DOP853 step across one loses its
+    # order): each accepted step is cut where x leaves the piece (rk_step_piece), and the
+    # next one goes on on the piece entered. A KernelLeg has no pieces (legp is leg).
+    piece = 0  # x = 0 at touchdown
+    legp = with_piece(leg, piece)
     while True:
         if n_acc >= MAX_STANCE_STEPS or h < 1e-14:
             return _F_INTEG, a[0], a[1], a[2], a[3], t
-        # a data-defined pchip spring is only C1 at its breakpoints: end the step there,
-        # once (the retried step ends on the Hermite estimate of the crossing, a hair
-        # short or beyond). A crossing within 1e-3 h of either end of a trial step (rare)
-        # is left inside it; that is not free, only rare: aiming every step at the
-        # crossing predicted from the last step, which lands 1e-5..7e-4 h from it, raised
-        # the worst lift-off error from 7.7e-12 to 6.4e-11 (63 stances against scipy
-        # restarted at each breakpoint; BENCHMARKS.md, issue 13).
-        b, err = rk_step(a, h, leg, integ)
-        if not cut:
-            s_brk = curve_break_crossing(leg, a, b, h)
-            if 1e-3 * h < s_brk < (1.0 - 1e-3) * h:
-                h_want = h
-                h = s_brk
-                cut = True
-                continue
-        was_cut = cut
-        cut = False
+        b, err, s_cut, piece_next = rk_step_piece(a, h, legp, integ)
         if err >= 1.0 or not math.isfinite(err):
             h = shrink_rejected(h, err, rejected, integ)
             rejected = True
             continue
         n_acc += 1
+        hs = min(h, s_cut)  # the part of the step taken: less where x left the curve piece
         xb, yb, ub, wb, _bb, pb, _qb, _rb = b
         lb, ldb = _leg_length_rate(xb, yb, ub, wb)
         if lb < l0:
             compressed = True
         # events inside (a, b] (the module docstring): each candidate's crossing time
         # from the cubic Hermite interpolant of its event function on the step
-        t_comp, s_comp = _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, integ)
-        t_vx = hermite_root(-a[2], -a[5], -ub, -pb, h) if ub <= 0.0 else math.inf
-        t_gr = hermite_root(-a[1], -a[3], -yb, -wb, h) if yb <= 0.0 else math.inf
+        t_comp, s_comp = _compression_crossing(a, la, lda, lb, ldb, hs, t, legp, l_bound, integ)
+        t_vx = hermite_root(-a[2], -a[5], -ub, -pb, hs) if ub <= 0.0 else math.inf
+        t_gr = hermite_root(-a[1], -a[3], -yb, -wb, hs) if yb <= 0.0 else math.inf
         t_lo = math.inf
         if lb >= l0:
             if not compressed:
@@ -300,28 +291,26 @@ def stance(x0, y0, vx0, vy0, leg, integ):
                 # than the lift-off tolerance, l_min >= l_a + l'_a h) the leg extends at
                 # once: no stance, no upward push. Otherwise the whole compression lies
                 # inside this step: resolve it with a smaller one.
-                if -lda * h <= LIFTOFF_TOL * l0:
+                if -lda * hs <= LIFTOFF_TOL * l0:
                     return _F_NOFLY, a[0], a[1], a[2], a[3], t
                 n_acc -= 1
-                h *= 0.25
+                h = hs * 0.25
                 continue
-            t_lo = hermite_root(la - l0, lda, lb - l0, ldb, h)
-        ev, t_ev = _earliest_event(t_comp, s_comp, t_vx, t_gr, t_lo, h, t, a, leg, l_bound, integ)
+            t_lo = hermite_root(la - l0, lda, lb - l0, ldb, hs)
+        ev, t_ev = _earliest_event(t_comp, s_comp, t_vx, t_gr, t_lo, hs, t, a, legp, l_bound, integ)
         if t_ev < math.inf:
             if ev == _F_NONE:
-                return _liftoff(a, t_ev, h, t, leg, integ)
+                return _liftoff(a, t_ev, hs, t, legp, integ)
             return ev, xb, yb, ub, wb, t + t_ev
         # accept
-        t += h
+        t += hs
         a = b
         la = lb
         lda = ldb
-        if was_cut:
-            # the breakpoint, not the error, set this step: go on with the step the
-            # controller had asked for, and keep its history
-            h = h_want
-        else:
-            h, h_prev, err_prev = next_step(h, err, h_prev, err_prev, rejected, h_max, integ)
+        if piece_next != piece:
+            piece = piece_next
+            legp = with_piece(leg, piece)
+        h, h_prev, err_prev = next_step(h, err, h_prev, err_prev, rejected, h_max, integ)
         rejected = False
 
 

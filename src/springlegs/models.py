@@ -216,7 +216,10 @@ class LegModel:
         if self.spring is None:
             return eq.KernelLeg(*scalars)
         curve = eq.curve_fields(*self.spring.pieces())
-        return eq.CurveLeg(*scalars, *curve, self.j_full_compression * self.l0)
+        # x per unit of elongation: of the knee's flexion (x = 1 at dbeta30) or of the leg
+        x_full = self.j_full_compression * self.l0 if self.model_id == eq.LEG_SPRING else None
+        x_scale = 1.0 / (self.dbeta30 if x_full is None else x_full)
+        return eq.CurveLeg(*scalars, *curve, x_scale, -1)
 
     def kernel_leg(self):
         """The leg as the one record the compiled kernels take: an
