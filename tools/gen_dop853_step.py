@@ -156,7 +156,7 @@ def dense(n: int) -> list[str]:
             f"    u_{s} = u0 + h * ({terms['p']})",
             f"    w_{s} = w0 + h * ({terms['q']})",
             f"    bs = b0 + h * ({terms['r']})",
-            f"    p_{s}, q_{s}, r_{s} = stance_derivs_inlined(xs, ys, u_{s}, w_{s}, bs, leg)",
+            f"    p_{s}, q_{s}, r_{s} = stance_derivs(xs, ys, u_{s}, w_{s}, bs, leg)",
         ]
     m = n + 4  # 16 stages
     comps = (("x", "u", "x1"), ("y", "w", "y1"), ("u", "p", f"u_{n}"), ("w", "q", f"w_{n}"))

@@ -26,7 +26,7 @@ from .equations import (
     piece_bounds,
     piece_of,
     spring_coordinate,
-    stance_derivs_inlined,
+    stance_derivs,
 )
 
 
@@ -123,5 +123,5 @@ def dense_exit(leg, a, b, h, F, up, xe, nxt):
         if th - tl <= 1e-15 or gm == 0.0:
             break
     xs, ys, us, ws, bs = dense_state(a, F, th)
-    p, q, r = stance_derivs_inlined(xs, ys, us, ws, bs, _with_piece(leg, nxt))
+    p, q, r = stance_derivs(xs, ys, us, ws, bs, _with_piece(leg, nxt))
     return (xs, ys, us, ws, bs, p, q, r), th * h, nxt
