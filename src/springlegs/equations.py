@@ -100,7 +100,8 @@ def with_piece(leg, piece: int):
 
 
 @jit(inline="always")
-def _with_piece(leg, piece):
+def curve_on_piece(leg, piece):
+    """:func:`with_piece` of a CurveLeg (for code that only ever sees one)."""
     return CurveLeg(
         leg.model,
         leg.stiffness,
@@ -210,7 +211,7 @@ if not NO_JIT:
     @overload(with_piece, jit_options=JIT_OPTIONS)
     def _with_piece_impl(leg, piece):
         if "curve" in leg.fields:
-            return lambda leg, piece: _with_piece(leg, piece)
+            return lambda leg, piece: curve_on_piece(leg, piece)
         return lambda leg, piece: leg
 
     @overload(leg_curve, jit_options=JIT_OPTIONS)

@@ -22,7 +22,7 @@ import math
 from ._jit import jit
 from .equations import (
     KNEE_SPRING,
-    _with_piece,
+    curve_on_piece,
     piece_bounds,
     piece_of,
     spring_coordinate,
@@ -123,5 +123,5 @@ def dense_exit(leg, a, b, h, F, up, xe, nxt):
         if th - tl <= 1e-15 or gm == 0.0:
             break
     xs, ys, us, ws, bs = dense_state(a, F, th)
-    p, q, r = stance_derivs(xs, ys, us, ws, bs, _with_piece(leg, nxt))
+    p, q, r = stance_derivs(xs, ys, us, ws, bs, curve_on_piece(leg, nxt))
     return (xs, ys, us, ws, bs, p, q, r), th * h, nxt
