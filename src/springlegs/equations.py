@@ -102,9 +102,15 @@ def with_piece(leg, piece: int):
 @jit(inline="always")
 def curve_on_piece(leg, piece):
     """:func:`with_piece` of a CurveLeg (for code that only ever sees one)."""
+    return _curve_leg(leg, leg.stiffness, piece)
+
+
+@jit(inline="always")
+def _curve_leg(leg, stiffness, piece):
+    """A CurveLeg as ``leg`` with another stiffness and piece (numba has no _replace)."""
     return CurveLeg(
         leg.model,
-        leg.stiffness,
+        stiffness,
         leg.l0,
         leg.L,
         leg.dbeta30,
@@ -183,21 +189,7 @@ if not NO_JIT:
     @overload(with_stiffness, jit_options=JIT_OPTIONS)
     def _with_stiffness_impl(leg, stiffness):
         if "curve" in leg.fields:
-            return lambda leg, stiffness: CurveLeg(
-                leg.model,
-                stiffness,
-                leg.l0,
-                leg.L,
-                leg.dbeta30,
-                leg.m,
-                leg.g,
-                leg.max_compression,
-                leg.curve,
-                leg.n_pieces,
-                leg.n_coefs,
-                leg.x_scale,
-                leg.piece,
-            )
+            return lambda leg, stiffness: _curve_leg(leg, stiffness, leg.piece)
         return lambda leg, stiffness: KernelLeg(
             leg.model, stiffness, leg.l0, leg.L, leg.dbeta30, leg.m, leg.g, leg.max_compression
         )
