@@ -85,11 +85,14 @@ CODE_ROOTS = {
 }
 
 
+SCRIPTS = Path(workflow.basedir, "workflow", "scripts")
+#: the runner's code (_common.run_script runs every job), walked once
+RUNNER_CODE = imported_files(SCRIPTS / "_common.py", CODE_ROOTS)
+
+
 def code_of(script):
-    """The script's code and the runner's (_common.run_script runs every job)."""
-    scripts = Path(workflow.basedir, "workflow", "scripts")
-    runner = imported_files(scripts / "_common.py", CODE_ROOTS)
-    return sorted({*imported_files(scripts / script, CODE_ROOTS), *runner})
+    """The script's code and the runner's."""
+    return sorted({*imported_files(SCRIPTS / script, CODE_ROOTS), *RUNNER_CODE})
 
 
 def chunk_ids(name):
