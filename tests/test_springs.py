@@ -314,7 +314,11 @@ def test_a_dop853_step_that_leaves_its_curve_piece_ends_where_it_leaves():
     a real step of that size on the same piece to 1e-12 (of l0, the speed and 1 rad), and
     the next piece is 1."""
     from springlegs import equations as eq
-    from springlegs.integrators import rk_step, rk_step_piece
+    from springlegs._dop853_step import dop853_step
+    from springlegs.integrators import rk_step_piece
+
+    def rk_step(a, h, leg, integ):  # the plain step (rk_step takes a CurveLeg's cut too)
+        return dop853_step(a, h, leg, integ.rtol, integ.atol)
 
     m = sl.leg("segmented", 30.0, 115.0, spring=Spring(TABLE1, "pchip"))
     a = _before_the_first_breakpoint(m)

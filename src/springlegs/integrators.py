@@ -155,6 +155,8 @@ def rk_step(a, h, leg, integ):
         return rk4_step(a, h, leg)
     if isinstance(integ, Dp54):
         return dp54_step(a, h, leg, integ.rtol, integ.atol)
+    if hasattr(leg, "curve"):  # as compiled: a data spring's one DOP853 step (below)
+        return dop853_step_piece(a, h, leg, integ.rtol, integ.atol)[:2]
     return dop853_step(a, h, leg, integ.rtol, integ.atol)
 
 
