@@ -21,7 +21,6 @@ import math
 
 from ._jit import jit
 from .equations import (
-    KNEE_SPRING,
     curve_on_piece,
     piece_bounds,
     piece_of,
@@ -69,15 +68,8 @@ def _dense_sum(F, i, theta, q):
 
 @jit(inline="always")
 def _dense_g(leg, a, F, theta, sg, xe):
-    """sg (x - xe) at the fraction ``theta`` of the step (only the components x needs)."""
-    q = 1.0 - theta
-    if leg.model == KNEE_SPRING:
-        x = (a[4] + _dense_sum(F, 4, theta, q)) * leg.x_scale
-    else:
-        px = a[0] + _dense_sum(F, 0, theta, q)
-        py = a[1] + _dense_sum(F, 1, theta, q)
-        x = (leg.l0 - math.sqrt(px * px + py * py)) * leg.x_scale
-    return sg * (x - xe)
+    """sg (x - xe) at the fraction ``theta`` of the step."""
+    return sg * (spring_coordinate(leg, dense_state(a, F, theta)) - xe)
 
 
 @jit
