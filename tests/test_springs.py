@@ -342,6 +342,36 @@ def test_a_dop853_step_that_leaves_its_curve_piece_ends_where_it_leaves():
     np.testing.assert_array_equal(b2, rk_step(a, 5e-4, leg0, integ)[0])
 
 
+@pytest.mark.parametrize(
+    "direction, h",
+    [("up", h) for h in (1.1e-3, 1.3e-3, 1.5e-3, 1.64e-3)]
+    + [("down", h) for h in (2e-4, 4e-4, 6e-4, 8e-4)],
+)
+def test_a_cut_step_ends_on_the_breakpoint_to_rounding(direction, h):
+    """Steps that leave a pchip curve's piece at x = 0.25 while compressing (up, from the
+    first piece) and extending (down, from the second), ending at fractions 0.14-0.68 of
+    the step: the cut ends on the breakpoint to 1e-15 (the root of x on the dense output to
+    ~1e-15 of the step), at the state of a real step of that size to the integrator's own
+    tolerance (1e-11 of l0, the speed and 1 rad), on the piece beyond."""
+    from springlegs import equations as eq
+    from springlegs._dop853_step import dop853_step
+    from springlegs.integrators import rk_step_piece
+
+    m = sl.leg("segmented", 30.0, 115.0, spring=Spring(TABLE1, "pchip"))
+    if direction == "up":
+        a, leg, nxt = _before_the_first_breakpoint(m), _locked(m, 0), 1
+    else:
+        leg, nxt = _locked(m, 1), 0
+        x0, y0, u0, w0, b0 = 0.3, 0.85, 5.0, 25.0, 0.26 * m.dbeta30  # extending
+        a = (x0, y0, u0, w0, b0) + eq.stance_derivs(x0, y0, u0, w0, b0, leg)
+    b, err, s, piece = rk_step_piece(a, h, leg, Dop853(1e-11, 1e-12))
+    assert err < 1.0 and 0.1 * h < s < 0.7 * h and piece == nxt
+    assert abs(eq.spring_coordinate(leg, b) - 0.25) <= 1e-15
+    b_real, _e = dop853_step(a, s, leg, 1e-11, 1e-12)
+    scale = np.array([m.l0, m.l0, 29.0, 29.0, 1.0])  # m, m, m/s, m/s, rad
+    assert np.all(np.abs(np.subtract(b[:5], b_real[:5])) <= 1e-11 * scale)
+
+
 @pytest.mark.parametrize("method", ["dp54", "rk4"])
 def test_the_other_integrators_redo_a_step_that_leaves_its_curve_piece(method):
     """DP5(4) and RK4 have no dense output: a step that runs past the breakpoint is done

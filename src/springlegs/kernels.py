@@ -265,6 +265,7 @@ def stance(x0, y0, vx0, vy0, leg, integ):
     # next one goes on on the piece entered. A KernelLeg has no pieces (legp is leg).
     piece = 0  # x = 0 at touchdown
     legp = with_piece(leg, piece)
+    on_piece = 2  # accepted steps since the last cut (>= 2 until the first: no limit)
     while True:
         if n_acc >= MAX_STANCE_STEPS or h < 1e-14:
             return _F_INTEG, a[0], a[1], a[2], a[3], t
@@ -310,7 +311,14 @@ def stance(x0, y0, vx0, vy0, leg, integ):
         if piece_next != piece:
             piece = piece_next
             legp = with_piece(leg, piece)
+        h_taken = h
         h, h_prev, err_prev = next_step(h, err, h_prev, err_prev, rejected, h_max, integ)
+        on_piece = 0 if s_cut < math.inf else on_piece + 1
+        if on_piece == 1:
+            # the second step on a new piece grows no more than the first: the step
+            # control's history is the last piece's (a pchip stance's rejected steps
+            # 2.26 -> 1.43, the built-in J's 1.3; BENCHMARKS.md, issue 13)
+            h = min(h, h_taken)
         rejected = False
 
 

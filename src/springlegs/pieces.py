@@ -25,6 +25,7 @@ from .equations import (
     piece_bounds,
     piece_of,
     spring_coordinate,
+    spring_rate,
     stance_derivs,
 )
 
@@ -72,48 +73,91 @@ def _dense_g(leg, a, F, theta, sg, xe):
     return sg * (spring_coordinate(leg, dense_state(a, F, theta)) - xe)
 
 
+@jit(inline="always")
+def _hermite_value(ga, da, gb, db, t):
+    """The cubic Hermite interpolant of g on [0, 1] at t (values ga, gb, slopes da, db
+    per unit t)."""
+    q = 1.0 - t
+    return (
+        (1.0 + 2.0 * t) * q * q * ga
+        + t * q * q * da
+        + t * t * (3.0 - 2.0 * t) * gb
+        + (t * t * (t - 1.0)) * db
+    )
+
+
+@jit(inline="always")
+def _hermite_slope(ga, da, gb, db, t):
+    """d/dt at t in [0, 1] of the cubic Hermite interpolant of g on [0, 1] (values ga, gb,
+    slopes da, db per unit t)."""
+    return (
+        (6.0 * t * t - 6.0 * t) * (ga - gb)
+        + (3.0 * t * t - 4.0 * t + 1.0) * da
+        + (3.0 * t * t - 2.0 * t) * db
+    )
+
+
 @jit
 def dense_exit(leg, a, b, h, F, up, xe, nxt):
     """Where the accepted DOP853 step from ``a`` to ``b`` (size h [s], dense output F)
     leaves ``leg``'s piece through its end at x = xe (upwards when ``up``):
     ``(b_s, s, nxt)``, the stance point there (its derivatives on piece ``nxt``), the
-    time s [s] into the step and the piece entered. The root of x - xe on the interpolant
-    by the Illinois method, to 1e-15 of the step. A step that starts on the end it leaves
-    by (it entered there and turned back) and never comes back onto the piece is not cut
-    (s = inf): it goes on on the piece holding its end.
+    time s [s] into the step and the piece entered.
+
+    The root of x - xe on the interpolant, to ~1e-15 of the step: a first estimate from
+    the cubic Hermite interpolant of x and x' at the step's ends (one Newton step from the
+    secant), then secant steps kept inside the bracket; about 3 evaluations of the
+    interpolant per exit (6.7 by the Illinois method from [0, 1]; BENCHMARKS.md, issue
+    13). A step that starts on the end it leaves by (it entered there and turned back)
+    and never comes back onto the piece is not cut (s = inf): it goes on on the piece
+    holding its end.
     """
     sg = 1.0 if up else -1.0  # g = sg (x - xe): < 0 on the piece, >= 0 beyond its end
     tl = 0.0
     gl = sg * (spring_coordinate(leg, a) - xe)
     th = 1.0
     gh = sg * (spring_coordinate(leg, b) - xe)
-    k = 0
-    while gl >= 0.0:  # the first sampled point back on the piece brackets the exit
-        k += 1
-        if k == 8:
-            return b, math.inf, piece_of(leg, spring_coordinate(leg, b))
-        tl = k / 8.0
-        gl = _dense_g(leg, a, F, tl, sg, xe)
-    side = 0
-    for _it in range(60):
-        tm = (tl * gh - th * gl) / (gh - gl)
-        if not tl < tm < th:
-            tm = 0.5 * (tl + th)
-        gm = _dense_g(leg, a, F, tm, sg, xe)
-        if gm >= 0.0:
-            th = tm
-            gh = gm
-            if side == 1:
-                gl *= 0.5
-            side = 1
+    if gl < 0.0:
+        # the secant start, then one Newton step on the cubic Hermite interpolant of x
+        # (its full root, by hermite_root's six Newton steps, cost more than it saved)
+        dl = sg * spring_rate(leg, a) * h
+        dh = sg * spring_rate(leg, b) * h
+        t0 = -gl / (gh - gl)
+        slope = _hermite_slope(gl, dl, gh, dh, t0)
+        if slope > 0.0:
+            t0 = min(max(t0 - _hermite_value(gl, dl, gh, dh, t0) / slope, 0.0), 1.0)
+            slope = _hermite_slope(gl, dl, gh, dh, t0)
         else:
-            tl = tm
-            gl = gm
-            if side == -1:
-                gh *= 0.5
-            side = -1
-        if th - tl <= 1e-15 or gm == 0.0:
+            slope = gh - gl
+    else:
+        k = 0
+        while gl >= 0.0:  # the first sampled point back on the piece brackets the exit
+            k += 1
+            if k == 8:
+                return b, math.inf, piece_of(leg, spring_coordinate(leg, b))
+            tl = k / 8.0
+            gl = _dense_g(leg, a, F, tl, sg, xe)
+        t0 = (tl * gh - th * gl) / (gh - gl)
+        slope = (gh - gl) / (th - tl)
+    g0 = _dense_g(leg, a, F, t0, sg, xe)
+    for _it in range(60):
+        if g0 >= 0.0:
+            th, gh = t0, g0
+        else:
+            tl, gl = t0, g0
+        if g0 == 0.0:
             break
-    xs, ys, us, ws, bs = dense_state(a, F, th)
+        t = t0 - g0 / slope if slope != 0.0 else math.nan
+        if not tl < t < th:  # the secant left the bracket: the bracket's own secant
+            t = (tl * gh - th * gl) / (gh - gl)
+            if not tl < t < th:
+                t = 0.5 * (tl + th)
+        if abs(t - t0) <= 1e-15 or th - tl <= 1e-15:  # the root to ~1e-15 of the step
+            t0 = t
+            break
+        g = _dense_g(leg, a, F, t, sg, xe)
+        slope = (g - g0) / (t - t0)
+        t0, g0 = t, g
+    xs, ys, us, ws, bs = dense_state(a, F, t0)
     p, q, r = stance_derivs(xs, ys, us, ws, bs, curve_on_piece(leg, nxt))
-    return (xs, ys, us, ws, bs, p, q, r), th * h, nxt
+    return (xs, ys, us, ws, bs, p, q, r), t0 * h, nxt
