@@ -187,3 +187,25 @@ def test_the_end_of_a_run_leaves_no_timer_for_the_exit_to_wait_for():
         import gc
 
         gc.unfreeze()
+
+
+def test_a_process_that_parsed_the_workflow_exits_without_waiting_for_its_timers(tmp_path):
+    """A cluster job's Snakemake processes run no onsuccess hook: the exit hook that the
+    workflow registers while it is parsed (``_common.exit_without_waits``) cancels the
+    scheduler's timers before the interpreter joins its threads, so the process exits
+    without waiting for them (here a timer that would write a file after 2 s)."""
+    import subprocess
+
+    fired = tmp_path / "fired"
+    code = (
+        "import sys, threading; sys.path.insert(0, sys.argv[1]); import _common\n"
+        "_common.exit_without_waits()\n"
+        "threading.Timer(2.0, lambda: open(sys.argv[2], 'w').close()).start()\n"
+    )
+    scripts = str(ROOT / "workflow" / "scripts")
+    subprocess.run([sys.executable, "-c", code, scripts, str(fired)], check=True, timeout=60)
+    assert not fired.exists()
+    # without the hook the interpreter waits for the timer, which fires
+    plain = code.replace("_common.exit_without_waits()\n", "")
+    subprocess.run([sys.executable, "-c", plain, scripts, str(fired)], check=True, timeout=60)
+    assert fired.exists()

@@ -14,7 +14,10 @@ from paper_checks.claims import check_registry
 # every rule runs its script with _common.run_script, in this process's threads when
 # Snakemake runs with --force-use-threads (profiles/default sets it)
 sys.path.insert(0, str(Path(workflow.basedir, "workflow", "scripts")))
-from _common import end_of_run, run_script
+from _common import end_of_run, exit_without_waits, run_script
+
+# a cluster job's Snakemake processes run no onsuccess: their exits skip its waits too
+exit_without_waits()
 
 try:
     study.validate(config, root=workflow.basedir)

@@ -98,6 +98,25 @@ def run_script(script, rule, input, output, params, wildcards, threads, log):  #
             stream.close()
 
 
+def exit_without_waits():
+    """Have this process's exit skip the waits of :func:`end_of_run` however the run ends.
+
+    The Snakefile's ``onsuccess`` runs only in the main Snakemake process: the two
+    Snakemake processes of a cluster job (the sbatch step and the srun step) run with
+    ``--no-hooks``, and each then waited ~1 s at its exit for the scheduler's timer and
+    the heap's collection. Called while the workflow is parsed (every process parses it),
+    this runs :func:`end_of_run` when the interpreter shuts down, before it joins the
+    threads left (``threading._register_atexit``, as ``concurrent.futures`` does; where
+    a Python has no such hook nothing changes).
+    """
+    register = getattr(threading, "_register_atexit", None)
+    if register is not None:
+        try:
+            register(end_of_run)
+        except RuntimeError:  # the interpreter is already shutting down
+            pass
+
+
 def end_of_run():
     """After a successful run (the Snakefile's ``onsuccess``), spare the exit ~2 s.
 

@@ -40,11 +40,16 @@ def _describe(err) -> str:
     return f"config key {where}: {err.message}{hint}"
 
 
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def load_yaml(path: str | Path) -> dict:
     """Parse a YAML file; ConfigError naming the file (and line) when it cannot."""
     try:
         with open(path) as fh:
-            return yaml.safe_load(fh)
+            # libyaml's loader where PyYAML has it: the same documents, 20-40x faster
+            # (the schema took 0.04 s of every Snakemake start, a cluster job's two)
+            return yaml.load(fh, Loader=_LOADER)
     except OSError as e:
         raise ConfigError(f"{path}: cannot read ({e.strerror})") from None
     except yaml.YAMLError as e:
