@@ -276,3 +276,31 @@ def test_the_slurm_profile_names_only_rules_of_the_workflow():
     assert "groups" not in prof  # measured slower: one srun step and Snakemake start each
     assert prof["slurm-status-command"] == "squeue"  # the CI cluster has no accounting
     assert prof["executor"] == "slurm"
+
+
+def test_an_import_anywhere_in_a_module_counts(tmp_path):
+    """The code of a job includes the modules imported in nested blocks too (a function,
+    a class, if/else, for/while-else, with, try/except/else/finally, match): each of
+    ten modules imported from one place only is found, and an unused one is not."""
+    from springlegs.pipeline.sources import imported_files
+
+    pkg = tmp_path / "pkg"
+    pkg.mkdir()
+    names = [f"m{i}" for i in range(10)]
+    for n in [*names, "unused"]:
+        (pkg / f"{n}.py").write_text("X = 1\n")
+    (pkg / "__init__.py").write_text("")
+    (tmp_path / "script.py").write_text(
+        "def f():\n    import pkg.m0\n"
+        "class C:\n    from pkg import m1\n"
+        "if X:\n    pass\nelse:\n    from pkg import m2\n"
+        "for _ in ():\n    pass\nelse:\n    import pkg.m3\n"
+        "while False:\n    pass\nelse:\n    from pkg import m4\n"
+        "with open('x') as fh:\n    from pkg import m5\n"
+        "try:\n    pass\nexcept ImportError:\n    import pkg.m6\nelse:\n    from pkg import m7\n"
+        "finally:\n    from pkg import m8\n"
+        "match X:\n    case 1:\n        if X:\n            import pkg.m9\n"
+        "print([i for i in range(3)])\n"
+    )
+    found = {Path(f).name for f in imported_files(tmp_path / "script.py", {"pkg": pkg})}
+    assert found == {"script.py", "__init__.py", *(f"{n}.py" for n in names)}

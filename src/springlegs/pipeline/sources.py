@@ -68,11 +68,23 @@ def _imports(path: Path, roots: Mapping[str, Path]) -> set[str]:
 _PARSED: dict = {}
 
 
+def _statements(body):
+    """Every statement of ``body``, nested ones included (an import is a statement: the
+    expressions, nine in ten of a module's nodes, need no visit; a third of the time of
+    ``ast.walk`` at every Snakemake start)."""
+    for node in body:
+        yield node
+        for field in ("body", "orelse", "finalbody"):
+            yield from _statements(getattr(node, field, ()))
+        for part in (*getattr(node, "handlers", ()), *getattr(node, "cases", ())):
+            yield from _statements(part.body)  # except clauses, match cases
+
+
 def _parse_imports(path: Path, roots: Mapping[str, Path]) -> set[str]:
     name, is_pkg = _module_name(path, roots)
     package = name.split(".") if is_pkg else name.split(".")[:-1]
     found: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+    for node in _statements(ast.parse(path.read_text(), filename=str(path)).body):
         if isinstance(node, ast.Import):
             for alias in node.names:
                 found.update(_with_parents(alias.name))
