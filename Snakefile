@@ -27,7 +27,7 @@ include: "workflow/rules/readings.smk"
 
 # Rules that read a few files and write one, in at most a few seconds: on a cluster they run
 # where Snakemake runs (as threads of its process) instead of as cluster jobs, each of which
-# costs two Snakemake starts and its scheduling (7-9 s on the CI cluster for ~1 s of work); a
+# costs two Snakemake starts and its scheduling (4-6 s on the CI cluster for ~1 s of work); a
 # local run is unchanged. The sweeps and the readings' computations are cluster jobs.
 localrules:
     all,
@@ -56,6 +56,3 @@ rule all:
     input:
         final_targets(),
 
-
-onsuccess:
-    end_of_run()

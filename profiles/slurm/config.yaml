@@ -23,7 +23,7 @@ seconds-between-status-checks: 2
 # Only the sweeps and the readings' computations are cluster jobs: the Snakefile's
 # `localrules` (merge, metrics, return maps, variants, figures, checks; 0.1-4 s of work each)
 # run where Snakemake runs, as threads of its process, since a cluster job costs two
-# Snakemake starts (the sbatch step and the srun step) and its scheduling: 7-9 s on the CI
+# Snakemake starts (the sbatch step and the srun step) and its scheduling: 4-6 s on the CI
 # cluster for about a second of work. Job groups were slower (each member is its own srun
 # step with its own Snakemake start): 102 s against 68-81 s for the smoke study.
 # One sweep job per configuration (the paper's study has 92 speeds), for the same reason:

@@ -14,9 +14,9 @@ from paper_checks.claims import check_registry
 # every rule runs its script with _common.run_script, in this process's threads when
 # Snakemake runs with --force-use-threads (profiles/default sets it)
 sys.path.insert(0, str(Path(workflow.basedir, "workflow", "scripts")))
-from _common import end_of_run, exit_without_waits, run_script
+from _common import exit_without_waits, run_script
 
-# a cluster job's Snakemake processes run no onsuccess: their exits skip its waits too
+# this process's exit (a local run's, a cluster job's two) skips the waits of a run's end
 exit_without_waits()
 
 try:

@@ -99,15 +99,14 @@ def run_script(script, rule, input, output, params, wildcards, threads, log):  #
 
 
 def exit_without_waits():
-    """Have this process's exit skip the waits of :func:`end_of_run` however the run ends.
+    """Have this process's exit skip ~2 s of waits, however its run ends.
 
-    The Snakefile's ``onsuccess`` runs only in the main Snakemake process: the two
-    Snakemake processes of a cluster job (the sbatch step and the srun step) run with
-    ``--no-hooks``, and each then waited ~1 s at its exit for the scheduler's timer and
-    the heap's collection. Called while the workflow is parsed (every process parses it),
-    this runs :func:`end_of_run` when the interpreter shuts down, before it joins the
-    threads left (``threading._register_atexit``, as ``concurrent.futures`` does; where
-    a Python has no such hook nothing changes).
+    Called while the workflow is parsed (every Snakemake process parses it: a local run's,
+    and the two of a cluster job, the sbatch step and the srun step), this runs
+    :func:`end_of_run` when the interpreter shuts down, before it joins the threads left
+    (``threading._register_atexit``, as ``concurrent.futures`` does; where a Python has no
+    such hook nothing changes). A Snakefile ``onsuccess`` would not do: cluster jobs run
+    with ``--no-hooks``, and each of their exits waited ~1 s.
     """
     register = getattr(threading, "_register_atexit", None)
     if register is not None:
@@ -118,7 +117,7 @@ def exit_without_waits():
 
 
 def end_of_run():
-    """After a successful run (the Snakefile's ``onsuccess``), spare the exit ~2 s.
+    """At the end of a run, spare the exit ~2 s.
 
     Snakemake's scheduler re-evaluates its job-rate limit with a ``threading.Timer`` of
     1 s, which is not a daemon thread, so the interpreter waits for the last one before it
