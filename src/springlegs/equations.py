@@ -162,22 +162,29 @@ def spring_coordinate(leg, s):
     return (leg.l0 - math.sqrt(s[0] * s[0] + s[1] * s[1])) * leg.x_scale
 
 
+@jit(inline="always")
+def hermite(ga, da, gb, db, h, t):
+    """``(value, d/ds)`` at s = t h of the cubic Hermite interpolant of g on [0, h]
+    (values ga, gb and slopes da, db [per unit s] at its ends)."""
+    h00 = (1 + 2 * t) * (1 - t) ** 2
+    h10 = t * (1 - t) ** 2
+    h01 = t * t * (3 - 2 * t)
+    h11 = t * t * (t - 1)
+    val = h00 * ga + h10 * h * da + h01 * gb + h11 * h * db
+    d00 = 6 * t * t - 6 * t
+    d10 = 3 * t * t - 4 * t + 1
+    d01 = -d00
+    d11 = 3 * t * t - 2 * t
+    der = (d00 * ga + d01 * gb) / h + d10 * da + d11 * db
+    return val, der
+
+
 @jit
 def hermite_root(ga, da, gb, db, h):
     """Root in [0, h] of the cubic Hermite interpolant of g (values ga < 0 <= gb, slopes da, db)."""
     s = h * (-ga) / (gb - ga)  # secant start
     for _ in range(6):
-        t = s / h
-        h00 = (1 + 2 * t) * (1 - t) ** 2
-        h10 = t * (1 - t) ** 2
-        h01 = t * t * (3 - 2 * t)
-        h11 = t * t * (t - 1)
-        val = h00 * ga + h10 * h * da + h01 * gb + h11 * h * db
-        d00 = 6 * t * t - 6 * t
-        d10 = 3 * t * t - 4 * t + 1
-        d01 = -d00
-        d11 = 3 * t * t - 2 * t
-        der = (d00 * ga + d01 * gb) / h + d10 * da + d11 * db
+        val, der = hermite(ga, da, gb, db, h, s / h)
         if der == 0.0:
             break
         s = min(max(s - val / der, 0.0), h)

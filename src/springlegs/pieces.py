@@ -22,6 +22,7 @@ import math
 from ._jit import jit
 from .equations import (
     curve_on_piece,
+    hermite,
     piece_bounds,
     piece_of,
     spring_coordinate,
@@ -73,30 +74,6 @@ def _dense_g(leg, a, F, theta, sg, xe):
     return sg * (spring_coordinate(leg, dense_state(a, F, theta)) - xe)
 
 
-@jit(inline="always")
-def _hermite_value(ga, da, gb, db, t):
-    """The cubic Hermite interpolant of g on [0, 1] at t (values ga, gb, slopes da, db
-    per unit t)."""
-    q = 1.0 - t
-    return (
-        (1.0 + 2.0 * t) * q * q * ga
-        + t * q * q * da
-        + t * t * (3.0 - 2.0 * t) * gb
-        + (t * t * (t - 1.0)) * db
-    )
-
-
-@jit(inline="always")
-def _hermite_slope(ga, da, gb, db, t):
-    """d/dt at t in [0, 1] of the cubic Hermite interpolant of g on [0, 1] (values ga, gb,
-    slopes da, db per unit t)."""
-    return (
-        (6.0 * t * t - 6.0 * t) * (ga - gb)
-        + (3.0 * t * t - 4.0 * t + 1.0) * da
-        + (3.0 * t * t - 2.0 * t) * db
-    )
-
-
 @jit
 def dense_exit(leg, a, b, h, F, up, xe, nxt):
     """Where the accepted DOP853 step from ``a`` to ``b`` (size h [s], dense output F)
@@ -123,10 +100,10 @@ def dense_exit(leg, a, b, h, F, up, xe, nxt):
         dl = sg * spring_rate(leg, a) * h
         dh = sg * spring_rate(leg, b) * h
         t0 = -gl / (gh - gl)
-        slope = _hermite_slope(gl, dl, gh, dh, t0)
+        val, slope = hermite(gl, dl, gh, dh, 1.0, t0)
         if slope > 0.0:
-            t0 = min(max(t0 - _hermite_value(gl, dl, gh, dh, t0) / slope, 0.0), 1.0)
-            slope = _hermite_slope(gl, dl, gh, dh, t0)
+            t0 = min(max(t0 - val / slope, 0.0), 1.0)
+            slope = hermite(gl, dl, gh, dh, 1.0, t0)[1]
         else:
             slope = gh - gl
     else:
