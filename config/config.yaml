@@ -10,6 +10,7 @@ configurations:            # one steps-to-fall sweep each: name -> leg
 
 speeds: {start: 1, stop: 92, step: 1}   # v0 [m/s], whole m/s, stop included
 speeds_per_job: 46                      # speeds one sweep job computes (interleaved)
+configurations_per_job: 1               # configurations one sweep job computes (profiles/slurm: 5)
 
 grid:                                   # spec §3: 64 x 64
   k_min: 0

@@ -7,6 +7,7 @@ configurations:
   jcurve-165:   {model: jcurve, beta0: 165}
 speeds: {start: 5, stop: 9, step: 2}
 speeds_per_job: 2
+configurations_per_job: 1
 grid: {k_min: 0, k_max: 50, n_k: 8, alpha_min: 30, alpha_max: 90, n_alpha: 8}
 max_steps: 10
 y0: 1.0

@@ -18,7 +18,8 @@ from .report import evaluate, markdown_html, write_report
 #: what the report's ``config_hash`` is a digest of
 CONFIG_HASH_COVERS = (
     "sha256 (16 hex) of the sorted JSON of the whole study configuration (config.yaml or "
-    "--configfile) less speeds_per_job, which changes how the work is split, never a result, "
+    "--configfile) less speeds_per_job and configurations_per_job, which change how the work "
+    "is split, never a result, "
     "and design and readings, the design map's and the readings study's own targets, which "
     "no claim of the report reads; "
     "it differs from a store's sweep_hash, which covers only that store's sweep parameters"

@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from paper_checks.claims import RegistryError, check_registry
-from springlegs.pipeline.config import ConfigError, chunks, speeds, validate
+from springlegs.pipeline.config import ConfigError, batches, chunks, speeds, validate
 from workflow import snakemake
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -52,6 +52,8 @@ CASES = [
     (("max_compression",), 1.0, "max_compression"),
     (("max_compression",), 0, "max_compression"),
     (("speeds_per_job",), 0, "speeds_per_job"),
+    (("configurations_per_job",), 0, "configurations_per_job"),
+    (("configurations_per_job",), 1.5, "configurations_per_job"),
     (("integrator", "rtol"), 0, "integrator.rtol"),
     # issue 9: .nan passed `snakemake -n` and failed inside the jobs
     (("y0",), math.nan, "y0"),
@@ -92,6 +94,17 @@ def test_speeds_and_chunks():
     ch = chunks(BASE)
     assert sorted(sum(ch, [])) == s and all(len(c) <= BASE["speeds_per_job"] for c in ch)
     assert len({len(c) for c in ch}) == 1  # balanced jobs
+
+
+@pytest.mark.parametrize("k", [1, 2, 3, 5, 7])
+def test_batches_take_every_configuration_once_in_order(k):
+    names = [f"c{i}" for i in range(5)]
+    b = batches({"configurations_per_job": k}, names)
+    assert [n for ns in b.values() for n in ns] == names
+    assert all(1 <= len(ns) <= k for ns in b.values()) and len(b) == -(-5 // k)
+    for bid, ns in b.items():  # one configuration: its name; several: first..last
+        assert bid == (ns[0] if len(ns) == 1 else f"{ns[0]}..{ns[-1]}")
+    assert batches({}, names) == {n: [n] for n in names}  # the default: one each
 
 
 @pytest.mark.parametrize(
@@ -177,7 +190,7 @@ def test_study_work_is_what_the_sweep_jobs_compute(tmp_path):
     """The study's work list (benchmarks, tools/compare_tolerances.py) gives, per
     configuration, the same cells as the sweep job writes, per-configuration keys included."""
     from springlegs.pipeline.config import study_work
-    from springlegs.pipeline.jobs.sweep import sweep_chunk
+    from springlegs.pipeline.jobs.sweep import chunk_store, sweep_batch, sweep_chunk
     from springlegs.simulate import sweep_cells
     from springlegs.store import read_store
 
@@ -189,11 +202,14 @@ def test_study_work_is_what_the_sweep_jobs_compute(tmp_path):
     work = study_work(cfg)
     assert [w[0] for w in work] == list(cfg["configurations"])
     assert work[1][1]["max_compression"] == 0.25 and work[1][2] == speeds(cfg)
+    # one job of both configurations (configurations_per_job: 2), and a job for each
+    sweep_batch(str(tmp_path / "job"), [{"name": n, "sweep": p, "speeds": v} for n, p, v in work])
     for name, params, v in work:
         sweep_chunk(str(tmp_path / f"{name}.zarr"), params, v)
-        ds = read_store(tmp_path / f"{name}.zarr")
         s, f = sweep_cells(params, v)
-        assert (s == ds.steps.values).all() and (f == ds.fall.values).all()
+        for path in (tmp_path / f"{name}.zarr", chunk_store(str(tmp_path / "job"), name)):
+            ds = read_store(path)
+            assert (s == ds.steps.values).all() and (f == ds.fall.values).all()
     # the bound is applied: the loose configuration falls in more cells than at 0.3
     p = dict(work[1][1], max_compression=0.3)
     assert (sweep_cells(work[1][1], work[1][2])[0] < sweep_cells(p, work[1][2])[0]).any()

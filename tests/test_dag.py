@@ -230,6 +230,18 @@ def test_editing_one_configuration_reruns_only_its_sweep_and_what_reads_it(
     }
 
 
+def test_configurations_per_job_batches_the_sweeps(smoke_workflow, tmp_path):
+    """Two configurations per job: the smoke study's five in batches of 2, 2 and 1. The
+    configurations of the new batches are recomputed (a new job layout is new work, as a
+    new speeds_per_job is), in one sweep job per batch and chunk of speeds; the last, alone
+    in its batch as before, keeps its store."""
+    jobs = _dry_run_with(smoke_workflow, tmp_path, lambda c: c.update(configurations_per_job=2))
+    n = len(smoke_workflow.study["configurations"])
+    assert n == 5
+    assert jobs["sweep_chunk"] == 2 * len(chunks(smoke_workflow.study))
+    assert jobs["merge_sweep"] == 4
+
+
 def test_editing_the_design_map_reruns_nothing_of_the_study(smoke_workflow, tmp_path):
     """The design map is its own target: its config is not part of the claims' study."""
     jobs = _dry_run_with(smoke_workflow, tmp_path, lambda c: c["design"]["beta0"].update(start=100))

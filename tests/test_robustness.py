@@ -169,14 +169,15 @@ def test_damaged_store_stops_a_later_stage(tmp_path):
 # ---------------------------------------------------------------- pipeline runs
 @pytest.mark.e2e
 def test_j1_and_j2_and_job_size_give_identical_results(smoke_workflow, tmp_path):
-    """A second run from scratch, with -j1, one speed per job and each job a process of its
-    own (``--workflow-profile none``: no threads of the Snakemake process), gives the same
-    stores and byte-identical metrics, return maps, figures and report as the -j2 run."""
+    """A second run from scratch, with -j1, one speed and three configurations per job and
+    each job a process of its own (``--workflow-profile none``: no threads of the Snakemake
+    process), gives the same stores and byte-identical metrics, return maps, figures and
+    report as the -j2 run."""
     w = smoke_workflow
     wd1 = tmp_path / "j1"
     wd1.mkdir()
     cfg1 = tmp_path / "smoke-size1.yaml"
-    write_config(cfg1, speeds_per_job=1)
+    write_config(cfg1, speeds_per_job=1, configurations_per_job=3)
     snakemake(
         wd1,
         cfg1,
@@ -195,7 +196,7 @@ def test_j1_and_j2_and_job_size_give_identical_results(smoke_workflow, tmp_path)
         assert a.attrs["sweep_hash"] == b.attrs["sweep_hash"]  # job size is not a parameter
     rels = [
         "report/checks.json",
-        "report/replication.md",  # speeds_per_job is not part of the config hash
+        "report/replication.md",  # the job layout is not part of the config hash
         *[f"figures/fig{i}.pdf" for i in range(4, 9)],
         "metrics/jcurve-115_per_speed.csv",
         "metrics/fig4_forces.csv",
@@ -222,9 +223,9 @@ def test_interrupted_run_resumes_to_identical_results(tmp_path, sig):
     p = snakemake(tmp_path, cfg, "-j2", start_new_session=True)
     chunks = tmp_path / "results" / "sweeps" / "chunks"
     deadline = time.time() + 120
-    while time.time() < deadline and not any(chunks.glob("*/*.zarr")):
+    while time.time() < deadline and not any(chunks.glob("*/*/*.zarr")):
         time.sleep(0.2)
-    assert any(chunks.glob("*/*.zarr")), "no sweep job finished in time"
+    assert any(chunks.glob("*/*/*.zarr")), "no sweep job finished in time"
     if sig == signal.SIGKILL:
         os.killpg(p.pid, signal.SIGKILL)  # like a crash: snakemake and its jobs die at once
     else:

@@ -26,16 +26,22 @@ seconds-between-status-checks: 2
 # Snakemake starts (the sbatch step and the srun step) and its scheduling: 4-6 s on the CI
 # cluster for about a second of work. Job groups were slower (each member is its own srun
 # step with its own Snakemake start): 102 s against 68-81 s for the smoke study.
-# One sweep job per configuration (the paper's study has 92 speeds), for the same reason:
-# the smoke study took 67-78 s as 10 sweep jobs and a variant job, 41-42 s as 5 and 1, and
-# 31-32 s as 5 sweep jobs with the variant local (local -j2: 12 s). The job size changes no
-# result (it is in no hash, and CI compares every file with a local run's). Drop it on a
-# cluster with many free cores, or for finer grids, to spread a configuration over jobs.
-config: ["speeds_per_job=92"]
+# One sweep job for every five configurations at all their speeds (the paper's study: five
+# configurations, 92 speeds, about 20 s of computing in all), for the same reason: the smoke
+# study took 67-78 s as 10 sweep jobs and a variant job, 41-42 s as 5 and 1, 29-31 s as 5
+# sweep jobs with the variant local, and 17 s as one sweep job (local -j2: 9-10 s). Five
+# one-CPU jobs on the CI node's two CPUs ran in three waves, and the plugin's status checks
+# (1 s after a round that saw a job finish, 10 s longer after one that did not) saw the
+# last wave 10 s after it ended. The job size changes no result (it is in no hash, and CI
+# compares every store with a local run's). For finer grids or a cluster with many free
+# cores, lower both, so that the work is spread over jobs that each compute for a minute or more.
+config: ["speeds_per_job=92", "configurations_per_job=5"]
 # Resources measured from the default study's benchmark files with tools/slurm_resources.py
-# (3x the longest job, at least 2 min; 2x the largest memory, at least 500 MB).
+# (3x the longest job, at least 2 min; 2x the largest memory, at least 500 MB), the study run
+# with this job layout and a process per job (--workflow-profile none --config as above): the
+# one sweep job 19.1 s and 270 MB.
 set-resources:
-  sweep_chunk: {runtime: 2, mem_mb: 500}
+  sweep_chunk: {runtime: 2, mem_mb: 600}
   # the readings study (`snakemake --profile profiles/slurm readings`)
   readings_one_at_a_time: {runtime: 3, mem_mb: 700, cpus_per_task: 2}
   readings_factorial: {runtime: 3, mem_mb: 500}

@@ -29,6 +29,7 @@ except ValueError as err:
 
 wildcard_constraints:
     name="[a-z][a-z0-9-]*",
+    batch="[a-z][a-z0-9.-]*",
     chunk="c[0-9]+",
     rm="[a-z0-9][a-z0-9.-]*",
     variant="[a-z0-9][a-z0-9.+-]*",
@@ -37,7 +38,8 @@ wildcard_constraints:
 
 NAMES = list(config["configurations"])
 SPEEDS = study.speeds(config)
-CHUNKS = {n: study.chunks(config) for n in NAMES}
+#: the speeds of each sweep job of a configuration (the same for every configuration)
+SPEED_CHUNKS = study.chunks(config)
 RETURNMAPS = list(config["returnmaps"])
 VARIANTS = list(config["variants"])
 SWEEP_PARAMS = {n: study.sweep_params(config, n) for n in NAMES}
@@ -47,14 +49,19 @@ DESIGN = study.design_points(config)
 for _p in DESIGN:
     if _p["name"] not in SWEEP_PARAMS:
         SWEEP_PARAMS[_p["name"]] = _p["params"]
-        CHUNKS[_p["name"]] = study.chunks(config)
+#: sweep jobs: the configurations each computes (configurations_per_job), the study's and
+#: the design map's apart, so that neither target runs the other's sweeps
+STUDY_BATCHES = study.batches(config, NAMES)
+BATCHES = {**STUDY_BATCHES, **study.batches(config, [n for n in SWEEP_PARAMS if n not in NAMES])}
+BATCH_OF = {n: b for b, names in BATCHES.items() for n in names}
 #: the knee angles the study's configurations sample (the design map marks them)
 PAPER_BETA0S = sorted({float(c["beta0"]) for c in config["configurations"].values() if "beta0" in c})
 BETA0S = study.study_beta0s(config)  # knee angles the figures colour, one colour each
 STUDY = study.study_of(config)  # the config less the job size (what the report hashes)
 
 PATHS = {
-    "chunk": "results/sweeps/chunks/{name}/{chunk}.zarr",
+    # a sweep job's output: one store per configuration of its batch (jobs.sweep.chunk_store)
+    "chunk": "results/sweeps/chunks/{batch}/{chunk}",
     "sweep": "results/sweeps/{name}.zarr",
     # a merged store is declared by its root metadata file: Snakemake then leaves no
     # .snakemake_timestamp inside the store, and still deletes it (so the store cannot be
@@ -98,12 +105,14 @@ def code_of(script):
     return sorted({*imported_files(SCRIPTS / script, CODE_ROOTS), *RUNNER_CODE})
 
 
-def chunk_ids(name):
-    return [f"c{i:03d}" for i in range(len(CHUNKS[name]))]
+def chunk_ids():
+    return [f"c{i:03d}" for i in range(len(SPEED_CHUNKS))]
 
 
-def chunk_speeds(wildcards):
-    return CHUNKS[wildcards.name][int(wildcards.chunk[1:])]
+def chunk_parts(wildcards):
+    """What one sweep job computes: each configuration of its batch at its chunk of speeds."""
+    v = SPEED_CHUNKS[int(wildcards.chunk[1:])]
+    return [{"name": n, "sweep": SWEEP_PARAMS[n], "speeds": v} for n in BATCHES[wildcards.batch]]
 
 
 def sweep_params(wildcards):
@@ -111,7 +120,7 @@ def sweep_params(wildcards):
 
 
 def chunks_of(wildcards):
-    return expand(PATHS["chunk"], name=wildcards.name, chunk=chunk_ids(wildcards.name))
+    return expand(PATHS["chunk"], batch=BATCH_OF[wildcards.name], chunk=chunk_ids())
 
 
 def returnmap_spec(wildcards):
@@ -129,7 +138,7 @@ def all_of(key, **kw):
 def benchmark_files():
     """The benchmark files of this DAG's timed jobs (stale ones of other configs excluded)."""
     b = "results/benchmarks/rules"
-    files = [f"{b}/sweep_chunk/{n}/{c}.tsv" for n in NAMES for c in chunk_ids(n)]
+    files = [f"{b}/sweep_chunk/{n}/{c}.tsv" for n in STUDY_BATCHES for c in chunk_ids()]
     files += [f"{b}/merge_sweep/{n}.tsv" for n in NAMES]
     files += [f"{b}/compute_metrics/{n}.tsv" for n in NAMES]
     files += [f"{b}/compute_returnmap/{r}.tsv" for r in RETURNMAPS]

@@ -1,20 +1,20 @@
-# Stage 1: steps-to-fall sweeps, a few speeds per job, merged per configuration.
+# Stage 1: steps-to-fall sweeps, a few speeds (of one or a few configurations) per job, merged
+# per configuration.
 
 
 rule sweep_chunk:
-    """Steps-to-fall grids of one configuration at a chunk of its speeds (a temporary store)."""
+    """Steps-to-fall grids of a batch of configurations (configurations_per_job, default one) at a chunk of the speeds: a temporary store per configuration."""
     input:
         code=code_of("sweep_chunk.py"),
     output:
         temp(directory(PATHS["chunk"])),
     params:
-        sweep=sweep_params,
-        speeds=chunk_speeds,
+        parts=chunk_parts,
     threads: 1
     log:
-        "results/logs/sweep_chunk/{name}/{chunk}.log",
+        "results/logs/sweep_chunk/{batch}/{chunk}.log",
     benchmark:
-        "results/benchmarks/rules/sweep_chunk/{name}/{chunk}.tsv"
+        "results/benchmarks/rules/sweep_chunk/{batch}/{chunk}.tsv"
     run:
         run_script("sweep_chunk.py", rule, input, output, params, wildcards, threads, log)
 

@@ -73,6 +73,10 @@ properties:
     description: number of speeds one sweep job computes [1], >= 1
     type: integer
     minimum: 1
+  configurations_per_job:
+    description: "number of configurations one sweep job computes, one after another [1], >= 1 (default 1; on a cluster, fewer and larger jobs: profiles/slurm)"
+    type: integer
+    minimum: 1
   grid:
     description: the (k_tilde x alpha0) grid of every steps-to-fall map
     type: object

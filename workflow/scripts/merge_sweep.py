@@ -2,8 +2,10 @@
 
 from _common import store_dir
 
-from springlegs.pipeline.jobs.sweep import merge_sweep
+from springlegs.pipeline.jobs.sweep import chunk_store, merge_sweep
 
 sm = snakemake  # noqa: F821
 
-merge_sweep(list(sm.input.chunks), store_dir(sm.output[0]), sm.params.sweep, sm.params.speeds)
+name = sm.wildcards.name
+chunks = [chunk_store(d, name) for d in sm.input.chunks]
+merge_sweep(chunks, store_dir(sm.output[0]), sm.params.sweep, sm.params.speeds)

@@ -205,9 +205,25 @@ def chunks(config: dict) -> list[list[float]]:
     return [v[i::n] for i in range(n)]
 
 
+def batches(config: dict, names: list[str]) -> dict[str, list[str]]:
+    """The configurations ``names`` in sweep jobs of at most ``configurations_per_job``
+    (default 1) each, in their order: batch id -> names.
+
+    A batch's id is its configuration's name, or ``first..last`` for several (on a
+    cluster, where a job costs seconds of scheduling and two Snakemake starts, a few
+    configurations per job finish sooner than one each; see profiles/slurm).
+    """
+    k = int(config.get("configurations_per_job", 1))
+    out = {}
+    for i in range(0, len(names), k):
+        b = list(names[i : i + k])
+        out[b[0] if len(b) == 1 else f"{b[0]}..{b[-1]}"] = b
+    return out
+
+
 #: config keys that change no claim: how the work is split into jobs (never a result),
 #: and the design map (its own target, `snakemake design`, which the claims do not read)
-JOB_LAYOUT_KEYS = ("speeds_per_job", "design", "readings")
+JOB_LAYOUT_KEYS = ("speeds_per_job", "configurations_per_job", "design", "readings")
 
 
 def study_of(config: dict) -> dict:

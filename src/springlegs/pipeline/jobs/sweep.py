@@ -1,6 +1,9 @@
-"""Stage 1 jobs: steps-to-fall sweeps of a chunk of speeds, merged per configuration."""
+"""Stage 1 jobs: steps-to-fall sweeps of a chunk of speeds (of one or a few configurations per
+job), merged per configuration."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 from ...simulate import Grid, Integrator
 from ...store import merge_stores, sweep, write_store
@@ -25,6 +28,18 @@ def sweep_chunk(out: str, params: dict, speeds: list[float], threads: int = 1) -
         progress=False,
     )
     write_store(ds, out)
+
+
+def chunk_store(chunk_dir: str, name: str) -> str:
+    """The store of configuration ``name`` in the output directory of a sweep job."""
+    return str(Path(chunk_dir) / f"{name}.zarr")
+
+
+def sweep_batch(out_dir: str, parts: list[dict], threads: int = 1) -> None:
+    """One sweep job: for each part (``name``, ``sweep``: its :func:`sweep_chunk` params,
+    ``speeds`` [m/s]) the store :func:`chunk_store` ``(out_dir, name)``, one after another."""
+    for part in parts:
+        sweep_chunk(chunk_store(out_dir, part["name"]), part["sweep"], part["speeds"], threads)
 
 
 def merge_sweep(chunks: list[str], out: str, params: dict, speeds: list[float]) -> None:
