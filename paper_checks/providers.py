@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from springlegs import metrics
+from springlegs.falls import Fall
 from springlegs.simulate import Integrator, cells_at_speed
 
 
@@ -106,18 +107,50 @@ class ComputeProvider:
     only in their stability criterion: the kernels return what every criterion needs).
     """
 
-    def __init__(self, sweep_params: dict, variant: dict, k_tilde, alpha0, speeds, cache=None):
+    def __init__(
+        self, sweep_params: dict, variant: dict, k_tilde, alpha0, speeds, cache=None, base=None
+    ):
         self.params = sweep_params  # name -> springlegs.pipeline.config.sweep_params(...)
         self.variant = variant
         self._k = np.asarray(k_tilde, dtype=float)
         self._a = np.asarray(alpha0, dtype=float)
         self._speeds = speeds  # name -> list of speeds visible to the claim
         self._cache = {} if cache is None else cache
+        #: name -> the configuration's own store (a Dataset checked against it), or None:
+        #: see :meth:`_reuses_base`
+        self._base = base or {}
         #: number of cells computed by this provider and those sharing its cache
         self.cells = self._cache.setdefault("__cells__", [0])
 
     def with_speeds(self, speeds):
-        return ComputeProvider(self.params, self.variant, self._k, self._a, speeds, self._cache)
+        return ComputeProvider(
+            self.params, self.variant, self._k, self._a, speeds, self._cache, self._base
+        )
+
+    def _reuses_base(self, name: str) -> bool:
+        """Whether cells may be taken from the configuration's own store: the knobs differ
+        from the configuration's only by a looser compression bound, and the stability
+        criterion is survival (the store holds no convergence distances).
+
+        Exact, not an approximation: the bound enters a run only as the over-compression
+        event (``kernels.stance``), which never changes a step, so a cell that did not fall
+        by over-compression under the tighter bound runs the same steps under the looser
+        one, to the same end. Only the cells that fell by over-compression are computed
+        again (``tests/test_variants.py`` compares with computing every cell)."""
+        ds = self._base.get(name)
+        if ds is None or self.variant.get("stability", {"rule": "survive"})["rule"] != "survive":
+            return False
+        p = self.params[name]
+        own = simulation_knobs(p, {})
+        integ, mc, g = simulation_knobs(p, self.variant)
+        if (integ, g) != (own[0], own[2]) or own[1] is None:
+            return False
+        looser = mc is None or mc > own[1]
+        return (
+            looser
+            and np.array_equal(ds.k_tilde.values, self._k)
+            and np.array_equal(ds.alpha0.values, self._a)
+        )
 
     def speeds(self, name):
         return sorted(self._speeds.get(name, []))
@@ -132,7 +165,8 @@ class ComputeProvider:
         rows = tuple(range(self._k.size)) if rows is None else tuple(rows)
         p = self.params[name]
         sim = simulation_knobs(p, self.variant)
-        key = (name, sim, self._k.size, self._a.size, float(v0))
+        reuse = self._reuses_base(name)  # (then no convergence distances: not in the key's)
+        key = (name, sim, self._k.size, self._a.size, float(v0), reuse)
         missing = [j for j in rows if key + (j,) not in self._cache]
         if missing:
             integ, mc, g = sim
@@ -141,19 +175,34 @@ class ComputeProvider:
                 leg_kw["g"] = g
             if p.get("spring") is not None:
                 leg_kw["spring"] = p["spring"]
-            steps, _fall, conv = cells_at_speed(
-                p["model"],
-                p["beta0"],
-                float(v0),
-                self._k[missing],
-                self._a,
-                p["max_steps"],
-                p["y0"],
-                Integrator(**dict(integ)),
-                convergence=True,
-                **leg_kw,
-            )
-            self.cells[0] += steps.size
+
+            def compute(k_rows, alphas):
+                steps, _fall, conv = cells_at_speed(
+                    p["model"],
+                    p["beta0"],
+                    float(v0),
+                    k_rows,
+                    alphas,
+                    p["max_steps"],
+                    p["y0"],
+                    Integrator(**dict(integ)),
+                    convergence=True,
+                    **leg_kw,
+                )
+                self.cells[0] += steps.size
+                return steps, conv
+
+            if reuse:
+                ds = self._base[name].sel(v0=float(v0))
+                steps = ds.steps.values[missing].copy()
+                conv = np.full(steps.shape + (2,), np.nan)
+                again = ds.fall.values[missing] == int(Fall.OVER_COMPRESSION)
+                for r, j in enumerate(missing):
+                    if again[r].any():
+                        s, c = compute(self._k[[j]], self._a[again[r]])
+                        steps[r, again[r]], conv[r, again[r]] = s[0], c[0]
+            else:
+                steps, conv = compute(self._k[missing], self._a)
             for r, j in enumerate(missing):
                 self._cache[key + (j,)] = (steps[r], conv[r])
         st = [self._cache[key + (j,)] for j in rows]

@@ -56,14 +56,25 @@ def run_variant(
     per_speed: dict,
     per_k: dict,
     out,
+    stores: dict | None = None,
 ):
     """Measure every quantitative claim under ``variant``; write JSON to ``out``.
 
     ``params``: name -> the configuration's sweep parameters; ``speeds``: the study's
-    speeds [m/s]; ``per_speed``/``per_k``: name -> the main run's metrics CSV files.
+    speeds [m/s]; ``per_speed``/``per_k``: name -> the main run's metrics CSV files;
+    ``stores``: name -> the main run's sweep stores, from which a variant that only loosens
+    the compression bound takes every cell that did not fall by over-compression
+    (``ComputeProvider._reuses_base``; the same values as computing them).
     """
     grid = Grid(**next(iter(params.values()))["grid"])
-    base = ComputeProvider(params, variant, grid.k_tilde, grid.alpha0, {})
+    found = {}
+    if stores and set(variant) - {"kind"} == {"max_compression"}:  # else no cell is reused
+        from springlegs.store import check_store, read_store
+
+        for n, path in stores.items():
+            found[n] = read_store(path)
+            check_store(found[n], path, params[n], speeds)
+    base = ComputeProvider(params, variant, grid.k_tilde, grid.alpha0, {}, base=found)
     allowed = [float(v) for v in speeds]
     claims = {}
     for cid, e in registry.items():

@@ -135,9 +135,9 @@ def test_parallel_kernel_calls_take_turns_unless_the_layer_is_threadsafe(
 def test_the_workflow_runs_every_rule_in_process_by_default():
     """Each rule's job is a run: block calling _common.run_script (no script: directive,
     which would start a Python process per job), and the default profile asks Snakemake
-    to run those blocks in its threads."""
+    to run those blocks in its threads (and to choose jobs greedily, nothing else)."""
     profile = yaml.safe_load((ROOT / "profiles" / "default" / "config.yaml").read_text())
-    assert profile == {"force-use-threads": True}
+    assert profile == {"force-use-threads": True, "scheduler": "greedy"}
     rules = sorted((ROOT / "workflow" / "rules").glob("*.smk"))
     text = "\n".join(p.read_text() for p in rules)
     assert "script:" not in text

@@ -257,6 +257,63 @@ def test_provider_knobs_reach_the_kernels():
     assert p.cells[0] == steps.size
 
 
+def _base_store(tmp_path, params, speeds):
+    from springlegs.pipeline.jobs.sweep import sweep_chunk
+    from springlegs.store import read_store
+
+    sweep_chunk(str(tmp_path / "base.zarr"), params, speeds)
+    return read_store(tmp_path / "base.zarr")
+
+
+@pytest.mark.parametrize("mc", [0.300001, 0.31, 0.95, None])
+def test_a_looser_bound_takes_the_other_cells_from_the_store_exactly(tmp_path, mc):
+    """A variant that only loosens the compression bound computes again only the cells that
+    fell by over-compression and takes the others from the configuration's store: every
+    cell's steps equal computing them all (the bound never changes a step before it is
+    crossed; if it did, this would fail)."""
+    cfg = copy.deepcopy(BASE)
+    cfg["grid"].update(n_k=12, n_alpha=12)
+    params = {"jcurve-115": sweep_params(cfg, "jcurve-115")}
+    g = sl.Grid(**cfg["grid"])
+    speeds = [8.0, 29.0]
+    base = {"jcurve-115": _base_store(tmp_path, params["jcurve-115"], speeds)}
+    fell = base["jcurve-115"].fall.values == int(sl.Fall.OVER_COMPRESSION)
+    assert fell.any() and not fell.all()
+    knobs = {"max_compression": mc}
+    full = ComputeProvider(params, knobs, g.k_tilde, g.alpha0, {})
+    part = ComputeProvider(params, knobs, g.k_tilde, g.alpha0, {}, base=base)
+    for v in speeds:
+        np.testing.assert_array_equal(part.stable("jcurve-115", v), full.stable("jcurve-115", v))
+        for key, got in full._cache.items():
+            if key != "__cells__" and key[4] == v:  # (name, knobs, n_k, n_alpha, v0, reuse, row)
+                reused = part._cache[key[:5] + (True,) + key[6:]]
+                np.testing.assert_array_equal(reused[0], got[0])
+    assert part.cells[0] == fell.sum() < full.cells[0] == fell.size
+    # the looser bound changed some of the cells it computed again
+    steps, _f = cells_at_speeds("jcurve", 115.0, speeds, g.k_tilde, g.alpha0, max_compression=mc)
+    assert (steps[fell] != base["jcurve-115"].steps.values[fell]).any() or mc == 0.300001
+
+
+@pytest.mark.parametrize(
+    "knobs",
+    [
+        {"max_compression": 0.29},  # tighter: cells that passed may now fall
+        {"max_compression": 0.95, "integrator": {"rtol": 1e-9, "atol": 1e-10}},
+        {"max_compression": 0.95, "g": 9.8},
+        {"max_compression": 0.95, "stability": {"rule": "period1", "tol": 1e-3}},
+    ],
+)
+def test_other_knobs_compute_every_cell(tmp_path, knobs):
+    cfg = copy.deepcopy(BASE)
+    cfg["grid"].update(n_k=4, n_alpha=4)
+    params = {"jcurve-115": sweep_params(cfg, "jcurve-115")}
+    g = sl.Grid(**cfg["grid"])
+    base = {"jcurve-115": _base_store(tmp_path, params["jcurve-115"], [29.0])}
+    p = ComputeProvider(params, knobs, g.k_tilde, g.alpha0, {}, base=base)
+    p.stable("jcurve-115", 29.0)
+    assert p.cells[0] == g.k_tilde.size * g.alpha0.size
+
+
 def test_todays_reading_measures_what_the_study_computes():
     """A cheap slice of the real study: C8 (stable cells at 29 m/s) under today's reading
     equals the count of the sweep's own cells at 29 m/s."""

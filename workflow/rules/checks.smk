@@ -5,6 +5,7 @@ rule compute_variant:
     """The quantitative claims recomputed with one knob moved, on the speeds that decide them."""
     input:
         code=code_of("compute_variant.py"),
+        stores=all_of("sweep_root", name=NAMES),
         per_speed=all_of("per_speed", name=NAMES),
         per_k=all_of("per_k", name=NAMES),
         registry=REGISTRY_PATH,

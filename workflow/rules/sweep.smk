@@ -11,6 +11,10 @@ rule sweep_chunk:
     params:
         parts=chunk_parts,
     threads: 1
+    # first: the first sweep compiles the kernels every sweep and variant needs (a fresh
+    # machine; the return maps' kernel then adds 0.6 s, against 6.5 s when a return map
+    # comes first and the grid kernel adds 1.8 s after it)
+    priority: 1
     log:
         "results/logs/sweep_chunk/{batch}/{chunk}.log",
     benchmark:

@@ -1,5 +1,7 @@
 """Glue of a Snakemake rule (see workflow/rules); the work is in the library."""
 
+from _common import store_dir
+
 from paper_checks.variants import run_variant
 from springlegs.pipeline.config import load_yaml
 
@@ -15,4 +17,5 @@ run_variant(
     dict(zip(p.names, i.per_speed, strict=True)),
     dict(zip(p.names, i.per_k, strict=True)),
     sm.output[0],
+    dict(zip(p.names, map(store_dir, i.stores), strict=True)),
 )
