@@ -29,10 +29,10 @@ seconds-between-status-checks: 2
 # One sweep job for every five configurations at all their speeds (the paper's study: five
 # configurations, 92 speeds, about 20 s of computing in all), for the same reason: the smoke
 # study took 67-78 s as 10 sweep jobs and a variant job, 41-42 s as 5 and 1, 29-31 s as 5
-# sweep jobs with the variant local, and 17 s as one sweep job (local -j2: 9-10 s). Five
+# sweep jobs with the variant local, and 17-18 s as one sweep job (local -j2: 9-10 s). Five
 # one-CPU jobs on the CI node's two CPUs ran in three waves, and the plugin's status checks
 # (1 s after a round that saw a job finish, 10 s longer after one that did not) saw the
-# last wave 10 s after it ended. The job size changes no result (it is in no hash, and CI
+# last wave up to 11 s after it ended. The job size changes no result (it is in no hash, and CI
 # compares every store with a local run's). For finer grids or a cluster with many free
 # cores, lower both, so that the work is spread over jobs that each compute for a minute or more.
 config: ["speeds_per_job=92", "configurations_per_job=5"]
