@@ -116,8 +116,8 @@ class ComputeProvider:
         self._a = np.asarray(alpha0, dtype=float)
         self._speeds = speeds  # name -> list of speeds visible to the claim
         self._cache = {} if cache is None else cache
-        #: name -> the configuration's own store (a Dataset checked against it), or None:
-        #: see :meth:`_reuses_base`
+        #: name -> the path of the configuration's own store (the study's), whose cells a
+        #: looser compression bound may reuse (:meth:`_reuses_base`); opened when first needed
         self._base = base or {}
         #: number of cells computed by this provider and those sharing its cache
         self.cells = self._cache.setdefault("__cells__", [0])
@@ -127,30 +127,35 @@ class ComputeProvider:
             self.params, self.variant, self._k, self._a, speeds, self._cache, self._base
         )
 
-    def _reuses_base(self, name: str) -> bool:
-        """Whether cells may be taken from the configuration's own store: the knobs differ
-        from the configuration's only by a looser compression bound, and the stability
-        criterion is survival (the store holds no convergence distances).
+    def _reuses_base(self, name: str):
+        """The configuration's own store (read and checked against it) when cells may be
+        taken from it, else None: the knobs differ from the configuration's only by a looser
+        compression bound, and the stability criterion is survival (the store holds no
+        convergence distances).
 
         Exact, not an approximation: the bound enters a run only as the over-compression
         event (``kernels.stance``), which never changes a step, so a cell that did not fall
         by over-compression under the tighter bound runs the same steps under the looser
         one, to the same end. Only the cells that fell by over-compression are computed
-        again (``tests/test_variants.py`` compares with computing every cell)."""
-        ds = self._base.get(name)
-        if ds is None or self.variant.get("stability", {"rule": "survive"})["rule"] != "survive":
-            return False
+        again (``tests/test_readings.py`` compares with computing every cell)."""
+        path = self._base.get(name)
+        if path is None or self.variant.get("stability", {"rule": "survive"})["rule"] != "survive":
+            return None
         p = self.params[name]
         own = simulation_knobs(p, {})
         integ, mc, g = simulation_knobs(p, self.variant)
-        if (integ, g) != (own[0], own[2]) or own[1] is None:
-            return False
-        looser = mc is None or mc > own[1]
-        return (
-            looser
-            and np.array_equal(ds.k_tilde.values, self._k)
-            and np.array_equal(ds.alpha0.values, self._a)
+        if (integ, g) != (own[0], own[2]) or own[1] is None or not (mc is None or mc > own[1]):
+            return None
+        stores = self._cache.setdefault("__stores__", {})
+        if name not in stores:
+            from springlegs.store import check_store, read_store
+
+            stores[name] = check_store(read_store(path), path, p)
+        ds = stores[name]
+        same_grid = np.array_equal(ds.k_tilde.values, self._k) and np.array_equal(
+            ds.alpha0.values, self._a
         )
+        return ds if same_grid else None
 
     def speeds(self, name):
         return sorted(self._speeds.get(name, []))
@@ -165,8 +170,9 @@ class ComputeProvider:
         rows = tuple(range(self._k.size)) if rows is None else tuple(rows)
         p = self.params[name]
         sim = simulation_knobs(p, self.variant)
-        reuse = self._reuses_base(name)  # (then no convergence distances: not in the key's)
-        key = (name, sim, self._k.size, self._a.size, float(v0), reuse)
+        base = self._reuses_base(name)
+        # reused cells have no convergence distances: their entries are kept apart
+        key = (name, sim, self._k.size, self._a.size, float(v0), base is not None)
         missing = [j for j in rows if key + (j,) not in self._cache]
         if missing:
             integ, mc, g = sim
@@ -192,8 +198,8 @@ class ComputeProvider:
                 self.cells[0] += steps.size
                 return steps, conv
 
-            if reuse:
-                ds = self._base[name].sel(v0=float(v0))
+            if base is not None:
+                ds = base.sel(v0=float(v0))
                 steps = ds.steps.values[missing].copy()
                 conv = np.full(steps.shape + (2,), np.nan)
                 again = ds.fall.values[missing] == int(Fall.OVER_COMPRESSION)

@@ -67,14 +67,7 @@ def run_variant(
     (``ComputeProvider._reuses_base``; the same values as computing them).
     """
     grid = Grid(**next(iter(params.values()))["grid"])
-    found = {}
-    if stores and set(variant) - {"kind"} == {"max_compression"}:  # else no cell is reused
-        from springlegs.store import check_store, read_store
-
-        for n, path in stores.items():
-            found[n] = read_store(path)
-            check_store(found[n], path, params[n], speeds)
-    base = ComputeProvider(params, variant, grid.k_tilde, grid.alpha0, {}, base=found)
+    base = ComputeProvider(params, variant, grid.k_tilde, grid.alpha0, {}, base=stores)
     allowed = [float(v) for v in speeds]
     claims = {}
     for cid, e in registry.items():

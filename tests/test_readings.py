@@ -16,6 +16,7 @@ from paper_checks import readings as R
 from paper_checks.providers import ComputeProvider, stable_cells
 from springlegs.pipeline.config import sweep_params
 from springlegs.simulate import cells_at_speed, cells_at_speeds
+from springlegs.store import read_store
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
@@ -258,11 +259,11 @@ def test_provider_knobs_reach_the_kernels():
 
 
 def _base_store(tmp_path, params, speeds):
+    """The study's store of one configuration (its path) at ``speeds``."""
     from springlegs.pipeline.jobs.sweep import sweep_chunk
-    from springlegs.store import read_store
 
     sweep_chunk(str(tmp_path / "base.zarr"), params, speeds)
-    return read_store(tmp_path / "base.zarr")
+    return str(tmp_path / "base.zarr")
 
 
 @pytest.mark.parametrize("mc", [0.300001, 0.31, 0.95, None])
@@ -277,7 +278,8 @@ def test_a_looser_bound_takes_the_other_cells_from_the_store_exactly(tmp_path, m
     g = sl.Grid(**cfg["grid"])
     speeds = [8.0, 29.0]
     base = {"jcurve-115": _base_store(tmp_path, params["jcurve-115"], speeds)}
-    fell = base["jcurve-115"].fall.values == int(sl.Fall.OVER_COMPRESSION)
+    stored = read_store(base["jcurve-115"])
+    fell = stored.fall.values == int(sl.Fall.OVER_COMPRESSION)
     assert fell.any() and not fell.all()
     knobs = {"max_compression": mc}
     full = ComputeProvider(params, knobs, g.k_tilde, g.alpha0, {})
@@ -285,13 +287,13 @@ def test_a_looser_bound_takes_the_other_cells_from_the_store_exactly(tmp_path, m
     for v in speeds:
         np.testing.assert_array_equal(part.stable("jcurve-115", v), full.stable("jcurve-115", v))
         for key, got in full._cache.items():
-            if key != "__cells__" and key[4] == v:  # (name, knobs, n_k, n_alpha, v0, reuse, row)
+            if key != "__cells__" and key[4] == v:  # (name, knobs, n_k, n_alpha, v0, reused, row)
                 reused = part._cache[key[:5] + (True,) + key[6:]]
                 np.testing.assert_array_equal(reused[0], got[0])
     assert part.cells[0] == fell.sum() < full.cells[0] == fell.size
     # the looser bound changed some of the cells it computed again
     steps, _f = cells_at_speeds("jcurve", 115.0, speeds, g.k_tilde, g.alpha0, max_compression=mc)
-    assert (steps[fell] != base["jcurve-115"].steps.values[fell]).any() or mc == 0.300001
+    assert (steps[fell] != stored.steps.values[fell]).any() or mc == 0.300001
 
 
 @pytest.mark.parametrize(
