@@ -66,13 +66,18 @@ class ResultsProvider:
 STABILITY_RULES = ("survive", "period1", "period12")
 
 
+def stability_rule(stability: dict | None) -> str:
+    """The rule of a stability criterion (``STABILITY_RULES``); none given: survival."""
+    return "survive" if not stability else stability["rule"]
+
+
 def stable_cells(steps, conv, max_steps: int, stability: dict | None):
     """Boolean map of the stable cells under a stability criterion (``STABILITY_RULES``).
 
     ``steps``: steps-to-fall; ``conv``: the kernel's period-1 / period-2 distances of the
     final apex [m] (``simulate.cells_at_speeds(convergence=True)``), last axis 2."""
     done = np.asarray(steps) == max_steps
-    rule = "survive" if not stability else stability["rule"]
+    rule = stability_rule(stability)
     if rule == "survive":
         return done
     d1, d2 = conv[..., 0], conv[..., 1]
@@ -139,7 +144,7 @@ class ComputeProvider:
         one, to the same end. Only the cells that fell by over-compression are computed
         again (``tests/test_readings.py`` compares with computing every cell)."""
         path = self._base.get(name)
-        if path is None or self.variant.get("stability", {"rule": "survive"})["rule"] != "survive":
+        if path is None or stability_rule(self.variant.get("stability")) != "survive":
             return None
         p = self.params[name]
         own = simulation_knobs(p, {})
