@@ -26,15 +26,15 @@ include: "workflow/rules/readings.smk"
 
 
 # Rules that read a few files and write one, in at most a few seconds: on a cluster they run
-# where Snakemake runs (as threads of its process) instead of as cluster jobs, each of which
-# costs two Snakemake starts and its scheduling (4-6 s on the CI cluster for ~1 s of work); a
-# local run is unchanged. The sweeps and the readings' computations are cluster jobs.
+# where Snakemake runs instead of as cluster jobs, each of which costs two Snakemake starts
+# and its scheduling (4-6 s on the CI cluster for ~1 s of work); a local run is unchanged.
+# The sweeps and the readings' computations are cluster jobs.
 localrules:
     all,
     merge_sweep,
     compute_metrics,
     compute_forces,
-    compute_returnmap,
+    compute_returnmaps,
     compute_variant,
     plot_fig4,
     plot_fig5,

@@ -18,7 +18,7 @@ ALL_RULES = {
     "merge_sweep",
     "compute_metrics",
     "compute_forces",
-    "compute_returnmap",
+    "compute_returnmaps",
     "plot_fig4",
     "plot_fig5",
     "plot_fig6",
@@ -47,7 +47,7 @@ CONSUMERS = {
     "merge_sweep": {"compute_metrics", "plot_fig6", "check_claims", "report_walltime"},
     "compute_metrics": {"plot_fig5", "compute_variant", "report_walltime"},
     "compute_forces": {"plot_fig4", "check_claims"},
-    "compute_returnmap": {"plot_fig7", "plot_fig8", "check_claims", "report_walltime"},
+    "compute_returnmaps": {"plot_fig7", "plot_fig8", "check_claims", "report_walltime"},
     "compute_variant": {"check_claims", "report_walltime"},
     "check_claims": {"report_walltime"},
 }
@@ -59,6 +59,7 @@ CORE = [
     "src/springlegs/_dop853_tableau.py",
     "src/springlegs/_jit.py",
     "src/springlegs/equations.py",
+    "src/springlegs/errors.py",
     "src/springlegs/falls.py",
     "src/springlegs/integrators.py",
     "src/springlegs/kernels.py",
@@ -77,7 +78,7 @@ PAPER_CHECKS = {"compute_variant", "check_claims", "report_walltime"}
 RUN_BY = {
     **{f: ALL_RULES for f in CORE},
     "src/springlegs/metrics.py": {"compute_metrics", "compute_forces", *PLOTS, *PAPER_CHECKS},
-    "src/springlegs/returnmap.py": {"compute_returnmap"},
+    "src/springlegs/returnmap.py": {"compute_returnmaps"},
     "src/springlegs/cli.py": set(),
     "src/springlegs/__main__.py": set(),
     "src/springlegs/pipeline/sources.py": set(),  # run by Snakemake itself, not by a job
@@ -89,11 +90,11 @@ RUN_BY = {
         "merge_sweep",
         "compute_metrics",
         "compute_forces",
-        "compute_returnmap",
+        "compute_returnmaps",
     },
     "src/springlegs/pipeline/jobs/sweep.py": {"sweep_chunk", "merge_sweep"},
     "src/springlegs/pipeline/jobs/metrics.py": {"compute_metrics", "compute_forces"},
-    "src/springlegs/pipeline/jobs/returnmap.py": {"compute_returnmap"},
+    "src/springlegs/pipeline/jobs/returnmap.py": {"compute_returnmaps"},
     "paper_checks/__init__.py": PAPER_CHECKS,
     "paper_checks/claims.py": PAPER_CHECKS,
     "paper_checks/providers.py": PAPER_CHECKS,
@@ -105,17 +106,21 @@ RUN_BY = {
     "workflow/scripts/merge_sweep.py": {"merge_sweep"},
     "workflow/scripts/compute_metrics.py": {"compute_metrics"},
     "workflow/scripts/compute_forces.py": {"compute_forces"},
-    "workflow/scripts/compute_returnmap.py": {"compute_returnmap"},
-    "workflow/scripts/plot_figure.py": PLOTS,
+    "workflow/scripts/compute_returnmaps.py": {"compute_returnmaps"},
+    **{f"workflow/scripts/{p}.py": {p} for p in PLOTS},
     "workflow/scripts/compute_variant.py": {"compute_variant"},
     "workflow/scripts/check_claims.py": {"check_claims"},
     "workflow/scripts/report_walltime.py": {"report_walltime"},
     # the design map is not part of `all` (snakemake design): editing it reruns none of it
     "src/springlegs/pipeline/jobs/design.py": set(),
-    "workflow/scripts/design.py": set(),
+    "workflow/scripts/design_table.py": set(),
+    "workflow/scripts/plot_design.py": set(),
     # nor is the readings study (snakemake readings)
     "paper_checks/readings.py": set(),
-    "workflow/scripts/readings.py": set(),
+    "workflow/scripts/readings_one_at_a_time.py": set(),
+    "workflow/scripts/readings_factorial.py": set(),
+    "workflow/scripts/readings_matrix.py": set(),
+    "workflow/scripts/plot_readings.py": set(),
 }
 
 
@@ -159,7 +164,7 @@ def job_counts(study) -> dict:
         "sweep_chunk": len(study["configurations"]) * n_chunks,
         "merge_sweep": len(study["configurations"]),
         "compute_metrics": len(study["configurations"]),
-        "compute_returnmap": len(study["returnmaps"]),
+        "compute_returnmaps": 1,  # every map in one job: each costs less than a job's start
         "compute_variant": len(study["variants"]),
     }
     return {r: per.get(r, 1) for r in ALL_RULES}
@@ -194,13 +199,18 @@ def _dry_run_with(smoke_workflow, tmp_path, change) -> dict:
     return dry_run_jobs(r.stdout + r.stderr)
 
 
-def test_editing_one_return_map_reruns_only_its_map_figure_and_the_checks(smoke_workflow, tmp_path):
-    """Issue 9: `params: study=config` made every config edit rerun every variant."""
+def test_editing_one_return_map_reruns_only_the_maps_their_figures_and_the_checks(
+    smoke_workflow, tmp_path
+):
+    """Issue 9: `params: study=config` made every config edit rerun every variant. The maps
+    are one job (each costs less than a job's start), so all are recomputed, and the two
+    figures that draw them are redrawn; nothing else."""
     jobs = _dry_run_with(
         smoke_workflow, tmp_path, lambda c: c["returnmaps"]["fig8"].update(k_tilde=41)
     )
     assert jobs == {
-        "compute_returnmap": 1,
+        "compute_returnmaps": 1,
+        "plot_fig7": 1,
         "plot_fig8": 1,
         "check_claims": 1,
         "report_walltime": 1,
@@ -263,7 +273,7 @@ def test_the_return_maps_follow_the_configs_integrator(smoke_workflow, tmp_path)
         c["readings"]["integrator"]["study"].update(rtol=2.0e-10)  # today's must follow
 
     jobs = _dry_run_with(smoke_workflow, tmp_path, change)
-    assert jobs["compute_returnmap"] == len(smoke_workflow.study["returnmaps"])
+    assert jobs["compute_returnmaps"] == 1
     assert jobs["sweep_chunk"] == len(chunks(smoke_workflow.study)) * len(
         smoke_workflow.study["configurations"]
     )

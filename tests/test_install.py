@@ -119,7 +119,8 @@ def test_no_writable_cache_runs_uncached_and_says_so_once(install):
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout) == expected_point()
     lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and "cannot write the kernel cache" in lines[0], r.stderr
+    assert len(lines) == 1 and "cannot use the kernel cache" in lines[0], r.stderr
+    assert "Permission denied" in lines[0]
     assert "NUMBA_CACHE_DIR" in lines[0]
 
 

@@ -12,6 +12,8 @@ from scipy.integrate._ivp.rk import RK45
 
 import springlegs as sl
 from springlegs import kernels
+from springlegs.equations import StancePoint
+from springlegs.errors import ParameterError
 from springlegs.integrators import Dp54, Rk4, dp54_step, rk4_step
 
 #: (model, k_tilde, beta0, v0 [m/s], alpha0 [deg]): one stable-ish step per leg, the
@@ -26,7 +28,7 @@ TIGHT = sl.Integrator(1e-13, 1e-14)
 
 
 def _point(leg, s):
-    return (*s, *kernels.stance_rhs(*s, leg)[2:])
+    return StancePoint(*s, *kernels.stance_rhs(*s, leg)[2:])
 
 
 def _f(leg):
@@ -74,7 +76,7 @@ def test_a_stage_beyond_the_straight_knee_is_refused():
     # at l > 2L the knee has no angle: the step must be retried, not accepted as NaN
     m = sl.leg("jcurve", 18.75, 165.0)
     leg = m.kernel_leg()
-    s0 = (0.0, 1.0, 0.0, 50.0, 0.0, *kernels.stance_rhs(0.0, 1.0, 0.0, 50.0, 0.0, leg)[2:])
+    s0 = _point(leg, (0.0, 1.0, 0.0, 50.0, 0.0))
     assert dp54_step(s0, 0.01, leg, 1e-3, 1e-6)[1] == math.inf
     assert rk4_step(s0, 0.01, leg)[1] == math.inf
 
@@ -128,10 +130,12 @@ def test_integrator_records_and_checks():
     assert sl.Integrator(method="rk4", dt=1e-4).kernel() == Rk4(1e-4)
     assert sl.Integrator().as_dict() == {"rtol": 1e-11, "atol": 1e-12}
     assert sl.Integrator(method="rk4", dt=1e-3).as_dict()["dt"] == 1e-3
-    with pytest.raises(ValueError, match="method must be one of dop853, dp54, rk4"):
+    with pytest.raises(ParameterError, match="method must be one of dop853, dp54, rk4") as e:
         sl.Integrator(method="euler")
-    with pytest.raises(ValueError, match="rk4 needs its fixed step dt"):
+    assert e.value.name == "method"
+    with pytest.raises(ParameterError, match="dt must be given for method rk4") as e:
         sl.Integrator(method="rk4")
+    assert e.value.name == "dt" and e.value.message.startswith("must be given")
     with pytest.raises(ValueError, match="dt is the fixed step of rk4"):
         sl.Integrator(dt=1e-3)
     with pytest.raises(ValueError, match="dt must be"):

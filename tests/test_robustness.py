@@ -256,4 +256,61 @@ def test_kernel_cache_is_keyed_on_every_package_module(tmp_path):
     with open(tmp_path / "_dop853_step.py", "a") as fh:
         fh.write("# edited\n")
     assert _jit.source_digest(tmp_path) != d0
-    assert str(k.stance._cache._cache_path).startswith(str(_jit.CACHE_DIR))
+    # numba was given that directory, the documented way (NUMBA_CACHE_DIR before import),
+    # and writes the compiled kernels there
+    assert _jit.numba.config.CACHE_DIR == str(_jit.CACHE_DIR)
+    k.stance(
+        -0.9, 0.9, 5.0, -1.0, sl.leg("jcurve", 25.0, 115.0).kernel_leg(), sl.Integrator().kernel()
+    )
+    assert any(_jit.CACHE_DIR.rglob("kernels.stance-*.nbi"))
+
+
+def test_numba_imported_first_with_another_cache_compiles_uncached_and_says_so(tmp_path):
+    """numba reads NUMBA_CACHE_DIR when it is imported: a process that imported numba
+    before springlegs, with another cache directory, gets uncached kernels (never a stale
+    cache) and one line saying why; importing springlegs first hands numba its cache and
+    sets NUMBA_CACHE_DIR for the processes it starts (a Snakemake job)."""
+    import json
+
+    code = (
+        "import json, os, sys\n"
+        "if sys.argv[1] == 'numba-first':\n"
+        "    os.environ['NUMBA_CACHE_DIR'] = sys.argv[2]\n"
+        "    import numba\n"
+        "    os.environ.pop('NUMBA_CACHE_DIR')\n"
+        "from springlegs import _jit\n"
+        "print(json.dumps([str(_jit.CACHE_DIR), os.environ.get('NUMBA_CACHE_DIR')]))\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env["XDG_CACHE_HOME"] = str(tmp_path / "xdg")
+    other = str(tmp_path / "other")
+    first = subprocess.run(
+        [sys.executable, "-c", code, "numba-first", other],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=True,
+    )
+    assert json.loads(first.stdout) == ["None", None]
+    assert "numba was imported first, with cache" in first.stderr
+    assert len(first.stderr.strip().splitlines()) == 1
+    plain = subprocess.run(
+        [sys.executable, "-c", code, "plain", other],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=True,
+    )
+    d, env_d = json.loads(plain.stdout)
+    assert plain.stderr == "" and d == env_d
+    assert d.startswith(str(tmp_path / "xdg" / "springlegs" / "numba-"))
+    # a child that inherits that NUMBA_CACHE_DIR uses it as it is (no nested directory)
+    env["NUMBA_CACHE_DIR"] = env_d
+    child = subprocess.run(
+        [sys.executable, "-c", code, "plain", other],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=True,
+    )
+    assert json.loads(child.stdout) == [d, d]

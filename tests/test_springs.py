@@ -189,6 +189,35 @@ def test_a_curve_reaches_the_kernels_as_an_interned_read_only_buffer():
         _jit.constant_buffer([])
 
 
+def _steps_in_a_spawned_process(record):
+    return record.n_pieces
+
+
+def test_a_record_holding_an_address_refuses_to_reach_another_process():
+    """The address in a data spring's record means nothing in another process: pickling
+    the record (how multiprocessing sends it) fails with a message that says what to send
+    instead, rather than handing a dangling address to the kernels there. The LegModel
+    itself travels, and builds its record where it arrives."""
+    import multiprocessing
+    import pickle
+
+    model = sl.leg("segmented", 20.0, 115.0, spring=Spring(TABLE1, "pchip"))
+    rec = model.kernel_leg()
+    with pytest.raises(TypeError, match="cannot be sent to another process; send the LegModel"):
+        pickle.dumps(rec)
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Pool(1) as pool, pytest.raises(TypeError, match="send the LegModel"):
+        pool.apply(_steps_in_a_spawned_process, (rec,))
+    assert pickle.loads(pickle.dumps(model)).kernel_leg().n_pieces == rec.n_pieces
+    # in this process the record copies as itself (immutable), and the built-in legs'
+    # records hold no address and pickle as plain tuples
+    import copy
+
+    assert copy.deepcopy(rec) is rec and copy.copy(rec) is rec
+    plain = sl.leg("jcurve", 20.0, 115.0).kernel_leg()
+    assert pickle.loads(pickle.dumps(plain)) == plain
+
+
 def test_data_springs_give_the_same_forces_without_numba():
     """SPRINGLEGS_NO_JIT=1 (plain Python, the buffer read from the registry) gives the
     compiled forces of a pchip knee spring and a polynomial leg spring."""
@@ -289,7 +318,7 @@ def _touchdown_point(m, a0=60.0, v=29.0):
     a = math.radians(a0)
     x0, y0 = -math.cos(a) * m.l0, math.sin(a) * m.l0
     leg = m.kernel_leg()
-    return (x0, y0, v, -0.5, 0.0) + eq.stance_derivs(x0, y0, v, -0.5, 0.0, leg)
+    return eq.stance_point(x0, y0, v, -0.5, 0.0, leg)
 
 
 def _before_the_first_breakpoint(m):
@@ -363,7 +392,7 @@ def test_a_cut_step_ends_on_the_breakpoint_to_rounding(direction, h):
     else:
         leg, nxt = _locked(m, 1), 0
         x0, y0, u0, w0, b0 = 0.3, 0.85, 5.0, 25.0, 0.26 * m.dbeta30  # extending
-        a = (x0, y0, u0, w0, b0) + eq.stance_derivs(x0, y0, u0, w0, b0, leg)
+        a = eq.stance_point(x0, y0, u0, w0, b0, leg)
     b, err, s, piece = rk_step_piece(a, h, leg, Dop853(1e-11, 1e-12))
     assert err < 1.0 and 0.1 * h < s < 0.7 * h and piece == nxt
     assert abs(eq.spring_coordinate(leg, b) - 0.25) <= 1e-15
@@ -401,7 +430,7 @@ def test_a_step_that_starts_on_the_end_it_leaves_by_goes_on_on_the_piece_it_ends
     leg1 = _locked(m, 1)  # x in [0.25, 0.5)
     x0, y0, u0, w0 = 0.3, 0.85, 5.0, 25.0  # the leg extending: dbeta falls
     b0 = 0.25 * m.dbeta30
-    a = (x0, y0, u0, w0, b0) + eq.stance_derivs(x0, y0, u0, w0, b0, leg1)
+    a = eq.stance_point(x0, y0, u0, w0, b0, leg1)
     assert a[7] < 0.0
     b, err, s, piece = rk_step_piece(a, 2e-4, leg1, Dop853(1e-11, 1e-12))
     assert err < 1.0 and s == math.inf and piece == 0

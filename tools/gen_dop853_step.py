@@ -39,7 +39,7 @@ def generate() -> str:
         "import math",
         "",
         "from ._jit import jit",
-        "from .equations import stance_derivs, stance_derivs_inlined",
+        "from .equations import StancePoint, stance_derivs, stance_derivs_inlined",
         "from .pieces import dense_exit, piece_exit",
         "",
         "",
@@ -97,7 +97,7 @@ def generate() -> str:
         "    else:",
         "        err = abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * 5.0)",
     ]
-    end = f"(x1, y1, u_{n}, w_{n}, b1, p_{n}, q_{n}, r_{n})"
+    end = f"StancePoint(x1, y1, u_{n}, w_{n}, b1, p_{n}, q_{n}, r_{n})"
     body = L[L.index(HEAD) + len(DOC) + 1 :]
     L += [f"    return {end}, err", "", ""]
     # the piece-locked step of a data-defined spring: the same stages with the force

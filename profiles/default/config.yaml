@@ -2,13 +2,6 @@
 # (`snakemake -j2`), beside any --profile (e.g. profiles/slurm); `--workflow-profile none`
 # skips it.
 #
-# The rules' jobs (run: blocks calling workflow/scripts/_common.run_script) run in threads
-# of the Snakemake process instead of one Python process each: the packages are imported
-# and the compiled kernels loaded once per run, not once per job (~1 s each), and a fresh
-# machine compiles the kernels once. The kernels release the GIL, so two jobs compute on
-# two cores. Without it every job is a Snakemake process of its own (slower, same results).
-force-use-threads: true
-#
 # Jobs are chosen greedily (by priority, then by what they unlock) instead of by Snakemake's
 # default ILP, which starts the CBC solver at every round of job selection (~40 rounds in a
 # run of the study): cold `snakemake -j2` 25.7-28.2 s against 26.8-29.2 s for the ILP, with

@@ -14,30 +14,25 @@ directory named after a digest of all the package's top-level modules
 Where that directory is (:func:`cache_root`): under ``$NUMBA_CACHE_DIR`` when it is
 set, else in the per-user cache (``$XDG_CACHE_HOME``, default ``~/.cache``,
 ``/springlegs``), never inside the installed package, so that a read-only install
-works for any user. Where no such directory can be written, the kernels are
-compiled in every process instead, and one line on stderr says so.
+works for any user. It reaches numba the documented way: ``NUMBA_CACHE_DIR`` is set to
+it before numba is imported (and so for every process this one starts, e.g. a
+Snakemake job). Where no such directory can be written, or numba was imported earlier
+with another cache directory, the kernels are compiled in every process instead, and
+one line on stderr says so.
 """
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import numbers
 import os
 import sys
 import tempfile
-import threading
 from pathlib import Path
 
-import llvmlite.ir
-import numba
-import numba.core.caching
-import numba.extending
-import numpy as np
+from .errors import ParameterError
 
 NO_JIT = os.environ.get("SPRINGLEGS_NO_JIT", "0") not in ("", "0", "false", "False")
-
-_OPTIONS = dict(cache=True, fastmath=False, nogil=True, error_model="numpy")
 
 _PKG = Path(__file__).resolve().parent
 
@@ -60,6 +55,17 @@ def cache_root(environ=os.environ) -> Path:
     return Path(environ.get("HOME") or os.path.expanduser("~")) / ".cache" / "springlegs"
 
 
+def kernel_cache_dir(environ=os.environ, digest: str | None = None) -> Path:
+    """The kernel cache of this source: ``cache_root()/numba-<digest>``, or
+    ``$NUMBA_CACHE_DIR`` itself when it already is one (set by the process that started
+    this one, :data:`CACHE_DIR`)."""
+    digest = digest or source_digest()
+    given = environ.get("NUMBA_CACHE_DIR")
+    if given and Path(given).name == f"numba-{digest}" and Path(given).parent.name == "springlegs":
+        return Path(given)
+    return cache_root(environ) / f"numba-{digest}"
+
+
 def _writable_dir(path: Path) -> str | None:
     """Create ``path`` if needed and prove it writable; the reason when it is not."""
     try:
@@ -73,16 +79,21 @@ def _writable_dir(path: Path) -> str | None:
 
 
 def _choose_cache_dir() -> Path | None:
-    """The kernel cache of this source (``numba-<digest>``), or None (and one line on
-    stderr) when it cannot be written."""
+    """The kernel cache of this source, handed to numba as ``NUMBA_CACHE_DIR``; or None
+    (and one line on stderr) when it cannot be used."""
     if NO_JIT:
         return None
-    d = cache_root() / f"numba-{source_digest()}"
+    d = kernel_cache_dir()
     why = _writable_dir(d)
+    if why is None and "numba" in sys.modules:
+        # numba reads NUMBA_CACHE_DIR when it is imported; it was, before this package
+        seen = sys.modules["numba"].config.CACHE_DIR
+        why = None if seen == str(d) else f"numba was imported first, with cache {seen!r}"
     if why is None:
+        os.environ["NUMBA_CACHE_DIR"] = str(d)
         return d
     sys.stderr.write(
-        f"springlegs: cannot write the kernel cache {d} ({why}); compiling the kernels in "
+        f"springlegs: cannot use the kernel cache {d} ({why}); compiling the kernels in "
         "this process instead (slower start). Set NUMBA_CACHE_DIR to a writable directory "
         "to keep them.\n"
     )
@@ -92,42 +103,12 @@ def _choose_cache_dir() -> Path | None:
 #: the kernel cache in use (None: no cache, compiled in every process)
 CACHE_DIR = _choose_cache_dir()
 
-_OPTIONS = {**_OPTIONS, "cache": CACHE_DIR is not None}
+import llvmlite.ir  # noqa: E402 - numba is imported once NUMBA_CACHE_DIR is set
+import numba  # noqa: E402
+import numba.extending  # noqa: E402
+import numpy as np  # noqa: E402
 
-
-class _DigestCacheLocator(numba.core.caching.UserProvidedCacheLocator):
-    """numba's locator for a user cache directory, less the sub-directory it derives from
-    the source file's path: CACHE_DIR is already named after a digest of every module, so
-    identical copies of the package (a checkout, the copies the tests run, a CI clone)
-    share their compiled kernels. numba still checks each file's content hash."""
-
-    def __init__(self, py_func, py_file):
-        super().__init__(py_func, py_file)
-        self._cache_path = str(CACHE_DIR)
-
-    @classmethod
-    def from_function(cls, py_func, py_file):
-        if CACHE_DIR is None or Path(py_file).resolve().parent != _PKG:
-            return None
-        return super().from_function(py_func, py_file)
-
-
-if CACHE_DIR is not None:
-    _locators = numba.core.caching.CacheImpl._locator_classes
-    if not any(c.__name__ == "_DigestCacheLocator" for c in _locators):
-        _locators.insert(0, _DigestCacheLocator)
-
-
-@contextlib.contextmanager
-def _package_cache_dir():
-    """numba's cache locator reads config.CACHE_DIR when a function is decorated."""
-    prev = numba.config.CACHE_DIR
-    if CACHE_DIR is not None:
-        numba.config.CACHE_DIR = str(CACHE_DIR)
-    try:
-        yield
-    finally:
-        numba.config.CACHE_DIR = prev
+_OPTIONS = dict(cache=CACHE_DIR is not None, fastmath=False, nogil=True, error_model="numpy")
 
 
 def jit(func=None, **extra):
@@ -136,8 +117,7 @@ def jit(func=None, **extra):
     def wrap(f):
         if NO_JIT:
             return f
-        with _package_cache_dir():
-            return numba.njit(**{**_OPTIONS, **extra})(f)
+        return numba.njit(**{**_OPTIONS, **extra})(f)
 
     return wrap if func is None else wrap(func)
 
@@ -153,7 +133,6 @@ overload = None if NO_JIT else numba.extending.overload
 #: kept for the life of the process, so an address never dangles
 _BUFFERS: dict[int, np.ndarray] = {}
 _BUFFER_OF: dict[bytes, int] = {}
-_BUFFER_LOCK = threading.Lock()
 
 
 def constant_buffer(values) -> int:
@@ -161,22 +140,43 @@ def constant_buffer(values) -> int:
     process (equal contents share one copy), for :func:`load` in the kernels.
 
     Why an address and not an array: numba reference-counts every array in a record
-    each time the record is passed or taken apart (an atomic add on each), and a leg
-    with its spring curve is passed a dozen times per integrator step; measured, 20-30 %
-    of a data-defined spring's stance time went to ``NRT_incref``/``NRT_decref``. An
-    address is a plain integer. Buffers are few and small (a spring curve's pieces)."""
+    each time the record is passed or taken apart, and a leg with its spring curve is
+    passed a dozen times per integrator step (BENCHMARKS.md). An address is a plain
+    integer, valid only in this process: a record holding one refuses to be pickled
+    (:class:`ProcessLocal`). Buffers are few and small (a spring curve's pieces)."""
     a = np.array(values, dtype=np.float64).ravel()
     if a.size == 0:
         raise ValueError("constant_buffer: no values")
     key = a.tobytes()
-    with _BUFFER_LOCK:
-        addr = _BUFFER_OF.get(key)
-        if addr is None:
-            a.flags.writeable = False
-            addr = int(a.ctypes.data)
-            _BUFFERS[addr] = a
-            _BUFFER_OF[key] = addr
+    addr = _BUFFER_OF.get(key)
+    if addr is None:
+        a.flags.writeable = False
+        addr = int(a.ctypes.data)
+        _BUFFERS[addr] = a
+        _BUFFER_OF[key] = addr
     return addr
+
+
+class ProcessLocal:
+    """Mixin of a record that holds a :func:`constant_buffer` address: pickling it (the
+    way a record reaches another process, where the address means nothing) raises
+    TypeError instead of handing that process a dangling address. A forked child shares
+    the buffers and may use the record as it is."""
+
+    __slots__ = ()
+
+    def __reduce__(self):
+        raise TypeError(
+            f"a {type(self).__name__} holds the address of a buffer of the process that "
+            "built it and cannot be sent to another process; send the LegModel (or its "
+            "parameters) and build the record there (LegModel.kernel_leg())"
+        )
+
+    def __copy__(self):
+        return self
+
+    def __deepcopy__(self, memo):
+        return self
 
 
 if NO_JIT:
@@ -200,7 +200,7 @@ else:
 
         return numba.types.float64(address, i), codegen
 
-    @numba.njit(inline="always", **{k: v for k, v in _OPTIONS.items() if k != "cache"})
+    @numba.njit(inline="always", **JIT_OPTIONS)
     def load(address, i):
         """Element ``i`` of the buffer at ``address`` (:func:`constant_buffer`)."""
         return _load(address, i)
@@ -210,46 +210,26 @@ def jit_parallel(func):
     """Compile ``func`` as a parallel kernel (``prange`` over cells)."""
     if NO_JIT:
         return func
-    with _package_cache_dir():
-        return numba.njit(parallel=True, **_OPTIONS)(func)
+    return numba.njit(parallel=True, **_OPTIONS)(func)
 
 
 prange = range if NO_JIT else numba.prange
 
-_LAUNCH = threading.Lock()
-
 
 def one_thread() -> bool:
-    """Whether this thread's kernels run on one thread (numba's count is per thread)."""
+    """Whether this thread's kernels run on one thread."""
     return NO_JIT or numba.get_num_threads() == 1
 
 
 def call_kernel(parallel, serial, *args):
-    """``parallel(*args)``, or its one-thread twin ``serial(*args)`` where this thread's
-    kernels run on one thread (the workflow's jobs: no parallel kernel to compile, 0.5-1 s
-    less of a cold start per kernel)."""
-    if one_thread():
-        return serial(*args)
-    with parallel_launch():
-        return parallel(*args)
+    """``parallel(*args)``, or its one-thread twin ``serial(*args)`` where the kernels run
+    on one thread (a one-thread job then has no parallel kernel to compile)."""
+    return serial(*args) if one_thread() else parallel(*args)
 
 
-@contextlib.contextmanager
-def parallel_launch():
-    """Around a call of a parallel kernel: Python threads calling parallel kernels side by
-    side (the workflow's jobs) is safe with numba's ``tbb`` and ``omp`` threading layers
-    but not with ``workqueue`` (numba aborts the process); so the calls take turns unless
-    the layer is known to be one of the first two. The first call (which picks the layer)
-    always takes its turn."""
-    try:
-        layer = None if NO_JIT else numba.threading_layer()
-    except ValueError:  # no parallel kernel has run yet
-        layer = None
-    if NO_JIT or layer in ("tbb", "omp"):
-        yield
-        return
-    with _LAUNCH:
-        yield
+def max_threads() -> int:
+    """The most numba threads this process can use (its cores, or NUMBA_NUM_THREADS)."""
+    return numba.config.NUMBA_NUM_THREADS
 
 
 def set_threads(n: int | None) -> int:
@@ -257,11 +237,11 @@ def set_threads(n: int | None) -> int:
 
     Raises ValueError naming ``threads`` unless 1 <= n <= the number of cores numba has.
     """
-    most = numba.config.NUMBA_NUM_THREADS
+    most = max_threads()
     if n is None:
         n = most
     if isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 1 <= n <= most:
-        raise ValueError(f"threads must be an integer in [1, {most}] (the cores), got {n!r}")
+        raise ParameterError("threads", f"must be an integer in [1, {most}] (the cores), got {n!r}")
     if NO_JIT:
         return 1
     numba.set_num_threads(int(n))

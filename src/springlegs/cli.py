@@ -15,11 +15,28 @@ import sys
 from pathlib import Path
 
 from . import __version__
+from .errors import ParameterError
 from .models import MAX_COMPRESSION, MODELS
 from .simulate import MAX_STEPS, Y0, Grid
 
 
 class _Parser(argparse.ArgumentParser):
+    """One line on error; ``flags``: each option's flag by its destination (the library's
+    parameter name), so that a :class:`ParameterError` names the option a user typed."""
+
+    def __init__(self, *args, **kwargs):
+        self.flags: dict[str, str] = {}
+        self.commands: dict[str, _Parser] = {}
+        super().__init__(*args, **kwargs)
+
+    def add_argument(self, *args, **kwargs):
+        return self.record(super().add_argument(*args, **kwargs))
+
+    def record(self, action: argparse.Action) -> argparse.Action:
+        if action.option_strings:
+            self.flags[action.dest] = action.option_strings[0]
+        return action
+
     def error(self, message):  # one line, status 2, no usage dump or traceback
         sys.stderr.write(f"springlegs: error: {message}\n")
         sys.exit(2)
@@ -105,6 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("point", help="steps-to-fall of one (k_tilde, alpha0) at v0")
+    ap.commands["point"] = p
     _add_leg(p)
     p.add_argument(
         "--v0",
@@ -129,6 +147,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_integ(p)
 
     p = sub.add_parser("force", help="virtual-leg force at a compression dl/l0")
+    ap.commands["force"] = p
     _add_leg(p)
     p.add_argument(
         "--compression",
@@ -139,11 +158,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("returnmap", help="apex return map at fixed energy and its fixed points")
+    ap.commands["returnmap"] = p
     _add_leg(p)
     p.add_argument("--alpha0", type=_ALPHA, required=True, metavar="DEG")
     e = p.add_mutually_exclusive_group(required=True)
-    e.add_argument("--v0", type=_SPEED, metavar="M/S", help="energy of an apex at 1 m with v0")
-    e.add_argument("--energy", type=_POS, metavar="J", help="total energy [J]")
+    p.record(
+        e.add_argument("--v0", type=_SPEED, metavar="M/S", help="energy of an apex at 1 m with v0")
+    )
+    p.record(e.add_argument("--energy", type=_POS, metavar="J", help="total energy [J]"))
     p.add_argument(
         "--n",
         type=_number("an integer", integer=True),
@@ -155,6 +177,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_integ(p)
 
     p = sub.add_parser("sweep", help="steps-to-fall grids at several speeds -> zarr store")
+    ap.commands["sweep"] = p
     _add_leg(p, k_tilde=False)
     p.add_argument("--v0", type=_SPEED, nargs="+", required=True, metavar="V")
     p.add_argument("--out", required=True, metavar="PATH.zarr", help="output zarr store")
@@ -243,14 +266,16 @@ def _check_out(path: str, force: bool) -> None:
     p = Path(path)
     if p.exists() or p.is_symlink():
         if not is_store(p):
-            raise ValueError(f"out: {path} exists and is not a zarr store; not replacing it")
+            raise ParameterError(
+                "out", f"{path} exists and is not a zarr store; not replacing it", sep=": "
+            )
         if not force:
-            raise ValueError(f"out: {path} exists; pass --force to replace it")
+            raise ParameterError("out", f"{path} exists; pass --force to replace it", sep=": ")
     parent = p.parent
     if not parent.is_dir():
-        raise ValueError(f"out: the directory {str(parent)!r} does not exist")
+        raise ParameterError("out", f"the directory {str(parent)!r} does not exist", sep=": ")
     if not os.access(parent, os.W_OK | os.X_OK):
-        raise ValueError(f"out: the directory {str(parent)!r} is not writable")
+        raise ParameterError("out", f"the directory {str(parent)!r} is not writable", sep=": ")
 
 
 def _cmd_sweep(a) -> dict:
@@ -323,8 +348,8 @@ def main(argv=None) -> int:
     }[a.command]
     try:
         r = cmd(a)
-    except ValueError as e:  # library validation (names the parameter)
-        ap.error(_as_option_error(_subparser(ap, a.command), str(e)))
+    except ParameterError as e:  # library validation (names the parameter)
+        ap.error(_as_option_error(ap.commands[a.command], e))
     text = json.dumps(r) if getattr(a, "json", False) else _human(a.command, r)
     try:
         print(text, flush=True)
@@ -335,24 +360,14 @@ def main(argv=None) -> int:
     return 0
 
 
-def _subparser(ap: argparse.ArgumentParser, command: str) -> argparse.ArgumentParser:
-    for action in ap._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            return action.choices[command]
-    return ap
-
-
 #: library parameter names that no single option sets
 _LIBRARY_NAMES = {"grid": "--v0 / --n-k / --n-alpha"}
 
 
-def _as_option_error(parser: argparse.ArgumentParser, message: str) -> str:
+def _as_option_error(parser: _Parser, e: ParameterError) -> str:
     """'y_max must be ...' -> 'argument --y-max: must be ...' (the option a user typed)."""
-    name, _, rest = message.partition(" ")
-    name = name.rstrip(":")
-    flags = {a.dest: a.option_strings[0] for a in parser._actions if a.option_strings}
-    flag = flags.get(name) or _LIBRARY_NAMES.get(name)
-    return f"argument {flag}: {rest}" if flag and rest else message
+    flag = parser.flags.get(e.name) or _LIBRARY_NAMES.get(e.name)
+    return f"argument {flag}: {e.message}" if flag else str(e)
 
 
 if __name__ == "__main__":

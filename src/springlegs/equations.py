@@ -24,7 +24,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from ._jit import JIT_OPTIONS, NO_JIT, constant_buffer, jit, load, overload
+from ._jit import JIT_OPTIONS, NO_JIT, ProcessLocal, constant_buffer, jit, load, overload
 
 SLIP = 0
 CONSTANT = 1
@@ -33,6 +33,14 @@ JCURVE = 2
 KNEE_SPRING = 3
 #: a leg without a knee whose leg spring is a curve given as data
 LEG_SPRING = 4
+
+#: The stance state (x, y) [m] of the mass relative to the foot, (vx, vy) [m/s] and the
+#: knee flexion dbeta = beta0 - beta [rad] (0 for SLIP): what the integrators advance.
+State = namedtuple("State", "x y vx vy dbeta")
+#: A stance point: the state and the rest of its derivative, the accelerations (ax, ay)
+#: [m/s^2] and the flexion rate dbeta_rate [rad/s] (:func:`stance_derivs`); the
+#: integrators' steps start and end on one, so that no stage recomputes the first.
+StancePoint = namedtuple("StancePoint", State._fields + ("ax", "ay", "dbeta_rate"))
 
 #: The leg as the compiled kernels receive it (built by ``LegModel.kernel_leg()``).
 #: model: SLIP / CONSTANT / JCURVE; stiffness: k [N/m], c [N m/rad] or T [N m];
@@ -50,12 +58,15 @@ KernelLeg = namedtuple("KernelLeg", "model stiffness l0 L dbeta30 m g max_compre
 #: the force is evaluated on (-1: the one holding x; ``kernels.stance`` locks it for each
 #: integrator step, see :func:`with_piece`). An address, not
 #: arrays: numba reference-counts the arrays of a record at every call it is passed to
-#: (20-30 % of a stance's time, measured). The address is valid in the process that built
-#: the record (``LegModel.kernel_leg()``, the only builder); never pickle one. A record type
-#: of its own, so that the built-in laws' kernels carry none of it.
-CurveLeg = namedtuple(
-    "CurveLeg", KernelLeg._fields + ("curve", "n_pieces", "n_coefs", "x_scale", "piece")
-)
+#: (BENCHMARKS.md). The address is valid in the process that built the record
+#: (``LegModel.kernel_leg()``, the only builder), so the record refuses to be pickled
+#: (``_jit.ProcessLocal``). A record type of its own, so that the built-in laws' kernels
+#: carry none of it.
+_CURVE_FIELDS = ("curve", "n_pieces", "n_coefs", "x_scale", "piece")
+
+
+class CurveLeg(ProcessLocal, namedtuple("CurveLeg", KernelLeg._fields + _CURVE_FIELDS)):
+    __slots__ = ()
 
 
 def curve_fields(breaks: np.ndarray, coefs: np.ndarray) -> tuple[int, int, int]:
@@ -148,18 +159,18 @@ def piece_bounds(leg, piece):
 def spring_rate(leg, pt):
     """The rate x' [1/s] of a data-defined spring's coordinate at a stance point."""
     if leg.model == KNEE_SPRING:
-        return pt[7] * leg.x_scale
-    l = math.sqrt(pt[0] * pt[0] + pt[1] * pt[1])
-    return -(pt[0] * pt[2] + pt[1] * pt[3]) / l * leg.x_scale
+        return pt.dbeta_rate * leg.x_scale
+    l = math.sqrt(pt.x * pt.x + pt.y * pt.y)
+    return -(pt.x * pt.vx + pt.y * pt.vy) / l * leg.x_scale
 
 
 @jit(inline="always")
 def spring_coordinate(leg, s):
-    """A data-defined spring's coordinate x at a stance state or point ``s`` (x, y, vx,
-    vy, dbeta, ...): dbeta/dbeta30 for a knee spring, (l0 - l)/(0.3 l0) for a leg spring."""
+    """A data-defined spring's coordinate x at a :data:`State` or :data:`StancePoint`
+    ``s``: dbeta/dbeta30 for a knee spring, (l0 - l)/(0.3 l0) for a leg spring."""
     if leg.model == KNEE_SPRING:
-        return s[4] * leg.x_scale
-    return (leg.l0 - math.sqrt(s[0] * s[0] + s[1] * s[1])) * leg.x_scale
+        return s.dbeta * leg.x_scale
+    return (leg.l0 - math.sqrt(s.x * s.x + s.y * s.y)) * leg.x_scale
 
 
 @jit(inline="always")
@@ -359,6 +370,13 @@ def stance_derivs_inlined(x: float, y: float, u: float, w: float, dbeta: float, 
     inv = 1.0 / (l * c)
     s = knee_torque(leg, dbeta) * inv * (1.0 / (leg.m * L))
     return s * x, s * y - leg.g, -(x * u + y * w) * inv * (1.0 / L)
+
+
+@jit(inline="always")
+def stance_point(x: float, y: float, vx: float, vy: float, dbeta: float, leg):
+    """The :data:`StancePoint` of a state (m, m/s, rad): the state and its derivatives."""
+    ax, ay, dbeta_rate = stance_derivs(x, y, vx, vy, dbeta, leg)
+    return StancePoint(x, y, vx, vy, dbeta, ax, ay, dbeta_rate)
 
 
 @jit

@@ -33,6 +33,8 @@ from . import _dop853_tableau as tab
 from ._dop853_step import dop853_step, dop853_step_piece
 from ._jit import JIT_OPTIONS, NO_JIT, jit, overload
 from .equations import (
+    StancePoint,
+    State,
     hermite_root,
     piece_of,
     spring_coordinate,
@@ -87,20 +89,33 @@ _E1, _E3, _E4, _E5, _E6, _E7 = (
 
 @jit(inline="always")
 def _stage(s0, h, c1, k1, c2, k2, c3, k3, c4, k4, c5, k5, leg):
-    """The state s0 + h * sum(c_i k_i) (k_i: derivative 5-tuples) and its derivatives."""
-    x = s0[0] + h * (c1 * k1[0] + c2 * k2[0] + c3 * k3[0] + c4 * k4[0] + c5 * k5[0])
-    y = s0[1] + h * (c1 * k1[1] + c2 * k2[1] + c3 * k3[1] + c4 * k4[1] + c5 * k5[1])
-    u = s0[2] + h * (c1 * k1[2] + c2 * k2[2] + c3 * k3[2] + c4 * k4[2] + c5 * k5[2])
-    w = s0[3] + h * (c1 * k1[3] + c2 * k2[3] + c3 * k3[3] + c4 * k4[3] + c5 * k5[3])
-    b = s0[4] + h * (c1 * k1[4] + c2 * k2[4] + c3 * k3[4] + c4 * k4[4] + c5 * k5[4])
+    """The state s0 + h * sum(c_i k_i) and its derivative (k_i: the derivative of the
+    state's five components at stage i, a 5-tuple in the order of :data:`State`)."""
+    x = s0.x + h * (c1 * k1[0] + c2 * k2[0] + c3 * k3[0] + c4 * k4[0] + c5 * k5[0])
+    y = s0.y + h * (c1 * k1[1] + c2 * k2[1] + c3 * k3[1] + c4 * k4[1] + c5 * k5[1])
+    u = s0.vx + h * (c1 * k1[2] + c2 * k2[2] + c3 * k3[2] + c4 * k4[2] + c5 * k5[2])
+    w = s0.vy + h * (c1 * k1[3] + c2 * k2[3] + c3 * k3[3] + c4 * k4[3] + c5 * k5[3])
+    b = s0.dbeta + h * (c1 * k1[4] + c2 * k2[4] + c3 * k3[4] + c4 * k4[4] + c5 * k5[4])
     p, q, r = stance_derivs(x, y, u, w, b, leg)
-    return (x, y, u, w, b), (u, w, p, q, r)
+    return State(x, y, u, w, b), (u, w, p, q, r)
+
+
+@jit(inline="always")
+def _rate(pt):
+    """The derivative of a stance point's state (a 5-tuple in the order of State)."""
+    return (pt.vx, pt.vy, pt.ax, pt.ay, pt.dbeta_rate)
+
+
+@jit(inline="always")
+def _point(s, k):
+    """The stance point of state ``s`` whose derivative (a stage's) is ``k``."""
+    return StancePoint(s.x, s.y, s.vx, s.vy, s.dbeta, k[2], k[3], k[4])
 
 
 @jit(inline="always")
 def _finite_point(pt):
     """Whether a stance point is finite (a stage beyond the straight knee, l > 2L, is not)."""
-    return math.isfinite(pt[0] + pt[1] + pt[2] + pt[3] + pt[4] + pt[5] + pt[6] + pt[7])
+    return math.isfinite(pt.x + pt.y + pt.vx + pt.vy + pt.dbeta + pt.ax + pt.ay + pt.dbeta_rate)
 
 
 @jit
@@ -112,7 +127,7 @@ def dp54_step(s0, h, leg, rtol, atol):
     err is inf when a stage left the leg's domain (the knee beyond straight).
     """
     z = (0.0, 0.0, 0.0, 0.0, 0.0)
-    k1 = (s0[2], s0[3], s0[5], s0[6], s0[7])
+    k1 = _rate(s0)
     _s, k2 = _stage(s0, h, _A21, k1, 0.0, z, 0.0, z, 0.0, z, 0.0, z, leg)
     _s, k3 = _stage(s0, h, _A31, k1, _A32, k2, 0.0, z, 0.0, z, 0.0, z, leg)
     _s, k4 = _stage(s0, h, _A41, k1, _A42, k2, _A43, k3, 0.0, z, 0.0, z, leg)
@@ -125,7 +140,7 @@ def dp54_step(s0, h, leg, rtol, atol):
         e = h * (_E1 * k1[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i] + _E7 * k7[i])
         sc = max(abs(s0[i]), abs(s1[i]), thr)
         err = max(err, abs(e) / sc)
-    end = (s1[0], s1[1], s1[2], s1[3], s1[4], k7[2], k7[3], k7[4])
+    end = _point(s1, k7)
     return end, err / rtol if _finite_point(end) else math.inf
 
 
@@ -135,14 +150,14 @@ def rk4_step(s0, h, leg):
     ``(end point, 0)``, or ``(end, inf)`` when a stage left the leg's domain (the knee
     beyond straight), so that the step is retried smaller as an adaptive one would be."""
     z = (0.0, 0.0, 0.0, 0.0, 0.0)
-    k1 = (s0[2], s0[3], s0[5], s0[6], s0[7])
+    k1 = _rate(s0)
     _s, k2 = _stage(s0, h, 0.5, k1, 0.0, z, 0.0, z, 0.0, z, 0.0, z, leg)
     _s, k3 = _stage(s0, h, 0.0, k1, 0.5, k2, 0.0, z, 0.0, z, 0.0, z, leg)
     _s, k4 = _stage(s0, h, 0.0, k1, 0.0, k2, 1.0, k3, 0.0, z, 0.0, z, leg)
     s6 = 1.0 / 6.0
     s3 = 1.0 / 3.0
     s1, k5 = _stage(s0, h, s6, k1, s3, k2, s3, k3, s6, k4, 0.0, z, leg)
-    end = (s1[0], s1[1], s1[2], s1[3], s1[4], k5[2], k5[3], k5[4])
+    end = _point(s1, k5)
     return end, 0.0 if _finite_point(end) else math.inf
 
 
@@ -214,9 +229,11 @@ def max_step(l0, speed, integ):
 def _dp54_first(a, rtol, atol):
     """ode45's first step: MaxStep, unless the derivative's scaled size says less."""
     thr = atol / rtol
-    rh = 0.0
-    for i in range(4):  # d(x, y, vx, vy)/dt = (vx, vy, ax, ay)
-        rh = max(rh, abs(a[i + 2 if i < 2 else i + 3]) / max(abs(a[i]), thr))
+    # the largest |d(x, y, vx, vy)/dt| = |(vx, vy, ax, ay)| over its component's scale
+    rh = abs(a.vx) / max(abs(a.x), thr)
+    rh = max(rh, abs(a.vy) / max(abs(a.y), thr))
+    rh = max(rh, abs(a.ax) / max(abs(a.vx), thr))
+    rh = max(rh, abs(a.ay) / max(abs(a.vy), thr))
     rh /= 0.8 * rtol**_DP54_EXP
     h = DP54_MAX_STEP
     return 1.0 / rh if h * rh > 1.0 else h

@@ -52,7 +52,7 @@ import math
 import numpy as np
 
 from ._jit import jit, jit_parallel, prange
-from .equations import hermite_root, stance_derivs, with_piece, with_stiffness
+from .equations import hermite_root, stance_derivs, stance_point, with_piece, with_stiffness
 from .falls import Fall
 from .integrators import (
     first_step,
@@ -102,12 +102,11 @@ def _event_value(ev, pt, l0, l_bound):
 
     ev: _F_COMP (l_bound - l), _F_VX (-vx), _F_GROUND (-y), _F_NONE: lift-off (l - l0).
     """
-    x, y, u, w, _b, p, _q, _r = pt
     if ev == _F_VX:
-        return -u, -p
+        return -pt.vx, -pt.ax
     if ev == _F_GROUND:
-        return -y, -w
-    l, ld = _leg_length_rate(x, y, u, w)
+        return -pt.y, -pt.vy
+    l, ld = _leg_length_rate(pt.x, pt.y, pt.vx, pt.vy)
     if ev == _F_COMP:
         return l_bound - l, -ld
     return l - l0, ld
@@ -157,15 +156,15 @@ def _compression_crossing(a, la, lda, lb, ldb, h, t, leg, l_bound, integ):
     sm = h * (-lda) / (ldb - lda)
     for _it in range(8):
         pm, _e = rk_step(a, sm, leg, integ)
-        xm, ym, um, wm, _bm, ppm, qm, _rm = pm
-        lm, ldm = _leg_length_rate(xm, ym, um, wm)
-        ldd = (um * um + wm * wm - ldm * ldm) / lm + (xm * ppm + ym * qm) / lm
+        lm, ldm = _leg_length_rate(pm.x, pm.y, pm.vx, pm.vy)
+        # l'' = (|v|^2 - l'^2) / l + (r . a) / l
+        ldd = (pm.vx * pm.vx + pm.vy * pm.vy - ldm * ldm) / lm + (pm.x * pm.ax + pm.y * pm.ay) / lm
         ds = -ldm / ldd
         sm = min(max(sm + ds, 0.0), h)
         if abs(ds) <= 1e-15 * (t + h):
             break
     pm, _e = rk_step(a, sm, leg, integ)
-    lm = math.sqrt(pm[0] * pm[0] + pm[1] * pm[1])
+    lm = math.sqrt(pm.x * pm.x + pm.y * pm.y)
     if lm < l_bound:
         return hermite_root(l_bound - la, -lda, l_bound - lm, 0.0, sm), sm
     return math.inf, h
@@ -233,7 +232,7 @@ def _liftoff(a, sl, h, t, leg, integ):
     if ut <= 0.0:
         # vx crossed zero before lift-off (beyond l0 the extended leg law would raise
         # it again, hiding the crossing from the step end)
-        return _F_VX, xt, yt, ut, wt, t + hermite_root(-a[2], -a[5], -ut, -ppt, sl)
+        return _F_VX, xt, yt, ut, wt, t + hermite_root(-a.vx, -a.ax, -ut, -ppt, sl)
     return _F_NONE, xt, yt, ut, wt, t + sl
 
 
@@ -248,7 +247,7 @@ def stance(x0, y0, vx0, vy0, leg, integ):
     """
     l0 = leg.l0
     l_bound = (1.0 - leg.max_compression) * l0
-    a = (x0, y0, vx0, vy0, 0.0) + stance_derivs(x0, y0, vx0, vy0, 0.0, leg)  # dbeta(l0) = 0
+    a = stance_point(x0, y0, vx0, vy0, 0.0, leg)  # dbeta(l0) = 0
     speed = math.sqrt(vx0 * vx0 + vy0 * vy0 + leg.g * l0)  # [m/s]
     h_max = max_step(l0, speed, integ)
     h = first_step(a, l0, speed, integ)
@@ -268,7 +267,7 @@ def stance(x0, y0, vx0, vy0, leg, integ):
     on_piece = 2  # accepted steps since the last cut (>= 2 until the first: no limit)
     while True:
         if n_acc >= MAX_STANCE_STEPS or h < 1e-14:
-            return _F_INTEG, a[0], a[1], a[2], a[3], t
+            return _F_INTEG, a.x, a.y, a.vx, a.vy, t
         b, err, s_cut, piece_next = rk_step_piece(a, h, legp, integ)
         if err >= 1.0 or not math.isfinite(err):
             h = shrink_rejected(h, err, rejected, integ)
@@ -276,15 +275,14 @@ def stance(x0, y0, vx0, vy0, leg, integ):
             continue
         n_acc += 1
         hs = min(h, s_cut)  # the part of the step taken: less where x left the curve piece
-        xb, yb, ub, wb, _bb, pb, _qb, _rb = b
-        lb, ldb = _leg_length_rate(xb, yb, ub, wb)
+        lb, ldb = _leg_length_rate(b.x, b.y, b.vx, b.vy)
         if lb < l0:
             compressed = True
         # events inside (a, b] (the module docstring): each candidate's crossing time
         # from the cubic Hermite interpolant of its event function on the step
         t_comp, s_comp = _compression_crossing(a, la, lda, lb, ldb, hs, t, legp, l_bound, integ)
-        t_vx = hermite_root(-a[2], -a[5], -ub, -pb, hs) if ub <= 0.0 else math.inf
-        t_gr = hermite_root(-a[1], -a[3], -yb, -wb, hs) if yb <= 0.0 else math.inf
+        t_vx = hermite_root(-a.vx, -a.ax, -b.vx, -b.ax, hs) if b.vx <= 0.0 else math.inf
+        t_gr = hermite_root(-a.y, -a.vy, -b.y, -b.vy, hs) if b.y <= 0.0 else math.inf
         t_lo = math.inf
         if lb >= l0:
             if not compressed:
@@ -293,7 +291,7 @@ def stance(x0, y0, vx0, vy0, leg, integ):
                 # once: no stance, no upward push. Otherwise the whole compression lies
                 # inside this step: resolve it with a smaller one.
                 if -lda * hs <= LIFTOFF_TOL * l0:
-                    return _F_NOFLY, a[0], a[1], a[2], a[3], t
+                    return _F_NOFLY, a.x, a.y, a.vx, a.vy, t
                 n_acc -= 1
                 h = hs * 0.25
                 continue
@@ -302,7 +300,7 @@ def stance(x0, y0, vx0, vy0, leg, integ):
         if t_ev < math.inf:
             if ev == _F_NONE:
                 return _liftoff(a, t_ev, hs, t, legp, integ)
-            return ev, xb, yb, ub, wb, t + t_ev
+            return ev, b.x, b.y, b.vx, b.vy, t + t_ev
         # accept
         t += hs
         a = b

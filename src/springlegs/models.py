@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import equations as eq
+from .errors import ParameterError
 from .springs import Spring, spring_of
 
 #: the paper's three legs, and "segmented": the two-segment leg with a knee spring given
@@ -62,16 +63,16 @@ def _finite(name: str, value, low=None, high=None, low_open=True, high_open=True
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite number in {rng}, got {value!r}") from None
+        raise ParameterError(name, f"must be a finite number in {rng}, got {value!r}") from None
     if not in_interval(v, low, high, low_open, high_open):
-        raise ValueError(f"{name} must be a finite number in {rng}, got {value!r}")
+        raise ParameterError(name, f"must be a finite number in {rng}, got {value!r}")
     return v
 
 
 def check_model_name(model: str) -> str:
     """Return ``model`` if it is one of :data:`MODELS`, else raise ValueError."""
     if model not in MODELS:
-        raise ValueError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+        raise ParameterError("model", f"must be one of {', '.join(MODELS)}, got {model!r}")
     return model
 
 
@@ -93,20 +94,23 @@ def check_leg(model: str, k_tilde: float, beta0=None, spring=None, **fields) -> 
     check_model_name(model)
     spring = spring_of(spring)
     if model == "segmented" and spring is None:
-        raise ValueError(
-            "spring_points is required for model 'segmented' (its knee spring as data)"
+        raise ParameterError(
+            "spring_points", "is required for model 'segmented' (its knee spring as data)"
         )
     if model in ("constant", "jcurve") and spring is not None:
-        raise ValueError(
-            f"spring_points: model {model!r} has its own knee spring; for a curve "
-            "given as data use model 'segmented'"
+        raise ParameterError(
+            "spring_points",
+            f"model {model!r} has its own knee spring; for a curve given as data use model "
+            "'segmented'",
+            sep=": ",
         )
     out = {"spring": spring, "k_tilde": _finite("k_tilde", k_tilde, 0.0, None, low_open=False)}
     if model == "slip":
         if beta0 is not None:
-            raise ValueError(
-                f"beta0 has no meaning for model 'slip' (a leg without a knee), "
-                f"got {beta0!r}; leave it out"
+            raise ParameterError(
+                "beta0",
+                f"has no meaning for model 'slip' (a leg without a knee), got {beta0!r}; "
+                "leave it out",
             )
         out["beta0"] = None
     else:
@@ -234,7 +238,9 @@ class LegModel:
         """
         x = np.asarray(compression, dtype=float)
         if not np.all(np.isfinite(x)) or np.any(x < 0.0) or np.any(x >= 1.0):
-            raise ValueError(f"compression must be finite and in [0, 1), got {compression!r}")
+            raise ParameterError(
+                "compression", f"must be finite and in [0, 1), got {compression!r}"
+            )
         l = (1.0 - x.ravel()) * self.l0
         f = eq.leg_force_array(self.kernel_leg(), l).reshape(x.shape)
         return float(f) if f.ndim == 0 else f

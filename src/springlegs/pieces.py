@@ -21,6 +21,8 @@ import math
 
 from ._jit import jit
 from .equations import (
+    StancePoint,
+    State,
     curve_on_piece,
     hermite,
     piece_bounds,
@@ -48,12 +50,12 @@ def dense_state(a, F, theta):
     step from stance point ``a`` with dense output coefficients ``F`` (F0..F6, each a
     5-tuple; scipy's ``Dop853DenseOutput``)."""
     q = 1.0 - theta
-    return (
-        a[0] + _dense_sum(F, 0, theta, q),
-        a[1] + _dense_sum(F, 1, theta, q),
-        a[2] + _dense_sum(F, 2, theta, q),
-        a[3] + _dense_sum(F, 3, theta, q),
-        a[4] + _dense_sum(F, 4, theta, q),
+    return State(
+        a.x + _dense_sum(F, 0, theta, q),
+        a.y + _dense_sum(F, 1, theta, q),
+        a.vx + _dense_sum(F, 2, theta, q),
+        a.vy + _dense_sum(F, 3, theta, q),
+        a.dbeta + _dense_sum(F, 4, theta, q),
     )
 
 
@@ -137,4 +139,4 @@ def dense_exit(leg, a, b, h, F, up, xe, nxt):
         t0, g0 = t, g
     xs, ys, us, ws, bs = dense_state(a, F, t0)
     p, q, r = stance_derivs(xs, ys, us, ws, bs, curve_on_piece(leg, nxt))
-    return (xs, ys, us, ws, bs, p, q, r), t0 * h, nxt
+    return StancePoint(xs, ys, us, ws, bs, p, q, r), t0 * h, nxt

@@ -9,6 +9,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from . import _jit, kernels
+from .errors import ParameterError
 from .falls import Fall
 from .models import LegModel, _finite
 from .simulate import Y0, Integrator, _check_alpha0
@@ -115,29 +116,33 @@ def return_map(
     a_deg = _check_alpha0(alpha0)
     a = math.radians(a_deg)
     if not isinstance(n, (int, np.integer)) or n < 3:
-        raise ValueError(f"n must be an integer >= 3, got {n!r}")
+        raise ParameterError("n", f"must be an integer >= 3, got {n!r}")
     y_top = energy / (model.m * model.g)  # apex height with no speed left [m]
     y_td = model.l0 * math.sin(a)
     if y_top <= y_td:
-        raise ValueError(
-            f"energy: E = {energy:g} J cannot lift the body above the touchdown height "
+        raise ParameterError(
+            "energy",
+            f"E = {energy:g} J cannot lift the body above the touchdown height "
             f"l0*sin(alpha0) = {y_td:.6g} m (it needs E > m*g*y_td = "
-            f"{model.m * model.g * y_td:.6g} J)"
+            f"{model.m * model.g * y_td:.6g} J)",
+            sep=": ",
         )
     lo = y_td if y_min is None else _finite("y_min", y_min, 0.0)
     if lo >= y_top:
-        raise ValueError(
-            f"y_min must be below E/(m*g) = {y_top:.6g} m (the apex height with no speed "
-            f"left at E = {energy:g} J), got {y_min!r}"
+        raise ParameterError(
+            "y_min",
+            f"must be below E/(m*g) = {y_top:.6g} m (the apex height with no speed "
+            f"left at E = {energy:g} J), got {y_min!r}",
         )
     if y_max is None:
         hi = min(y_top * (1.0 - 1e-9), lo + _finite("span", span, 0.0) * model.l0)
     else:
         hi = _finite("y_max", y_max, lo)
         if hi > y_top:
-            raise ValueError(
-                f"y_max must be at most E/(m*g) = {y_top:.6g} m (the apex height with no "
-                f"speed left at E = {energy:g} J), got {y_max!r}"
+            raise ParameterError(
+                "y_max",
+                f"must be at most E/(m*g) = {y_top:.6g} m (the apex height with no "
+                f"speed left at E = {energy:g} J), got {y_max!r}",
             )
     ys = np.linspace(lo, hi, n)
     y_next = np.empty(n)

@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from . import _jit, kernels
+from .errors import ParameterError
 from .falls import Fall
 from .integrators import METHODS, Rk4
 from .models import LegModel, _finite, leg
@@ -48,15 +49,17 @@ class Integrator:
 
     def __post_init__(self):
         if self.method not in METHODS:
-            raise ValueError(
-                f"integrator method must be one of {', '.join(METHODS)}, got {self.method!r}"
+            raise ParameterError(
+                "method", f"must be one of {', '.join(METHODS)}, got {self.method!r}"
             )
         if self.method == "rk4":
             if self.dt is None:
-                raise ValueError("integrator method rk4 needs its fixed step dt [s]")
+                raise ParameterError("dt", "must be given for method rk4 (its fixed step [s])")
             _finite("dt", self.dt, 0.0, 1.0)
         elif self.dt is not None:
-            raise ValueError(f"dt is the fixed step of rk4; method {self.method} adapts its step")
+            raise ParameterError(
+                "dt", f"is the fixed step of rk4; method {self.method} adapts its step"
+            )
         _finite("rtol", self.rtol, 0.0, 1.0)
         _finite("atol", self.atol, 0.0, 1.0)
 
@@ -96,7 +99,7 @@ class Grid:
         for name in ("n_k", "n_alpha"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 2:
-                raise ValueError(f"{name} must be an integer >= 2, got {v!r}")
+                raise ParameterError(name, f"must be an integer >= 2, got {v!r}")
         _finite("k_min", self.k_min, 0.0, None, low_open=False)
         _finite("k_max", self.k_max, self.k_min, None)
         _finite("alpha_min", self.alpha_min, 0.0, 90.0, high_open=False)
@@ -174,9 +177,10 @@ def _check_max_steps(max_steps) -> int:
         or not isinstance(max_steps, (int, np.integer))
         or not 1 <= max_steps <= MAX_STEPS_LIMIT
     ):
-        raise ValueError(
-            f"max_steps must be an integer in [1, {MAX_STEPS_LIMIT}] (the stored steps are "
-            f"int16), got {max_steps!r}"
+        raise ParameterError(
+            "max_steps",
+            f"must be an integer in [1, {MAX_STEPS_LIMIT}] (the stored steps are "
+            f"int16), got {max_steps!r}",
         )
     return int(max_steps)
 
@@ -202,10 +206,12 @@ def check_cells_fit(n_cells: int, what: str = "the sweep") -> None:
     need = int(n_cells) * BYTES_PER_CELL
     have = int(MEMORY_FRACTION * available_memory())
     if need > have:
-        raise ValueError(
-            f"grid: {what} has {int(n_cells):.3g} cells (speeds x n_k x n_alpha) and needs about "
+        raise ParameterError(
+            "grid",
+            f"{what} has {int(n_cells):.3g} cells (speeds x n_k x n_alpha) and needs about "
             f"{need / 2**30:.3g} GiB, more than {have / 2**30:.3g} GiB ({MEMORY_FRACTION:.0%} "
-            "of the memory available); use fewer speeds or a coarser grid"
+            "of the memory available); use fewer speeds or a coarser grid",
+            sep=": ",
         )
 
 
@@ -213,13 +219,13 @@ def check_speeds(v0s) -> np.ndarray:
     """Speeds v0 [m/s] as a 1-d float array: finite, > 0, not empty, no duplicates."""
     v = np.atleast_1d(np.asarray(v0s, dtype=float))
     if v.ndim != 1 or v.size == 0:
-        raise ValueError("v0 must be a non-empty list of speeds [m/s]")
+        raise ParameterError("v0", "must be a non-empty list of speeds [m/s]")
     for x in v:
         _finite("v0", x, 0.0)
     u, counts = np.unique(v, return_counts=True)
     if (counts > 1).any():
         dup = ", ".join(f"{x:g}" for x in u[counts > 1])
-        raise ValueError(f"v0 lists a speed more than once: {dup} m/s")
+        raise ParameterError("v0", f"lists a speed more than once: {dup} m/s", sep=" ")
     return np.ascontiguousarray(v)
 
 

@@ -27,11 +27,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import ParameterError
+
 INTERPOLATIONS = ("polynomial", "pchip")
 
 
-class SpringError(ValueError):
-    """A spring curve that cannot be used; the message names the point."""
+class SpringError(ParameterError):
+    """A spring curve that cannot be used; the message names the point. ``name`` is the
+    library's parameter (``spring_points``, ``interpolation``, ``spring``), ``message``
+    what is wrong with it."""
+
+    def __init__(self, name: str, message: str):
+        super().__init__(name, message, sep=": ")
 
 
 def parse_points(text: str) -> tuple[tuple[float, float], ...]:
@@ -45,7 +52,7 @@ def parse_points(text: str) -> tuple[tuple[float, float], ...]:
             pts.append((float(xs[0]), float(xs[1])))
         except ValueError:
             raise SpringError(
-                f"spring_points: point {i + 1} {item!r} is not 'x,y' (two numbers)"
+                "spring_points", f"point {i + 1} {item!r} is not 'x,y' (two numbers)"
             ) from None
     return tuple(pts)
 
@@ -62,40 +69,44 @@ class Spring:
             pts = tuple((float(x), float(y)) for x, y in self.points)
         except (TypeError, ValueError):
             raise SpringError(
-                f"spring_points: expected (x, y) pairs of numbers, got {self.points!r}"
+                "spring_points", f"expected (x, y) pairs of numbers, got {self.points!r}"
             ) from None
         object.__setattr__(self, "points", pts)
         if self.interpolation not in INTERPOLATIONS:
             raise SpringError(
-                f"interpolation: must be one of {', '.join(INTERPOLATIONS)}, "
-                f"got {self.interpolation!r}"
+                "interpolation",
+                f"must be one of {', '.join(INTERPOLATIONS)}, got {self.interpolation!r}",
             )
         if len(pts) < 2:
-            raise SpringError(f"spring_points: at least two points are needed, got {len(pts)}")
+            raise SpringError("spring_points", f"at least two points are needed, got {len(pts)}")
         for i, (x, y) in enumerate(pts):
             if not (math.isfinite(x) and math.isfinite(y)):
-                raise SpringError(f"spring_points: point {i + 1} ({x:g}, {y:g}) is not finite")
+                raise SpringError("spring_points", f"point {i + 1} ({x:g}, {y:g}) is not finite")
         if pts[0] != (0.0, 0.0):
             raise SpringError(
-                f"spring_points: the first point must be (0, 0) (no force at rest), "
-                f"got ({pts[0][0]:g}, {pts[0][1]:g})"
+                "spring_points",
+                f"the first point must be (0, 0) (no force at rest), "
+                f"got ({pts[0][0]:g}, {pts[0][1]:g})",
             )
         for i in range(1, len(pts)):
             (xa, ya), (xb, yb) = pts[i - 1], pts[i]
             if not xb > xa:
                 raise SpringError(
-                    f"spring_points: point {i + 1} x = {xb:g} is not above point {i}'s {xa:g} "
-                    "(x must increase strictly)"
+                    "spring_points",
+                    f"point {i + 1} x = {xb:g} is not above point {i}'s {xa:g} "
+                    "(x must increase strictly)",
                 )
             if yb < ya:
                 raise SpringError(
-                    f"spring_points: point {i + 1} y = {yb:g} is below point {i}'s {ya:g} "
-                    "(the force must not fall as the spring stretches)"
+                    "spring_points",
+                    f"point {i + 1} y = {yb:g} is below point {i}'s {ya:g} "
+                    "(the force must not fall as the spring stretches)",
                 )
         if (1.0, 1.0) not in pts:
             raise SpringError(
-                "spring_points: the curve must pass through (1, 1) (y is the force over the "
-                "force at x = 1, the elongation at 30 % compression)"
+                "spring_points",
+                "the curve must pass through (1, 1) (y is the force over the "
+                "force at x = 1, the elongation at 30 % compression)",
             )
 
     def pieces(self) -> tuple[np.ndarray, np.ndarray]:
@@ -140,5 +151,5 @@ def spring_of(spec) -> Spring | None:
     if spec is None or isinstance(spec, Spring):
         return spec
     if not isinstance(spec, dict) or "points" not in spec:
-        raise SpringError(f"spring: expected {{points: [[x, y], ...]}}, got {spec!r}")
+        raise SpringError("spring", f"expected {{points: [[x, y], ...]}}, got {spec!r}")
     return Spring(tuple(tuple(p) for p in spec["points"]), spec.get("interpolation", "polynomial"))

@@ -21,8 +21,8 @@ rule compute_variant:
         "results/logs/compute_variant/{variant}.log",
     benchmark:
         "results/benchmarks/rules/compute_variant/{variant}.tsv"
-    run:
-        run_script("compute_variant.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/compute_variant.py"
 
 
 rule check_claims:
@@ -48,8 +48,8 @@ rule check_claims:
         study=STUDY,
     log:
         "results/logs/check_claims.log",
-    run:
-        run_script("check_claims.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/check_claims.py"
 
 
 rule report_walltime:
@@ -63,5 +63,5 @@ rule report_walltime:
         html=report(PATHS["walltime_html"], caption="../report/walltime.rst", category="Replication"),
     log:
         "results/logs/report_walltime.log",
-    run:
-        run_script("report_walltime.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/report_walltime.py"

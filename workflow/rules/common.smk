@@ -1,5 +1,4 @@
 # Helpers shared by the rules: config validation, paths, parameter functions.
-import sys
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
@@ -10,14 +9,6 @@ from springlegs.pipeline.sources import imported_files
 
 import paper_checks
 from paper_checks.claims import check_registry
-
-# every rule runs its script with _common.run_script, in this process's threads when
-# Snakemake runs with --force-use-threads (profiles/default sets it)
-sys.path.insert(0, str(Path(workflow.basedir, "workflow", "scripts")))
-from _common import exit_without_waits, run_script
-
-# this process's exit (a local run's, a cluster job's two) skips the waits of a run's end
-exit_without_waits()
 
 try:
     study.validate(config, root=workflow.basedir)
@@ -96,13 +87,11 @@ CODE_ROOTS = {
 
 
 SCRIPTS = Path(workflow.basedir, "workflow", "scripts")
-#: the runner's code (_common.run_script runs every job), walked once
-RUNNER_CODE = imported_files(SCRIPTS / "_common.py", CODE_ROOTS)
 
 
 def code_of(script):
-    """The script's code and the runner's."""
-    return sorted({*imported_files(SCRIPTS / script, CODE_ROOTS), *RUNNER_CODE})
+    """The files a rule's script runs: the script and the project modules it imports."""
+    return sorted(map(str, imported_files(SCRIPTS / script, CODE_ROOTS)))
 
 
 def chunk_ids():
@@ -123,10 +112,6 @@ def chunks_of(wildcards):
     return expand(PATHS["chunk"], batch=BATCH_OF[wildcards.name], chunk=chunk_ids())
 
 
-def returnmap_spec(wildcards):
-    return config["returnmaps"][wildcards.rm]
-
-
 def variant_spec(wildcards):
     return config["variants"][wildcards.variant]
 
@@ -141,7 +126,7 @@ def benchmark_files():
     files = [f"{b}/sweep_chunk/{n}/{c}.tsv" for n in STUDY_BATCHES for c in chunk_ids()]
     files += [f"{b}/merge_sweep/{n}.tsv" for n in NAMES]
     files += [f"{b}/compute_metrics/{n}.tsv" for n in NAMES]
-    files += [f"{b}/compute_returnmap/{r}.tsv" for r in RETURNMAPS]
+    files += [f"{b}/compute_returnmaps.tsv"]
     files += [f"{b}/compute_variant/{v}.tsv" for v in VARIANTS]
     return files
 

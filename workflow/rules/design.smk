@@ -7,7 +7,7 @@
 rule design_table:
     """Design map table: per knee spring and beta0 the stable speeds, the speed range at one k~, and stable cells, alpha1/alpha2 and minimum k~ at one speed; and its report section."""
     input:
-        code=code_of("design.py"),
+        code=code_of("design_table.py"),
         per_speed=[PATHS["per_speed"].format(name=p["name"]) for p in DESIGN],
         per_k=[PATHS["per_k"].format(name=p["name"]) for p in DESIGN],
     output:
@@ -20,14 +20,14 @@ rule design_table:
         paper_beta0s=PAPER_BETA0S,
     log:
         "results/logs/design_table.log",
-    run:
-        run_script("design.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/design_table.py"
 
 
 rule plot_design:
     """Design map figure: the table's quantities against beta0, one curve per knee spring."""
     input:
-        code=code_of("plot_figure.py"),
+        code=code_of("plot_design.py"),
         table=PATHS["design_csv"],
     output:
         report(
@@ -40,8 +40,8 @@ rule plot_design:
         paper_beta0s=PAPER_BETA0S,
     log:
         "results/logs/plot_design.log",
-    run:
-        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/plot_design.py"
 
 
 rule design:

@@ -4,7 +4,7 @@
 rule plot_fig4:
     """Fig. 4: normalised force-compression curves."""
     input:
-        code=code_of("plot_figure.py"),
+        code=code_of("plot_fig4.py"),
         forces=PATHS["forces"],
     output:
         report(
@@ -17,14 +17,14 @@ rule plot_fig4:
         fig4_beta0=config["figures"]["fig4_beta0"],
     log:
         "results/logs/plot_fig4.log",
-    run:
-        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/plot_fig4.py"
 
 
 rule plot_fig5:
     """Fig. 5: speed range, alpha1/alpha2 and stable cells against stiffness and speed."""
     input:
-        code=code_of("plot_figure.py"),
+        code=code_of("plot_fig5.py"),
         per_speed=all_of("per_speed", name=NAMES),
         per_k=all_of("per_k", name=NAMES),
     output:
@@ -41,14 +41,14 @@ rule plot_fig5:
         grid_shape=[config["grid"]["n_k"], config["grid"]["n_alpha"]],
     log:
         "results/logs/plot_fig5.log",
-    run:
-        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/plot_fig5.py"
 
 
 rule plot_fig6:
     """Fig. 6: steps-to-fall maps, a row per configuration, a column per figures.fig6_speeds."""
     input:
-        code=code_of("plot_figure.py"),
+        code=code_of("plot_fig6.py"),
         stores=all_of("sweep_root", name=NAMES),
     output:
         report(
@@ -65,14 +65,14 @@ rule plot_fig6:
         speeds=SPEEDS,
     log:
         "results/logs/plot_fig6.log",
-    run:
-        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/plot_fig6.py"
 
 
 rule plot_fig7:
     """Fig. 7: return maps by beta0 and by speed, with fixed points."""
     input:
-        code=code_of("plot_figure.py"),
+        code=code_of("plot_fig7.py"),
         a=expand(PATHS["returnmap"], rm="fig7a"),
         b=expand(PATHS["returnmap"], rm="fig7b"),
         extra=all_of("returnmap", rm=[r for r in RETURNMAPS if r.startswith("fig7b-")]),
@@ -86,14 +86,14 @@ rule plot_fig7:
         beta0s=BETA0S,
     log:
         "results/logs/plot_fig7.log",
-    run:
-        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/plot_fig7.py"
 
 
 rule plot_fig8:
     """Fig. 8: return maps by angle of attack."""
     input:
-        code=code_of("plot_figure.py"),
+        code=code_of("plot_fig8.py"),
         rm=expand(PATHS["returnmap"], rm="fig8"),
     output:
         report(
@@ -105,5 +105,5 @@ rule plot_fig8:
         beta0s=BETA0S,
     log:
         "results/logs/plot_fig8.log",
-    run:
-        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/plot_fig8.py"

@@ -16,8 +16,8 @@ rule compute_metrics:
         "results/logs/compute_metrics/{name}.log",
     benchmark:
         "results/benchmarks/rules/compute_metrics/{name}.tsv"
-    run:
-        run_script("compute_metrics.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/compute_metrics.py"
 
 
 rule compute_forces:
@@ -31,5 +31,5 @@ rule compute_forces:
         max_compression=config["max_compression"],
     log:
         "results/logs/compute_forces.log",
-    run:
-        run_script("compute_forces.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/compute_forces.py"

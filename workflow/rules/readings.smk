@@ -35,7 +35,7 @@ READING_PATHS = {
 rule readings_one_at_a_time:
     """Every claim under each reading one knob away from today's (and today's)."""
     input:
-        code=code_of("readings.py"),
+        code=code_of("readings_one_at_a_time.py"),
         checks=PATHS["checks"],
         registry=REGISTRY_PATH,
     output:
@@ -51,14 +51,14 @@ rule readings_one_at_a_time:
         "results/logs/readings/one-at-a-time.log",
     benchmark:
         "results/benchmarks/rules/readings_one_at_a_time/one-at-a-time.tsv"
-    run:
-        run_script("readings.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/readings_one_at_a_time.py"
 
 
 rule readings_factorial:
     """One share of the factorial readings (the knobs that moved a claim one at a time)."""
     input:
-        code=code_of("readings.py"),
+        code=code_of("readings_factorial.py"),
         checks=PATHS["checks"],
         registry=REGISTRY_PATH,
         oat=READING_PATHS["oat"],
@@ -77,14 +77,14 @@ rule readings_factorial:
         "results/logs/readings/{share}.log",
     benchmark:
         "results/benchmarks/rules/readings_factorial/{share}.tsv"
-    run:
-        run_script("readings.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/readings_factorial.py"
 
 
 rule readings_matrix:
     """The claims x readings matrix, its summary and the report section."""
     input:
-        code=code_of("readings.py"),
+        code=code_of("readings_matrix.py"),
         registry=REGISTRY_PATH,
         oat=READING_PATHS["oat"],
         factorial=expand(READING_PATHS["factorial"], share=READING_CHUNKS),
@@ -96,14 +96,14 @@ rule readings_matrix:
         section=readings_section,
     log:
         "results/logs/readings/matrix.log",
-    run:
-        run_script("readings.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/readings_matrix.py"
 
 
 rule plot_readings:
     """Claims x readings coloured by verdict; each claim against the grid resolution."""
     input:
-        code=code_of("plot_figure.py"),
+        code=code_of("plot_readings.py"),
         matrix=READING_PATHS["matrix"],
         summary=READING_PATHS["summary"],
     output:
@@ -121,8 +121,8 @@ rule plot_readings:
         beta0s=BETA0S,
     log:
         "results/logs/plot_readings.log",
-    run:
-        run_script("plot_figure.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/plot_readings.py"
 
 
 def readings_targets(wildcards):

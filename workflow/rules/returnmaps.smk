@@ -1,21 +1,26 @@
 # Stage 3: apex return maps of Fig. 7 and 8.
 
 
-rule compute_returnmap:
-    """Apex return map(s) of one figure at fixed energy, with fixed points and their slopes."""
+rule compute_returnmaps:
+    """Every apex return map of the config at fixed energy, with fixed points and their slopes: one JSON per map."""
     input:
-        code=code_of("compute_returnmap.py"),
+        code=code_of("compute_returnmaps.py"),
     output:
-        PATHS["returnmap"],
+        all_of("returnmap", rm=RETURNMAPS),
     params:
-        spec=returnmap_spec,
+        names=RETURNMAPS,
+        specs=config["returnmaps"],
         n_points=config["returnmap_points"],
         span=config["returnmap_span"],
         integrator=config["integrator"],
         max_compression=config["max_compression"],
+    threads: 1
+    # first, beside the first sweep: each compiles its own kernel on a fresh machine, side
+    # by side, and the jobs after them load both from the cache
+    priority: 2
     log:
-        "results/logs/compute_returnmap/{rm}.log",
+        "results/logs/compute_returnmaps.log",
     benchmark:
-        "results/benchmarks/rules/compute_returnmap/{rm}.tsv"
-    run:
-        run_script("compute_returnmap.py", rule, input, output, params, wildcards, threads, log)
+        "results/benchmarks/rules/compute_returnmaps.tsv"
+    script:
+        "../scripts/compute_returnmaps.py"

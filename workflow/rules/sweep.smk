@@ -11,16 +11,15 @@ rule sweep_chunk:
     params:
         parts=chunk_parts,
     threads: 1
-    # first: the first sweep compiles the kernels every sweep and variant needs (a fresh
-    # machine; the return maps' kernel then adds 0.6 s, against 6.5 s when a return map
-    # comes first and the grid kernel adds 1.8 s after it)
+    # after the return maps (priority 2): on a fresh machine the first sweep compiles the
+    # grid kernel while they compile theirs, and the sweeps after it load it from the cache
     priority: 1
     log:
         "results/logs/sweep_chunk/{batch}/{chunk}.log",
     benchmark:
         "results/benchmarks/rules/sweep_chunk/{batch}/{chunk}.tsv"
-    run:
-        run_script("sweep_chunk.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/sweep_chunk.py"
 
 
 rule merge_sweep:
@@ -37,5 +36,5 @@ rule merge_sweep:
         "results/logs/merge_sweep/{name}.log",
     benchmark:
         "results/benchmarks/rules/merge_sweep/{name}.tsv"
-    run:
-        run_script("merge_sweep.py", rule, input, output, params, wildcards, threads, log)
+    script:
+        "../scripts/merge_sweep.py"

@@ -1,10 +1,11 @@
-"""Glue of a Snakemake rule (see workflow/rules); the work is in the library."""
+"""Glue of the Snakemake rule check_claims (workflow/rules): the work is in the library."""
 
-from _common import store_dir
+from _common import start, store_dir
 
 from paper_checks.run import check_claims
 
 sm = snakemake  # noqa: F821
+start(sm)
 
 p, i, o = sm.params, sm.input, sm.output
 check_claims(

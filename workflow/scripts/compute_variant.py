@@ -1,11 +1,12 @@
-"""Glue of a Snakemake rule (see workflow/rules); the work is in the library."""
+"""Glue of the Snakemake rule compute_variant (workflow/rules): the work is in the library."""
 
-from _common import store_dir
+from _common import start, store_dir
 
 from paper_checks.variants import run_variant
 from springlegs.pipeline.config import load_yaml
 
 sm = snakemake  # noqa: F821
+start(sm, kernels=True)
 
 p, i = sm.params, sm.input
 run_variant(

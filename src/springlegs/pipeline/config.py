@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from ..errors import ParameterError
 from ..models import check_leg
 from ..simulate import Grid, Integrator, check_cells_fit, sweep_parameters
 
@@ -101,9 +102,8 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
     g = config["grid"]
     try:  # the bounds between keys are Grid's own checks, named after their key here
         Grid(**g)
-    except ValueError as e:
-        name, _, rest = str(e).partition(" ")
-        raise ConfigError(f"config key grid.{name}: {rest}") from None
+    except ParameterError as e:
+        raise _as_key("grid.", e) from None
     _library_checks(config)
     n_grid, n_speeds_all = g["n_k"] * g["n_alpha"], len(speeds(config))
     for key, n_speeds, what in (
@@ -112,8 +112,10 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
     ):
         try:
             check_cells_fit(n_speeds * n_grid, what)
-        except ValueError as e:
-            raise ConfigError(f"config key {key} with grid.n_k x grid.n_alpha: {e}") from None
+        except ParameterError as e:
+            raise ConfigError(
+                f"config key {key} with grid.n_k x grid.n_alpha: {e.message}"
+            ) from None
     if "design" in config:
         for leg_name in config["design"]["legs"]:
             c = config["configurations"].get(leg_name)
@@ -130,7 +132,7 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
         for b in design_beta0s(config):
             try:
                 check_leg("jcurve", 1.0, b)
-            except ValueError as e:
+            except ParameterError as e:
                 raise _as_key("design.", e) from None
     reg = Path(root) / config["claims_registry"]
     if not reg.is_file():
@@ -142,11 +144,9 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
 _KEY_OF = {"spring_points": "spring.points", "interpolation": "spring.interpolation"}
 
 
-def _as_key(prefix: str, err: ValueError) -> ConfigError:
+def _as_key(prefix: str, err: ParameterError) -> ConfigError:
     """The library's 'NAME must be ...' as 'config key PREFIX.NAME: must be ...'."""
-    name, _, rest = str(err).partition(" ")
-    name = name.rstrip(":")
-    return ConfigError(f"config key {prefix}{_KEY_OF.get(name, name)}: {rest}")
+    return ConfigError(f"config key {prefix}{_KEY_OF.get(err.name, err.name)}: {err.message}")
 
 
 def _library_checks(config: dict) -> None:
@@ -154,18 +154,18 @@ def _library_checks(config: dict) -> None:
     checks apply, named after the config key."""
     try:
         Integrator(**config["integrator"])
-    except ValueError as e:
+    except ParameterError as e:
         raise _as_key("integrator.", e) from None
     for name, v in config["variants"].items():
         if "integrator" in v:
             try:
                 Integrator(**v["integrator"])
-            except ValueError as e:
+            except ParameterError as e:
                 raise _as_key(f"variants.{name}.integrator.", e) from None
     for name, v in config.get("readings", {}).get("integrator", {}).items():
         try:
             Integrator(**v)
-        except ValueError as e:
+        except ParameterError as e:
             raise _as_key(f"readings.integrator.{name}.", e) from None
     for section in ("configurations", "returnmaps"):
         for name, c in config[section].items():
@@ -183,7 +183,7 @@ def _library_checks(config: dict) -> None:
                     check_leg(
                         c["model"], c.get("k_tilde", 1.0), b, c.get("spring"), max_compression=mc
                     )
-                except ValueError as e:
+                except ParameterError as e:
                     raise _as_key(f"{section}.{name}.", e) from None
 
 

@@ -1,8 +1,11 @@
-"""Glue of a Snakemake rule (see workflow/rules); the work is in the library."""
+"""Glue of the Snakemake rule design_table (workflow/rules): the work is in the library."""
+
+from _common import start
 
 from springlegs.pipeline.jobs.design import write_design
 
 sm = snakemake  # noqa: F821
+start(sm)
 
 p = sm.params
 write_design(

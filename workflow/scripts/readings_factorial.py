@@ -1,0 +1,24 @@
+"""Glue of the Snakemake rule readings_factorial (workflow/rules): the work is in the library."""
+
+from _common import start
+
+from paper_checks import readings
+from springlegs.pipeline.config import load_yaml
+
+sm = snakemake  # noqa: F821
+start(sm, kernels=True)
+
+p = sm.params
+readings.run_factorial_chunk(
+    dict(p.section),
+    load_yaml(sm.input.registry),
+    sm.input.checks,
+    sm.input.oat,
+    int(sm.wildcards.share[1:]),
+    int(p.section["chunks"]),
+    dict(p.sweep),
+    list(p.speeds),
+    dict(p.grid),
+    sm.output[0],
+    dict(p.study),
+)
