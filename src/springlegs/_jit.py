@@ -23,7 +23,9 @@ one line on stderr says so.
 
 from __future__ import annotations
 
+import functools
 import hashlib
+import inspect
 import numbers
 import os
 import sys
@@ -125,8 +127,46 @@ def jit(func=None, **extra):
 #: options of the compiled overloads (``overload``): the kernels' own, less the cache
 #: (an overload is compiled into the cached kernel that calls it)
 JIT_OPTIONS = {k: v for k, v in _OPTIONS.items() if k != "cache"}
-#: numba's ``overload``: a compiled implementation per argument type (unused when NO_JIT)
-overload = None if NO_JIT else numba.extending.overload
+
+
+def record(x):
+    """The record class of an argument: of a value (``type(x)``) in Python, of a numba
+    type (its ``instance_class``) in compiled code; None for anything but a record."""
+    cls = getattr(x, "instance_class", None) if isinstance(x, numba.types.Type) else type(x)
+    return cls if isinstance(cls, type) and issubclass(cls, tuple) else None
+
+
+def operation(select):
+    """An operation on records (legs, integrators) registered once for both paths.
+
+    ``select`` has the operation's signature and returns the implementation for its
+    arguments' record classes (:func:`record` of each): a function of the same arguments,
+    compiled with :func:`jit`. Called from Python, the operation runs
+    ``select(*args)(*args)``; in compiled code it is a numba ``overload`` whose typing
+    is ``select`` on the argument types, so a kernel compiled for one record type holds
+    no other type's code. Adding a record type (an integrator method, a kind of leg) is
+    one entry in the table ``select`` reads."""
+
+    @functools.wraps(select)
+    def python(*args):
+        return select(*args)(*args)
+
+    if not NO_JIT:
+
+        def typing(*args):
+            impl = select(*args)
+            return impl.py_func if numba.extending.is_jitted(impl) else impl
+
+        # numba checks the implementation's parameters against the typing function's,
+        # which it reads with inspect.signature: the operation's, without annotations
+        sig = inspect.signature(select)
+        typing.__signature__ = sig.replace(
+            parameters=[p.replace(annotation=p.empty) for p in sig.parameters.values()],
+            return_annotation=sig.empty,
+        )
+
+        numba.extending.overload(python, jit_options=JIT_OPTIONS)(typing)
+    return python
 
 
 #: every buffer handed to the kernels by address (:func:`constant_buffer`), by address;

@@ -24,7 +24,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from ._jit import JIT_OPTIONS, NO_JIT, ProcessLocal, constant_buffer, jit, load, overload
+from ._jit import ProcessLocal, constant_buffer, jit, load, operation, record
 
 SLIP = 0
 CONSTANT = 1
@@ -76,19 +76,36 @@ def curve_fields(breaks: np.ndarray, coefs: np.ndarray) -> tuple[int, int, int]:
     return curve, breaks.shape[0], coefs.shape[1]
 
 
+# The leg operations that depend on the record type, each registered once for Python and
+# for compiled code (``_jit.operation``): a KernelLeg's kernels hold no curve code.
+@operation
 def with_stiffness(leg, stiffness: float):
     """``leg`` with another stiffness (same units), e.g. k_tilde times the unit leg's."""
-    return leg._replace(stiffness=stiffness)
+    return _curve_with_stiffness if record(leg) is CurveLeg else _kernel_with_stiffness
 
 
+@operation
 def knee_curve(leg, dbeta: float) -> float:
-    """A data-defined knee spring's normalised force y(dbeta/dbeta30) (CurveLeg only)."""
-    return _knee_curve(leg, dbeta)
+    """A data-defined knee spring's normalised force y(dbeta/dbeta30) (0 for a KernelLeg,
+    whose laws are built in)."""
+    return _knee_curve if record(leg) is CurveLeg else _no_knee_curve
 
 
+@operation
 def leg_curve(leg, l: float) -> float:
-    """A data-defined leg spring's normalised force y(dl/(0.3 l0)) at length l [m]."""
-    return _leg_curve(leg, l)
+    """A data-defined leg spring's normalised force y(dl/(0.3 l0)) at length l [m] (0 for
+    a KernelLeg)."""
+    return _leg_curve if record(leg) is CurveLeg else _no_leg_curve
+
+
+@operation
+def with_piece(leg, piece: int):
+    """``leg`` with its spring's force evaluated on piece ``piece`` of its curve alone,
+    continued past the piece's ends (-1: on the piece holding x); a KernelLeg has no
+    pieces and is returned as it is. ``kernels.stance`` locks the piece for each
+    integrator step, so that a step sees a smooth force even where the curve is only C1
+    (pchip's breakpoints), and ends the step where x leaves the piece (``pieces``)."""
+    return curve_on_piece if record(leg) is CurveLeg else _same_leg
 
 
 @jit(inline="always")
@@ -101,13 +118,31 @@ def _leg_curve(leg, l):
     return spring_curve(leg, (leg.l0 - l) * leg.x_scale)
 
 
-def with_piece(leg, piece: int):
-    """``leg`` with its spring's force evaluated on piece ``piece`` of its curve alone,
-    continued past the piece's ends (-1: on the piece holding x); a KernelLeg has no
-    pieces and is returned as it is. ``kernels.stance`` locks the piece for each
-    integrator step, so that a step sees a smooth force even where the curve is only C1
-    (pchip's breakpoints), and ends the step where x leaves the piece (``pieces``)."""
-    return leg._replace(piece=piece) if hasattr(leg, "curve") else leg
+@jit(inline="always")
+def _no_knee_curve(leg, dbeta):
+    return 0.0
+
+
+@jit(inline="always")
+def _no_leg_curve(leg, l):
+    return 0.0
+
+
+@jit(inline="always")
+def _same_leg(leg, piece):
+    return leg
+
+
+@jit(inline="always")
+def _kernel_with_stiffness(leg, stiffness):
+    return KernelLeg(
+        leg.model, stiffness, leg.l0, leg.L, leg.dbeta30, leg.m, leg.g, leg.max_compression
+    )
+
+
+@jit(inline="always")
+def _curve_with_stiffness(leg, stiffness):
+    return _curve_leg(leg, stiffness, leg.piece)
 
 
 @jit(inline="always")
@@ -200,35 +235,6 @@ def hermite_root(ga, da, gb, db, h):
             break
         s = min(max(s - val / der, 0.0), h)
     return s
-
-
-if not NO_JIT:
-    # compiled per record type: a KernelLeg has no curve (its models never ask for one)
-    @overload(with_stiffness, jit_options=JIT_OPTIONS)
-    def _with_stiffness_impl(leg, stiffness):
-        if "curve" in leg.fields:
-            return lambda leg, stiffness: _curve_leg(leg, stiffness, leg.piece)
-        return lambda leg, stiffness: KernelLeg(
-            leg.model, stiffness, leg.l0, leg.L, leg.dbeta30, leg.m, leg.g, leg.max_compression
-        )
-
-    @overload(knee_curve, jit_options=JIT_OPTIONS)
-    def _knee_curve_impl(leg, dbeta):
-        if "curve" in leg.fields:
-            return lambda leg, dbeta: _knee_curve(leg, dbeta)
-        return lambda leg, dbeta: 0.0
-
-    @overload(with_piece, jit_options=JIT_OPTIONS)
-    def _with_piece_impl(leg, piece):
-        if "curve" in leg.fields:
-            return lambda leg, piece: curve_on_piece(leg, piece)
-        return lambda leg, piece: leg
-
-    @overload(leg_curve, jit_options=JIT_OPTIONS)
-    def _leg_curve_impl(leg, l):
-        if "curve" in leg.fields:
-            return lambda leg, l: _leg_curve(leg, l)
-        return lambda leg, l: 0.0
 
 
 @jit(inline="always")

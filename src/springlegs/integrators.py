@@ -31,8 +31,9 @@ from collections import namedtuple
 
 from . import _dop853_tableau as tab
 from ._dop853_step import dop853_step, dop853_step_piece
-from ._jit import JIT_OPTIONS, NO_JIT, jit, overload
+from ._jit import jit, operation, record
 from .equations import (
+    CurveLeg,
     StancePoint,
     State,
     hermite_root,
@@ -162,19 +163,23 @@ def rk4_step(s0, h, leg):
 
 
 # ----------------------------------------------------------------- the generic interface
+# Each operation is registered once for Python and compiled code (``_jit.operation``): it
+# returns the method's implementation from :data:`OPERATIONS`, so a kernel compiled for one
+# record type holds only that method. A new method is a record type and a row of the table.
+@operation
 def rk_step(a, h, leg, integ):
     """One step of size h [s] of the method ``integ`` from stance point ``a``:
     ``(end point, scaled error)``; accepted when the error is below 1 (RK4: 0 unless a
-    stage left the leg's domain)."""
-    if isinstance(integ, Rk4):
-        return rk4_step(a, h, leg)
-    if isinstance(integ, Dp54):
-        return dp54_step(a, h, leg, integ.rtol, integ.atol)
-    if hasattr(leg, "curve"):  # as compiled: a data spring's one DOP853 step (below)
-        return dop853_step_piece(a, h, leg, integ.rtol, integ.atol)[:2]
-    return dop853_step(a, h, leg, integ.rtol, integ.atol)
+    stage left the leg's domain). A data spring's DOP853 steps are all piece-locked ones
+    (one compiled DOP853 step, the largest function to compile, not two); the stance takes
+    them inside its piece only (events: at most to the step's cut), so the end is the
+    step's."""
+    if record(integ) is Dop853 and record(leg) is CurveLeg:
+        return _dop853_curve_step
+    return OPERATIONS[record(integ)].step
 
 
+@operation
 def rk_step_piece(a, h, leg, integ):
     """:func:`rk_step` for a leg locked on one piece of its data-defined spring curve
     (``equations.with_piece``; ``pieces``): ``(end point, scaled error, s, piece)``.
@@ -183,12 +188,67 @@ def rk_step_piece(a, h, leg, integ):
     ``piece`` the leg's (0 for a KernelLeg). DOP853 locates the exit on its dense output
     (``_dop853_step.dop853_step_piece``); DP5(4) and RK4 redo the step to the exit's
     cubic Hermite estimate (:func:`_restep_exit`)."""
-    if not hasattr(leg, "curve"):
-        b, err = rk_step(a, h, leg, integ)
-        return b, err, math.inf, 0
-    if isinstance(integ, Dop853):
-        return dop853_step_piece(a, h, leg, integ.rtol, integ.atol)
-    return _restep_exit(a, h, leg, integ)
+    if record(leg) is not CurveLeg:
+        return _uncut_step
+    return _dop853_piece_step if record(integ) is Dop853 else _restep_exit
+
+
+@operation
+def first_step(a, l0, speed, integ):
+    """First trial step of a stance [s] from stance point ``a`` (l0 [m], speed [m/s])."""
+    return OPERATIONS[record(integ)].first_step
+
+
+@operation
+def max_step(l0, speed, integ):
+    """Largest step of a stance [s]."""
+    return OPERATIONS[record(integ)].max_step
+
+
+@operation
+def shrink_rejected(h, err, rejected, integ):
+    """Next trial step [s] after a step rejected with scaled error ``err`` (>= 1 or not
+    finite); ``rejected``: the previous trial of this step was rejected too."""
+    return OPERATIONS[record(integ)].shrink_rejected
+
+
+@operation
+def next_step(h, err, h_prev, err_prev, rejected, h_max, integ):
+    """Step after an accepted step of size h [s]: ``(h_next, h_prev, err_prev)``."""
+    return OPERATIONS[record(integ)].next_step
+
+
+# ------------------------------------------------------------ each method's implementations
+@jit(inline="always")
+def _dop853_rk_step(a, h, leg, integ):
+    return dop853_step(a, h, leg, integ.rtol, integ.atol)
+
+
+@jit(inline="always")
+def _dop853_curve_step(a, h, leg, integ):
+    b, err, _s, _p = dop853_step_piece(a, h, leg, integ.rtol, integ.atol)
+    return b, err
+
+
+@jit(inline="always")
+def _dop853_piece_step(a, h, leg, integ):
+    return dop853_step_piece(a, h, leg, integ.rtol, integ.atol)
+
+
+@jit(inline="always")
+def _uncut_step(a, h, leg, integ):
+    b, err = rk_step(a, h, leg, integ)
+    return b, err, math.inf, 0
+
+
+@jit(inline="always")
+def _dp54_rk_step(a, h, leg, integ):
+    return dp54_step(a, h, leg, integ.rtol, integ.atol)
+
+
+@jit(inline="always")
+def _rk4_rk_step(a, h, leg, integ):
+    return rk4_step(a, h, leg)
 
 
 @jit(inline="always")
@@ -209,20 +269,34 @@ def _restep_exit(a, h, leg, integ):
     return bs, err, s, nxt
 
 
-def first_step(a, l0, speed, integ):
-    """First trial step of a stance [s] from stance point ``a`` (l0 [m], speed [m/s])."""
-    if isinstance(integ, Rk4):
-        return integ.dt
-    if isinstance(integ, Dp54):
-        return _dp54_first(a, integ.rtol, integ.atol)
+@jit(inline="always")
+def _dop853_first_step(a, l0, speed, integ):
     return H0_FACTOR * l0 / speed
 
 
-def max_step(l0, speed, integ):
-    """Largest step of a stance [s]."""
-    if isinstance(integ, Rk4):
-        return integ.dt
-    return DP54_MAX_STEP if isinstance(integ, Dp54) else H_MAX_FACTOR * l0 / speed
+@jit(inline="always")
+def _dp54_first_step(a, l0, speed, integ):
+    return _dp54_first(a, integ.rtol, integ.atol)
+
+
+@jit(inline="always")
+def _fixed_step(a, l0, speed, integ):
+    return integ.dt
+
+
+@jit(inline="always")
+def _dop853_max_step(l0, speed, integ):
+    return H_MAX_FACTOR * l0 / speed
+
+
+@jit(inline="always")
+def _dp54_max_step(l0, speed, integ):
+    return DP54_MAX_STEP
+
+
+@jit(inline="always")
+def _fixed_max_step(l0, speed, integ):
+    return integ.dt
 
 
 @jit
@@ -237,23 +311,6 @@ def _dp54_first(a, rtol, atol):
     rh /= 0.8 * rtol**_DP54_EXP
     h = DP54_MAX_STEP
     return 1.0 / rh if h * rh > 1.0 else h
-
-
-def shrink_rejected(h, err, rejected, integ):
-    """Next trial step [s] after a step rejected with scaled error ``err`` (>= 1 or not
-    finite); ``rejected``: the previous trial of this step was rejected too."""
-    if isinstance(integ, Dp54):
-        return _dp54_shrink(h, err, rejected)
-    return _dop853_shrink(h, err)
-
-
-def next_step(h, err, h_prev, err_prev, rejected, h_max, integ):
-    """Step after an accepted step of size h [s]: ``(h_next, h_prev, err_prev)``."""
-    if isinstance(integ, Rk4):
-        return integ.dt, h, err_prev
-    if isinstance(integ, Dp54):
-        return _dp54_next(h, err, rejected, h_max), h, err_prev
-    return _dop853_next(h, err, h_prev, err_prev, rejected, h_max)
 
 
 @jit(inline="always")
@@ -295,84 +352,46 @@ def _dp54_next(h, err, rejected, h_max):
     return min(h_new, h_max)
 
 
-if not NO_JIT:
+@jit(inline="always")
+def _dop853_shrink_rejected(h, err, rejected, integ):
+    return _dop853_shrink(h, err)
 
-    def _cls(integ):
-        return getattr(integ, "instance_class", None)
 
-    @overload(rk_step, jit_options=JIT_OPTIONS)
-    def _rk_step_impl(a, h, leg, integ):
-        c = _cls(integ)
-        if c is Rk4:
-            return lambda a, h, leg, integ: rk4_step(a, h, leg)
-        if c is Dp54:
-            return lambda a, h, leg, integ: dp54_step(a, h, leg, integ.rtol, integ.atol)
-        if c is Dop853 and "curve" in leg.fields:
-            # a data-defined spring's steps are all piece-locked ones (one compiled DOP853
-            # step, the largest function to compile, not two); the stance takes these
-            # steps inside its piece only (events: at most to the step's cut), so the
-            # end is the step's
-            def curve_step(a, h, leg, integ):
-                b, err, _s, _p = dop853_step_piece(a, h, leg, integ.rtol, integ.atol)
-                return b, err
+@jit(inline="always")
+def _dp54_shrink_rejected(h, err, rejected, integ):
+    return _dp54_shrink(h, err, rejected)
 
-            return curve_step
-        if c is Dop853:
-            return lambda a, h, leg, integ: dop853_step(a, h, leg, integ.rtol, integ.atol)
-        return None
 
-    @overload(rk_step_piece, jit_options=JIT_OPTIONS)
-    def _rk_step_piece_impl(a, h, leg, integ):
-        if "curve" not in leg.fields:
+@jit(inline="always")
+def _dop853_next_step(h, err, h_prev, err_prev, rejected, h_max, integ):
+    return _dop853_next(h, err, h_prev, err_prev, rejected, h_max)
 
-            def plain(a, h, leg, integ):
-                b, err = rk_step(a, h, leg, integ)
-                return b, err, math.inf, 0
 
-            return plain
-        if _cls(integ) is Dop853:
-            return lambda a, h, leg, integ: dop853_step_piece(a, h, leg, integ.rtol, integ.atol)
-        return lambda a, h, leg, integ: _restep_exit(a, h, leg, integ)
+@jit(inline="always")
+def _dp54_next_step(h, err, h_prev, err_prev, rejected, h_max, integ):
+    return _dp54_next(h, err, rejected, h_max), h, err_prev
 
-    @overload(first_step, jit_options=JIT_OPTIONS)
-    def _first_step_impl(a, l0, speed, integ):
-        c = _cls(integ)
-        if c is Rk4:
-            return lambda a, l0, speed, integ: integ.dt
-        if c is Dp54:
-            return lambda a, l0, speed, integ: _dp54_first(a, integ.rtol, integ.atol)
-        return lambda a, l0, speed, integ: H0_FACTOR * l0 / speed
 
-    @overload(max_step, jit_options=JIT_OPTIONS)
-    def _max_step_impl(l0, speed, integ):
-        c = _cls(integ)
-        if c is Rk4:
-            return lambda l0, speed, integ: integ.dt
-        if c is Dp54:
-            return lambda l0, speed, integ: DP54_MAX_STEP
-        return lambda l0, speed, integ: H_MAX_FACTOR * l0 / speed
+@jit(inline="always")
+def _fixed_next_step(h, err, h_prev, err_prev, rejected, h_max, integ):
+    return integ.dt, h, err_prev
 
-    @overload(shrink_rejected, jit_options=JIT_OPTIONS)
-    def _shrink_impl(h, err, rejected, integ):
-        if _cls(integ) is Dp54:
-            return lambda h, err, rejected, integ: _dp54_shrink(h, err, rejected)
-        return lambda h, err, rejected, integ: _dop853_shrink(h, err)
 
-    @overload(next_step, jit_options=JIT_OPTIONS)
-    def _next_impl(h, err, h_prev, err_prev, rejected, h_max, integ):
-        c = _cls(integ)
-        if c is Rk4:
-            return lambda h, err, h_prev, err_prev, rejected, h_max, integ: (
-                integ.dt,
-                h,
-                err_prev,
-            )
-        if c is Dp54:
-            return lambda h, err, h_prev, err_prev, rejected, h_max, integ: (
-                _dp54_next(h, err, rejected, h_max),
-                h,
-                err_prev,
-            )
-        return lambda h, err, h_prev, err_prev, rejected, h_max, integ: _dop853_next(
-            h, err, h_prev, err_prev, rejected, h_max
-        )
+#: what each method does at each operation (RK4 never rejects a finite step: it shrinks
+#: as DOP853 does only where a stage left the leg's domain)
+Operations = namedtuple("Operations", "step first_step max_step shrink_rejected next_step")
+OPERATIONS = {
+    Dop853: Operations(
+        _dop853_rk_step,
+        _dop853_first_step,
+        _dop853_max_step,
+        _dop853_shrink_rejected,
+        _dop853_next_step,
+    ),
+    Dp54: Operations(
+        _dp54_rk_step, _dp54_first_step, _dp54_max_step, _dp54_shrink_rejected, _dp54_next_step
+    ),
+    Rk4: Operations(
+        _rk4_rk_step, _fixed_step, _fixed_max_step, _dop853_shrink_rejected, _fixed_next_step
+    ),
+}
