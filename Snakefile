@@ -27,7 +27,7 @@ include: "workflow/rules/readings.smk"
 
 # Rules that read a few files and write one, in at most a few seconds: on a cluster they run
 # where Snakemake runs instead of as cluster jobs, each of which costs two Snakemake starts
-# and its scheduling (4-6 s on the CI cluster for ~1 s of work); a local run is unchanged.
+# and its scheduling, more than their work; a local run is unchanged.
 # The sweeps and the readings' computations are cluster jobs.
 localrules:
     all,
@@ -55,4 +55,3 @@ rule all:
     """Every result of the study: stores, metrics, figures, the checks and the report."""
     input:
         final_targets(),
-

@@ -310,3 +310,28 @@ def test_a_spring_given_as_data_from_the_command_line(tmp_path, capsys):
         "interpolation": "pchip",
     }
     assert store.stored_parameters(ds)["spring"]["interpolation"] == "pchip"
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--interpolation", "pchip"], "argument --interpolation: has no points to interpolate"),
+        (
+            ["--spring-points", "0,0 0.1,0.9 0.2,0.9 1,1"],
+            "argument --spring-points: the polynomial curve through the points falls on x in "
+            "[0.1485, 0.7161]",
+        ),
+        (
+            ["--spring-points", " ".join(f"{i / 59:.6g},{(i / 59) ** 2:.6g}" for i in range(60))],
+            "argument --spring-points: a polynomial through 60 points is ill-conditioned",
+        ),
+    ],
+)
+def test_a_spring_option_that_means_nothing_or_a_bad_curve_is_one_line(extra, message):
+    """Issue 25: --interpolation without points was ignored; a polynomial through many
+    points or one that dips between its points ran, with integration failures."""
+    r = run("force", "--model", "segmented", "--beta0", "140", "--k-tilde", "25",
+                "--compression", "0.25", *extra)  # fmt: skip
+    assert r.returncode == 2 and r.stdout == ""
+    (line,) = r.stderr.strip().splitlines()
+    assert line.startswith(f"springlegs: error: {message}"), line

@@ -236,6 +236,17 @@ def test_a_configuration_with_a_spring_given_as_data():
     with pytest.raises(ConfigError, match=r"^config key configurations\.j-data\.spring\.points: "
                        r"point 3 y = 0\.01 is below point 2's 0\.04"):  # fmt: skip
         validate(bad, root=ROOT)
+    bad = copy.deepcopy(cfg)  # rising points, a falling curve between them (issue 25)
+    bad["configurations"]["j-data"]["spring"]["points"] = [[0, 0], [0.1, 0.9], [0.2, 0.9], [1, 1]]
+    with pytest.raises(ConfigError, match=r"^config key configurations\.j-data\.spring\.points: "
+                       r"the polynomial curve through the points falls on x in "
+                       r"\[0\.1485, 0\.7161\]"):  # fmt: skip
+        validate(bad, root=ROOT)
+    bad = copy.deepcopy(cfg)  # the curve beyond its last point, where the bound lets it go
+    bad["configurations"]["j-data"]["max_compression"] = 0.9
+    key = r"^config key configurations\.j-data\.spring\.points: "
+    with pytest.raises(ConfigError, match=key + r"the polynomial curve .* falls on x in \[2\.101"):
+        validate(bad, root=ROOT)
     bad = copy.deepcopy(cfg)
     del bad["configurations"]["j-data"]["spring"]
     with pytest.raises(ConfigError, match=r"configurations\.j-data\.spring\.points: is required"):

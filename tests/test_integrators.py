@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 from reference import RefLeg, ref_step
-from scipy.integrate._ivp.rk import RK45
+from scipy.integrate import RK45
 
 import springlegs as sl
 from springlegs import kernels

@@ -36,6 +36,54 @@ def test_a_bad_curve_is_refused_naming_the_point(points, interpolation, message)
     assert "\n" not in str(e.value)
 
 
+#: points on y = x^2, evenly spaced on [0, 1]
+def _square(n):
+    x = np.linspace(0.0, 1.0, n)
+    return tuple(zip(x.tolist(), (x * x).tolist(), strict=True))
+
+
+def test_a_curve_that_falls_between_its_rising_points_is_refused_naming_the_interval():
+    """Issue 25: points that rise, through which the polynomial dips (to -3.1): the curve
+    is checked, not only the points. pchip through the same points is monotone."""
+    pts = ((0, 0), (0.1, 0.9), (0.2, 0.9), (1, 1))
+    with pytest.raises(SpringError, match=r"polynomial curve through the points falls on x in "
+                       r"\[0\.1485, 0\.7161\].*use interpolation pchip") as e:  # fmt: skip
+        Spring(pts)
+    assert e.value.name == "spring_points" and "\n" not in str(e.value)
+    x = np.linspace(0.0, 1.0, 2001)
+    assert np.polyval(Spring(pts, "pchip").pieces()[1][0], 0.0) == 0.0
+    assert np.all(np.diff(Spring(pts, "pchip")(x)) >= -1e-15)
+
+
+def test_a_polynomial_through_many_points_is_refused_and_pchip_suggested():
+    """Issue 25: 60 points on y = x^2 gave 6106 N instead of 6239 N, 80 points -1.3e8 N.
+    The condition number of the Vandermonde system says where the polynomial stops being
+    trustworthy: 10 points pass, 11 do not; pchip through 60 points gives y = x^2."""
+    Spring(_square(10))
+    for n in (11, 60, 200):
+        with pytest.raises(SpringError, match=f"a polynomial through {n} points is "
+                           "ill-conditioned.*use interpolation pchip"):  # fmt: skip
+            Spring(_square(n))
+    x = np.linspace(0.0, 1.0, 301)
+    np.testing.assert_allclose(Spring(_square(60), "pchip")(x), x * x, atol=1e-3)
+
+
+def test_the_curve_is_checked_as_far_as_the_compression_bound_lets_the_leg_stretch_it():
+    """Table 1's polynomial rises on [0, 1] and up to x = 2.10; with the study's bound a
+    knee leg stretches it to x = 1, with no bound to x = 2.70 (beta0 = 115 deg), where the
+    continued polynomial falls. A leg spring reaches x = bound / 0.3."""
+    sl.leg("segmented", 20.0, 115.0, spring=Spring(TABLE1))
+    sl.leg("segmented", 20.0, 115.0, spring=Spring(TABLE1), max_compression=0.5)
+    with pytest.raises(SpringError, match=r"falls on x in \[2\.101, 2\.697\] \(no compression "
+                       r"bound lets the leg stretch its spring to x = 2\.697\).*give points "
+                       r"beyond x = 1, or a compression bound"):  # fmt: skip
+        sl.leg("segmented", 20.0, 115.0, spring=Spring(TABLE1), max_compression=None)
+    sl.leg("slip", 20.0, spring=Spring(TABLE1), max_compression=0.6)  # x up to 2
+    with pytest.raises(SpringError, match=r"the compression bound 0\.7 lets the leg stretch its "
+                       r"spring to x = 2\.333"):  # fmt: skip
+        sl.leg("slip", 20.0, spring=Spring(TABLE1), max_compression=0.7)
+
+
 def test_points_parse_from_the_command_line_form():
     assert parse_points("0,0 0.25,0.04 1,1") == ((0.0, 0.0), (0.25, 0.04), (1.0, 1.0))
     with pytest.raises(SpringError, match=r"point 2 '0.5' is not 'x,y'"):

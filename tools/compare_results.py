@@ -2,7 +2,11 @@
 variants, checks.json, the report and the figures. Prints what differs and exits 1 if
 anything but provenance does.
 
-    python tools/compare_results.py OLD_RESULTS NEW_RESULTS
+    python tools/compare_results.py OLD_RESULTS NEW_RESULTS [--figures-exist]
+
+``--figures-exist``: the figures are only checked to exist, not compared byte for byte
+(two matplotlib versions write the same figure with other bytes; .ci/run compares the
+results of the oldest and newest releases pyproject allows with the lock's so).
 """
 
 import json
@@ -30,7 +34,7 @@ def _json_without_provenance(p: Path):
     return doc
 
 
-def main(old: str, new: str) -> int:
+def main(old: str, new: str, figure_bytes: bool = True) -> int:
     old, new = Path(old), Path(new)
     bad = 0
     for store in sorted((old / "sweeps").glob("*.zarr")):
@@ -56,11 +60,18 @@ def main(old: str, new: str) -> int:
     print(f"{'same' if same else 'DIFFERS'}  report/checks.json")
     bad += not same
     for f in sorted((old / "figures").glob("*.pdf")):
-        same = f.read_bytes() == (new / "figures" / f.name).read_bytes()
-        print(f"{'same' if same else 'DIFFERS'}  figures/{f.name} (bytes)")
+        g = new / "figures" / f.name
+        if figure_bytes:
+            same, what = f.read_bytes() == g.read_bytes(), "bytes"
+        else:
+            same, what = g.is_file() and g.stat().st_size > 0, "exists"
+        print(f"{'same' if same else 'DIFFERS'}  figures/{f.name} ({what})")
         bad += not same
     return 1 if bad else 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(*sys.argv[1:3]))
+    args = [a for a in sys.argv[1:] if a != "--figures-exist"]
+    if len(args) != 2:
+        sys.exit(__doc__)
+    sys.exit(main(*args, figure_bytes="--figures-exist" not in sys.argv[1:]))

@@ -3,7 +3,6 @@
 # skips it.
 #
 # Jobs are chosen greedily (by priority, then by what they unlock) instead of by Snakemake's
-# default ILP, which starts the CBC solver at every round of job selection (~40 rounds in a
-# run of the study): cold `snakemake -j2` 25.7-28.2 s against 26.8-29.2 s for the ILP, with
-# the sweeps' priority below (three pairs back to back; every result identical).
+# default ILP, which starts the CBC solver at every round of job selection; the same jobs
+# run, sooner (BENCHMARKS.md).
 scheduler: greedy

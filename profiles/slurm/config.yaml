@@ -16,30 +16,22 @@ default-resources:
 # plugin keeps squeue only while the cluster's MinJobAge is at least 3x the first delay.
 slurm-status-command: squeue
 # The plugin checks 1 s after a submission, then waits 10 s longer after each round that
-# saw no job finish (reset when one does): a short first delay is what keeps a finished
-# job from waiting up to 15 s to be seen (smoke study: 98-103 s with 5, 68-81 s with 1).
+# saw no job finish (reset when one does): a short first delay keeps a finished job from
+# waiting long to be seen (BENCHMARKS.md).
 slurm-init-seconds-before-status-checks: 1
 seconds-between-status-checks: 2
 # Only the sweeps and the readings' computations are cluster jobs: the Snakefile's
-# `localrules` (merge, metrics, return maps, variants, figures, checks; 0.1-4 s of work each)
-# run where Snakemake runs, as threads of its process, since a cluster job costs two
-# Snakemake starts (the sbatch step and the srun step) and its scheduling: 4-6 s on the CI
-# cluster for about a second of work. Job groups were slower (each member is its own srun
-# step with its own Snakemake start): 102 s against 68-81 s for the smoke study.
-# One sweep job for every five configurations at all their speeds (the paper's study: five
-# configurations, 92 speeds, about 20 s of computing in all), for the same reason: the smoke
-# study took 67-78 s as 10 sweep jobs and a variant job, 41-42 s as 5 and 1, 29-31 s as 5
-# sweep jobs with the variant local, and 17-18 s as one sweep job (local -j2: 9-10 s). Five
-# one-CPU jobs on the CI node's two CPUs ran in three waves, and the plugin's status checks
-# (1 s after a round that saw a job finish, 10 s longer after one that did not) saw the
-# last wave up to 11 s after it ended. The job size changes no result (it is in no hash, and CI
-# compares every store with a local run's). For finer grids or a cluster with many free
-# cores, lower both, so that the work is spread over jobs that each compute for a minute or more.
+# `localrules` (merge, metrics, return maps, variants, figures, checks; a few seconds of work
+# each) run where Snakemake runs, since a cluster job costs two Snakemake starts (the sbatch
+# step and the srun step) and its scheduling, more than their work. For the same reason one
+# sweep job computes every five configurations at all their speeds (the paper's study is
+# then one job). The job layout changes no result (it is in no hash, and CI compares every
+# store with a local run's). For finer grids or a cluster with many free cores, lower both,
+# so that the work is spread over jobs that each compute for a minute or more.
 config: ["speeds_per_job=92", "configurations_per_job=5"]
 # Resources measured from the default study's benchmark files with tools/slurm_resources.py
 # (3x the longest job, at least 2 min; 2x the largest memory, at least 500 MB), the study run
-# with this job layout and a process per job (--workflow-profile none --config as above): the
-# one sweep job 19.1 s and 270 MB.
+# with this job layout.
 set-resources:
   sweep_chunk: {runtime: 2, mem_mb: 600}
   # the readings study (`snakemake --profile profiles/slurm readings`)

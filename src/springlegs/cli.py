@@ -104,9 +104,9 @@ def _add_leg(p, k_tilde=True):
     p.add_argument(
         "--interpolation",
         choices=("polynomial", "pchip"),
-        default="polynomial",
+        default=None,
         help="through the spring points: the unique polynomial (as the paper's J curve, "
-        "eq. 7-8) or a monotone cubic (default polynomial)",
+        "eq. 7-8) or a monotone cubic (default polynomial; only with --spring-points)",
     )
 
 
@@ -223,8 +223,12 @@ def _spring(a):
     from .springs import Spring, parse_points
 
     if a.spring_points is None:
+        if a.interpolation is not None:
+            raise ParameterError(
+                "interpolation", "has no points to interpolate: give --spring-points", sep=": "
+            )
         return None
-    return Spring(parse_points(a.spring_points), a.interpolation)
+    return Spring(parse_points(a.spring_points), a.interpolation or "polynomial")
 
 
 def _cmd_point(a) -> dict:

@@ -252,8 +252,7 @@ def spring_curve(leg, x: float) -> float:
     row = n + i * nc
     # Estrin's scheme for the common degrees (pchip's cubics, the quartic through five
     # points): the force is on the critical path of every integrator stage, and Horner's
-    # chain of dependent multiply-adds is twice as long (measured: a polynomial curve's
-    # stance 1.10x -> 1.02x the built-in J's; BENCHMARKS.md, issue 13)
+    # chain of dependent multiply-adds is twice as long (BENCHMARKS.md)
     if nc == 4:
         t2 = t * t
         return (load(c, row) * t + load(c, row + 1)) * t2 + (
@@ -362,8 +361,8 @@ def stance_derivs_inlined(x: float, y: float, u: float, w: float, dbeta: float, 
     F = tau(dbeta)/(L cos(beta/2)), cos(beta/2) = sqrt(1 - l^2/(4 L^2)). Same law as
     :func:`leg_force` when dbeta is the geometric flexion. SLIP: dbeta' = 0.
 
-    Inlined into its callers (the DOP853 step for a data-defined spring, where it pays
-    5 %); the built-in legs' step calls :func:`stance_derivs`, which keeps their cold
+    Inlined into its callers (the DOP853 step for a data-defined spring, where it pays);
+    the built-in legs' step calls :func:`stance_derivs`, which keeps their cold
     compile short.
     """
     r2 = x * x + y * y

@@ -324,7 +324,7 @@ def _dop853_next(h, err, h_prev, err_prev, rejected, h_max):
     """Predictive (Gustafsson) step control."""
     e = tab.ERROR_EXPONENT
     err_c = max(err, 1e-2)
-    pow_c = err_c**e  # = err**e unless err < 1e-2: one pow less per step (5-9 % of a stance)
+    pow_c = err_c**e  # = err**e unless err < 1e-2: one pow less per step
     if err == 0.0:
         fac = tab.MAX_FACTOR
     else:

@@ -38,9 +38,9 @@ interpolation error:
 Compile time (a cold start compiles all of this once): every separately compiled
 function links, and optimizes again, the DOP853 step it calls, so the stance's helpers,
 the apex step and ``steps_to_fall`` are inlined into their callers (``inline="always"``),
-while ``equations.stance_derivs`` stays a call (LLVM inlines it where it pays). Measured:
-the cold compile of the serial grid kernel 7.6-7.9 s -> 5.8-6.0 s, the kernels' speed
-unchanged. The grid's cell stays a call: inlined into the parallel kernel's ``prange``
+while ``equations.stance_derivs`` stays a call (LLVM inlines it where it pays; the
+numbers are in BENCHMARKS.md). The grid's cell stays a call: inlined into the parallel
+kernel's ``prange``
 loop, it changed which convergence outputs came out NaN (numba's parfors; a test compares
 the parallel and the serial kernel).
 """
@@ -314,8 +314,7 @@ def stance(x0, y0, vx0, vy0, leg, integ):
         on_piece = 0 if s_cut < math.inf else on_piece + 1
         if on_piece == 1:
             # the second step on a new piece grows no more than the first: the step
-            # control's history is the last piece's (a pchip stance's rejected steps
-            # 2.26 -> 1.43, the built-in J's 1.3; BENCHMARKS.md, issue 13)
+            # control's history is the last piece's (fewer rejected steps, BENCHMARKS.md)
             h = min(h, h_taken)
         rejected = False
 
@@ -445,7 +444,7 @@ def steps_to_fall_grid_serial(
     y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out
 ):
     """:func:`steps_to_fall_grid` on the calling thread (the same cells, the same values):
-    for one thread it spares compiling the parallel kernel (0.5-1 s of a cold start)."""
+    for one thread it spares compiling the parallel kernel on a cold start)."""
     for c in range(v0s.shape[0] * k_tildes.shape[0] * alpha0s.shape[0]):
         _grid_cell(c, y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out)
 

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-if TYPE_CHECKING:  # annotations only: importing xarray costs ~0.5 s per process
+if TYPE_CHECKING:  # annotations only: importing xarray costs a job's start time
     import xarray as xr
 
 

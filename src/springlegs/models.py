@@ -123,7 +123,25 @@ def check_leg(model: str, k_tilde: float, beta0=None, spring=None, **fields) -> 
             continue
         low, high = _FIELD_BOUNDS[name]
         out[name] = _finite(name, value, low, high)
+    if spring is not None:
+        spring.check_curve(*spring_reach(model, out["beta0"], **fields))
     return out
+
+
+def spring_reach(model: str, beta0, **fields) -> tuple[float, str]:
+    """How far along its curve (x [1]) a data-defined spring of this leg can be stretched
+    before the compression bound ends the stance (no bound: the leg's full compression),
+    and that reason in words (:meth:`springs.Spring.check_curve`)."""
+    bound = fields.get("max_compression", MAX_COMPRESSION)
+    c = 1.0 if bound is None else float(bound)
+    full = float(fields.get("j_full_compression", J_FULL_COMPRESSION))
+    if model == "slip":  # the leg spring: x = (dl/l0) / full
+        x = c / full
+    else:  # the knee spring: x = dbeta / dbeta(full)
+        l0, b0 = float(fields.get("l0", L0)), math.radians(beta0)
+        x = eq.flexion_at_compression(c, l0, b0) / eq.flexion_at_compression(full, l0, b0)
+    what = "no compression bound" if bound is None else f"the compression bound {c:g}"
+    return x, f"{what} lets the leg stretch its spring to x = {x:.4g}"
 
 
 @dataclass(frozen=True)

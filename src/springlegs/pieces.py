@@ -85,11 +85,11 @@ def dense_exit(leg, a, b, h, F, up, xe, nxt):
 
     The root of x - xe on the interpolant, to ~1e-15 of the step: a first estimate from
     the cubic Hermite interpolant of x and x' at the step's ends (one Newton step from the
-    secant), then secant steps kept inside the bracket; about 3 evaluations of the
-    interpolant per exit (6.7 by the Illinois method from [0, 1]; BENCHMARKS.md, issue
-    13). A step that starts on the end it leaves by (it entered there and turned back)
-    and never comes back onto the piece is not cut (s = inf): it goes on on the piece
-    holding its end.
+    secant), then secant steps kept inside the bracket: fewer evaluations of the
+    interpolant per exit than the Illinois method from [0, 1] (BENCHMARKS.md). A step
+    that starts on the end it leaves by (it entered there and turned back) and never
+    comes back onto the piece is not cut (s = inf): it goes on on the piece holding its
+    end.
     """
     sg = 1.0 if up else -1.0  # g = sg (x - xe): < 0 on the piece, >= 0 beyond its end
     tl = 0.0

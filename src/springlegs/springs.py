@@ -1,4 +1,4 @@
-"""A spring curve as data: force-elongation points and an interpolation (issue 13).
+"""A spring curve as data: force-elongation points and an interpolation.
 
 Units are normalised: x is the elongation over the elongation at the reference full
 compression (30 % virtual-leg compression: the knee spring's l_s/l_max, eq. 14, or
@@ -30,6 +30,12 @@ import numpy as np
 from .errors import ParameterError
 
 INTERPOLATIONS = ("polynomial", "pchip")
+#: the largest condition number of a polynomial's Vandermonde system accepted: beyond it
+#: the coefficients lose more than 8 of float64's 16 digits (from about 11 points evenly
+#: spaced on [0, 1]); the error suggests pchip
+MAX_CONDITION = 1e8
+#: slopes [y per x] below -SLOPE_TOL count as falling (rounding of a flat stretch is not)
+SLOPE_TOL = 1e-9
 
 
 class SpringError(ParameterError):
@@ -108,6 +114,68 @@ class Spring:
                 "the curve must pass through (1, 1) (y is the force over the "
                 "force at x = 1, the elongation at 30 % compression)",
             )
+        if self.interpolation == "polynomial" and len(pts) > 2:
+            cond = np.linalg.cond(np.vander([x for x, _ in pts]))
+            if not cond <= MAX_CONDITION:
+                raise SpringError(
+                    "spring_points",
+                    f"a polynomial through {len(pts)} points is ill-conditioned (the "
+                    f"condition number of its Vandermonde system is {cond:.2g}, above "
+                    f"{MAX_CONDITION:.0e}: its coefficients would lose more than 8 of 16 "
+                    "digits); use interpolation pchip",
+                )
+        self.check_curve(1.0)
+
+    def check_curve(self, x_max: float, reach: str = "") -> None:
+        """Raise SpringError unless the curve itself (not only its points) is finite and
+        non-decreasing on [0, x_max]: on each piece, the slope's minimum (at the ends or
+        where the slope's own derivative vanishes) is not below -SLOPE_TOL. ``reach``
+        says why the curve is checked beyond x = 1 (the compression the leg can reach)."""
+        breaks, coefs = self.pieces()
+        ends = [*breaks[1:], math.inf]
+        for x0, x1, c in zip(breaks, ends, coefs, strict=True):
+            a, b = max(x0, 0.0), min(x1, x_max)
+            if not a < b:
+                continue
+            d = np.polyder(c) if c.size > 1 else np.zeros(1)
+            dd = np.polyder(d) if d.size > 1 else np.zeros(1)
+            t = [a - x0, b - x0]
+            if dd.size > 1 or dd[0] != 0.0:
+                r = np.roots(dd) if np.any(dd) else []
+                t += [z.real for z in r if abs(z.imag) < 1e-12 and a < z.real + x0 < b]
+            t = np.array(t)
+            y, slope = np.polyval(c, t), np.polyval(d, t)
+            if not (np.all(np.isfinite(y)) and np.all(np.isfinite(slope))):
+                raise SpringError(
+                    "spring_points",
+                    f"the {self.interpolation} curve is not finite on [{a:g}, {b:g}]",
+                )
+            i = int(np.argmin(slope))
+            if slope[i] < -SLOPE_TOL:
+                lo, hi = self._falling(c, d, x0, a, b, t[i])
+                if lo < 1.0:
+                    where, fix = "", "use interpolation pchip (monotone between the points)"
+                else:  # the continuation past the last point
+                    where = f" ({reach})" if reach else ""
+                    fix = (
+                        "give points beyond x = 1, or a compression bound that ends the "
+                        f"stance before x = {lo:.4g}"
+                    )
+                raise SpringError(
+                    "spring_points",
+                    f"the {self.interpolation} curve through the points falls on x in "
+                    f"[{lo:.4g}, {hi:.4g}]{where}: its slope is {slope[i]:.3g} at x = "
+                    f"{t[i] + x0:.4g}, so the force would fall as the spring stretches; {fix}",
+                )
+
+    @staticmethod
+    def _falling(c, d, x0, a, b, t_min) -> tuple[float, float]:
+        """The interval of x around ``t_min + x0`` in [a, b] where the slope is < 0."""
+        r = sorted(z.real + x0 for z in np.roots(d) if abs(z.imag) < 1e-12) if np.any(d) else []
+        x = t_min + x0
+        lo = max([a, *[z for z in r if z <= x]])
+        hi = min([b, *[z for z in r if z >= x]])
+        return lo, hi
 
     def pieces(self) -> tuple[np.ndarray, np.ndarray]:
         """``(breaks, coefs)``: the piece starts x_i (n_pieces,) and each piece's power

@@ -11,16 +11,16 @@ rule compute_variant:
         registry=REGISTRY_PATH,
     output:
         PATHS["variant"],
+    log:
+        "results/logs/compute_variant/{variant}.log",
+    benchmark:
+        "results/benchmarks/rules/compute_variant/{variant}.tsv"
+    threads: 1
     params:
         spec=variant_spec,
         names=NAMES,
         sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
-    threads: 1
-    log:
-        "results/logs/compute_variant/{variant}.log",
-    benchmark:
-        "results/benchmarks/rules/compute_variant/{variant}.tsv"
     script:
         "../scripts/compute_variant.py"
 
@@ -38,7 +38,11 @@ rule check_claims:
         checks=PATHS["checks"],
         provenance=PATHS["provenance"],
         report=PATHS["report"],
-        html=report(PATHS["report_html"], caption="../report/replication.rst", category="Replication"),
+        html=report(
+            PATHS["report_html"], caption="../report/replication.rst", category="Replication"
+        ),
+    log:
+        "results/logs/check_claims.log",
     params:
         names=NAMES,
         returnmaps=RETURNMAPS,
@@ -46,8 +50,6 @@ rule check_claims:
         sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
         study=STUDY,
-    log:
-        "results/logs/check_claims.log",
     script:
         "../scripts/check_claims.py"
 
@@ -60,7 +62,9 @@ rule report_walltime:
         benchmarks=benchmark_files(),
     output:
         md=PATHS["walltime"],
-        html=report(PATHS["walltime_html"], caption="../report/walltime.rst", category="Replication"),
+        html=report(
+            PATHS["walltime_html"], caption="../report/walltime.rst", category="Replication"
+        ),
     log:
         "results/logs/report_walltime.log",
     script:

@@ -18,6 +18,7 @@ try:
 except ValueError as err:
     raise WorkflowError(f"invalid configuration: {err}") from None
 
+
 wildcard_constraints:
     name="[a-z][a-z0-9-]*",
     batch="[a-z][a-z0-9.-]*",
@@ -46,7 +47,9 @@ STUDY_BATCHES = study.batches(config, NAMES)
 BATCHES = {**STUDY_BATCHES, **study.batches(config, [n for n in SWEEP_PARAMS if n not in NAMES])}
 BATCH_OF = {n: b for b, names in BATCHES.items() for n in names}
 #: the knee angles the study's configurations sample (the design map marks them)
-PAPER_BETA0S = sorted({float(c["beta0"]) for c in config["configurations"].values() if "beta0" in c})
+PAPER_BETA0S = sorted(
+    {float(c["beta0"]) for c in config["configurations"].values() if "beta0" in c}
+)
 BETA0S = study.study_beta0s(config)  # knee angles the figures colour, one colour each
 STUDY = study.study_of(config)  # the config less the job size (what the report hashes)
 

@@ -13,13 +13,13 @@ rule design_table:
     output:
         csv=report(PATHS["design_csv"], caption="../report/design.rst", category="Design"),
         md=report(PATHS["design_md"], caption="../report/design.rst", category="Design"),
+    log:
+        "results/logs/design_table.log",
     params:
         points=[{k: p[k] for k in ("leg", "beta0", "name")} for p in DESIGN],
         k_tilde=config.get("design", {}).get("k_tilde"),
         v0=config.get("design", {}).get("v0"),
         paper_beta0s=PAPER_BETA0S,
-    log:
-        "results/logs/design_table.log",
     script:
         "../scripts/design_table.py"
 
@@ -35,11 +35,11 @@ rule plot_design:
             caption="../report/design.rst",
             category="Design",
         ),
+    log:
+        "results/logs/plot_design.log",
     params:
         beta0s=BETA0S,
         paper_beta0s=PAPER_BETA0S,
-    log:
-        "results/logs/plot_design.log",
     script:
         "../scripts/plot_design.py"
 

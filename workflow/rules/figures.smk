@@ -12,11 +12,11 @@ rule plot_fig4:
             caption="../report/fig4.rst",
             category="Figures",
         ),
+    log:
+        "results/logs/plot_fig4.log",
     params:
         beta0s=BETA0S,
         fig4_beta0=config["figures"]["fig4_beta0"],
-    log:
-        "results/logs/plot_fig4.log",
     script:
         "../scripts/plot_fig4.py"
 
@@ -33,14 +33,14 @@ rule plot_fig5:
             caption="../report/fig5.rst",
             category="Figures",
         ),
+    log:
+        "results/logs/plot_fig5.log",
     params:
         names=NAMES,
         beta0s=BETA0S,
         configurations=config["configurations"],
         max_steps=config["max_steps"],
         grid_shape=[config["grid"]["n_k"], config["grid"]["n_alpha"]],
-    log:
-        "results/logs/plot_fig5.log",
     script:
         "../scripts/plot_fig5.py"
 
@@ -56,6 +56,8 @@ rule plot_fig6:
             caption="../report/fig6.rst",
             category="Figures",
         ),
+    log:
+        "results/logs/plot_fig6.log",
     params:
         names=NAMES,
         beta0s=BETA0S,
@@ -63,8 +65,6 @@ rule plot_fig6:
         fig6_speeds=config["figures"]["fig6_speeds"],
         sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
-    log:
-        "results/logs/plot_fig6.log",
     script:
         "../scripts/plot_fig6.py"
 
@@ -82,10 +82,10 @@ rule plot_fig7:
             caption="../report/fig7.rst",
             category="Figures",
         ),
-    params:
-        beta0s=BETA0S,
     log:
         "results/logs/plot_fig7.log",
+    params:
+        beta0s=BETA0S,
     script:
         "../scripts/plot_fig7.py"
 
@@ -101,9 +101,9 @@ rule plot_fig8:
             caption="../report/fig8.rst",
             category="Figures",
         ),
-    params:
-        beta0s=BETA0S,
     log:
         "results/logs/plot_fig8.log",
+    params:
+        beta0s=BETA0S,
     script:
         "../scripts/plot_fig8.py"

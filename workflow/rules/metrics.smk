@@ -9,13 +9,13 @@ rule compute_metrics:
     output:
         per_speed=PATHS["per_speed"],
         per_k=PATHS["per_k"],
-    params:
-        sweep=sweep_params,
-        speeds=SPEEDS,
     log:
         "results/logs/compute_metrics/{name}.log",
     benchmark:
         "results/benchmarks/rules/compute_metrics/{name}.tsv"
+    params:
+        sweep=sweep_params,
+        speeds=SPEEDS,
     script:
         "../scripts/compute_metrics.py"
 
@@ -26,10 +26,10 @@ rule compute_forces:
         code=code_of("compute_forces.py"),
     output:
         PATHS["forces"],
+    log:
+        "results/logs/compute_forces.log",
     params:
         beta0s=config["figures"]["fig4_beta0"],
         max_compression=config["max_compression"],
-    log:
-        "results/logs/compute_forces.log",
     script:
         "../scripts/compute_forces.py"

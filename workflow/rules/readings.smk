@@ -40,17 +40,17 @@ rule readings_one_at_a_time:
         registry=REGISTRY_PATH,
     output:
         READING_PATHS["oat"],
+    log:
+        "results/logs/readings/one-at-a-time.log",
+    benchmark:
+        "results/benchmarks/rules/readings_one_at_a_time/one-at-a-time.tsv"
+    threads: 2  # runs alone: the factorial's shares wait for it
     params:
         section=readings_section,
         sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
         grid=config["grid"],
         study=READING_STUDY,
-    threads: 2  # runs alone: the factorial's shares wait for it
-    log:
-        "results/logs/readings/one-at-a-time.log",
-    benchmark:
-        "results/benchmarks/rules/readings_one_at_a_time/one-at-a-time.tsv"
     script:
         "../scripts/readings_one_at_a_time.py"
 
@@ -64,19 +64,19 @@ rule readings_factorial:
         oat=READING_PATHS["oat"],
     output:
         READING_PATHS["factorial"],
+    log:
+        "results/logs/readings/{share}.log",
+    benchmark:
+        "results/benchmarks/rules/readings_factorial/{share}.tsv"
     wildcard_constraints:
         share="f[0-9]+",
+    threads: 1
     params:
         section=readings_section,
         sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
         grid=config["grid"],
         study=READING_STUDY,
-    threads: 1
-    log:
-        "results/logs/readings/{share}.log",
-    benchmark:
-        "results/benchmarks/rules/readings_factorial/{share}.tsv"
     script:
         "../scripts/readings_factorial.py"
 
@@ -92,10 +92,10 @@ rule readings_matrix:
         csv=report(READING_PATHS["matrix"], caption="../report/readings.rst", category="Readings"),
         summary=READING_PATHS["summary"],
         md=report(READING_PATHS["md"], caption="../report/readings.rst", category="Readings"),
-    params:
-        section=readings_section,
     log:
         "results/logs/readings/matrix.log",
+    params:
+        section=readings_section,
     script:
         "../scripts/readings_matrix.py"
 
@@ -117,10 +117,10 @@ rule plot_readings:
             caption="../report/readings.rst",
             category="Readings",
         ),
-    params:
-        beta0s=BETA0S,
     log:
         "results/logs/plot_readings.log",
+    params:
+        beta0s=BETA0S,
     script:
         "../scripts/plot_readings.py"
 

@@ -7,6 +7,14 @@ rule compute_returnmaps:
         code=code_of("compute_returnmaps.py"),
     output:
         all_of("returnmap", rm=RETURNMAPS),
+    log:
+        "results/logs/compute_returnmaps.log",
+    benchmark:
+        "results/benchmarks/rules/compute_returnmaps.tsv"
+    # first, beside the first sweep: each compiles its own kernel on a fresh machine, side
+    # by side, and the jobs after them load both from the cache
+    priority: 2
+    threads: 1
     params:
         names=RETURNMAPS,
         specs=config["returnmaps"],
@@ -14,13 +22,5 @@ rule compute_returnmaps:
         span=config["returnmap_span"],
         integrator=config["integrator"],
         max_compression=config["max_compression"],
-    threads: 1
-    # first, beside the first sweep: each compiles its own kernel on a fresh machine, side
-    # by side, and the jobs after them load both from the cache
-    priority: 2
-    log:
-        "results/logs/compute_returnmaps.log",
-    benchmark:
-        "results/benchmarks/rules/compute_returnmaps.tsv"
     script:
         "../scripts/compute_returnmaps.py"

@@ -8,16 +8,16 @@ rule sweep_chunk:
         code=code_of("sweep_chunk.py"),
     output:
         temp(directory(PATHS["chunk"])),
-    params:
-        parts=chunk_parts,
-    threads: 1
-    # after the return maps (priority 2): on a fresh machine the first sweep compiles the
-    # grid kernel while they compile theirs, and the sweeps after it load it from the cache
-    priority: 1
     log:
         "results/logs/sweep_chunk/{batch}/{chunk}.log",
     benchmark:
         "results/benchmarks/rules/sweep_chunk/{batch}/{chunk}.tsv"
+    # after the return maps (priority 2): on a fresh machine the first sweep compiles the
+    # grid kernel while they compile theirs, and the sweeps after it load it from the cache
+    priority: 1
+    threads: 1
+    params:
+        parts=chunk_parts,
     script:
         "../scripts/sweep_chunk.py"
 
@@ -29,12 +29,12 @@ rule merge_sweep:
         chunks=chunks_of,
     output:
         PATHS["sweep_root"],
-    params:
-        sweep=sweep_params,
-        speeds=SPEEDS,
     log:
         "results/logs/merge_sweep/{name}.log",
     benchmark:
         "results/benchmarks/rules/merge_sweep/{name}.tsv"
+    params:
+        sweep=sweep_params,
+        speeds=SPEEDS,
     script:
         "../scripts/merge_sweep.py"

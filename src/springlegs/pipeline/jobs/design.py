@@ -1,4 +1,4 @@
-"""The design map (issue 13 §2): each knee spring's metrics against the knee angle beta0.
+"""The design map: each knee spring's metrics against the knee angle beta0.
 
 From the metrics CSVs of the map's sweeps (one per knee spring and beta0) only: per point
 the highest and lowest stable speed [m/s], the stable speed range at one k_tilde row,

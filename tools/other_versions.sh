@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Every version pyproject allows (issue 26 §3): install the project without the lock into a
+# new environment, with the newest releases pyproject allows (`highest`) or the oldest
+# (`lowest-direct`: each direct dependency at its lower bound), run the default test suite
+# and the smoke study there, and compare the smoke study's results with the lock's.
+#
+#   tools/other_versions.sh highest|lowest-direct REFERENCE_RESULTS
+#
+# REFERENCE_RESULTS: the smoke study's results/ made with the lock (.venv). Figures are only
+# checked to exist: two matplotlib versions write the same figure with other bytes.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+resolution=$1 reference=$2
+base=$(mktemp -d)
+trap 'rm -rf "$base"' EXIT
+env="$base/venv"
+.venv/bin/uv venv -q -p "$(.venv/bin/python -c 'import sys; print(sys.executable)')" "$env"
+VIRTUAL_ENV="$env" .venv/bin/uv pip install -q --resolution "$resolution" -e '.[test]'
+echo "-- $resolution: $(VIRTUAL_ENV="$env" .venv/bin/uv pip list 2>/dev/null |
+  grep -iE '^(numpy|scipy|numba|xarray|zarr|matplotlib|snakemake|jsonschema|pyyaml|tqdm) ' |
+  awk '{printf "%s %s, ", $1, $2}')"
+# the environment's own kernel cache (another numba compiles other machine code)
+export NUMBA_CACHE_DIR="$base/numba-cache"
+"$env/bin/python" -m pytest -q -p no:cacheprovider
+wd="$base/smoke"
+mkdir "$wd"
+"$env/bin/snakemake" -s Snakefile -d "$wd" --configfile config/smoke.yaml -j2 -q
+.venv/bin/python tools/compare_results.py "$reference" "$wd/results" --figures-exist
+cmp "$reference/report/checks.json" "$wd/results/report/checks.json"
+echo "-- $resolution: the default tests pass and the smoke study's results are the lock's"
