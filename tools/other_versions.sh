@@ -14,7 +14,7 @@ resolution=$1 reference=$2
 base=$(mktemp -d)
 trap 'rm -rf "$base"' EXIT
 env="$base/venv"
-.venv/bin/uv venv -q -p "$(.venv/bin/python -c 'import sys; print(sys.executable)')" "$env"
+.venv/bin/uv venv -q --seed -p "$(.venv/bin/python -c 'import sys; print(sys.executable)')" "$env"
 VIRTUAL_ENV="$env" .venv/bin/uv pip install -q --resolution "$resolution" -e '.[test]'
 echo "-- $resolution: $(VIRTUAL_ENV="$env" .venv/bin/uv pip list 2>/dev/null |
   grep -iE '^(numpy|scipy|numba|xarray|zarr|matplotlib|snakemake|jsonschema|pyyaml|tqdm) ' |
