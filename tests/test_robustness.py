@@ -170,9 +170,9 @@ def test_damaged_store_stops_a_later_stage(tmp_path):
 @pytest.mark.e2e
 def test_j1_and_j2_and_job_size_give_identical_results(smoke_workflow, tmp_path):
     """A second run from scratch, with -j1, one speed and three configurations per job and
-    each job a process of its own (``--workflow-profile none``: no threads of the Snakemake
-    process), gives the same stores and byte-identical metrics, return maps, figures and
-    report as the -j2 run."""
+    without the workflow's default profile (``--workflow-profile none``: Snakemake's own
+    ILP job selection), gives the same stores and byte-identical metrics, return maps,
+    figures and report as the -j2 run."""
     w = smoke_workflow
     wd1 = tmp_path / "j1"
     wd1.mkdir()
@@ -284,33 +284,23 @@ def test_numba_imported_first_with_another_cache_compiles_uncached_and_says_so(t
     env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     env["XDG_CACHE_HOME"] = str(tmp_path / "xdg")
     other = str(tmp_path / "other")
-    first = subprocess.run(
-        [sys.executable, "-c", code, "numba-first", other],
-        capture_output=True,
-        text=True,
-        env=env,
-        check=True,
-    )
-    assert json.loads(first.stdout) == ["None", None]
-    assert "numba was imported first, with cache" in first.stderr
-    assert len(first.stderr.strip().splitlines()) == 1
-    plain = subprocess.run(
-        [sys.executable, "-c", code, "plain", other],
-        capture_output=True,
-        text=True,
-        env=env,
-        check=True,
-    )
-    d, env_d = json.loads(plain.stdout)
-    assert plain.stderr == "" and d == env_d
+
+    def run(how):
+        r = subprocess.run(
+            [sys.executable, "-c", code, how, other],
+            capture_output=True,
+            text=True,
+            env=env,
+            check=True,
+        )
+        return json.loads(r.stdout), r.stderr
+
+    got, err = run("numba-first")
+    assert got == ["None", None]
+    assert "numba was imported first, with cache" in err and len(err.strip().splitlines()) == 1
+    (d, env_d), err = run("plain")
+    assert err == "" and d == env_d
     assert d.startswith(str(tmp_path / "xdg" / "springlegs" / "numba-"))
     # a child that inherits that NUMBA_CACHE_DIR uses it as it is (no nested directory)
     env["NUMBA_CACHE_DIR"] = env_d
-    child = subprocess.run(
-        [sys.executable, "-c", code, "plain", other],
-        capture_output=True,
-        text=True,
-        env=env,
-        check=True,
-    )
-    assert json.loads(child.stdout) == [d, d]
+    assert run("plain")[0] == [d, d]

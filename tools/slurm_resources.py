@@ -7,11 +7,9 @@ largest wall time and resident memory of its jobs in the last run, with headroom
 3x the longest job, at least 2 min; memory: 2x the largest, at least 500 MB), so that a
 cluster run of a study like the measured one does not hit its limits.
 
-Measure a run with ``--workflow-profile none``: by default (profiles/default) the jobs are
-threads of the Snakemake process, and a thread's benchmark file records that whole
-process's memory, not the job's. Give it the cluster profile's job layout (its ``config:``
-line, e.g. ``--config speeds_per_job=92 configurations_per_job=5``): a sweep job's time
-and memory are those of the configurations and speeds it computes.
+Measure a run made with the cluster profile's job layout (its ``config:`` line, e.g.
+``--config speeds_per_job=92 configurations_per_job=5``): a sweep job's time and memory are
+those of the configurations and speeds it computes.
 """
 
 import csv

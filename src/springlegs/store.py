@@ -18,7 +18,6 @@ import os
 import shutil
 import subprocess
 import sys
-import threading
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
@@ -42,11 +41,6 @@ from .simulate import (
 )
 
 REQUIRED_VARS = {"steps": ("v0", "k_tilde", "alpha0"), "fall": ("v0", "k_tilde", "alpha0")}
-
-
-#: warnings.catch_warnings swaps the process's filters: threads that read or write stores
-#: side by side (the workflow's jobs) take turns, so that none restores another's filters
-_WARNINGS = threading.Lock()
 
 
 def git_commit(path: Path | None = None) -> str:
@@ -284,7 +278,7 @@ def write_store(ds: xr.Dataset, path: str | os.PathLike) -> Path:
         shutil.rmtree(tmp)
     encoding = {v: {"chunks": ds[v].shape} for v in ds.data_vars}
     try:
-        with _WARNINGS, warnings.catch_warnings():
+        with warnings.catch_warnings():
             # consolidated metadata (in the root zarr.json) is an extension of zarr v3 that
             # zarr-python and xarray read; it spares readers a listing of the directory
             warnings.filterwarnings("ignore", message="Consolidated metadata is currently not")
@@ -330,7 +324,7 @@ def read_store(path: str | os.PathLike) -> xr.Dataset:
     if not path.exists():
         raise StoreError(f"{path}: no such store")
     try:
-        with _WARNINGS, warnings.catch_warnings():
+        with warnings.catch_warnings():
             # Snakemake marks directory outputs (the chunk stores) with this file
             warnings.filterwarnings("ignore", message=".*snakemake_timestamp")
             # stores written before consolidated metadata (or by hand) are still read

@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import functools
 import json
-import threading
 from pathlib import Path
 
 import matplotlib
@@ -32,20 +30,6 @@ STYLE = {
 }
 
 
-#: pyplot's state (current figure, rcParams) is shared by a process's threads: the
-#: workflow runs jobs as threads of one process, so one figure is drawn at a time
-_PYPLOT = threading.RLock()
-
-
-def _pyplot_exclusive(plot):
-    @functools.wraps(plot)
-    def wrapper(*args, **kwargs):
-        with _PYPLOT:
-            return plot(*args, **kwargs)
-
-    return wrapper
-
-
 def _save(fig, out: str | Path) -> None:
     """Save a PDF with no creation date (byte-identical reruns)."""
     out = Path(out)
@@ -63,7 +47,6 @@ def _save(fig, out: str | Path) -> None:
     plt.close(fig)
 
 
-@_pyplot_exclusive
 def plot_fig4(forces_csv: str, out: str, beta0s, colors: dict[float, str]) -> None:
     """Fig. 4: normalised force-compression curves of every model at the knee angles
     ``beta0s`` [deg] (the columns of :func:`jobs.metrics.fig4_forces`), SLIP once.
@@ -88,7 +71,6 @@ def plot_fig4(forces_csv: str, out: str, beta0s, colors: dict[float, str]) -> No
     _save(fig, out)
 
 
-@_pyplot_exclusive
 def plot_fig5(
     per_speed: dict,
     per_k: dict,
@@ -144,7 +126,6 @@ def plot_fig5(
     _save(fig, out)
 
 
-@_pyplot_exclusive
 def plot_fig6(
     stores: dict,
     out: str,
@@ -246,7 +227,6 @@ def _plot_map(ax, doc, label_key, unit, title, colors):
     ax.legend(loc="best")
 
 
-@_pyplot_exclusive
 def plot_fig7(
     rm_a: str, rm_b: str, out: str, colors: dict[float, str], rm_extra: str | None = None
 ) -> None:
@@ -292,7 +272,6 @@ def plot_fig7(
     _save(fig, out)
 
 
-@_pyplot_exclusive
 def plot_fig8(rm: str, out: str) -> None:
     """Fig. 8: return maps at several angles of attack."""
     plt.rcParams.update(STYLE)
@@ -311,7 +290,6 @@ def plot_fig8(rm: str, out: str) -> None:
     _save(fig, out)
 
 
-@_pyplot_exclusive
 def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
     """The design map: each knee spring's metrics against beta0 [deg], one curve per spring
     (``jobs.design`` table), the paper's knee angles ``paper_beta0s`` marked."""
@@ -373,7 +351,6 @@ VERDICT_COLORS = {
 }
 
 
-@_pyplot_exclusive
 def plot_readings(matrix_csv: str, out: str) -> None:
     """Claims x readings (matrix.csv), coloured by each claim's verdict (the worst of its
     configurations'); readings ordered by the number of claims they reproduce, each row
@@ -426,7 +403,6 @@ def plot_readings(matrix_csv: str, out: str) -> None:
     _save(fig, out)
 
 
-@_pyplot_exclusive
 def plot_resolution(summary_json: str, out: str) -> None:
     """Each quantitative claim (grid-free units) against the grid resolution at today's
     reading; dashed: the published value."""
