@@ -160,6 +160,8 @@ def _study_at(n):
 def test_whole_default_study_256_in_process(benchmark):
     """The default study at 256 x 256 (16x the cells; issue 13 §3: under 3 minutes on 2
     cores, cost linear in cells against test_whole_default_study_in_process)."""
+    if benchmark.disabled:  # quick mode (CI): 161 s of the same kernels as the 64 x 64 study
+        pytest.skip("quick mode: the 64 x 64 study's benchmark runs the same code")
     sweep_cells(study_work(DEFAULT_CONFIG)[0][1], [29.0])
     n = benchmark.pedantic(_study_at, (256,), rounds=1, iterations=1)
     benchmark.extra_info["stance_phases"] = n
@@ -179,6 +181,8 @@ def test_design_map_in_process(benchmark):
     """The default config's design map (issue 13 §2: 16 knee angles x 2 knee springs, the
     study's 92 speeds and 64x64 grid; the points the study already has included), in this
     process (JIT excluded). Target: under 90 s on 2 cores."""
+    if benchmark.disabled:  # quick mode (CI): .ci/run runs the design map through snakemake
+        pytest.skip("quick mode: CI runs the design map as `snakemake -j2 design` instead")
     sweep_cells(design_points(DEFAULT_CONFIG)[0]["params"], [29.0])
     n = benchmark.pedantic(_design_map, rounds=1, iterations=1)
     benchmark.extra_info["stance_phases"] = n

@@ -21,7 +21,31 @@ echo "-- $resolution: $(VIRTUAL_ENV="$env" .venv/bin/uv pip list 2>/dev/null |
   awk '{printf "%s %s, ", $1, $2}')"
 # the environment's own kernel cache (another numba compiles other machine code)
 export NUMBA_CACHE_DIR="$base/numba-cache"
-"$env/bin/python" -m pytest -q -p no:cacheprovider
+# an environment whose every package is the lock's version is the lock's test run, done
+# by the README's test command: said, not run twice
+VIRTUAL_ENV="$env" .venv/bin/uv pip freeze --exclude-editable 2>/dev/null > "$base/freeze"
+beside=$(.venv/bin/python - requirements.lock "$base/freeze" <<'PY'
+import re, sys
+def pins(path):
+    out = {}
+    for line in open(path):
+        name, sep, version = line.strip().partition("==")
+        if sep:
+            out[re.sub(r"[-_.]+", "-", name).lower()] = version
+    return out
+lock, env = pins(sys.argv[1]), pins(sys.argv[2])
+for seed in ("pip", "setuptools", "wheel"):  # uv venv --seed's
+    env.pop(seed, None)
+print(" ".join(f"{n} {lock.get(n, '-')} -> {env.get(n, '-')}"
+               for n in sorted(set(lock) | set(env)) if lock.get(n) != env.get(n)))
+PY
+)
+if [ -z "$beside" ]; then
+  echo "-- $resolution: every package is the lock's version: its test suite is the lock's run"
+else
+  echo "-- $resolution: beside the lock: $beside"
+  "$env/bin/python" -m pytest -q -p no:cacheprovider
+fi
 wd="$base/smoke"
 mkdir "$wd"
 "$env/bin/snakemake" -s Snakefile -d "$wd" --configfile config/smoke.yaml -j2 -q
