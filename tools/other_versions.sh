@@ -6,7 +6,8 @@
 #
 #   tools/other_versions.sh highest|lowest-direct REFERENCE_RESULTS
 #
-# REFERENCE_RESULTS: the smoke study's results/ made with the lock (.venv). Figures are only
+# REFERENCE_RESULTS: the smoke study's results/ (`all readings`) made with the lock (.venv),
+# as .ci/run's local run before the SLURM one has them. Figures are only
 # checked to exist: two matplotlib versions write the same figure with other bytes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -48,7 +49,8 @@ else
 fi
 wd="$base/smoke"
 mkdir "$wd"
-"$env/bin/snakemake" -s Snakefile -d "$wd" --configfile config/smoke.yaml -j2 -q
+# the study and its readings, as the reference run has them
+"$env/bin/snakemake" -s Snakefile -d "$wd" --configfile config/smoke.yaml -j2 -q -- all readings
 .venv/bin/python tools/compare_results.py "$reference" "$wd/results" --figures-exist
 cmp "$reference/report/checks.json" "$wd/results/report/checks.json"
 echo "-- $resolution: the default tests pass and the smoke study's results are the lock's"
