@@ -4,14 +4,18 @@
 # (`lowest-direct`: each direct dependency at its lower bound), run the default test suite
 # and the smoke study there, and compare the smoke study's results with the lock's.
 #
-#   tools/other_versions.sh highest|lowest-direct REFERENCE_RESULTS
+#   tools/other_versions.sh highest|lowest-direct REFERENCE_RESULTS [--smoke-only]
+#
+# --smoke-only: the smoke study alone, not the test suite (.ci/run, for lowest-direct: with
+# Snakemake 9.0 eight tests fail, see issue 26's note: the DAG tests' dry runs with a changed
+# config list no job, and test_install's venv built from a uv venv finds no numpy).
 #
 # REFERENCE_RESULTS: the smoke study's results/ (`all readings`) made with the lock (.venv),
 # as .ci/run's local run before the SLURM one has them. Figures are only
 # checked to exist: two matplotlib versions write the same figure with other bytes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-resolution=$1 reference=$2
+resolution=$1 reference=$2 smoke_only=${3:-}
 base=$(mktemp -d)
 trap 'rm -rf "$base"' EXIT
 env="$base/venv"
@@ -41,7 +45,9 @@ print(" ".join(f"{n} {lock.get(n, '-')} -> {env.get(n, '-')}"
                for n in sorted(set(lock) | set(env)) if lock.get(n) != env.get(n)))
 PY
 )
-if [ -z "$beside" ]; then
+if [ "$smoke_only" = "--smoke-only" ]; then
+  echo "-- $resolution: the smoke study only (--smoke-only); beside the lock: $beside"
+elif [ -z "$beside" ]; then
   echo "-- $resolution: every package is the lock's version: its test suite is the lock's run"
 else
   echo "-- $resolution: beside the lock: $beside"
@@ -53,4 +59,8 @@ mkdir "$wd"
 "$env/bin/snakemake" -s Snakefile -d "$wd" --configfile config/smoke.yaml -j2 -q -- all readings
 .venv/bin/python tools/compare_results.py "$reference" "$wd/results" --figures-exist
 cmp "$reference/report/checks.json" "$wd/results/report/checks.json"
-echo "-- $resolution: the default tests pass and the smoke study's results are the lock's"
+if [ "$smoke_only" = "--smoke-only" ]; then
+  echo "-- $resolution: the smoke study's results are the lock's (the test suite not run)"
+else
+  echo "-- $resolution: the default tests pass and the smoke study's results are the lock's"
+fi
