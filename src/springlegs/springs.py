@@ -137,12 +137,9 @@ class Spring:
             a, b = max(x0, 0.0), min(x1, x_max)
             if not a < b:
                 continue
-            d = np.polyder(c) if c.size > 1 else np.zeros(1)
-            dd = np.polyder(d) if d.size > 1 else np.zeros(1)
+            d, dd = np.polyder(c), np.polyder(c, 2)  # empty for a constant (np.roots: none)
             t = [a - x0, b - x0]
-            if dd.size > 1 or dd[0] != 0.0:
-                r = np.roots(dd) if np.any(dd) else []
-                t += [z.real for z in r if abs(z.imag) < 1e-12 and a < z.real + x0 < b]
+            t += [z.real for z in np.roots(dd) if abs(z.imag) < 1e-12 and a < z.real + x0 < b]
             t = np.array(t)
             y, slope = np.polyval(c, t), np.polyval(d, t)
             if not (np.all(np.isfinite(y)) and np.all(np.isfinite(slope))):
@@ -171,7 +168,7 @@ class Spring:
     @staticmethod
     def _falling(c, d, x0, a, b, t_min) -> tuple[float, float]:
         """The interval of x around ``t_min + x0`` in [a, b] where the slope is < 0."""
-        r = sorted(z.real + x0 for z in np.roots(d) if abs(z.imag) < 1e-12) if np.any(d) else []
+        r = sorted(z.real + x0 for z in np.roots(d) if abs(z.imag) < 1e-12)
         x = t_min + x0
         lo = max([a, *[z for z in r if z <= x]])
         hi = min([b, *[z for z in r if z >= x]])

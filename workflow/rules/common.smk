@@ -94,7 +94,7 @@ SCRIPTS = Path(workflow.basedir, "workflow", "scripts")
 
 def code_of(script):
     """The files a rule's script runs: the script and the project modules it imports."""
-    return sorted(map(str, imported_files(SCRIPTS / script, CODE_ROOTS)))
+    return imported_files(SCRIPTS / script, CODE_ROOTS)  # sorted paths
 
 
 def chunk_ids():
