@@ -62,6 +62,17 @@ def install():
         for p in [venv, *venv.rglob("*")]:  # read-only for everyone, root's own files too
             if not p.is_symlink():
                 p.chmod(p.stat().st_mode & ~0o222)
+        # the dependencies must be readable by the other user (not so under a 0700 parent,
+        # e.g. an environment made in `mktemp -d`): said here, not as a missing numpy later
+        pw = pwd.getpwnam(NOBODY)
+        r = subprocess.run(
+            ["setpriv", f"--reuid={pw.pw_uid}", f"--regid={pw.pw_gid}", "--clear-groups"]
+            + [str(py), "-c", "import numpy, numba, scipy"],
+            capture_output=True,
+            text=True,
+            cwd="/",
+        )
+        assert r.returncode == 0, f"{NOBODY} cannot import this environment's {deps}: {r.stderr}"
         yield base, venv
     finally:
         for p in [base, *base.rglob("*")]:

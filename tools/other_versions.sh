@@ -18,6 +18,9 @@ cd "$(dirname "$0")/.."
 resolution=$1 reference=$2 smoke_only=${3:-}
 base=$(mktemp -d)
 trap 'rm -rf "$base"' EXIT
+# readable by others: tests/test_install.py runs the installed CLI as another user, who
+# imports this environment's packages
+chmod 755 "$base"
 env="$base/venv"
 .venv/bin/uv venv -q --seed -p "$(.venv/bin/python -c 'import sys; print(sys.executable)')" "$env"
 VIRTUAL_ENV="$env" .venv/bin/uv pip install -q --resolution "$resolution" -e '.[test]'
