@@ -82,6 +82,7 @@ readings:
     rk4-1ms: {method: rk4, dt: 1.0e-3}
     rk4-0.1ms: {method: rk4, dt: 1.0e-4}
   g: [9.81, 9.8]                          # gravity [m/s^2]
-  grid: [64, 128, 256]                    # n x n cells over the study's k_tilde and alpha0 ranges
+  grid: [64, 127, 253]                    # n x n cells over the study's k_tilde and alpha0 ranges;
+                                          # 63r+1 points refine the 64-point grid, keeping its nodes
   factorial_exclude: [grid]               # the grid is the resolution study: one at a time
   chunks: 4                               # jobs the factorial is split into

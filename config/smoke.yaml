@@ -16,14 +16,14 @@ integrator: {rtol: 1.0e-10, atol: 1.0e-12}
 returnmaps:
   fig7a: {model: jcurve, beta0: [115, 140], k_tilde: 18.75, alpha0: [50], energy: 34424.8}
   fig7b: {model: jcurve, beta0: [115], k_tilde: 23.8, alpha0: [47], v0: [29]}
-  fig8:  {model: jcurve, beta0: [115], k_tilde: 40, alpha0: [50], v0: [29]}
+  fig8:  {model: jcurve, beta0: [115], k_tilde: 40, alpha0: [50, 52], v0: [29]}
   fig7b-bound-0.35: {model: jcurve, beta0: [115], k_tilde: 23.8, alpha0: [47], v0: [29],
                      max_compression: 0.35}
 returnmap_points: 40
 returnmap_span: 1.0
 variants:
   rtol-1e-9: {kind: noise, integrator: {rtol: 1.0e-9, atol: 1.0e-10}}
-design: {beta0: {start: 115, stop: 165, step: 25}, legs: [jcurve], k_tilde: 41.2698, v0: 7}
+design: {beta0: {start: 115, stop: 165, step: 25}, legs: [jcurve], k_tilde: 42.8571, v0: 7}
 readings:
   max_compression: [0.3, 0.31, none]
   stability: {survive: {rule: survive}, period1-1mm: {rule: period1, tol: 1.0e-3}}

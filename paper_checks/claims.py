@@ -201,9 +201,10 @@ def _need_speed(p, name, v0):
 
 
 def _row(p, k_tilde) -> int:
-    k = p.k_tilde()
-    j = int(np.argmin(np.abs(k - float(k_tilde))))
-    return j
+    try:
+        return metrics.grid_row(p.k_tilde(), k_tilde)
+    except ValueError as ex:
+        raise NotEvaluated(str(ex)) from None
 
 
 def _per_speed(p, name, v0) -> dict:
@@ -352,7 +353,10 @@ def q_widest_alpha(p, e):
 def q_smaller_beta0_larger_region(p, e):
     a, b = e["configurations"]
     ra, rb = _per_speed(p, a, e["v0"]), _per_speed(p, b, e["v0"])
-    return ra["stable_cells"] > rb["stable_cells"], {a: ra["stable_cells"], b: rb["stable_cells"]}
+    larger = ra["stable_cells"] > rb["stable_cells"]
+    det = {a: ra["stable_cells"], b: rb["stable_cells"]}
+    det[f"{a} has more stable cells than {b} at v0 = {e['v0']:g} m/s"] = larger
+    return larger, det
 
 
 def q_force_ordering(p, e):
@@ -404,6 +408,12 @@ def _fixed_points_by(rm, key):
     return curves, fps, exist, falling
 
 
+def _without_fixed_point(fps, key) -> dict:
+    """The details entry naming the curves with no fixed point (none: no entry)."""
+    lacking = [f"{v:g}" for fp, v in fps if fp is None]
+    return {"curves without a fixed point": f"{key} = {', '.join(lacking)}"} if lacking else {}
+
+
 #: how a fixed-point ordering is said, per return-map parameter
 _ORDER_WORDS = {"beta0": "smaller beta0", "v0": "lower speed", "alpha0": "smaller alpha0"}
 
@@ -422,6 +432,7 @@ def q_returnmap_fixed_points(p, e):
             det[f"{by}={c[by]:g} defined on y"] = [min(ok), max(ok)] if ok else None
         det["max_compression"] = rm["curves"][0]["max_compression"]
     det["all curves have a fixed point"] = exist
+    det.update(_without_fixed_point(fps, by))
     det[f"{_ORDER_WORDS[by]}, higher fixed point"] = ordered
     for name in e.get("explorations", []):
         x = p.returnmap(name)
@@ -429,29 +440,65 @@ def q_returnmap_fixed_points(p, e):
             det[
                 f"exploration {name} (max_compression {c['max_compression']:g}): {by}={c[by]:g}"
             ] = _fixed(c)
+        _, _, x_exist, x_ordered = _fixed_points_by(x, by)
+        det[f"the claim under exploration {name}"] = (
+            "holds" if x_exist and x_ordered else "does not hold"
+        )
     return exist and ordered, det
 
 
+def _y_next_at(curve, ys) -> np.ndarray:
+    """The curve's y_i+1 [m] at apex heights ``ys`` [m]: its own value on a grid point where
+    it is defined, linear between two neighbouring defined grid points, NaN elsewhere (a
+    fall, or outside the curve's grid)."""
+    y = np.asarray(curve["y"], dtype=float)
+    yn = np.array([np.nan if v is None else v for v in curve["y_next"]], dtype=float)
+    ys = np.asarray(ys, dtype=float)
+    i = np.clip(np.searchsorted(y, ys, side="right") - 1, 0, len(y) - 1)
+    on = (y[i] == ys) & np.isfinite(yn[i])
+    j = np.minimum(i + 1, len(y) - 1)
+    inside = (j > i) & (y[i] < ys) & np.isfinite(yn[i]) & np.isfinite(yn[j])
+    t = (ys - y[i]) / np.where(j > i, y[j] - y[i], 1.0)
+    out = np.full(ys.shape, np.nan)
+    out[on] = yn[i][on]
+    out[inside] = (yn[i] + t * (yn[j] - yn[i]))[inside]
+    return out
+
+
+def _y_next_falls(c1, c2) -> tuple[int, int]:
+    """(apex heights compared, of which y_i+1 is not lower on ``c2``): at every grid point of
+    either curve where both are defined (:func:`_y_next_at`), since each curve's grid
+    starts at its own touchdown height l0*sin(alpha0) and the grids share no point."""
+    ys = np.union1d(c1["y"], c2["y"])
+    a, b = _y_next_at(c1, ys), _y_next_at(c2, ys)
+    both = np.isfinite(a) & np.isfinite(b)
+    return int(both.sum()), int(np.sum(both & ~(b < a)))
+
+
 def q_returnmap_alpha0_order(p, e):
+    """Fig. 8: every curve has a fixed point, the fixed point falls as alpha0 rises, and at
+    every apex height where two curves of neighbouring alpha0 are both defined, y_i+1 is
+    lower on the larger alpha0. Curves without a fixed point make the claim fail; no apex
+    height in common makes it not evaluated."""
     rm = p.returnmap(e["returnmap"])
-    curves = sorted(rm["curves"], key=lambda c: c["alpha0"])
-    fps = [(_fixed(c), c["alpha0"]) for c in curves]
-    with_fp = [(fp, a) for fp, a in fps if fp is not None]
-    fp_falls = len(with_fp) >= 2 and all(
-        with_fp[i][0]["y"] > with_fp[i + 1][0]["y"] for i in range(len(with_fp) - 1)
-    )
-    # y_{i+1} falls with alpha0 at every y_i where consecutive curves are both defined
-    map_falls = True
-    for c1, c2 in zip(curves[:-1], curves[1:], strict=True):
-        a = dict(zip(np.round(c1["y"], 9), c1["y_next"], strict=True))
-        for y, yn in zip(np.round(c2["y"], 9), c2["y_next"], strict=True):
-            if y in a and a[y] is not None and yn is not None and not yn < a[y]:
-                map_falls = False
+    curves, fps, exist, fp_falls = _fixed_points_by(rm, "alpha0")
     det = {f"alpha0={a:g}": fp for fp, a in fps}
+    det["curves with a fixed point"] = f"{sum(fp is not None for fp, _ in fps)} of {len(fps)}"
+    det["all curves have a fixed point"] = exist
+    det.update(_without_fixed_point(fps, "alpha0"))
     det["fixed point falls as alpha0 rises"] = fp_falls
-    det["y_i+1 falls as alpha0 rises (common y_i)"] = map_falls
-    det["curves with a fixed point"] = len(with_fp)
-    return fp_falls and map_falls, det
+    if len(curves) < 2:
+        raise NotEvaluated(f"{e['returnmap']} has {len(curves)} curve: no order to compare")
+    compared = not_lower = 0
+    for c1, c2 in zip(curves[:-1], curves[1:], strict=True):
+        n, bad = _y_next_falls(c1, c2)
+        det[f"alpha0={c1['alpha0']:g} vs {c2['alpha0']:g}: apex heights compared"] = n
+        compared, not_lower = compared + n, not_lower + bad
+    if compared == 0:
+        raise NotEvaluated("no apex height where two neighbouring curves are both defined")
+    det["y_i+1 falls as alpha0 rises (common y_i)"] = not_lower == 0
+    det["apex heights where y_i+1 does not fall"] = f"{not_lower} of {compared}"
+    return exist and fp_falls and not_lower == 0, det
 
 
 _COMPARE = ("speeds", "configurations")

@@ -14,7 +14,7 @@ C1:
   paper_sweep: [5, 92]  # §2.4: the paper swept 5 to 92 m/s
   units: m/s
   rounding: 0
-  reason: "speeds are whole m/s and 41.2698 is grid row 52, so an exact match is expected"
+  reason: "speeds are whole m/s, and k~ is measured at its own grid node (never the nearest row), so an exact match is expected"
 C2:
   claim: "speed range at k~10% = {k_tilde}, SLIP"
   where: "§3.3, Fig. 5a"
@@ -24,7 +24,7 @@ C2:
   paper_sweep: [5, 92]  # §2.4: the paper swept 5 to 92 m/s
   units: m/s
   rounding: 0
-  reason: "speeds are whole m/s and 41.2698 is grid row 52, so an exact match is expected"
+  reason: "speeds are whole m/s, and k~ is measured at its own grid node (never the nearest row), so an exact match is expected"
 C3:
   claim: "speed range at k~10% = {k_tilde}, constant knee spring beta0 = 115 deg"
   where: "§3.3, Fig. 5a"
@@ -34,7 +34,7 @@ C3:
   paper_sweep: [5, 92]  # §2.4: the paper swept 5 to 92 m/s
   units: m/s
   rounding: 0
-  reason: "speeds are whole m/s and 41.2698 is grid row 52, so an exact match is expected"
+  reason: "speeds are whole m/s, and k~ is measured at its own grid node (never the nearest row), so an exact match is expected"
 C4:
   claim: "highest stable speed of the jcurve leg, beta0 = 115 / 165 deg"
   where: "§2.4"
@@ -59,7 +59,7 @@ C6:
   published: {jcurve-115: [11.43, 7.62], slip: [3.8, 3.8], constant-115: [0, 0]}
   units: deg
   rounding: {jcurve-115: 0.005, slip: 0.05, constant-115: 0.005}
-  reason: "printed with two decimals (SLIP's 3.8 with one); one grid cell is 0.952 deg"
+  reason: "printed with two decimals (SLIP's 3.8 with one); one grid cell is the alpha0 spacing"
 C7:
   claim: "alpha1, alpha2 at {v0} m/s (jcurve 115, jcurve 165)"
   where: "§3.3, Fig. 5b"
@@ -68,7 +68,7 @@ C7:
   published: {jcurve-115: [9.52, 7.62], jcurve-165: [0.95, 0.95]}
   units: deg
   rounding: 0.005
-  reason: "printed with two decimals; one grid cell is 0.952 deg"
+  reason: "printed with two decimals; one grid cell is the alpha0 spacing"
 C8:
   claim: "stable cells at {v0} m/s (jcurve 115, SLIP, constant 115)"
   where: "§3.3, Fig. 5c, Fig. 6"
@@ -77,7 +77,7 @@ C8:
   published: {jcurve-115: 247, slip: 16, constant-115: 0}
   units: cells
   rounding: 0
-  reason: "a count of grid cells; integration details may move a few cells near the border"
+  reason: "a count of grid cells: exact, beyond the cells the noise variants measurably move"
 C9:
   claim: "stable cells at {v0} m/s (jcurve 115, jcurve 165)"
   where: "§3.3, Fig. 5c, Fig. 6"
@@ -86,7 +86,7 @@ C9:
   published: {jcurve-115: 205, jcurve-165: 10}
   units: cells
   rounding: 0
-  reason: "a count of grid cells; integration details may move a few cells near the border"
+  reason: "a count of grid cells: exact, beyond the cells the noise variants measurably move"
 C10:
   claim: "minimum k~10% at {v0} m/s (jcurve 115, SLIP, constant 115: none)"
   where: "§4 (Running at High Speed)"
@@ -95,7 +95,7 @@ C10:
   published: {jcurve-115: 18.25, slip: 44.44, constant-115: null}
   units: "1"
   rounding: 0.005
-  reason: "grid values 23 and 56 (18.254, 44.444) printed with two decimals; null means no stable cell"
+  reason: "k~ grid values printed with two decimals; null means no stable cell"
 Q1:
   claim: "Fig. 4: for dl/l0 below {compression_split} the jcurve force is below SLIP and constant, above from {compression_split} to {compression_max}; beta0 ({beta0} deg) ordering in each subinterval (§3.1 and §3.2 disagree: both tested)"
   where: "§3.1, §3.2, Fig. 4"
@@ -119,11 +119,11 @@ Q3:
   claim: "at {speeds} m/s (the paper: from the lower bound up) jcurve 115 has the largest stable region ({configurations})"
   where: "§3.3, Fig. 5c"
   kind: largest_region
-  speeds: [17, 40]
+  speeds: [17, 92]
   configurations: [jcurve-115, slip, constant-115]
   published: true
   rounding: 0
-  reason: "yes/no at every whole speed from 17 to 40 m/s (the paper: 17 to 40/92 m/s)"
+  reason: "yes/no at every whole speed from 17 m/s to the top of the paper's sweep (its \"and above\")"
 Q4:
   claim: "at every speed in {speeds} m/s the jcurve minimum k~ is below the other two models' ({configurations})"
   where: "§3.3"

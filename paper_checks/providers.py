@@ -109,7 +109,8 @@ class ComputeProvider:
     (None: no over-compression bound), ``g`` [m/s^2] and ``stability`` (``{rule, tol}``,
     :func:`stable_cells`). Maps are cached per (configuration, simulation knobs, v0,
     k_tilde row) in ``cache`` (shared by :meth:`with_speeds` and by readings that differ
-    only in their stability criterion: the kernels return what every criterion needs).
+    only in their stability criterion: the kernels return what every criterion needs); the
+    key holds the grid's values, so providers of two grids of one size never share a map.
     """
 
     def __init__(
@@ -177,7 +178,7 @@ class ComputeProvider:
         sim = simulation_knobs(p, self.variant)
         base = self._reuses_base(name)
         # reused cells have no convergence distances: their entries are kept apart
-        key = (name, sim, self._k.size, self._a.size, float(v0), base is not None)
+        key = (name, sim, self._k.tobytes(), self._a.tobytes(), float(v0), base is not None)
         missing = [j for j in rows if key + (j,) not in self._cache]
         if missing:
             integ, mc, g = sim
@@ -204,6 +205,14 @@ class ComputeProvider:
                 return steps, conv
 
             if base is not None:
+                if float(v0) not in base.v0.values:
+                    from springlegs.store import StoreError
+
+                    raise StoreError(
+                        f"{self._base[name]}: no sweep at v0 = {float(v0):g} m/s, which the "
+                        f"claims probe (the store has {base.v0.values.min():g}-"
+                        f"{base.v0.values.max():g} m/s)"
+                    )
                 ds = base.sel(v0=float(v0))
                 steps = ds.steps.values[missing].copy()
                 conv = np.full(steps.shape + (2,), np.nan)

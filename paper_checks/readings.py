@@ -32,7 +32,7 @@ from springlegs.simulate import Grid
 
 from .claims import QUANTITATIVE, difference, measure
 from .providers import STABILITY_RULES, ComputeProvider
-from .report import VERDICT_ORDER, rounding_of, verdict
+from .report import VERDICT_ORDER, censored, rounding_of, verdict
 
 #: the knobs, in the order the matrix shows them
 KNOBS = ("max_compression", "stability", "integrator", "g", "grid")
@@ -352,14 +352,18 @@ def measure_reading(
                 gf = grid_free(e["kind"], meas, area)
                 pub_gf = grid_free(e["kind"], pub, area0)
                 scale = area0 if e["kind"] == "stable_cells" else 1.0
+                det = m["details"].get(name, {})
+                judged = "not_evaluated" not in m and not censored(
+                    meas, pub, det, tol, e.get("units", "")
+                )
                 rec[name] = {
                     "measured": meas,
                     "gridfree": gf,
                     "published_gridfree": pub_gf,
-                    "verdict": "not evaluated"
-                    if "not_evaluated" in m
-                    else verdict(gf, pub_gf, rounding * scale, tol * scale),
-                    "distance": None if "not_evaluated" in m else difference(gf, pub_gf),
+                    "verdict": verdict(gf, pub_gf, rounding * scale, tol * scale)
+                    if judged
+                    else "not evaluated",
+                    "distance": difference(gf, pub_gf) if judged else None,
                 }
             claims[cid] = rec
         elif e["kind"] in QUALITATIVE_KINDS:

@@ -8,6 +8,8 @@ import math
 import re
 from pathlib import Path
 
+import numpy as np
+
 from .claims import QUANTITATIVE, difference, measure
 
 VERDICT_ORDER = ["reproduced", "reproduced within tolerance", "not reproduced", "not evaluated"]
@@ -82,10 +84,16 @@ def evaluate(registry: dict, provider, variant_docs: list[dict]):
                 rounding = rounding_of(e, name)
                 tol[name] = rounding + s
                 verdicts[name] = verdict(meas, pub, rounding, tol[name])
+                why = censored(meas, pub, m["details"].get(name, {}), tol[name], rec["units"])
+                if why:
+                    verdicts[name] = "not evaluated"
+                    rec.setdefault("censored", {})[name] = why
             rec["tolerance"] = tol
             rec["noise_sensitivity"] = sens
             rec["verdict_per_configuration"] = verdicts
             rec["verdict"] = max(verdicts.values(), key=VERDICT_ORDER.index)
+            if rec.get("censored"):
+                rec["why"] = "; ".join(f"{n}: {w}" for n, w in rec["censored"].items())
             rec["readings"] = {
                 d["variant"]: {
                     "knobs": d["knobs"],
@@ -100,6 +108,27 @@ def evaluate(registry: dict, provider, variant_docs: list[dict]):
         rec["finding"] = finding(rec)
         checks[cid] = rec
     return checks
+
+
+def censored(measured, published, det: dict, tol: float, units: str) -> str | None:
+    """Why a value the sweep's range censors cannot be judged, or None.
+
+    A highest stable speed at the top of the sweep is only a lower bound (the leg may run
+    faster), a lowest at its bottom an upper bound. It decides against a published value
+    on the bound's far side; one within the tolerance of the bound is judged as a value
+    (both censored by the same sweep, as C4's 92 m/s); one beyond it cannot be told."""
+    u = f" {units}" if units else ""
+    if det.get("top_of_sweep") and published is not None and published > measured + tol:
+        return (
+            f"stable at the sweep's top, {measured:g}{u}: the highest stable speed is at least "
+            f"that, and the published {published:g}{u} lies beyond the sweep (censored)"
+        )
+    if det.get("bottom_of_sweep") and published is not None and published < measured - tol:
+        return (
+            f"stable at the sweep's bottom, {measured:g}{u}: the lowest stable speed is at most "
+            f"that, and the published {published:g}{u} lies below the sweep (censored)"
+        )
+    return None
 
 
 def rounding_of(c, name) -> float:
@@ -131,7 +160,20 @@ def _off_by(c, name) -> str:
     if "d_alpha" in det:
         cols = d / det["d_alpha"]
         return f"off by {d:.2f} deg ({cols:.0f} grid column{'s' if round(cols) != 1 else ''})"
-    return f"off by {d:g} {c['units']}".rstrip()
+    units = "" if c["units"] == "1" else c["units"]  # "1": dimensionless (k~)
+    return f"off by {d:g} {units}".rstrip()
+
+
+def _misses(measured, published, rounding: float) -> tuple[int, float]:
+    """(published numbers not matched within ``rounding``, total |difference|) of one
+    configuration's value; a missing value misses everything."""
+    p = np.atleast_1d(np.asarray(published, dtype=float))
+    if measured is None:
+        return p.size, math.inf
+    d = np.abs(np.atleast_1d(np.asarray(measured, dtype=float)) - p)
+    if d.shape != p.shape:
+        return p.size, math.inf
+    return int(np.sum(~(d <= rounding + 1e-9))), float(np.nansum(d))
 
 
 def finding(c) -> str | None:
@@ -140,7 +182,22 @@ def finding(c) -> str | None:
     if c["verdict"] != "not reproduced":
         return None
     if c["kind"] not in QUANTITATIVE:
-        failing = [k for k, v in c["details"].items() if v is False]
+        det = c["details"]
+        failing = [k for k, v in det.items() if v is False]
+        if "curves without a fixed point" in det:
+            failing = [
+                f"{k} (none at {det['curves without a fixed point']})"
+                if k == "all curves have a fixed point"
+                else k
+                for k in failing
+            ]
+        if det.get("n_counterexamples"):  # a comparison of configurations over speeds
+            at = ", ".join(f"{x['v0']:g}" for x in det["counterexamples"])
+            more = "" if det["n_counterexamples"] <= len(det["counterexamples"]) else ", ..."
+            failing.append(
+                f"{det['compared'][0]} against {', '.join(det['compared'][1:])} at "
+                f"{det['n_counterexamples']} speed(s): v0 = {at}{more} m/s"
+            )
         line = "does not hold: " + ("; ".join(failing) if failing else "the statement as a whole")
         explored = [v for k, v in c["details"].items() if k.startswith("exploration ")]
         if explored:
@@ -149,6 +206,9 @@ def finding(c) -> str | None:
                 f"; in the explorations (other readings, never the verdict) {n} of "
                 f"{len(explored)} curves have a fixed point"
             )
+            for k, v in c["details"].items():
+                if k.startswith("the claim under exploration "):
+                    line += f"; {k[len('the claim under ') :]}: the claim {v}"
         return line
     parts = []
     for name, v in c["verdict_per_configuration"].items():
@@ -163,7 +223,11 @@ def finding(c) -> str | None:
         if fixes:
             why = "explained by reading " + ", ".join(f"`{r}`" for r in fixes)
         elif tried:
-            best = min(tried, key=lambda r: (tried[r], r))
+            # closest: the smallest largest difference; among equals, the reading matching
+            # more of the published numbers within their rounding, then the smallest total
+            # difference, then the name
+            got_of = {r: (x["measured"] or {}).get(name) for r, x in c["readings"].items()}
+            best = min(tried, key=lambda r: (tried[r], *_misses(got_of[r], pub, rounding), r))
             got = (c["readings"][best]["measured"] or {}).get(name)
             why = f"no reading tried reproduces it (closest: `{best}`, {_fmt(got, c['units'])})"
         else:
@@ -206,7 +270,7 @@ def _section(cid, c) -> list[str]:
         )
     else:
         out.append(f"- Published: {_fmt_printed(c['published'])}")
-    if c["verdict"] == "not evaluated":
+    if c["verdict"] == "not evaluated" and "censored" not in c:
         return out + [f"- Verdict: not evaluated ({c['why']})", ""]
     if isinstance(c["published"], dict):
         for n in c["published"]:
@@ -221,6 +285,8 @@ def _section(cid, c) -> list[str]:
                 f"{', '.join(f'`{v}`' for v in c['noise_variants']) or 'no noise variant'}); "
                 f"{c['verdict_per_configuration'][n]}"
             )
+        for n, why in c.get("censored", {}).items():
+            out.append(f"- Not judged, {n}: {why}")
         out.append(f"- Why this tolerance: {c['reason']}")
         if c.get("readings"):
             out.append("- Other readings tried (never used for the tolerance):")

@@ -20,8 +20,8 @@ CONFIG_HASH_COVERS = (
     "sha256 (16 hex) of the sorted JSON of the whole study configuration (config.yaml or "
     "--configfile) less speeds_per_job and configurations_per_job, which change how the work "
     "is split, never a result, "
-    "and design and readings, the design map's and the readings study's own targets, which "
-    "no claim of the report reads; "
+    "and design and readings, the design map's and the readings study's own targets, and "
+    "figures.fig6_speeds, which only Fig. 6 draws: no claim of the report reads them; "
     "it differs from a store's sweep_hash, which covers only that store's sweep parameters"
 )
 

@@ -38,7 +38,11 @@ def probe_speeds(entry: dict, per_speed: dict, per_k: dict, allowed: list[float]
         stable_v = [r["v0"] for r in rows_v if r["stable_cells"] > 0]
         if entry["kind"] == "speed_range":
             rows = metrics.read_csv(per_k[name])
-            j = min(range(len(rows)), key=lambda i: abs(rows[i]["k_tilde"] - entry["k_tilde"]))
+            try:
+                j = metrics.grid_row([r["k_tilde"] for r in rows], entry["k_tilde"])
+            except ValueError:  # no node at the claim's k~: the claim is not evaluated
+                probes[name] = []
+                continue
             probes[name] = _near([rows[j]["v_low"], rows[j]["v_high"]], allowed)
         elif entry["kind"] == "highest_speed":
             probes[name] = _near(stable_v[-1:], allowed)

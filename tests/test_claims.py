@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from paper_checks.claims import KINDS, QUALITATIVE, QUANTITATIVE, measure
-from paper_checks.report import evaluate
+from paper_checks.report import _section, evaluate
 
 N = 6  # a 6 x 6 (k_tilde x alpha0) grid, alpha0 spacing 1 deg
 K_TILDE = np.linspace(0.0, 50.0, N)
@@ -158,6 +158,15 @@ def test_quantitative_kind_yields_each_verdict(kind):
     assert rounded["X1"]["verdict"] == "reproduced"
 
 
+def test_a_claim_at_a_k_tilde_between_grid_nodes_is_not_evaluated_never_snapped():
+    fields, pub, provider_of, _ = QUANT_CASES["speed_range"]
+    half = float(K_TILDE[-1] + K_TILDE[-2]) / 2
+    e = entry("speed_range", {**fields, "k_tilde": half}, pub)
+    c = evaluate({"X": e}, FakeProvider(provider_of(pub)), [])["X"]
+    assert c["verdict"] == "not evaluated"
+    assert f"k_tilde = {half:g} is no node of the grid" in c["why"]
+
+
 def test_a_claim_at_a_speed_not_swept_is_not_evaluated():
     e = entry("stable_cells", {"v0": 9, "units": "cells"}, 10)
     r = evaluate({"X1": e}, FakeProvider({"a": {3.0: cells(10)}}), [])["X1"]
@@ -291,6 +300,97 @@ def test_qualitative_kind_yields_reproduced_and_not_reproduced(case):
     assert yes["tolerance"] is None and no["tolerance"] is None
 
 
+def alpha0_map(curves):
+    """A Fig. 8 map: (alpha0, y grid, y_next, fixed point or None) per curve."""
+    return {
+        "m": {
+            "curves": [
+                {
+                    "alpha0": a,
+                    "y": y,
+                    "y_next": yn,
+                    "fixed_points": fixed(fp) if fp else [],
+                    "max_compression": 0.3,
+                }
+                for a, y, yn, fp in curves
+            ]
+        }
+    }
+
+
+def q9(curves):
+    e = {"returnmap": "m", "kind": "returnmap_alpha0_order"}
+    return measure(FakeProvider({}, alpha0_map(curves)), "Q9", e)
+
+
+def test_fig8_order_is_compared_at_common_apex_heights_of_offset_grids():
+    """Each Fig. 8 curve's grid starts at its own touchdown height, so two curves share no
+    grid point: y_i+1 is compared where both are defined (linear inside each curve). A
+    larger alpha0 whose map lies above between the grid points fails the claim (the old
+    comparison of rounded equal y found no common point and held)."""
+    low = (44, [1.00, 1.10, 1.20, 1.30], [0.9, 1.0, 1.1, 1.2], 1.25)
+    high = (50, [1.05, 1.15, 1.25], [0.8, 0.9, 1.0], 1.15)
+    ok = q9([low, high])
+    assert ok["measured"] is True
+    # union of the grids inside both curves' defined intervals: 1.05 ... 1.25 (5 points)
+    assert ok["details"]["alpha0=44 vs 50: apex heights compared"] == 5
+    raised = (50, [1.05, 1.15, 1.25], [0.8, 1.2, 1.0], 1.15)
+    bad = q9([low, raised])
+    assert bad["measured"] is False
+    # at 1.15 on its grid point, and at 1.10 and 1.20 between (as high as the other there)
+    assert bad["details"]["apex heights where y_i+1 does not fall"] == "3 of 5"
+
+
+def test_fig8_interpolates_only_inside_a_defined_run():
+    """A fall (None) between two defined points leaves the interval between them out."""
+    low = (44, [1.0, 1.1, 1.2], [1.0, None, 1.2], 1.2)
+    high = (50, [1.05, 1.15], [0.5, 0.6], 1.1)
+    r = q9([low, high])
+    assert r["measured"] is None and "no apex height" in r["not_evaluated"]
+
+
+def test_fig8_curves_without_a_fixed_point_fail_the_claim():
+    """The claim is about every curve: two of three with a fixed point is not enough."""
+    a = (44, [1.0, 1.1, 1.2], [1.1, 1.2, 1.3], None)
+    b = (46, [1.0, 1.1, 1.2], [1.0, 1.1, 1.15], 1.15)
+    c = (48, [1.0, 1.1, 1.2], [0.9, 1.0, 1.1], 1.1)
+    r = q9([a, b, c])
+    assert r["measured"] is False
+    assert r["details"]["curves with a fixed point"] == "2 of 3"
+    assert r["details"]["all curves have a fixed point"] is False
+    assert q9([b, c])["measured"] is True
+
+
+def test_fig8_with_one_curve_is_not_evaluated():
+    r = q9([(50, [1.0, 1.1], [0.9, 1.0], 1.0)])
+    assert r["measured"] is None and "1 curve" in r["not_evaluated"]
+
+
+@pytest.mark.parametrize(
+    "kind, published, verdict",
+    [
+        ("highest_speed", 92.0, "not evaluated"),  # beyond the sweep's top (6 m/s)
+        ("highest_speed", 6.0, "reproduced"),  # censored alike (as C4's 92 m/s)
+        ("highest_speed", 4.0, "not reproduced"),  # at least 6 > 4: decided
+        ("lowest_speed", 0.5, "not evaluated"),  # below the sweep's bottom (1 m/s)
+        ("lowest_speed", 1.0, "reproduced"),
+        ("lowest_speed", 3.0, "not reproduced"),
+    ],
+)
+def test_a_value_censored_by_the_sweep_is_not_judged_as_a_value(kind, published, verdict):
+    """Issue 24: a study sweeping 5-9 m/s measured C4 as 9 m/s, the top of its sweep, and
+    called it not reproduced against 92. Stable at every speed swept, the leg's highest
+    stable speed is only known to be at least the top (its lowest at most the bottom)."""
+    p = FakeProvider(over_speeds(lambda v: True))
+    c = evaluate({"X": entry(kind, {"units": "m/s"}, published)}, p, [])["X"]
+    assert c["verdict"] == verdict
+    if verdict == "not evaluated":
+        word = "at least" if kind == "highest_speed" else "at most"
+        assert "censored" in c["why"] and word in c["why"]
+        md = "\n".join(_section("X", c))
+        assert "Not judged, a:" in md and "Measured, a:" in md
+
+
 def test_findings_say_how_far_off_and_which_reading_explains_it():
     fields, pub, provider_of, off = QUANT_CASES["stable_cells"]
     reg = {"X1": entry("stable_cells", fields, pub)}
@@ -311,6 +411,19 @@ def test_findings_say_how_far_off_and_which_reading_explains_it():
     f2, pub2, provider2, off2 = QUANT_CASES["alpha_widths"]
     c = evaluate({"X2": entry("alpha_widths", f2, pub2)}, FakeProvider(provider2(off2)), [])
     assert c["X2"]["finding"] == "a: off by 1.00 deg (1 grid column); no other reading was tried"
+
+
+def test_the_closest_reading_of_a_tie_is_the_one_matching_more_published_numbers():
+    """C6 on the default study: `comp-0.31` (12.38, 8.57) and `loose-rk` (11.43, 8.57) are
+    both 0.95 deg from the published (11.43, 7.62) at worst; `loose-rk` matches alpha1 and
+    is named (it was `comp-0.31`, first by name)."""
+    fields, pub, provider_of, off = QUANT_CASES["alpha_widths"]
+    reg = {"X": entry("alpha_widths", fields, pub)}
+    reading = {"kind": "reading", "knobs": {}}
+    both_off = {**reading, "variant": "a-both", "claims": {"X": {"measured": {"a": [5.0, 3.0]}}}}
+    one_off = {**reading, "variant": "b-one", "claims": {"X": {"measured": {"a": [4.0, 3.0]}}}}
+    c = evaluate(reg, FakeProvider(provider_of(off)), [both_off, one_off])["X"]
+    assert "closest: `b-one`" in c["finding"]
 
 
 def test_a_qualitative_finding_names_what_does_not_hold():

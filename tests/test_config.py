@@ -251,3 +251,19 @@ def test_a_configuration_with_a_spring_given_as_data():
     del bad["configurations"]["j-data"]["spring"]
     with pytest.raises(ConfigError, match=r"configurations\.j-data\.spring\.points: is required"):
         validate(bad, root=ROOT)
+
+
+def test_a_figure_only_setting_leaves_the_report_hash_so_the_drift_check_compares():
+    """Issue 24: after editing figures.fig6_speeds, `paper_checks verify` said "nothing
+    compared" and passed. Fig. 6's speeds reach no claim; Fig. 4's knee angles are the
+    force table Q1 reads, so they stay in the hash."""
+    from springlegs.pipeline.config import study_of
+    from springlegs.store import config_hash
+
+    h = config_hash(study_of(BASE))
+    cfg = copy.deepcopy(BASE)
+    cfg["figures"]["fig6_speeds"] = [5, 9]
+    assert config_hash(study_of(cfg)) == h
+    cfg["figures"]["fig4_beta0"] = [115]
+    assert config_hash(study_of(cfg)) != h
+    assert study_of(BASE)["figures"] == {"fig4_beta0": BASE["figures"]["fig4_beta0"]}

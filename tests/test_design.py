@@ -46,6 +46,17 @@ def test_bad_design_legs_name_the_key(legs, message):
         validate(cfg, root=ROOT)
 
 
+def test_a_design_k_tilde_that_is_no_grid_node_is_refused_not_snapped():
+    """design.k_tilde names a row of the study's grid; 40 lies between nodes 50 and 51 of
+    the 64-point grid (39.68, 40.48) and was measured at the nearest before."""
+    cfg = copy.deepcopy(BASE)
+    cfg["design"]["k_tilde"] = 40
+    with pytest.raises(ConfigError, match="config key design.k_tilde: k_tilde = 40 is no node"):
+        validate(cfg, root=ROOT)
+    cfg["design"]["k_tilde"] = 41.2698  # node 52 to four decimals
+    validate(cfg, root=ROOT)
+
+
 def test_the_section_says_where_a_smaller_beta0_is_not_better():
     rows = [
         {

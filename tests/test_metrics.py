@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from springlegs import metrics
@@ -68,3 +69,19 @@ def test_per_speed_and_per_k_on_a_dataset(tmp_path):
     back = metrics.read_csv(p)
     assert back[1]["k_min"] == 2.0 and math.isnan(back[2]["k_min"])
     assert back[0]["stable_cells"] == 3
+
+
+@pytest.mark.parametrize(
+    "n, row", [(64, 52), (127, 104), (253, 208), (128, None), (256, None), (48, None)]
+)
+def test_grid_row_is_the_node_at_a_claims_k_tilde_or_an_error(n, row):
+    """C1-C3's k~ = 41.2698 is node 52 of the paper's 64-point grid, and of each grid of
+    63 r + 1 points (which keeps every node); on 128 or 256 points it falls between nodes
+    (41.18, 41.34 nearest), and is then refused, never snapped."""
+    k = np.linspace(0, 50, n)
+    if row is None:
+        with pytest.raises(ValueError, match="k_tilde = 41.2698 is no node of the grid"):
+            metrics.grid_row(k, 41.2698)
+    else:
+        assert metrics.grid_row(k, 41.2698) == row
+        assert metrics.grid_row(k, k[row]) == row

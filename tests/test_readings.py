@@ -90,7 +90,7 @@ def test_todays_reading_is_the_studys_whatever_the_section_says():
     assert s["integrator"][t["integrator"]] == {"method": "dop853", "rtol": 1e-10, "atol": 1e-12}
     assert t["integrator"] == "study"
     assert s["stability"][t["stability"]] == {"rule": "survive"}
-    assert s["g"] == [9.81, 9.8] and s["grid"] == [48, 64, 128, 256]
+    assert s["g"] == [9.81, 9.8] and s["grid"] == [48, 64, 127, 253]
     assert cfg["readings"]["g"] == [9.8]  # the config itself is left as it is
 
 
@@ -230,6 +230,20 @@ def test_no_compression_bound_has_no_over_compression_fall():
     assert (fall == int(sl.Fall.OVER_COMPRESSION)).any()
     _s, fall = cells_at_speeds("jcurve", 115.0, [10.0, 29.0], max_compression=None, **kw)
     assert not (fall == int(sl.Fall.OVER_COMPRESSION)).any()
+
+
+def test_providers_of_two_grids_of_one_size_share_no_map():
+    """The shared cache was keyed by the grid's size: a provider on other k~ values of the
+    same length got the first one's maps."""
+    params = {"jcurve-115": sweep_params(BASE, "jcurve-115")}
+    a = np.linspace(40, 60, 5)
+    cache = {}
+    one = ComputeProvider(params, {}, np.array([10.0, 40.0]), a, {}, cache=cache)
+    two = ComputeProvider(params, {}, np.array([20.0, 45.0]), a, {}, cache=cache)
+    first, second = one.stable("jcurve-115", 29.0), two.stable("jcurve-115", 29.0)
+    alone = ComputeProvider(params, {}, np.array([20.0, 45.0]), a, {}).stable("jcurve-115", 29.0)
+    np.testing.assert_array_equal(second, alone)
+    assert not np.array_equal(first, second)
 
 
 def test_provider_knobs_reach_the_kernels():
@@ -432,7 +446,10 @@ def test_snakemake_readings_on_the_smoke_study(smoke_workflow):
         else:
             assert c["all"]["measured"] == checks[cid]["measured"], cid
             assert c["all"]["verdict"] == checks[cid]["verdict"], cid
-    assert evaluated >= 8
+    # the smoke study evaluates 7 of 19 (C5, Q1, Q2, Q4, Q7-Q9): its 8-point grid has no
+    # node at C1-C3's k~, C4 is censored by its 9 m/s top, the rest need speeds it does not
+    # sweep (tests/test_claims_on_outputs.py measures all 19 at the smoke study's coordinates)
+    assert evaluated == 7
     sec = R.check_readings(w.study)
     n_oat = 1 + sum(len(R.knob_values(sec, k)) - 1 for k in R.KNOBS)
     summary = json.loads((res / "readings/summary.json").read_text())
@@ -448,3 +465,16 @@ def test_snakemake_readings_on_the_smoke_study(smoke_workflow):
         assert f"| {cid} | " in md
     for f in ("readings", "resolution"):
         assert (res / f"figures/{f}.pdf").stat().st_size > 10_000
+
+
+def test_a_store_without_a_probed_speed_is_a_store_error_naming_it(tmp_path):
+    from springlegs.store import StoreError
+
+    cfg = copy.deepcopy(BASE)
+    cfg["grid"].update(n_k=4, n_alpha=4)
+    params = {"jcurve-115": sweep_params(cfg, "jcurve-115")}
+    g = sl.Grid(**cfg["grid"])
+    base = {"jcurve-115": _base_store(tmp_path, params["jcurve-115"], [29.0])}
+    p = ComputeProvider(params, {"max_compression": 0.31}, g.k_tilde, g.alpha0, {}, base=base)
+    with pytest.raises(StoreError, match=r"no sweep at v0 = 31 m/s, which the claims probe"):
+        p.stable("jcurve-115", 31.0)

@@ -64,6 +64,22 @@ def test_map_nan_where_it_falls_and_counts():
     assert np.all(np.isfinite(rm.y_next[~bad]))
 
 
+def test_an_apex_above_the_energys_reach_is_its_own_fall_not_a_reversal():
+    """E <= m g y leaves no speed at the apex: NO_SPEED_AT_APEX (it was labelled as a
+    horizontal reversal in stance, a step that never began). `return_map` refuses such
+    heights (y_max <= E/(m g)); the kernel labels the ones it is given."""
+    m = sl.leg("jcurve", 23.8, 115.0)
+    e = energy_of(m, 5.0)  # 5 m/s at 1 m: the energy reaches y = 1 + 25/(2 g) ~ 2.27 m
+    top = e / (m.m * m.g)
+    ys = np.array([1.0, top * 1.001, top + 1.0])
+    y_out, fall = np.empty(3), np.empty(3, dtype=np.int8)
+    kernels.return_map_kernel_serial(
+        e, ys, math.radians(47.0), m.kernel_leg(), sl.Integrator().kernel(), y_out, fall
+    )
+    assert list(fall[1:]) == [sl.Fall.NO_SPEED_AT_APEX] * 2 and np.all(np.isnan(y_out[1:]))
+    assert fall[0] != sl.Fall.NO_SPEED_AT_APEX
+
+
 def test_return_map_rejects_bad_input():
     m = sl.leg("jcurve", 20.0, 115.0)
     with pytest.raises(ValueError, match="energy"):

@@ -186,3 +186,14 @@ def test_stored_parameters_round_trip(tmp_path):
     path = _store(tmp_path, "s.zarr")
     assert store.stored_parameters(store.read_store(path)) == _params()
     assert np.array_equal(xr.open_zarr(path, consolidated=False).v0.values, [5.0, 7.0])
+
+
+def test_no_compression_bound_means_none_in_sweep_as_everywhere():
+    """`store.sweep(max_compression=None)` ran under the 0.3 bound, while the leg, the
+    config readings and the stored parameters read None as no bound."""
+    kw = dict(grid=sl.Grid(20, 45, 3, 40, 70, 3), max_steps=5, progress=False)
+    free = store.sweep("jcurve", 115.0, [29.0], max_compression=None, **kw)
+    bound = store.sweep("jcurve", 115.0, [29.0], **kw)
+    assert free.attrs["max_compression"] is None and bound.attrs["max_compression"] == 0.3
+    assert (bound.fall.values == int(sl.Fall.OVER_COMPRESSION)).any()
+    assert not (free.fall.values == int(sl.Fall.OVER_COMPRESSION)).any()

@@ -6,9 +6,7 @@
 #
 #   tools/other_versions.sh highest|lowest-direct REFERENCE_RESULTS [--smoke-only]
 #
-# --smoke-only: the smoke study alone, not the test suite (.ci/run, for lowest-direct: with
-# Snakemake 9.0 eight tests fail, see issue 26's note: the DAG tests' dry runs with a changed
-# config list no job, and test_install's venv built from a uv venv finds no numpy).
+# --smoke-only: the smoke study alone, not the test suite (a quick check by hand).
 #
 # REFERENCE_RESULTS: the smoke study's results/ (`all readings`) made with the lock (.venv),
 # as .ci/run's local run before the SLURM one has them. Figures are only

@@ -25,6 +25,8 @@ class Fall(IntEnum):
     NO_UPWARD_SPEED_AT_LIFTOFF = 5
     #: the stance integrator could not finish (step size underflow or too many steps)
     INTEGRATION_FAILURE = 6
+    #: a return map's energy leaves no horizontal speed at this apex height (E <= m g y)
+    NO_SPEED_AT_APEX = 7
 
 
 #: code -> name, stored in the attrs of every sweep store

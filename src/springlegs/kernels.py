@@ -77,6 +77,7 @@ _F_NONE = int(Fall.NONE)
 _F_APEX = int(Fall.APEX_BELOW_TOUCHDOWN)
 _F_COMP = int(Fall.OVER_COMPRESSION)
 _F_VX = int(Fall.HORIZONTAL_REVERSAL)
+_F_NO_SPEED = int(Fall.NO_SPEED_AT_APEX)
 _F_GROUND = int(Fall.GROUND_CONTACT)
 _F_NOFLY = int(Fall.NO_UPWARD_SPEED_AT_LIFTOFF)
 _F_INTEG = int(Fall.INTEGRATION_FAILURE)
@@ -455,7 +456,7 @@ def _return_map_point(c, energy, ys, alpha0, leg, integ, y_out, fall_out):
     v2 = 2.0 * (energy / leg.m - leg.g * ys[c])
     if v2 <= 0.0:
         y_out[c] = math.nan
-        fall_out[c] = _F_VX
+        fall_out[c] = _F_NO_SPEED
         return
     f, yn, _vx = apex_step(ys[c], math.sqrt(v2), alpha0, leg, integ)
     y_out[c] = yn

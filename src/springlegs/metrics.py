@@ -37,6 +37,23 @@ def d_alpha(ds: xr.Dataset) -> float:
     return spacing(ds.alpha0.values)
 
 
+def grid_row(values, k_tilde: float) -> int:
+    """Index of the equidistant grid's node at ``k_tilde`` (e.g. a claim's k~ of Fig. 5).
+
+    A coordinate written to a few decimals (41.2698 for the node 52*50/63 of the paper's
+    64-point grid) names a node within 0.1 % of the grid spacing. Any other value raises
+    ValueError: a claim is measured where the paper measured it, never at the nearest row.
+    """
+    v = np.asarray(values, dtype=float)
+    j = int(np.argmin(np.abs(v - float(k_tilde))))
+    if not abs(v[j] - float(k_tilde)) <= 1e-3 * spacing(v):
+        raise ValueError(
+            f"k_tilde = {k_tilde:g} is no node of the grid (nearest {v[j]:.6g}, node {j} of "
+            f"{v.size}, spacing {spacing(v):.6g})"
+        )
+    return j
+
+
 def alpha_widths(stable: np.ndarray, dalpha: float) -> tuple[int, int, float, float]:
     """alpha1, alpha2 of one (k_tilde x alpha0) map (spec §4).
 

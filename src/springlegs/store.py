@@ -27,7 +27,7 @@ import xarray as xr
 
 from ._jit import set_threads
 from .falls import FALL_NAMES
-from .models import check_model_name, leg
+from .models import MAX_COMPRESSION, check_model_name, leg
 from .simulate import (
     MAX_STEPS,
     Y0,
@@ -113,7 +113,7 @@ def sweep(
     max_steps: int = MAX_STEPS,
     y0: float = Y0,
     integrator: Integrator = Integrator(),
-    max_compression: float | None = None,
+    max_compression: float | None = MAX_COMPRESSION,
     early_exit: bool = True,
     threads: int | None = None,
     progress: bool | None = None,
@@ -134,7 +134,8 @@ def sweep(
     grid, max_steps, y0, integrator, early_exit
         As in :func:`springlegs.simulate.grid_at_speed`.
     max_compression : float or None
-        Fall bound on dl/l0 [1] (None: 0.3).
+        Fall bound on dl/l0 [1] (default 0.3; None: no bound, as in
+        :class:`springlegs.models.LegModel`).
     threads : int or None
         numba threads (None: all cores).
     progress : bool or None
@@ -149,8 +150,7 @@ def sweep(
     check_model_name(model)
     v0s = check_speeds(v0s)
     max_steps = _check_max_steps(max_steps)
-    if max_compression is not None:
-        leg_kw["max_compression"] = max_compression
+    leg_kw["max_compression"] = max_compression
     unit = leg(model, 1.0, beta0, **leg_kw)  # validates beta0 etc.
     check_cells_fit(v0s.size * grid.n_k * grid.n_alpha)
     if threads is not None:

@@ -9,6 +9,7 @@ import numpy as np
 import yaml
 
 from ..errors import ParameterError
+from ..metrics import grid_row
 from ..models import check_leg
 from ..simulate import Grid, Integrator, check_cells_fit, sweep_parameters
 
@@ -134,6 +135,10 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
                 check_leg("jcurve", 1.0, b)
             except ParameterError as e:
                 raise _as_key("design.", e) from None
+        try:
+            grid_row(Grid(**g).k_tilde, config["design"]["k_tilde"])
+        except ValueError as e:
+            raise ConfigError(f"config key design.k_tilde: {e} of config key grid") from None
     reg = Path(root) / config["claims_registry"]
     if not reg.is_file():
         raise ConfigError(f"config key claims_registry: no such file {str(reg)!r}")
@@ -226,11 +231,20 @@ def batches(config: dict, names: list[str]) -> dict[str, list[str]]:
 JOB_LAYOUT_KEYS = ("speeds_per_job", "configurations_per_job", "design", "readings")
 
 
+#: keys of ``figures`` that only a figure reads (Fig. 6's speeds); Fig. 4's knee angles
+#: stay in the study: they are the force table that Q1 reads
+FIGURE_ONLY_KEYS = ("fig6_speeds",)
+
+
 def study_of(config: dict) -> dict:
     """The study whose claims the report checks: the config less :data:`JOB_LAYOUT_KEYS`
-    (the report's config hash is this one's, so reruns with another job size, or another
-    design map, give the same report)."""
-    return {k: v for k, v in config.items() if k not in JOB_LAYOUT_KEYS}
+    and :data:`FIGURE_ONLY_KEYS` (the report's config hash is this one's, so reruns with
+    another job size, another design map or another Fig. 6 give the same report, and the
+    drift check still compares it with the baseline)."""
+    out = {k: v for k, v in config.items() if k not in JOB_LAYOUT_KEYS}
+    if isinstance(out.get("figures"), dict):
+        out["figures"] = {k: v for k, v in out["figures"].items() if k not in FIGURE_ONLY_KEYS}
+    return out
 
 
 def study_beta0s(config: dict) -> list[float]:

@@ -46,7 +46,10 @@ def design_row(point: dict, per_speed: str, per_k: str, k_tilde: float, v0: floa
     if not at:
         raise ValueError(f"{per_speed}: no sweep at v0 = {v0:g} m/s (config key design.v0)")
     ks = metrics.read_csv(per_k)
-    kr = min(ks, key=lambda r: abs(r["k_tilde"] - float(k_tilde)))
+    try:
+        kr = ks[metrics.grid_row([r["k_tilde"] for r in ks], k_tilde)]
+    except ValueError as ex:
+        raise ValueError(f"{per_k}: {ex} (config key design.k_tilde)") from None
     r = at[0]
     return {
         "leg": point["leg"],

@@ -1,0 +1,217 @@
+"""Every claim can fail on real outputs (issue 24 §2).
+
+Each of the 19 claims of the registry is measured on the smoke study's stores, return maps
+and force table, at coordinates the smoke study has (its speeds 5-9 m/s, its 8-point k~
+grid, configurations whose smoke maps differ). Against its own measured value it holds;
+a named, realistic perturbation of those outputs (a stable cell lost, a fixed point
+raised, ...) then flips its verdict. No map here is made up: each perturbation edits a
+real one.
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from paper_checks.claims import measure
+from paper_checks.providers import ResultsProvider
+from paper_checks.report import evaluate
+from springlegs.pipeline.config import load_yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+REGISTRY = load_yaml(ROOT / "paper_checks" / "claims.yaml")
+NAMES = ["slip", "constant-115", "constant-165", "jcurve-115", "jcurve-165"]
+MAPS = ["fig7a", "fig7b", "fig8", "fig7b-bound-0.35"]
+
+
+class Perturbed:
+    """A provider over real outputs with some of them edited: ``stable`` maps per
+    (configuration, v0), return maps, the force table."""
+
+    def __init__(self, real, stable=None, returnmap=None, forces=None):
+        self.real = real
+        self._stable = stable or {}
+        self._rm = returnmap or {}
+        self._forces = forces
+
+    def speeds(self, name):
+        return self.real.speeds(name)
+
+    def k_tilde(self):
+        return self.real.k_tilde()
+
+    def d_alpha(self):
+        return self.real.d_alpha()
+
+    def stable(self, name, v0, rows=None):
+        st = self.real.stable(name, v0).copy()
+        edit = self._stable.get((name, float(v0)))
+        if edit is not None:
+            st = edit(st)
+        return st if rows is None else st[list(rows)]
+
+    def returnmap(self, name):
+        rm = self.real.returnmap(name)
+        return self._rm[name](copy.deepcopy(rm)) if name in self._rm else rm
+
+    def forces(self):
+        f = self.real.forces()
+        return self._forces(f) if self._forces else f
+
+
+# ------------------------------------------------------------------ realistic perturbations
+def lose_cells(n):
+    """The ``n`` stable cells of highest k~ row and alpha0 become unstable."""
+
+    def edit(st):
+        idx = np.flatnonzero(st.ravel())[::-1][:n]
+        assert idx.size == n, "the real map has fewer stable cells than the perturbation"
+        st.ravel()[idx] = False
+        return st
+
+    return edit
+
+
+def lose_row(row):
+    def edit(st):
+        assert st[row].any()
+        st[row] = False
+        return st
+
+    return edit
+
+
+def lose_all(st):
+    assert st.any()
+    return np.zeros_like(st)
+
+
+def lose_lowest_row(st):
+    rows = np.flatnonzero(st.any(axis=1))
+    st[rows[0]] = False
+    return st
+
+
+def lose_last_column(st):
+    cols = np.flatnonzero(st.any(axis=0))
+    st[:, cols[-1]] = False
+    return st
+
+
+def raise_fixed_point(alpha_or_beta, key, dy):
+    def edit(rm):
+        for c in rm["curves"]:
+            if c[key] == alpha_or_beta:
+                for fp in c["fixed_points"]:
+                    fp["y"] += dy
+        return rm
+
+    return edit
+
+
+def add_fixed_point(rm):
+    c = rm["curves"][0]
+    assert not c["fixed_points"]
+    i = next(i for i, v in enumerate(c["y_next"]) if v is not None)
+    c["fixed_points"] = [{"y": c["y"][i], "slope": 0.5, "stable": True, "stable_paper": True}]
+    return rm
+
+
+def raise_map(alpha0, dy):
+    """One Fig. 8 curve's y_i+1 raised by ``dy`` [m] where it is defined."""
+
+    def edit(rm):
+        for c in rm["curves"]:
+            if c["alpha0"] == alpha0:
+                c["y_next"] = [None if v is None else v + dy for v in c["y_next"]]
+        return rm
+
+    return edit
+
+
+def jcurve_scaled_below(split, factor):
+    """The J-curve legs' forces below dl/l0 = ``split`` scaled by ``factor``."""
+
+    def edit(f):
+        x = np.asarray(f["compression"])
+        for k in f:
+            if k.startswith("jcurve-"):
+                f[k] = list(np.where(x < split, np.asarray(f[k]) * factor, f[k]))
+        return f
+
+    return edit
+
+
+# cid -> (the entry's fields moved to the smoke study's coordinates, the perturbation)
+SMOKE = {
+    "C1": ({"k_tilde": 28.5714, "paper_sweep": [5, 9]}, {("jcurve-115", 9.0): lose_row(4)}),
+    "C2": ({"k_tilde": 42.8571, "paper_sweep": [5, 9]}, {("slip", 9.0): lose_row(6)}),
+    "C3": ({"k_tilde": 42.8571, "paper_sweep": [5, 9]}, {("constant-115", 5.0): lose_row(6)}),
+    "C4": ({}, {("jcurve-165", 9.0): lose_all}),
+    "C5": ({}, {("jcurve-115", 7.0): lose_all}),
+    "C6": ({"v0": 9}, {("constant-115", 9.0): lose_last_column}),
+    "C7": ({"v0": 9}, {("jcurve-165", 9.0): lose_last_column}),
+    "C8": ({"v0": 9}, {("slip", 9.0): lose_cells(1)}),
+    "C9": ({"v0": 7}, {("jcurve-165", 7.0): lose_cells(1)}),
+    "C10": ({"v0": 9}, {("slip", 9.0): lose_lowest_row}),
+    "Q1": ({"beta0": [115]}, {"forces": jcurve_scaled_below(0.1, 5.0)}),
+    "Q2": ({"speeds": [5, 9]}, {("slip", 9.0): lose_cells(3)}),
+    "Q3": (
+        {"speeds": [5, 9], "configurations": ["constant-165", "slip"]},
+        {("constant-165", 9.0): lose_cells(2)},
+    ),
+    "Q4": (
+        {"speeds": [5, 9], "configurations": ["constant-115", "constant-165"]},
+        {("constant-115", 9.0): lose_lowest_row},
+    ),
+    "Q5": (
+        {"speeds": [5, 9], "configurations": ["constant-165", "constant-115"]},
+        {("constant-165", 7.0): lose_last_column},
+    ),
+    "Q6": (
+        {"v0": 9, "configurations": ["constant-115", "jcurve-165"]},
+        {("constant-115", 9.0): lose_cells(2)},
+    ),
+    "Q7": ({}, {"fig7a": raise_fixed_point(140.0, "beta0", 0.1)}),
+    "Q8": ({}, {"fig7b": add_fixed_point}),
+    "Q9": ({}, {"fig8": raise_map(52.0, 0.5)}),
+}
+
+
+@pytest.fixture(scope="module")
+def real(smoke_workflow):
+    res = smoke_workflow.workdir / "results"
+    return ResultsProvider(
+        {n: res / "sweeps" / f"{n}.zarr" for n in NAMES},
+        {m: res / "returnmaps" / f"{m}.json" for m in MAPS},
+        res / "metrics" / "fig4_forces.csv",
+    )
+
+
+def perturbed(real, edits):
+    stable = {k: v for k, v in edits.items() if isinstance(k, tuple)}
+    rms = {k: v for k, v in edits.items() if isinstance(k, str) and k != "forces"}
+    return Perturbed(real, stable, rms, edits.get("forces"))
+
+
+def test_every_claim_has_a_perturbation():
+    assert set(SMOKE) == set(REGISTRY)
+
+
+@pytest.mark.parametrize("cid", sorted(SMOKE, key=lambda c: (c[0], int(c[1:]))))
+def test_each_claim_holds_on_real_outputs_and_a_realistic_perturbation_flips_it(real, cid):
+    fields, edits = SMOKE[cid]
+    e = {**REGISTRY[cid], **fields}
+    m = measure(real, cid, e)
+    assert "not_evaluated" not in m, m.get("not_evaluated")
+    # the claim as the smoke study measures it: published = measured
+    e["published"] = m["measured"]
+    if isinstance(e["published"], dict):
+        e["rounding"] = 0
+    assert evaluate({cid: e}, real, [])[cid]["verdict"] == "reproduced"
+    after = evaluate({cid: e}, perturbed(real, edits), [])[cid]
+    assert after["verdict"] == "not reproduced", (m["measured"], after["measured"])
+    assert after["finding"]
