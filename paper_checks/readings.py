@@ -31,6 +31,7 @@ from springlegs.models import GRAVITY
 from springlegs.simulate import Grid
 
 from .claims import QUANTITATIVE, difference, measure
+from .probing import probes
 from .providers import STABILITY_RULES, ComputeProvider
 from .report import VERDICT_ORDER, censored, rounding_of, verdict
 
@@ -259,45 +260,6 @@ def variant_of(section: dict, reading: dict) -> dict:
 
 
 # ------------------------------------------------------------------------ measuring
-def _walk(p, name, start, allowed, up):
-    """Speeds from ``start`` towards the reading's highest (``up``) or lowest stable speed:
-    outward while stable, inward until stable. Returns the speeds visited."""
-    v = sorted(allowed)
-    i = v.index(start) if start in v else (len(v) - 1 if up else 0)
-    step = 1 if up else -1
-    seen = [v[i]]
-    if p.stable(name, v[i]).any():
-        while 0 <= i + step < len(v):
-            i += step
-            seen.append(v[i])
-            if not p.stable(name, v[i]).any():
-                break
-    else:
-        while 0 <= i - step < len(v):
-            i -= step
-            seen.append(v[i])
-            if p.stable(name, v[i]).any():
-                break
-    return sorted(seen)
-
-
-def probes(entry: dict, p, base: dict, allowed: list[float]) -> dict:
-    """Speeds per configuration a claim needs under a reading (module docstring);
-    ``base``: the claim's measured values today (checks.json), the walks' start."""
-    out = {}
-    for name in entry["published"]:
-        if "v0" in entry:
-            out[name] = [float(entry["v0"])] if float(entry["v0"]) in allowed else []
-        elif entry["kind"] == "speed_range":
-            out[name] = list(allowed)
-        else:
-            up = entry["kind"] == "highest_speed"
-            start = base.get(name)
-            start = (allowed[-1] if up else allowed[0]) if start is None else float(start)
-            out[name] = _walk(p, name, start, allowed, up)
-    return out
-
-
 def grid_free(kind: str, value, cell_area: float):
     """A claim value in grid-free units: stable cells as an area [deg x k_tilde]."""
     if value is None:

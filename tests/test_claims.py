@@ -488,3 +488,23 @@ def test_no_claim_text_retypes_a_number():
         t = re.sub(r"[A-Za-z_~]+\d+%?", "", t).replace("y_i+1", "")
         left = set(re.findall(r"\d+(?:\.\d+)?", t))
         assert left <= naming, f"{cid}: {sorted(left - naming)} typed in {e['claim']!r}"
+
+
+@pytest.mark.parametrize("step", [1.0, 2.0])
+@pytest.mark.parametrize("shift", [-3, 0, 4])
+def test_the_probes_walk_to_a_boundary_moved_by_any_number_of_steps(step, shift):
+    """One probing policy for the noise variants and the readings (paper_checks.probing):
+    the variants probed one step either side of the study's boundary (and 1 m/s, whatever
+    the speed step), so a boundary moved further was measured at that step's end."""
+    from paper_checks.probing import probes
+
+    allowed = [1.0 + step * i for i in range(12)]
+    study_top = allowed[5]
+    top = allowed[5 + shift]
+    p = FakeProvider({"a": {v: cells(3) if v <= top else cells(0) for v in allowed}})
+    e = {"kind": "highest_speed", "published": {"a": 0}}
+    got = probes(e, p, {"a": study_top}, allowed)
+    assert measure(p.__class__(p.maps), "X", e)["measured"]["a"] == top  # all speeds
+    sub = FakeProvider({"a": {v: p.maps["a"][v] for v in got["a"]}})
+    assert measure(sub, "X", e)["measured"]["a"] == top
+    assert len(got["a"]) <= abs(shift) + 2  # the walk, not every speed

@@ -183,6 +183,9 @@ def _assert_snakemake_refuses(tmp_path, cfg, key):
     assert r.returncode != 0
     assert "invalid configuration" in out and key in out
     assert "Traceback" not in out
+    # one line, message first: all but Snakemake's own profile notice
+    lines = [x for x in out.splitlines() if not x.startswith("Using workflow specific profile")]
+    assert len(lines) == 1 and lines[0].startswith("invalid configuration: "), out
     assert not (tmp_path / "results").exists()
 
 

@@ -129,7 +129,9 @@ def test_a_bad_readings_section_fails_only_the_readings_target(tmp_path):
     assert ok.returncode == 0
     bad = snakemake(tmp_path, path, "-n", "-q", "--", "readings", check=False)
     assert bad.returncode != 0
-    assert "readings.stability.bad: rule period1 needs tol" in bad.stdout + bad.stderr
+    out = bad.stdout + bad.stderr
+    assert "readings.stability.bad: rule period1 needs tol" in out
+    assert "Traceback" not in out and out.count("needs tol") == 1  # one line
 
 
 def test_the_schema_refuses_an_unknown_integrator_method(tmp_path):

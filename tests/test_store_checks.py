@@ -140,11 +140,10 @@ def test_claims_and_variants_read_only_the_paths_they_are_given(smoke_workflow, 
     names = list(study["configurations"])
     moved = tmp_path / "elsewhere"
     moved.mkdir()
-    stores, per_speed, per_k = {}, {}, {}
+    stores, per_speed = {}, {}
     for i, n in enumerate(names):
         stores[n] = shutil.copytree(res / "sweeps" / f"{n}.zarr", moved / f"s{i}.zarr")
         per_speed[n] = shutil.copy(res / "metrics" / f"{n}_per_speed.csv", moved / f"p{i}.csv")
-        per_k[n] = shutil.copy(res / "metrics" / f"{n}_per_k.csv", moved / f"k{i}.csv")
     rms = {
         r: shutil.copy(res / "returnmaps" / f"{r}.json", moved / f"rm-{r}")
         for r in study["returnmaps"]
@@ -159,7 +158,7 @@ def test_claims_and_variants_read_only_the_paths_they_are_given(smoke_workflow, 
     variants = []
     for v, spec in study["variants"].items():
         out = moved / f"variant-{v}"
-        run_variant(v, spec, params, speeds, reg, per_speed, per_k, out)
+        run_variant(v, spec, params, speeds, reg, per_speed, out)
         assert out.read_bytes() == (res / "variants" / f"{v}.json").read_bytes()
         variants.append(out)
     from springlegs.pipeline.config import study_of

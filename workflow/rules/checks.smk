@@ -7,7 +7,6 @@ rule compute_variant:
         code=code_of("compute_variant.py"),
         stores=all_of("sweep_root", name=NAMES),
         per_speed=all_of("per_speed", name=NAMES),
-        per_k=all_of("per_k", name=NAMES),
         registry=REGISTRY_PATH,
     output:
         PATHS["variant"],

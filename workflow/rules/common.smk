@@ -1,7 +1,6 @@
 # Helpers shared by the rules: config validation, paths, parameter functions.
+import sys
 from pathlib import Path
-
-from snakemake.exceptions import WorkflowError
 
 import springlegs
 from springlegs.pipeline import config as study
@@ -16,7 +15,8 @@ try:
     REGISTRY = study.load_yaml(REGISTRY_PATH)
     check_registry(REGISTRY, config)
 except ValueError as err:
-    raise WorkflowError(f"invalid configuration: {err}") from None
+    # one line, message first (a WorkflowError adds the file, line and a traceback frame)
+    sys.exit(f"invalid configuration: {err}")
 
 
 wildcard_constraints:

@@ -11,7 +11,7 @@ def readings_section(wildcards=None):
     try:
         return check_readings(config)
     except (KeyError, ValueError) as err:
-        raise WorkflowError(f"invalid configuration: {err}") from None
+        sys.exit(f"invalid configuration: {err}")  # one line (as common.smk's)
 
 
 READING_CHUNKS = [f"f{i}" for i in range(config.get("readings", {}).get("chunks", 0))]
@@ -127,9 +127,7 @@ rule plot_readings:
 
 def readings_targets(wildcards):
     if "readings" not in config:
-        raise WorkflowError(
-            "the config has no `readings` section (see config/config.yaml): nothing to study"
-        )
+        sys.exit("the config has no `readings` section (see config/config.yaml): nothing to study")
     readings_section()
     return [
         READING_PATHS["matrix"],

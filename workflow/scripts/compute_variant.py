@@ -16,7 +16,6 @@ run_variant(
     list(p.speeds),
     load_yaml(i.registry),
     dict(zip(p.names, i.per_speed, strict=True)),
-    dict(zip(p.names, i.per_k, strict=True)),
     sm.output[0],
     dict(zip(p.names, map(store_dir, i.stores), strict=True)),
 )

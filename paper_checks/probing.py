@@ -1,0 +1,50 @@
+"""Which speeds a claim is recomputed at under other knobs (a noise variant, a reading).
+
+One policy for the variants of check_claims and for the readings study: the claim's own
+speed for the per-speed claims; one k~ row at every speed for a speed range; and for the
+highest / lowest stable speed a walk in the study's speed step from the study's value to
+the boundary under the new knobs (outward while stable, inward until stable), so a
+boundary that moves by any number of steps is found, never only one step either side.
+"""
+
+from __future__ import annotations
+
+
+def walk(p, name, start, allowed, up):
+    """Speeds from ``start`` towards the reading's highest (``up``) or lowest stable speed:
+    outward while stable, inward until stable. Returns the speeds visited."""
+    v = sorted(allowed)
+    i = v.index(start) if start in v else (len(v) - 1 if up else 0)
+    step = 1 if up else -1
+    seen = [v[i]]
+    if p.stable(name, v[i]).any():
+        while 0 <= i + step < len(v):
+            i += step
+            seen.append(v[i])
+            if not p.stable(name, v[i]).any():
+                break
+    else:
+        while 0 <= i - step < len(v):
+            i -= step
+            seen.append(v[i])
+            if p.stable(name, v[i]).any():
+                break
+    return sorted(seen)
+
+
+def probes(entry: dict, p, base: dict, allowed: list[float]) -> dict:
+    """Speeds per configuration a claim needs under other knobs (module docstring): ``p``
+    the provider computing under them, ``base`` the claim's value per configuration under
+    the study's own knobs (the walks' start; None: from the far end of ``allowed``)."""
+    out = {}
+    for name in entry["published"]:
+        if "v0" in entry:
+            out[name] = [float(entry["v0"])] if float(entry["v0"]) in allowed else []
+        elif entry["kind"] == "speed_range":
+            out[name] = list(allowed)
+        else:
+            up = entry["kind"] == "highest_speed"
+            start = base.get(name)
+            start = (allowed[-1] if up else allowed[0]) if start is None else float(start)
+            out[name] = walk(p, name, start, allowed, up)
+    return out
