@@ -1,4 +1,5 @@
-"""``python -m paper_checks {verify,update-baseline}``: drift checks of the measured values.
+"""``python -m paper_checks {verify,update-baseline,readme,readme-check,stale}``: drift
+checks of the measured values, the README's table and outputs no longer in the config.
 
 The report itself is written by the Snakemake rule ``check_claims``.
 """
@@ -15,11 +16,15 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="paper_checks")
     ap.add_argument(
         "command",
-        choices=["verify", "update-baseline", "readme", "readme-check"],
+        choices=["verify", "update-baseline", "readme", "readme-check", "stale"],
         help="verify: fail on drift against the baseline; update-baseline: pin the "
         "current measured values; readme: copy the claims table into README.md;"
-        " readme-check: fail if README.md's table is not the current one",
+        " readme-check: fail if README.md's table is not the current one; stale: list the "
+        "outputs under --results of names the --configfile no longer has",
     )
+    ap.add_argument("--results", default="results", help="stale: the results directory")
+    ap.add_argument("--configfile", default="config/config.yaml", help="stale: the config")
+    ap.add_argument("--remove", action="store_true", help="stale: delete what it lists")
     ap.add_argument("--checks", default="results/report/checks.json")
     ap.add_argument("--baseline", default=BASELINE)
     ap.add_argument(
@@ -28,6 +33,19 @@ def main(argv=None) -> int:
         help="verify: fail when the report's config hash is not the baseline's (nothing compared)",
     )
     a = ap.parse_args(argv)
+    if a.command == "stale":
+        from springlegs.pipeline.config import load_yaml
+
+        from .stale import remove, stale_outputs
+
+        found = stale_outputs(a.results, load_yaml(a.configfile))
+        for p in found:
+            print(f"{'removed' if a.remove else 'stale'} {p}")
+        if a.remove:
+            remove(found)
+        elif not found:
+            print(f"paper_checks: every output under {a.results} is of {a.configfile}")
+        return 0
     if a.command == "update-baseline":
         make_baseline(a.checks, a.baseline)
         print(f"wrote {a.baseline}")

@@ -315,6 +315,7 @@ def write_report(
     out_md,
     notes: list[str],
     out_html=None,
+    stale: list | None = None,
 ) -> None:
     """Write checks.json, replication.md and (if asked) its HTML twin. No wall-clock time
     in any of them: reruns are byte-identical."""
@@ -364,6 +365,15 @@ def write_report(
     for cid, c in checks.items():
         lines += _section(cid, c)
     lines += ["## Notes on the readings", ""] + [f"- {n}" for n in notes] + [""]
+    if stale:
+        lines += ["## Outputs not of this study", ""]
+        lines += [
+            "Left by an earlier config (a configuration, return map or variant it no longer "
+            "names); no claim above reads them. `python -m paper_checks stale --remove` "
+            "deletes them.",
+            "",
+        ]
+        lines += [f"- `{p}`" for p in stale] + [""]
     lines += ["## Not reproducible", "", FIGURE_9, "", "## Figures", ""]
     lines += [f"- [{Path(f).name}](../figures/{Path(f).name})" for f in figures] + [""]
     lines += ["## Environment", ""]

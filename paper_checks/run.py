@@ -68,10 +68,12 @@ def check_claims(
     out_checks,
     out_report,
     out_html=None,
+    stale: list | None = None,
 ) -> dict:
     """Measure every claim from the given result files, then write checks.json,
     provenance.json and replication.md. Each store is first checked against the
-    configuration (``expected``: name -> sweep parameters, ``speeds`` [m/s])."""
+    configuration (``expected``: name -> sweep parameters, ``speeds`` [m/s]). ``stale``:
+    outputs of names the config no longer has (:mod:`paper_checks.stale`), listed."""
     registry = rendered(load_yaml(registry_path), config)
     variants = [json.loads(Path(p).read_text()) for p in variant_paths]
     provider = ResultsProvider(stores, returnmaps, forces, expected, speeds)
@@ -82,7 +84,9 @@ def check_claims(
     prov["config_hash_covers"] = CONFIG_HASH_COVERS
     prov["sweep_hashes"] = {n: d.attrs.get("sweep_hash") for n, d in provider.ds.items()}
     prov["sweep_hash_covers"] = SWEEP_HASH_COVERS
-    write_report(checks, prov, figures, out_checks, out_report, reading_notes(config), out_html)
+    write_report(
+        checks, prov, figures, out_checks, out_report, reading_notes(config), out_html, stale
+    )
     return checks
 
 

@@ -14,6 +14,12 @@ from springlegs import store
 CMD = [sys.executable, "-m", "springlegs.cli"]
 
 
+def _beside_compiling(stderr: str) -> list[str]:
+    """The stderr lines other than the one a first compile of a kernel prints (which the
+    test order decides: an earlier test may have filled the kernel cache)."""
+    return [x for x in stderr.splitlines() if not x.startswith("springlegs: compiling the ")]
+
+
 def run(*args):
     return subprocess.run(CMD + [str(a) for a in args], capture_output=True, text=True, timeout=300)
 
@@ -122,7 +128,7 @@ def test_sweep_writes_store(tmp_path):
     assert json.loads(r.stdout)["stable_cells"] == [
         int((ds.steps.sel(v0=v) == 50).sum()) for v in (7.0, 29.0)
     ]
-    assert r.stderr == ""  # no progress bar when not on a terminal
+    assert _beside_compiling(r.stderr) == []  # no progress bar when not on a terminal
 
 
 J = "point --model jcurve --k-tilde 1 --alpha0 50"
@@ -226,7 +232,7 @@ def test_json_into_a_closed_pipe_exits_quietly():
     p.stdout.close()
     err = p.stderr.read().decode()
     assert p.wait(timeout=120) == 141  # 128 + SIGPIPE, as a Unix tool
-    assert err == ""
+    assert _beside_compiling(err) == []
 
 
 def test_python_dash_m_springlegs():

@@ -100,6 +100,7 @@ RUN_BY = {
     "paper_checks/providers.py": PAPER_CHECKS,
     "paper_checks/variants.py": {"compute_variant"},
     "paper_checks/probing.py": {"compute_variant"},
+    "paper_checks/stale.py": {"check_claims"},
     "paper_checks/report.py": CHECKS,
     "paper_checks/run.py": CHECKS,
     "paper_checks/__main__.py": set(),

@@ -141,10 +141,17 @@ def test_numba_cache_dir_is_honoured(install):
     cache.mkdir()
     cache.chmod(0o777)
     r = run_as_nobody(venv, POINT, NUMBA_CACHE_DIR=str(cache))
-    assert r.returncode == 0 and r.stderr == "", r.stderr
+    assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout) == expected_point()
     (kernels,) = (cache / "springlegs").glob("numba-*")  # one digest of this source
     assert any(kernels.rglob("*.nbi")) and any(kernels.rglob("*.nbc"))
+    # the first compile says so, in one line naming the kernel, its time and the cache
+    assert r.stderr.splitlines() == [
+        f"springlegs: compiling the simulation kernel steps_to_fall (first run of this source "
+        f"on this machine: about 10-20 s; cached in {kernels} after)"
+    ]
+    again = run_as_nobody(venv, POINT, NUMBA_CACHE_DIR=str(cache))
+    assert again.returncode == 0 and again.stderr == "", again.stderr
 
 
 def test_per_user_cache_when_home_is_writable(install):
@@ -153,11 +160,11 @@ def test_per_user_cache_when_home_is_writable(install):
     home.mkdir()
     home.chmod(0o777)
     r = run_as_nobody(venv, POINT, HOME=str(home))
-    assert r.returncode == 0 and r.stderr == "", r.stderr
+    assert r.returncode == 0 and "compiling the simulation kernel" in r.stderr, r.stderr
     (kernels,) = (home / ".cache" / "springlegs").glob("numba-*")
     assert any(kernels.rglob("*.nbi"))
     again = run_as_nobody(venv, POINT, HOME=str(home))  # loads the cache, same answer
-    assert again.returncode == 0 and again.stdout == r.stdout
+    assert again.returncode == 0 and again.stdout == r.stdout and again.stderr == ""
 
 
 def test_sweep_into_an_unwritable_directory_is_refused_before_any_work(install, tmp_path):

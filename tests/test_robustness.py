@@ -304,3 +304,36 @@ def test_numba_imported_first_with_another_cache_compiles_uncached_and_says_so(t
     # a child that inherits that NUMBA_CACHE_DIR uses it as it is (no nested directory)
     env["NUMBA_CACHE_DIR"] = env_d
     assert run("plain")[0] == [d, d]
+
+
+def test_a_first_compile_says_so_once_and_a_cached_kernel_says_nothing(tmp_path, monkeypatch):
+    """Issue 25 §6: the first run on a machine compiles for 10-20 s in silence."""
+    import io
+    import types
+
+    from springlegs import _jit
+
+    monkeypatch.setattr(_jit, "CACHE_DIR", tmp_path)
+    monkeypatch.setattr(_jit, "_announced", set())
+
+    def steps_to_fall_grid():
+        pass
+
+    steps_to_fall_grid.__module__ = "springlegs.kernels"
+    steps_to_fall_grid.__qualname__ = "steps_to_fall_grid"
+    kernel = types.SimpleNamespace(signatures=[], py_func=steps_to_fall_grid)
+    out = io.StringIO()
+    assert _jit.announce_first_compile(kernel, out) is True
+    assert out.getvalue() == (
+        "springlegs: compiling the simulation kernel steps_to_fall_grid (first run of this "
+        f"source on this machine: about {_jit.FIRST_COMPILE}; cached in {tmp_path} after)\n"
+    )
+    assert _jit.announce_first_compile(kernel, out) is False  # once per process
+    _jit._announced.clear()
+    (tmp_path / "springlegs_abc").mkdir()
+    (tmp_path / "springlegs_abc" / "kernels.steps_to_fall_grid-419.py311.nbi").write_bytes(b"")
+    assert _jit.announce_first_compile(kernel, out) is False  # in the cache
+    _jit._announced.clear()
+    (tmp_path / "springlegs_abc" / "kernels.steps_to_fall_grid-419.py311.nbi").unlink()
+    kernel.signatures = ["(float64,)"]
+    assert _jit.announce_first_compile(kernel, out) is False  # compiled in this process

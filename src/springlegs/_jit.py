@@ -261,10 +261,36 @@ def one_thread() -> bool:
     return NO_JIT or numba.get_num_threads() == 1
 
 
+#: what a kernel's first compile takes on the 2-core machine of BENCHMARKS.md [s]
+FIRST_COMPILE = "10-20 s"
+_announced: set[str] = set()
+
+
+def announce_first_compile(kernel, stream=None) -> bool:
+    """One line on stderr before ``kernel`` (a numba dispatcher) compiles for the first
+    time on this machine: not yet compiled in this process (``kernel.signatures``) and no
+    index of it in the kernel cache. An index of the same function from another copy of
+    the source counts too, so the line may be missing there. Returns whether it spoke."""
+    if NO_JIT or CACHE_DIR is None or kernel.signatures:
+        return False  # no cache: the line of _choose_cache_dir said so already
+    f = kernel.py_func
+    name = f"{f.__module__.rsplit('.', 1)[-1]}.{f.__qualname__}"
+    if name in _announced or any(CACHE_DIR.glob(f"*/{name}-*.nbi")):
+        return False
+    _announced.add(name)
+    (stream or sys.stderr).write(
+        f"springlegs: compiling the simulation kernel {f.__qualname__} (first run of this "
+        f"source on this machine: about {FIRST_COMPILE}; cached in {CACHE_DIR} after)\n"
+    )
+    return True
+
+
 def call_kernel(parallel, serial, *args):
     """``parallel(*args)``, or its one-thread twin ``serial(*args)`` where the kernels run
     on one thread (a one-thread job then has no parallel kernel to compile)."""
-    return serial(*args) if one_thread() else parallel(*args)
+    kernel = serial if one_thread() else parallel
+    announce_first_compile(kernel)
+    return kernel(*args)
 
 
 def max_threads() -> int:

@@ -283,6 +283,7 @@ def steps_to_fall(
     max_steps = _check_max_steps(max_steps)
     a = math.radians(_check_alpha0(alpha0))
     apex = np.empty(max_steps + 1)
+    _jit.announce_first_compile(kernels.steps_to_fall)
     n, f, _d1, _d2 = kernels.steps_to_fall(
         y0,
         v0,

@@ -14,6 +14,7 @@ try:
     REGISTRY_PATH = str(Path(workflow.basedir) / config["claims_registry"])
     REGISTRY = study.load_yaml(REGISTRY_PATH)
     check_registry(REGISTRY, config)
+    study.check_own_directory(config, workflow.basedir, Path.cwd())
 except ValueError as err:
     # one line, message first (a WorkflowError adds the file, line and a traceback frame)
     sys.exit(f"invalid configuration: {err}")

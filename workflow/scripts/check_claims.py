@@ -3,6 +3,7 @@
 from _common import start, store_dir
 
 from paper_checks.run import check_claims
+from paper_checks.stale import stale_outputs
 
 sm = snakemake  # noqa: F821
 start(sm)
@@ -21,4 +22,6 @@ check_claims(
     out_checks=o.checks,
     out_report=o.report,
     out_html=o.html,
+    # the study has no design section (not a claim's input): its points are not listed
+    stale=[str(x) for x in stale_outputs("results", dict(p.study), with_design=False)],
 )

@@ -135,10 +135,6 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
                 check_leg("jcurve", 1.0, b)
             except ParameterError as e:
                 raise _as_key("design.", e) from None
-        try:
-            grid_row(Grid(**g).k_tilde, config["design"]["k_tilde"])
-        except ValueError as e:
-            raise ConfigError(f"config key design.k_tilde: {e} of config key grid") from None
     reg = Path(root) / config["claims_registry"]
     if not reg.is_file():
         raise ConfigError(f"config key claims_registry: no such file {str(reg)!r}")
@@ -245,6 +241,33 @@ def study_of(config: dict) -> dict:
     if isinstance(out.get("figures"), dict):
         out["figures"] = {k: v for k, v in out["figures"].items() if k not in FIGURE_ONLY_KEYS}
     return out
+
+
+def check_design_k_tilde(config: dict) -> None:
+    """``design.k_tilde`` is a node of the study's k~ grid (the speed range is measured on
+    that row, never the nearest); ConfigError naming the key otherwise. Checked when the
+    design map is asked for, so that a study's grid edit never fails on it."""
+    try:
+        grid_row(Grid(**config["grid"]).k_tilde, config["design"]["k_tilde"])
+    except ValueError as e:
+        raise ConfigError(f"config key design.k_tilde: {e} of config key grid") from None
+
+
+def check_own_directory(config: dict, repo, workdir) -> None:
+    """A study that is not the repository's own (``config/config.yaml``, compared as
+    :func:`study_of` sees it) does not run in the repository itself: its results would
+    rewrite the paper's ``results/``. ConfigError with the command that gives it a
+    directory of its own."""
+    repo, workdir = Path(repo).resolve(), Path(workdir).resolve()
+    paper = repo / "config" / "config.yaml"
+    if workdir != repo or not paper.is_file():
+        return
+    if study_of(config) != study_of(load_yaml(paper)):
+        raise ConfigError(
+            "this config is not the paper's study (config/config.yaml) and would rewrite "
+            "its results/: run it in a directory of its own, e.g. `snakemake -j2 -s "
+            f"{repo / 'Snakefile'} -d studies/NAME --configfile FILE`"
+        )
 
 
 def study_beta0s(config: dict) -> list[float]:

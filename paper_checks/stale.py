@@ -1,0 +1,49 @@
+"""Outputs under results/ that the config no longer names (a configuration, return map or
+variant removed or renamed): listed in the report, removed by
+``python -m paper_checks stale --remove``. No claim reads them; the workflow never
+deletes an output it did not make in this run."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+from springlegs.pipeline.config import design_points
+
+
+def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]:
+    """The sweep stores, metrics, return maps and variants under ``results`` of names that
+    ``config`` does not have. ``with_design``: the design map's points are the config's too
+    (False: they are left out of the listing, for a caller given the study without its
+    ``design`` section, as the report is)."""
+    results = Path(results)
+    sweeps = set(config["configurations"])
+    if with_design and "design" in config:
+        sweeps |= {p["name"] for p in design_points(config)}
+    keep = {
+        "sweeps": lambda p: p.name.removesuffix(".zarr") in sweeps,
+        "metrics": lambda p: p.name == "fig4_forces.csv" or p.name.rsplit("_per_", 1)[0] in sweeps,
+        "returnmaps": lambda p: p.stem in config["returnmaps"],
+        "variants": lambda p: p.stem in config.get("variants", {}),
+    }
+    out = []
+    for folder, kept in keep.items():
+        d = results / folder
+        if not d.is_dir():
+            continue
+        for p in sorted(d.iterdir()):
+            if p.name == "chunks" or p.name.startswith("."):
+                continue
+            if not with_design and p.name.startswith("design-"):
+                continue
+            if not kept(p):
+                out.append(p)
+    return out
+
+
+def remove(paths: list[Path]) -> None:
+    for p in paths:
+        if p.is_dir():
+            shutil.rmtree(p)
+        else:
+            p.unlink()

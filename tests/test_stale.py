@@ -1,0 +1,120 @@
+"""Outputs of names the config no longer has (issue 25 §4): listed, removed on request."""
+
+import copy
+import subprocess
+import sys
+
+import yaml
+
+from paper_checks.stale import stale_outputs
+from springlegs.pipeline.config import load_yaml
+from workflow import ROOT, copy_repo, repo_env, snakemake
+
+SMOKE = load_yaml(ROOT / "config" / "smoke.yaml")
+
+
+def _results(tmp_path, sweeps, returnmaps, variants):
+    r = tmp_path / "results"
+    for n in sweeps:
+        (r / "sweeps" / f"{n}.zarr").mkdir(parents=True)
+        (r / "sweeps" / f"{n}.zarr" / "zarr.json").write_text("{}")
+        (r / "metrics").mkdir(exist_ok=True)
+        for kind in ("per_speed", "per_k"):
+            (r / "metrics" / f"{n}_{kind}.csv").write_text("v0\n")
+    (r / "metrics" / "fig4_forces.csv").write_text("compression\n")
+    for folder, names in (("returnmaps", returnmaps), ("variants", variants)):
+        (r / folder).mkdir(parents=True)
+        for n in names:
+            (r / folder / f"{n}.json").write_text("{}")
+    return r
+
+
+def test_outputs_of_names_no_longer_in_the_config_are_listed(tmp_path):
+    cfg = copy.deepcopy(SMOKE)
+    design = ["design-jcurve-140"]  # 115 and 165 are the configurations' own sweeps
+    r = _results(
+        tmp_path,
+        [*cfg["configurations"], "jcurve-140", *design],
+        [*cfg["returnmaps"], "fig9"],
+        [*cfg["variants"], "old-variant"],
+    )
+    got = {str(p.relative_to(r)) for p in stale_outputs(r, cfg)}
+    assert got == {
+        "sweeps/jcurve-140.zarr",
+        "metrics/jcurve-140_per_speed.csv",
+        "metrics/jcurve-140_per_k.csv",
+        "returnmaps/fig9.json",
+        "variants/old-variant.json",
+    }
+    # without its design section (the report's view) the design points are not listed
+    study = {k: v for k, v in cfg.items() if k != "design"}
+    assert {str(p.relative_to(r)) for p in stale_outputs(r, study, with_design=False)} == got
+    # ... and dropped from the config, they are stale for the command
+    del cfg["design"]
+    assert len(stale_outputs(r, cfg)) == len(got) + 3 * len(design)
+
+
+def test_the_command_lists_and_removes_them(tmp_path):
+    cfg = copy.deepcopy(SMOKE)
+    r = _results(tmp_path, [*cfg["configurations"], "gone"], list(cfg["returnmaps"]), [])
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(cfg))
+    cmd = [sys.executable, "-m", "paper_checks", "stale", "--results", str(r)]
+    cmd += ["--configfile", str(tmp_path / "c.yaml")]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True, cwd=ROOT).stdout
+    assert sorted(out.splitlines()) == [
+        f"stale {r}/metrics/gone_per_k.csv",
+        f"stale {r}/metrics/gone_per_speed.csv",
+        f"stale {r}/sweeps/gone.zarr",
+    ]
+    assert (r / "sweeps" / "gone.zarr").exists()
+    subprocess.run([*cmd, "--remove"], capture_output=True, text=True, check=True, cwd=ROOT)
+    assert not (r / "sweeps" / "gone.zarr").exists() and (r / "sweeps" / "slip.zarr").exists()
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True, cwd=ROOT).stdout
+    assert "every output under" in out
+
+
+def test_a_study_of_its_own_runs_in_its_own_directory_not_over_the_papers(tmp_path):
+    """At the repository's root another study is refused in one line, naming the command;
+    the README's command (Snakemake's --directory) runs it beside the paper's results."""
+    repo = copy_repo(tmp_path / "repo")
+    env = repo_env(repo)
+    smoke = repo / "config" / "smoke.yaml"
+    r = snakemake(repo, smoke, "-n", "-q", snakefile=repo / "Snakefile", env=env, check=False)
+    out = r.stdout + r.stderr
+    assert r.returncode != 0 and "Traceback" not in out
+    assert "not the paper's study (config/config.yaml)" in out and "-d studies/NAME" in out
+    # the paper's own config and a job-layout change run at the root
+    paper = repo / "config" / "config.yaml"
+    snakemake(
+        repo,
+        paper,
+        "-n",
+        "-q",
+        "--config",
+        "speeds_per_job=92",
+        env=env,
+        snakefile=repo / "Snakefile",
+    )
+    # the README's command, as written, from the repository
+    cmd = [sys.executable, "-m", "snakemake", "-n", "-j2", "-s", "Snakefile", "-d", "studies/smoke"]
+    cmd += ["--configfile", "config/smoke.yaml"]
+    done = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=repo, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "sweep_chunk" in done.stdout + done.stderr
+    assert not (repo / "results").exists()
+
+
+def test_the_report_lists_outputs_not_of_this_study(smoke_workflow):
+    w = smoke_workflow
+    gone = w.workdir / "results" / "sweeps" / "gone.zarr"
+    gone.mkdir()
+    run = ("-j1", "-q", "--forcerun", "check_claims")
+    try:
+        snakemake(w.workdir, w.config, *run, snakefile=w.repo / "Snakefile", env=w.env)
+        md = (w.workdir / "results" / "report" / "replication.md").read_text()
+        assert "## Outputs not of this study" in md and "- `results/sweeps/gone.zarr`" in md
+    finally:
+        gone.rmdir()
+        snakemake(w.workdir, w.config, *run, snakefile=w.repo / "Snakefile", env=w.env)
+    md = (w.workdir / "results" / "report" / "replication.md").read_text()
+    assert "Outputs not of this study" not in md
