@@ -322,9 +322,9 @@ def _edit(path: Path, old: str, new: str) -> None:
 
 @pytest.mark.parametrize("edit", ["config", "code"])
 def test_rerun_after_editing_one_figure(benchmark, fresh_clone, edit):
-    """After the study: edit Fig. 6's speeds in the config (reruns plot_fig6 and the
-    report, whose hash covers the config) or the figures' code (reruns the five plots);
-    time `snakemake -j2` (issue 11 §3: under 8 s)."""
+    """After the study: edit Fig. 6's speeds in the config (reruns plot_fig6 alone: the
+    report's hash leaves them out) or the figures' code (reruns the five plots); time
+    `snakemake -j2` (issue 26: under 10 s)."""
     d = fresh_clone[0]
     if not (d / "results" / "report" / "checks.json").is_file():
         _snakemake(fresh_clone)  # the study first, untimed

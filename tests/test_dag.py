@@ -254,6 +254,13 @@ def test_configurations_per_job_batches_the_sweeps(smoke_workflow, tmp_path):
     assert jobs["merge_sweep"] == 4
 
 
+def test_editing_fig6s_speeds_reruns_only_fig6(smoke_workflow, tmp_path):
+    """Fig. 6's speeds reach no claim: they are outside the report's hash (issue 24), so
+    the report is not rewritten and the drift check still compares."""
+    jobs = _dry_run_with(smoke_workflow, tmp_path, lambda c: c["figures"].update(fig6_speeds=[5]))
+    assert jobs == {"plot_fig6": 1, "all": 1}
+
+
 def test_editing_the_design_map_reruns_nothing_of_the_study(smoke_workflow, tmp_path):
     """The design map is its own target: its config is not part of the claims' study."""
     jobs = _dry_run_with(smoke_workflow, tmp_path, lambda c: c["design"]["beta0"].update(start=100))

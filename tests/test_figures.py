@@ -97,3 +97,148 @@ def test_a_data_spring_is_named_by_its_configuration():
     }
     st = styles.configuration_style("slip-nl", {"model": "slip", "spring": spring}, colors)
     assert st["label"] == "slip-nl (leg spring as data, pchip)" and st["color"] == "black"
+
+
+SOFT = {"points": [[0, 0], [0.5, 0.2], [1, 1]], "interpolation": "pchip"}
+
+
+def twelve_configurations() -> dict:
+    """Twelve configurations: the three models at several knee angles, two data springs,
+    and two that differ only by their compression bound."""
+    c = {"slip": {"model": "slip"}}
+    for b in (100, 115, 130, 145, 160):
+        c[f"jcurve-{b}"] = {"model": "jcurve", "beta0": b}
+    for b in (115, 165):
+        c[f"constant-{b}"] = {"model": "constant", "beta0": b}
+    c["soft"] = {"model": "segmented", "beta0": 140, "spring": SOFT}
+    c["slip-soft"] = {"model": "slip", "spring": SOFT}
+    c["jcurve-115-b31"] = {"model": "jcurve", "beta0": 115, "max_compression": 0.31}
+    c["jcurve-115-b32"] = {"model": "jcurve", "beta0": 115, "max_compression": 0.32}
+    assert len(c) == 12
+    return c
+
+
+def test_every_configuration_draws_apart_from_every_other():
+    """Issue 25 §5: two configurations of one model and knee angle (or knee angles past the
+    palette) drew alike; the later ones get markers."""
+    cfg = twelve_configurations()
+    st = styles.styles(
+        cfg,
+        styles.beta0_colors(
+            study_beta0s({"configurations": cfg, "returnmaps": {}, "figures": {"fig4_beta0": []}})
+        ),
+    )
+    looks = [(s["color"], s["ls"], s.get("marker")) for s in st.values()]
+    assert len(set(looks)) == 12
+    assert st["jcurve-115"].get("marker") is None  # the first keeps the plain line
+    assert st["jcurve-115-b31"]["marker"] != st["jcurve-115-b32"]["marker"]
+
+
+def test_fig4_and_its_table_hold_every_configuration_slip_once(tmp_path, monkeypatch):
+    """A data spring, and a knee leg at a beta0 the paper's curves do not show, are drawn
+    (from columns of their own); SLIP and the legs at fig4_beta0 are not drawn twice."""
+    from springlegs.pipeline.config import fig4_extra_legs
+    from springlegs.pipeline.jobs.metrics import fig4_forces
+
+    cfg = {"configurations": twelve_configurations(), "figures": {"fig4_beta0": [115, 165]}}
+    extra = fig4_extra_legs(cfg)
+    assert sorted(extra) == [
+        "jcurve-100",
+        "jcurve-130",
+        "jcurve-145",
+        "jcurve-160",
+        "slip-soft",
+        "soft",
+    ]
+    assert extra["soft"] == {"model": "segmented", "beta0": 140, "spring": SOFT}
+    fig4_forces(str(tmp_path / "f.csv"), [115, 165], n=31, extra=extra)  # dl/l0 step 0.01
+    rows = sl.metrics.read_csv(tmp_path / "f.csv")
+    assert [k for k in rows[0] if k.startswith("config:")] == [f"config:{n}" for n in extra]
+    f10 = next(r for r in rows if abs(r["compression"] - 0.1) < 1e-12)
+    assert all(abs(f10[f"config:{n}"] - 1.0) < 1e-9 for n in extra)  # each is F / F10%
+    drawn = {}
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.setdefault("fig", fig))
+    colors = styles.beta0_colors([100, 115, 130, 140, 145, 160, 165])
+    figures.plot_fig4(str(tmp_path / "f.csv"), "x.pdf", [115, 165], colors, extra)
+    labels = [t.get_text() for t in drawn["fig"].legends[0].get_texts()]
+    assert labels.count("SLIP") == 1 and len(labels) == 1 + 4 + len(extra)
+    assert "soft (knee spring as data, pchip), β0 = 140°" in labels
+
+
+def _overlaps(fig) -> list[str]:
+    """Pairs of a figure's texts and panels that overlap on the canvas: the legend against
+    every panel and every title, and the titles against each other."""
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    boxes = {f"panel {i}": ax.get_window_extent(r) for i, ax in enumerate(fig.axes)}
+    boxes |= {
+        f"title {i}": ax.title.get_window_extent(r)
+        for i, ax in enumerate(fig.axes)
+        if ax.get_title()
+    }
+    boxes |= {f"legend {i}": lg.get_window_extent(r) for i, lg in enumerate(fig.legends)}
+    # a legend inside a panel (as Fig. 4's and Fig. 5's were) lies over its data
+    boxes |= {
+        f"legend in panel {i}": ax.get_legend().get_window_extent(r)
+        for i, ax in enumerate(fig.axes)
+        if ax.get_legend() is not None
+    }
+    names = sorted(boxes)
+    out = []
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:
+            if a.startswith("panel") and b.startswith(("panel", "title")):
+                continue  # a panel holds its own title; panels of a grid may touch
+            if a.startswith("title") and b.startswith("title") or "legend" in a + b:
+                if boxes[a].overlaps(boxes[b]):
+                    out.append(f"{a} / {b}")
+    return out
+
+
+@pytest.mark.parametrize("n", [1, 5, 12])
+def test_fig4_and_fig5_legends_and_titles_never_overlap_the_data(tmp_path, monkeypatch, n):
+    """Issue 25 §5, with matplotlib's own extents: the legends sit beside the panels."""
+    from springlegs import metrics
+    from springlegs.pipeline.config import fig4_extra_legs
+    from springlegs.pipeline.jobs.metrics import fig4_forces
+
+    cfg = dict(list(twelve_configurations().items())[:n])
+    colors = styles.beta0_colors([100, 115, 130, 140, 145, 160, 165])
+    st = styles.styles(cfg, colors)
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
+    extra = fig4_extra_legs({"configurations": cfg, "figures": {"fig4_beta0": [115, 165]}})
+    fig4_forces(str(tmp_path / "f.csv"), [115, 165], n=11, extra=extra)
+    figures.plot_fig4(str(tmp_path / "f.csv"), "x.pdf", [115, 165], colors, extra)
+    per_speed, per_k = {}, {}
+    for name, c in cfg.items():
+        kw = {k: c[k] for k in ("max_compression", "spring") if k in c}
+        ds = store.sweep(
+            c["model"], c.get("beta0"), [5.0, 7.0], GRID, 4, 1.0, INTEG, progress=False, **kw
+        )
+        per_speed[name] = metrics.write_csv(metrics.per_speed(ds), tmp_path / f"{name}_s.csv")
+        per_k[name] = metrics.write_csv(metrics.per_k_tilde(ds), tmp_path / f"{name}_k.csv")
+    figures.plot_fig5(per_speed, per_k, "y.pdf", st, 4, (6, 6))
+    fig4, fig5 = drawn
+    for fig in drawn:
+        assert _overlaps(fig) == []
+    assert len(fig4.legends[0].get_texts()) == 1 + 2 * 2 + len(extra)  # SLIP once
+    assert len(fig5.legends[0].get_texts()) == n
+
+
+def test_resolution_panels_come_in_claim_order_with_a_key(tmp_path, monkeypatch):
+    import json
+
+    def claim(v):
+        return {"values": {"64": v, "127": v, "253": v}, "published": v, "units": "m/s"}
+
+    res = {cid: {"a": claim(1.0)} for cid in ("C10", "C2", "C1", "C9")}
+    (tmp_path / "s.json").write_text(json.dumps({"resolution": res}))
+    drawn = {}
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.setdefault("fig", fig))
+    figures.plot_resolution(str(tmp_path / "s.json"), "r.pdf")
+    titles = [ax.get_title() for ax in drawn["fig"].axes if ax.get_title()]
+    assert titles == ["C1 a", "C2 a", "C9 a", "C10 a"]
+    (key,) = drawn["fig"].legends
+    assert [t.get_text() for t in key.get_texts()][:2] == ["measured on each grid", "published"]
+    assert [t.get_text() for t in drawn["fig"].axes[0].get_xticklabels()] == ["64²", "127²", "253²"]

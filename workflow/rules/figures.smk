@@ -17,6 +17,7 @@ rule plot_fig4:
     params:
         beta0s=BETA0S,
         fig4_beta0=config["figures"]["fig4_beta0"],
+        extra=study.fig4_extra_legs(config),
     script:
         "../scripts/plot_fig4.py"
 

@@ -31,5 +31,6 @@ rule compute_forces:
     params:
         beta0s=config["figures"]["fig4_beta0"],
         max_compression=config["max_compression"],
+        extra=study.fig4_extra_legs(config),
     script:
         "../scripts/compute_forces.py"

@@ -7,4 +7,9 @@ from springlegs.pipeline.jobs.metrics import fig4_forces
 sm = snakemake  # noqa: F821
 start(sm)
 
-fig4_forces(sm.output[0], sm.params.beta0s, max_compression=sm.params.max_compression)
+fig4_forces(
+    sm.output[0],
+    sm.params.beta0s,
+    max_compression=sm.params.max_compression,
+    extra=dict(sm.params.extra),
+)

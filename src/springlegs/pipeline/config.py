@@ -10,7 +10,7 @@ import yaml
 
 from ..errors import ParameterError
 from ..metrics import grid_row
-from ..models import check_leg
+from ..models import BETA0_DEFAULT, check_leg
 from ..simulate import Grid, Integrator, check_cells_fit, sweep_parameters
 
 
@@ -278,6 +278,24 @@ def study_beta0s(config: dict) -> list[float]:
     for rm in config["returnmaps"].values():
         found |= {float(b) for b in rm.get("beta0", [])}
     return sorted(found)
+
+
+#: the leg keys that decide a Fig. 4 curve (not the compression bound or the integrator)
+FIG4_LEG_KEYS = ("model", "beta0", "spring")
+
+
+def fig4_extra_legs(config: dict) -> dict[str, dict]:
+    """The configurations Fig. 4's model x ``figures.fig4_beta0`` curves do not draw: a
+    spring given as data, or a built-in knee leg at another beta0. Name -> the keys of
+    :data:`FIG4_LEG_KEYS` it sets (so that only an edit of those redraws Fig. 4)."""
+    shown = {float(b) for b in config["figures"]["fig4_beta0"]}
+    out = {}
+    for name, c in config["configurations"].items():
+        builtin = c["model"] in ("slip", "constant", "jcurve") and "spring" not in c
+        if builtin and (c["model"] == "slip" or float(c.get("beta0", BETA0_DEFAULT)) in shown):
+            continue
+        out[name] = {k: c[k] for k in FIG4_LEG_KEYS if k in c}
+    return out
 
 
 def sweep_params(config: dict, name: str) -> dict:

@@ -47,27 +47,46 @@ def _save(fig, out: str | Path) -> None:
     plt.close(fig)
 
 
-def plot_fig4(forces_csv: str, out: str, beta0s, colors: dict[float, str]) -> None:
+def _legend_outside(fig, ax, where: str = "right upper", max_rows: int = 20) -> None:
+    """The axes' legend beside the panels (constrained layout), never over the data: one
+    column per ``max_rows`` entries on the right, up to six columns below."""
+    handles, labels = ax.get_legend_handles_labels()
+    if where.startswith("lower"):
+        ncol = min(len(labels), 6)
+    else:
+        ncol = max(1, -(-len(labels) // max_rows))
+    fig.legend(handles, labels, loc=f"outside {where}", ncol=ncol, frameon=False)
+
+
+def plot_fig4(
+    forces_csv: str, out: str, beta0s, colors: dict[float, str], extra: dict | None = None
+) -> None:
     """Fig. 4: normalised force-compression curves of every model at the knee angles
-    ``beta0s`` [deg] (the columns of :func:`jobs.metrics.fig4_forces`), SLIP once.
+    ``beta0s`` [deg] (the columns of :func:`jobs.metrics.fig4_forces`), SLIP once, and of
+    every configuration of ``extra`` (name -> leg: those the model x beta0 curves do not
+    draw, ``config.fig4_extra_legs``), styled as in the other figures.
 
     ``colors``: beta0 -> colour (:func:`styles.beta0_colors`).
     """
     plt.rcParams.update(STYLE)
     f = metrics.read_csv(forces_csv)
     x = np.array([r["compression"] for r in f])
-    fig, ax = plt.subplots(figsize=(4.2, 3.2))
+    extra = extra or {}
+    n = 1 + 2 * len(beta0s) + len(extra)
+    fig, ax = plt.subplots(figsize=(6.4, max(3.2, 0.6 + 0.14 * min(n, 20))), layout="constrained")
     slip = styles.configuration_style("slip", {"model": "slip"}, colors)
     ax.plot(x, [r[f"slip-{beta0s[0]:g}"] for r in f], **slip)
     for b in beta0s:
         for model in ("jcurve", "constant"):
             st = styles.configuration_style(model, {"model": model, "beta0": b}, colors)
             ax.plot(x, [r[f"{model}-{b:g}"] for r in f], **st)
+    for name, st in styles.styles(extra, colors).items():
+        ax.plot(x, [r[f"config:{name}"] for r in f], **st)
     ax.axvline(0.1, color="0.5", lw=0.6)
-    ax.set_xlabel("virtual-leg compression Δl/l0 [1]")
-    ax.set_ylabel("normalised leg force F_leg/F10% [1]")
+    ax.set_xlabel(r"virtual-leg compression $\Delta l / l_0$ [1]")
+    ax.set_ylabel(r"normalised leg force $F_\mathrm{leg} / F_{10\%}$ [1]")
     ax.set_title("Fig. 4  normalised force–compression relationships")
-    ax.legend(ncol=2, loc="upper left")
+    _legend_outside(fig, ax)
     _save(fig, out)
 
 
@@ -85,7 +104,8 @@ def plot_fig5(
     and ``grid_shape`` (n_k, n_alpha) label panel (c), as the config says.
     """
     plt.rcParams.update(STYLE)
-    fig, axs = plt.subplots(1, 3, figsize=(10.5, 3.4))
+    legend_rows = -(-len(per_k) // 6)  # below the panels, six entries a row
+    fig, axs = plt.subplots(1, 3, figsize=(10.5, 3.4 + 0.16 * legend_rows), layout="constrained")
     for name, path in per_k.items():
         rows = metrics.read_csv(path)
         k = np.array([r["k_tilde"] for r in rows])
@@ -121,8 +141,7 @@ def plot_fig5(
         f"stable cells ({max_steps} steps) of the {grid_shape[0]}×{grid_shape[1]} grid"
     )
     axs[2].set_title("(c) size of the stable region")
-    axs[0].legend(loc="upper left")
-    fig.tight_layout()
+    _legend_outside(fig, axs[0], "lower center")
     _save(fig, out)
 
 
@@ -407,7 +426,8 @@ def plot_resolution(summary_json: str, out: str) -> None:
     """Each quantitative claim (grid-free units) against the grid resolution at today's
     reading; dashed: the published value."""
     res = json.loads(Path(summary_json).read_text())["resolution"]
-    panels = [(cid, name, x) for cid, c in res.items() for name, x in c.items()]
+    order = sorted(res, key=lambda cid: (cid[0], int(cid[1:])))  # C1 ... C10, as the registry
+    panels = [(cid, name, x) for cid in order for name, x in res[cid].items()]
     ncol = 4
     nrow = -(-len(panels) // ncol)
     fig, axes = plt.subplots(
@@ -415,7 +435,7 @@ def plot_resolution(summary_json: str, out: str) -> None:
     )
     for ax, (cid, name, x) in zip(axes.flat, panels, strict=False):
         ns = sorted(x["values"], key=int)
-        n = list(range(len(ns)))  # evenly spaced: the grids double
+        n = list(range(len(ns)))  # evenly spaced: each grid refines the one before
         vals = [x["values"][k] for k in ns]
         width = max(
             (
@@ -453,4 +473,13 @@ def plot_resolution(summary_json: str, out: str) -> None:
     for ax in list(axes.flat)[len(panels) :]:
         ax.axis("off")
     fig.suptitle("Claims against grid resolution (today's reading; dashed: published)", fontsize=9)
+    from matplotlib.lines import Line2D
+
+    key = [
+        Line2D([], [], color="0.3", marker="o", ms=3, label="measured on each grid"),
+        Line2D([], [], color="0.3", ls="--", lw=0.8, label="published"),
+        Line2D([], [], color="C0", lw=3, label="a claim's first number (lower speed, α1)"),
+        Line2D([], [], color="C1", lw=3, label="its second (upper speed, α2)"),
+    ]
+    fig.legend(handles=key, loc="outside lower center", ncol=4, frameon=False, fontsize=7)
     _save(fig, out)

@@ -64,6 +64,22 @@ def configuration_style(name: str, leg: dict, colors: dict[float, str]) -> dict:
     }
 
 
+#: markers that tell apart configurations whose colour and line style coincide (the same
+#: model and knee angle, or knee angles beyond the palette)
+MARKERS = ("o", "s", "^", "v", "D", "x", "+", "*", "P", "X")
+
+
 def styles(configurations: dict, colors: dict[float, str]) -> dict[str, dict]:
-    """:func:`configuration_style` of every configuration, name -> style."""
-    return {n: configuration_style(n, leg, colors) for n, leg in configurations.items()}
+    """:func:`configuration_style` of every configuration, name -> style; a configuration
+    whose colour and line style an earlier one has also gets a marker of its own (every
+    few points), so no two draw alike."""
+    out, seen = {}, {}
+    for n, leg in configurations.items():
+        st = configuration_style(n, leg, colors)
+        key = (st["color"], st["ls"])
+        k = seen.get(key, 0)
+        seen[key] = k + 1
+        if k:
+            st.update(marker=MARKERS[(k - 1) % len(MARKERS)], markevery=0.1, ms=3)
+        out[n] = st
+    return out

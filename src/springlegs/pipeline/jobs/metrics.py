@@ -21,9 +21,13 @@ def sweep_metrics(
     metrics.write_csv(metrics.per_k_tilde(ds), out_per_k)
 
 
-def fig4_force_table(beta0s, max_compression: float = 0.3, n: int = 301, **leg_kw) -> dict:
+def fig4_force_table(
+    beta0s, max_compression: float = 0.3, n: int = 301, extra: dict | None = None, **leg_kw
+) -> dict:
     """Normalised force F/F10% vs compression dl/l0 in [0, max] for every model and beta0
-    [deg]: column name -> values (``compression``, ``{model}-{beta0}``).
+    [deg]: column name -> values (``compression``, ``{model}-{beta0}``), then one column
+    ``config:{name}`` per leg of ``extra`` (name -> model, beta0, spring: the configurations
+    those columns do not draw, ``config.fig4_extra_legs``).
 
     SLIP has no knee: its column is the same for every beta0 (kept per beta0 so that
     each beta0 has its three curves side by side). ``leg_kw``: other leg fields (e.g. g).
@@ -34,11 +38,16 @@ def fig4_force_table(beta0s, max_compression: float = 0.3, n: int = 301, **leg_k
         for model in ("slip", "constant", "jcurve"):
             m = leg(model, 1.0, None if model == "slip" else b, **leg_kw)
             cols[f"{model}-{b:g}"] = m.force(x) / m.force_10
+    for name, c in (extra or {}).items():
+        m = leg(c["model"], 1.0, c.get("beta0"), spring=c.get("spring"), **leg_kw)
+        cols[f"config:{name}"] = m.force(x) / m.force_10
     return cols
 
 
-def fig4_forces(out: str, beta0s, max_compression: float = 0.3, n: int = 301) -> None:
+def fig4_forces(
+    out: str, beta0s, max_compression: float = 0.3, n: int = 301, extra: dict | None = None
+) -> None:
     """The Fig. 4 table (:func:`fig4_force_table`) as CSV at ``out``."""
-    cols = fig4_force_table(beta0s, max_compression, n)
+    cols = fig4_force_table(beta0s, max_compression, n, extra)
     rows = [{k: float(v[i]) for k, v in cols.items()} for i in range(n)]
     metrics.write_csv(rows, out)
