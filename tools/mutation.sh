@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Mutation testing of the claim checks and the metrics (issue 24 §2), with mutmut 3:
+#
+#   tools/mutation.sh            # ~10 min on 2 cores; prints the score and the survivors
+#
+# mutmut mutates paper_checks/claims.py and src/springlegs/metrics.py in a copy of the
+# tree (mutants/) and reruns the tests that reach each mutant: tests/test_claims.py,
+# tests/test_metrics.py and tests/test_config.py without the tests that run Snakemake in a
+# subprocess (a subprocess never sees a mutant). Its own environment: the lock's packages,
+# mutmut, and no installed springlegs (the mutants' copy is the one imported).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+git ls-files -co --exclude-standard | grep -v '^results/' | while read -r f; do
+  [ -e "$f" ] && mkdir -p "$work/tree/$(dirname "$f")" && cp -p "$f" "$work/tree/$f"
+done
+.venv/bin/uv venv -q -p "$(.venv/bin/python -c 'import sys; print(sys.executable)')" "$work/venv"
+VIRTUAL_ENV="$work/venv" .venv/bin/uv pip install -q -r requirements.lock mutmut
+cd "$work/tree"
+export NUMBA_CACHE_DIR="$work/numba-cache"
+"$work/venv/bin/mutmut" run --max-children "$(nproc)" >/dev/null 2>&1 || true
+"$work/venv/bin/mutmut" results --all true > "$work/results.txt" 2>/dev/null || true
+python3 - "$work/results.txt" <<'PY'
+import collections, sys
+status = collections.Counter()
+survivors = collections.Counter()
+for line in open(sys.argv[1]):
+    name, _, st = line.strip().rpartition(": ")
+    if not name:
+        continue
+    status[st] += 1
+    if st == "survived":
+        survivors[name.split("__mutmut_")[0]] += 1
+n = sum(status.values())
+print(f"mutants: {n}; " + ", ".join(f"{k} {v}" for k, v in status.most_common()))
+print(f"killed: {status['killed'] / max(n, 1):.1%}")
+print("survivors per function:")
+for f, k in survivors.most_common():
+    print(f"  {k:4d}  {f}")
+PY
