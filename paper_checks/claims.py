@@ -481,14 +481,14 @@ def q_returnmap_alpha0_order(p, e):
     lower on the larger alpha0. Curves without a fixed point make the claim fail; no apex
     height in common makes it not evaluated."""
     rm = p.returnmap(e["returnmap"])
+    if len(rm["curves"]) < 2:
+        raise NotEvaluated(f"{e['returnmap']} has {len(rm['curves'])} curve: no order to compare")
     curves, fps, exist, fp_falls = _fixed_points_by(rm, "alpha0")
     det = {f"alpha0={a:g}": fp for fp, a in fps}
     det["curves with a fixed point"] = f"{sum(fp is not None for fp, _ in fps)} of {len(fps)}"
     det["all curves have a fixed point"] = exist
     det.update(_without_fixed_point(fps, "alpha0"))
     det["fixed point falls as alpha0 rises"] = fp_falls
-    if len(curves) < 2:
-        raise NotEvaluated(f"{e['returnmap']} has {len(curves)} curve: no order to compare")
     compared = not_lower = 0
     for c1, c2 in zip(curves[:-1], curves[1:], strict=True):
         n, bad = _y_next_falls(c1, c2)

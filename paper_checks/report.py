@@ -228,8 +228,10 @@ def finding(c) -> str | None:
             # difference, then the name
             got_of = {r: (x["measured"] or {}).get(name) for r, x in c["readings"].items()}
             best = min(tried, key=lambda r: (tried[r], *_misses(got_of[r], pub, rounding), r))
-            got = (c["readings"][best]["measured"] or {}).get(name)
-            why = f"no reading tried reproduces it (closest: `{best}`, {_fmt(got, c['units'])})"
+            why = (
+                f"no reading tried reproduces it (closest: `{best}`, "
+                f"{_fmt(got_of[best], c['units'])})"
+            )
         else:
             why = "no other reading was tried"
         parts.append(f"{name}: {_off_by(c, name)}; {why}")

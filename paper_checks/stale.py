@@ -8,7 +8,7 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from springlegs.pipeline.config import design_points
+from springlegs.pipeline.config import DESIGN_PREFIX, design_points
 
 
 def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]:
@@ -34,7 +34,7 @@ def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]
         for p in sorted(d.iterdir()):
             if p.name == "chunks" or p.name.startswith("."):
                 continue
-            if not with_design and p.name.startswith("design-"):
+            if not with_design and p.name.startswith(DESIGN_PREFIX):
                 continue
             if not kept(p):
                 out.append(p)

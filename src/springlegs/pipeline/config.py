@@ -333,6 +333,10 @@ def design_beta0s(config: dict) -> list[float]:
     return [float(v) for v in np.round(b["start"] + b["step"] * np.arange(n), 10)]
 
 
+#: the name prefix of a design-map point's own sweep (``design-<spring>-<beta0>``)
+DESIGN_PREFIX = "design-"
+
+
 def design_points(config: dict) -> list[dict]:
     """The design map's sweeps: per knee spring of ``design.legs`` (a model, or the name of
     a configuration whose spring is given as data) and per knee angle, a dict with
@@ -358,7 +362,7 @@ def design_points(config: dict) -> list[dict]:
         for b in design_beta0s(config):
             c = {**base, "beta0": b}
             params = leg_sweep_params(config, c)
-            name = f"design-{leg_name}-{b:g}".replace(".", "p")
+            name = f"{DESIGN_PREFIX}{leg_name}-{b:g}".replace(".", "p")
             name = known.get(json.dumps(params, sort_keys=True), name)
             out.append({"leg": leg_name, "beta0": b, "name": name, "params": params})
     return out

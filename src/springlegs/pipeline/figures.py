@@ -10,6 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 from .. import metrics  # noqa: E402
 from ..store import check_store, read_store  # noqa: E402
@@ -473,8 +474,6 @@ def plot_resolution(summary_json: str, out: str) -> None:
     for ax in list(axes.flat)[len(panels) :]:
         ax.axis("off")
     fig.suptitle("Claims against grid resolution (today's reading; dashed: published)", fontsize=9)
-    from matplotlib.lines import Line2D
-
     key = [
         Line2D([], [], color="0.3", marker="o", ms=3, label="measured on each grid"),
         Line2D([], [], color="0.3", ls="--", lw=0.8, label="published"),
