@@ -2,6 +2,7 @@
 style and appears in the figures with no code change."""
 
 import pytest
+from matplotlib.text import Text
 
 import springlegs as sl
 from springlegs import store
@@ -25,8 +26,8 @@ def test_each_knee_angle_has_one_colour_and_each_model_one_line_style():
     assert st["slip"] == {"color": "black", "ls": ":", "label": "SLIP"}
     assert st["constant-150"]["color"] == st["jcurve-150"]["color"] == styles.PALETTE[1]
     assert (st["constant-150"]["ls"], st["jcurve-150"]["ls"]) == ("--", "-")
-    assert st["jcurve-150"]["label"] == "J-curve, β0 = 150°"
-    assert st["jcurve-120-soft"]["label"] == "J-curve, β0 = 120°, max compression 0.35"
+    assert st["jcurve-150"]["label"] == "J-curve, $\\beta_0$ = 150°"
+    assert st["jcurve-120-soft"]["label"] == "J-curve, $\\beta_0$ = 120°, max compression 0.35"
     assert st["jcurve-120-soft"]["color"] == styles.PALETTE[0]
 
 
@@ -55,18 +56,18 @@ def test_fig6_has_a_row_per_configuration_and_a_column_per_speed(tmp_path, monke
     monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.setdefault("fig", fig))
     st = styles.styles(configs, styles.beta0_colors([150]))
     figures.plot_fig6(stores, tmp_path / "f.pdf", [7.0, 5.0, 9.0], st)
-    titles = [ax.get_title() for ax in drawn["fig"].axes if ax.get_title()]
-    assert [t.split(":")[0] for t in titles] == [
-        "constant, β0 = 150°, v0 = 7 m/s",
-        "constant, β0 = 150°, v0 = 5 m/s",
-        "J-curve, β0 = 150°, v0 = 7 m/s",
-        "J-curve, β0 = 150°, v0 = 5 m/s",
-    ]
+    panels = [ax for ax in drawn["fig"].axes if ax.get_title()]  # not the colour bar
+    titles = [ax.get_title() for ax in panels]
+    assert [t.split(":")[0] for t in titles] == [f"$v_0$ = {v} m/s" for v in (7, 5, 9)] * 2
+    # each row is named by its configuration, in the config's order
+    rows = [ax.get_ylabel().split("\n")[0] for ax in panels[::3]]
+    assert rows == ["constant, $\\beta_0$ = 150°", "J-curve, $\\beta_0$ = 150°"]
     # 9 m/s was not swept: those panels say so instead of a map
     texts = [t.get_text() for ax in drawn["fig"].axes for t in ax.texts]
-    assert texts == ["constant, β0 = 150°\n9 m/s not swept", "J-curve, β0 = 150°\n9 m/s not swept"]
+    assert texts == ["not swept", "not swept"]
+    assert not panels[2].images and panels[1].images
     n_stable = int((store.read_store(stores["jcurve-150"]).steps.sel(v0=5.0) == 4).sum())
-    assert titles[3] == f"J-curve, β0 = 150°, v0 = 5 m/s: {n_stable} stable"
+    assert titles[4] == f"$v_0$ = 5 m/s: {n_stable} stable"
 
 
 @pytest.mark.parametrize("beta0s", [[115, 165], [100, 140, 175]])
@@ -80,7 +81,7 @@ def test_fig4_draws_the_configured_knee_angles(tmp_path, monkeypatch, beta0s):
     labels = [ln.get_label() for ln in drawn["fig"].axes[0].lines if not ln.get_label()[0] == "_"]
     want = ["SLIP"]
     for b in beta0s:
-        want += [f"J-curve, β0 = {b}°", f"constant, β0 = {b}°"]
+        want += [f"J-curve, $\\beta_0$ = {b}°", f"constant, $\\beta_0$ = {b}°"]
     assert labels == want
 
 
@@ -93,7 +94,7 @@ def test_a_data_spring_is_named_by_its_configuration():
     assert st == {
         "color": colors[140.0],
         "ls": "-.",
-        "label": "soft (knee spring as data, pchip), β0 = 140°",
+        "label": "soft (knee spring as data, pchip), $\\beta_0$ = 140°",
     }
     st = styles.configuration_style("slip-nl", {"model": "slip", "spring": spring}, colors)
     assert st["label"] == "slip-nl (leg spring as data, pchip)" and st["color"] == "black"
@@ -162,36 +163,42 @@ def test_fig4_and_its_table_hold_every_configuration_slip_once(tmp_path, monkeyp
     figures.plot_fig4(str(tmp_path / "f.csv"), "x.pdf", [115, 165], colors, extra)
     labels = [t.get_text() for t in drawn["fig"].legends[0].get_texts()]
     assert labels.count("SLIP") == 1 and len(labels) == 1 + 4 + len(extra)
-    assert "soft (knee spring as data, pchip), β0 = 140°" in labels
+    assert "soft (knee spring as data, pchip), $\\beta_0$ = 140°" in labels
 
 
 def _overlaps(fig) -> list[str]:
-    """Pairs of a figure's texts and panels that overlap on the canvas: the legend against
-    every panel and every title, and the titles against each other."""
+    """Pairs of a figure's boxes that overlap on the canvas, by matplotlib's own extents:
+    the panels (a colour bar is one), their titles, axis labels and legends, the figure's
+    legends and title. Panels may touch each other; every other pair must be apart."""
     fig.canvas.draw()
     r = fig.canvas.get_renderer()
-    boxes = {f"panel {i}": ax.get_window_extent(r) for i, ax in enumerate(fig.axes)}
-    boxes |= {
-        f"title {i}": ax.title.get_window_extent(r)
-        for i, ax in enumerate(fig.axes)
-        if ax.get_title()
-    }
+    boxes = {}
+    for i, ax in enumerate(fig.axes):
+        boxes[f"panel {i}"] = ax.get_window_extent(r)
+        for part, text in (("title", ax.title), ("xlabel", ax.xaxis.label)):
+            if text.get_text():
+                boxes[f"{part} {i}"] = text.get_window_extent(r)
+        if ax.yaxis.label.get_text():
+            boxes[f"ylabel {i}"] = ax.yaxis.label.get_window_extent(r)
+        # a legend inside a panel (as Fig. 4's and Fig. 5's were) lies over its data
+        if ax.get_legend() is not None:
+            boxes[f"legend in panel {i}"] = ax.get_legend().get_window_extent(r)
     boxes |= {f"legend {i}": lg.get_window_extent(r) for i, lg in enumerate(fig.legends)}
-    # a legend inside a panel (as Fig. 4's and Fig. 5's were) lies over its data
-    boxes |= {
-        f"legend in panel {i}": ax.get_legend().get_window_extent(r)
-        for i, ax in enumerate(fig.axes)
-        if ax.get_legend() is not None
-    }
+    if fig.get_suptitle():  # the figure's own title, found among its texts by its text
+        (title,) = [
+            t
+            for t in fig.findobj(Text)
+            if t.figure is fig and t.get_text() == fig.get_suptitle() and t.axes is None
+        ]
+        boxes["figure title"] = title.get_window_extent(r)
     names = sorted(boxes)
     out = []
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
-            if a.startswith("panel") and b.startswith(("panel", "title")):
-                continue  # a panel holds its own title; panels of a grid may touch
-            if a.startswith("title") and b.startswith("title") or "legend" in a + b:
-                if boxes[a].overlaps(boxes[b]):
-                    out.append(f"{a} / {b}")
+            if a.startswith("panel") and b.startswith("panel"):
+                continue
+            if boxes[a].overlaps(boxes[b]):
+                out.append(f"{a} / {b}")
     return out
 
 
@@ -242,3 +249,117 @@ def test_resolution_panels_come_in_claim_order_with_a_key(tmp_path, monkeypatch)
     (key,) = drawn["fig"].legends
     assert [t.get_text() for t in key.get_texts()][:2] == ["measured on each grid", "published"]
     assert [t.get_text() for t in drawn["fig"].axes[0].get_xticklabels()] == ["64²", "127²", "253²"]
+
+
+def _stores(tmp_path, cfg, speeds=(5.0, 7.0)):
+    return {
+        name: store.write_store(
+            store.sweep(
+                c["model"],
+                c.get("beta0"),
+                list(speeds),
+                GRID,
+                4,
+                1.0,
+                INTEG,
+                progress=False,
+                **{k: c[k] for k in ("max_compression", "spring") if k in c},
+            ),
+            tmp_path / f"{name}.zarr",
+        )
+        for name, c in cfg.items()
+    }
+
+
+@pytest.mark.parametrize("n", [1, 5, 12])
+def test_fig6_titles_and_labels_never_overlap(tmp_path, monkeypatch, n):
+    """Issue 25 §5: Fig. 6's titles ran into each other (configuration, speed and count in
+    each title); now the row is named once, beside it, wrapped."""
+    cfg = dict(list(twelve_configurations().items())[-n:])  # the data springs' long labels
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
+    st = styles.styles(cfg, styles.beta0_colors([100, 115, 130, 140, 145, 160, 165]))
+    figures.plot_fig6(_stores(tmp_path, cfg), "f.pdf", [5.0, 7.0, 9.0], st)
+    assert _overlaps(drawn[0]) == []
+
+
+def _returnmaps(tmp_path):
+    """The paper's return-map figures' curves, on 12 points each (real maps)."""
+    from springlegs.pipeline.jobs.returnmap import returnmap_job
+
+    specs = {
+        "a": {
+            "model": "jcurve",
+            "beta0": [115, 140, 165],
+            "k_tilde": 18.75,
+            "alpha0": [50],
+            "energy": 34424.8,
+        },
+        "b": {
+            "model": "jcurve",
+            "beta0": [115],
+            "k_tilde": 23.8,
+            "alpha0": [47],
+            "v0": [25, 27, 29, 31],
+        },
+        "c": {
+            "model": "jcurve",
+            "beta0": [115],
+            "k_tilde": 23.8,
+            "alpha0": [47],
+            "v0": [25, 27, 29, 31],
+            "max_compression": 0.35,
+        },
+        "fig8": {
+            "model": "jcurve",
+            "beta0": [115],
+            "k_tilde": 40,
+            "alpha0": [44, 46, 48, 50, 52],
+            "v0": [29],
+        },
+    }
+    out = {}
+    for name, spec in specs.items():
+        out[name] = str(tmp_path / f"{name}.json")
+        returnmap_job(name, spec, 12, 1.0, out[name])
+    return out
+
+
+def test_fig7_and_fig8_legends_keep_off_the_maps(tmp_path, monkeypatch):
+    """The return maps' legends sit below their panels (Fig. 7's three, Fig. 8's one), and
+    a curve with no fixed point says so in its label (what Q9 needs of each curve)."""
+    import json
+
+    rm = _returnmaps(tmp_path)
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
+    colors = styles.beta0_colors([115, 140, 165])
+    figures.plot_fig7(rm["a"], rm["b"], "7.pdf", colors, rm["c"])
+    figures.plot_fig8(rm["fig8"], "8.pdf")
+    for fig in drawn:
+        assert _overlaps(fig) == []
+    curves = json.loads(open(rm["fig8"]).read())["curves"]
+    labels = [t.get_text() for t in drawn[1].axes[0].get_legend().get_texts()]
+    for c, label in zip(curves, labels, strict=False):
+        assert label.startswith(f"$\\alpha_0$ = {c['alpha0']:g}°")
+        assert label.endswith("(no fixed point)") == (not c["fixed_points"])
+
+
+def test_the_design_map_legend_and_titles_keep_off_the_panels(tmp_path, monkeypatch):
+    from springlegs import metrics
+    from springlegs.pipeline.jobs.design import design_table
+
+    points, per_speed, per_k = [], [], []
+    for leg in ("jcurve", "constant"):
+        for b in (115, 140, 165):
+            name = f"{leg}-{b}"
+            ds = store.sweep(leg, b, [5.0, 7.0], GRID, 4, 1.0, INTEG, progress=False)
+            points.append({"leg": leg, "beta0": float(b), "name": name})
+            per_speed.append(metrics.write_csv(metrics.per_speed(ds), tmp_path / f"{name}_s.csv"))
+            per_k.append(metrics.write_csv(metrics.per_k_tilde(ds), tmp_path / f"{name}_k.csv"))
+    design_table(points, per_speed, per_k, 30.0, 7.0, tmp_path / "design.csv")
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
+    figures.plot_design(str(tmp_path / "design.csv"), "d.pdf", [115, 165])
+    assert _overlaps(drawn[0]) == []
+    assert [t.get_text() for t in drawn[0].legends[0].get_texts()] == ["J-curve", "constant"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -117,7 +118,7 @@ def plot_fig5(
         axs[0].plot(k, lo, color=st["color"], ls=st["ls"], lw=0.8)
         axs[0].fill_between(k, lo, hi, color=st["color"], alpha=0.08)
     axs[0].set_xlabel(r"dimensionless reference stiffness $\tilde{k}_{10\%}$ [1]")
-    axs[0].set_ylabel("stable speed range v0 [m/s] (upper: thick, lower: thin)")
+    axs[0].set_ylabel(r"stable speed range $v_0$ [m/s] (upper: thick, lower: thin)")
     axs[0].set_title("(a) speed range of stable running")
     for name, path in per_speed.items():
         rows = metrics.read_csv(path)
@@ -134,10 +135,10 @@ def plot_fig5(
             ms=2,
         )
         axs[2].plot(v, [r["stable_cells"] for r in rows], **st)
-    axs[1].set_xlabel("speed v0 [m/s]")
-    axs[1].set_ylabel("α1 (line), α2 (dots) [deg]")
+    axs[1].set_xlabel(r"speed $v_0$ [m/s]")
+    axs[1].set_ylabel(r"$\alpha_1$ (line), $\alpha_2$ (dots) [deg]")
     axs[1].set_title("(b) tolerated range of the angle of attack")
-    axs[2].set_xlabel("speed v0 [m/s]")
+    axs[2].set_xlabel(r"speed $v_0$ [m/s]")
     axs[2].set_ylabel(
         f"stable cells ({max_steps} steps) of the {grid_shape[0]}×{grid_shape[1]} grid"
     )
@@ -171,56 +172,53 @@ def plot_fig6(
     fig, axs = plt.subplots(
         rows,
         cols,
-        figsize=(2.85 * cols, 2.5 * rows),
+        figsize=(2.4 * cols + 1.6, 2.2 * rows + 0.4),
         sharex=True,
         sharey=True,
         squeeze=False,
+        layout="constrained",
     )
-    panels = [(name, float(v)) for name in ds for v in shown_speeds]
     im = None
-    for ax, (name, v) in zip(axs.ravel(), panels, strict=True):
-        if name not in ds or v not in ds[name].v0.values:
-            ax.text(
-                0.5,
-                0.5,
-                f"{style[name]['label']}\n{v:g} m/s not swept",
-                ha="center",
-                va="center",
-                transform=ax.transAxes,
+    for row, name in zip(axs, ds, strict=True):
+        # the configuration names its row (wrapped: a data spring's label is long)
+        label = "\n".join(textwrap.wrap(style[name]["label"], 30, break_on_hyphens=False))
+        row[0].set_ylabel(f"{label}\n" + r"$\tilde{k}_{10\%}$ [1]")
+        for ax, v in zip(row, map(float, shown_speeds), strict=True):
+            ax.grid(False)
+            d = ds[name]
+            if v not in d.v0.values:
+                ax.set_title(rf"$v_0$ = {v:g} m/s")
+                ax.text(0.5, 0.5, "not swept", ha="center", va="center", transform=ax.transAxes)
+                continue
+            s = d.steps.sel(v0=v).values
+            a, k = d.alpha0.values, d.k_tilde.values
+            da, dk = (a[1] - a[0]) / 2, (k[1] - k[0]) / 2
+            im = ax.imshow(
+                s,
+                origin="lower",
+                aspect="auto",
+                cmap="viridis",
+                vmin=0,
+                vmax=int(d.attrs["max_steps"]),
+                extent=(a[0] - da, a[-1] + da, k[0] - dk, k[-1] + dk),
+                interpolation="nearest",
             )
-            continue
-        d = ds[name]
-        s = d.steps.sel(v0=v).values
-        a, k = d.alpha0.values, d.k_tilde.values
-        da, dk = (a[1] - a[0]) / 2, (k[1] - k[0]) / 2
-        im = ax.imshow(
-            s,
-            origin="lower",
-            aspect="auto",
-            cmap="viridis",
-            vmin=0,
-            vmax=int(d.attrs["max_steps"]),
-            extent=(a[0] - da, a[-1] + da, k[0] - dk, k[-1] + dk),
-            interpolation="nearest",
-        )
-        n = int((s == int(d.attrs["max_steps"])).sum())
-        ax.set_title(f"{style[name]['label']}, v0 = {v:g} m/s: {n} stable", fontsize=7)
-        ax.grid(False)
+            n = int((s == int(d.attrs["max_steps"])).sum())
+            ax.set_title(rf"$v_0$ = {v:g} m/s: {n} stable")
     for ax in axs[-1]:
-        ax.set_xlabel("angle of attack α0 [deg]")
-    for ax in axs[:, 0]:
-        ax.set_ylabel(r"$\tilde{k}_{10\%}$ [1]")
-    fig.tight_layout(rect=(0, 0, 0.92, 1))
+        ax.set_xlabel(r"angle of attack $\alpha_0$ [deg]")
     if im is not None:
-        cax = fig.add_axes((0.93, 0.3, 0.015, 0.4))
-        fig.colorbar(im, cax=cax, label="steps to fall (max = stable)")
+        fig.colorbar(im, ax=axs, shrink=min(1.0, 2.0 / rows), label="steps to fall (max = stable)")
     _save(fig, out)
 
 
-_SYMBOL = {"beta0": "β0", "v0": "v0", "alpha0": "α0"}
+_SYMBOL = {"beta0": r"$\beta_0$", "v0": r"$v_0$", "alpha0": r"$\alpha_0$"}
+_K = r"$\tilde{k}_{10\%}$"
 
 
 def _plot_map(ax, doc, label_key, unit, title, colors):
+    """One return-map panel: each curve of ``doc`` (labelled by ``label_key``, "(no fixed
+    point)" when it has none), its fixed points, the diagonal; the legend below the panel."""
     ys_all = []
     cmap = plt.get_cmap("viridis")
     curves = doc["curves"]
@@ -232,19 +230,24 @@ def _plot_map(ax, doc, label_key, unit, title, colors):
             if label_key == "beta0"
             else cmap(i / max(1, len(curves) - 1))
         )
-        ax.plot(y, yn, color=color, label=f"{_SYMBOL[label_key]} = {c[label_key]:g} {unit}")
+        label = f"{_SYMBOL[label_key]} = {c[label_key]:g}{unit}"
+        if not c["fixed_points"]:
+            label += " (no fixed point)"
+        ax.plot(y, yn, color=color, label=label)
         for fp in c["fixed_points"]:
             ax.plot(fp["y"], fp["y"], "o", ms=4, mfc=color if fp["stable"] else "white", mec=color)
         ys_all.append(y[np.isfinite(yn)])
     ys = np.concatenate(ys_all) if ys_all else np.array([0.7, 1.5])
     if ys.size:
         lo, hi = float(ys.min()), float(ys.max())
-        ax.plot([lo, hi], [lo, hi], color="0.4", lw=0.7, ls="--", label="y_i+1 = y_i")
+        ax.plot([lo, hi], [lo, hi], color="0.4", lw=0.7, ls="--", label=r"$y_{i+1} = y_i$")
         ax.set_xlim(lo - 0.02, hi + 0.02)
-    ax.set_xlabel("apex height y_apex,i [m]")
-    ax.set_ylabel("next apex height y_apex,i+1 [m]")
+    ax.plot([], [], "o", ms=4, color="0.3", label="stable fixed point (|s| < 1)")
+    ax.plot([], [], "o", ms=4, mfc="white", mec="0.3", label="unstable fixed point")
+    ax.set_xlabel(r"apex height $y_{\mathrm{apex},i}$ [m]")
+    ax.set_ylabel(r"next apex height $y_{\mathrm{apex},i+1}$ [m]")
     ax.set_title(title)
-    ax.legend(loc="best")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False)
 
 
 def plot_fig7(
@@ -257,14 +260,15 @@ def plot_fig7(
     plt.rcParams.update(STYLE)
     docs = [json.loads(Path(p).read_text()) for p in (rm_a, rm_b)]
     n = 3 if rm_extra else 2
-    fig, axs = plt.subplots(1, n, figsize=(3.6 * n, 3.4))
+    fig, axs = plt.subplots(1, n, figsize=(3.8 * n, 4.4), layout="constrained")
     a = docs[0]["curves"][0]
     _plot_map(
         axs[0],
         docs[0],
         "beta0",
         "°",
-        f"(a) E = {a['energy']:.1f} J, α0 = {a['alpha0']:g}°, k~ = {a['k_tilde']:g}",
+        f"(a) E = {a['energy']:.1f} J, " + r"$\alpha_0$" + f" = {a['alpha0']:g}°, "
+        f"{_K} = {a['k_tilde']:g}",
         colors,
     )
     b = docs[1]["curves"][0]
@@ -272,8 +276,9 @@ def plot_fig7(
         axs[1],
         docs[1],
         "v0",
-        "m/s",
-        f"(b) α0 = {b['alpha0']:g}°, k~ = {b['k_tilde']:g}, β0 = {b['beta0']:g}°",
+        " m/s",
+        f"(b) {_SYMBOL['alpha0']} = {b['alpha0']:g}°, {_K} = {b['k_tilde']:g}, "
+        f"{_SYMBOL['beta0']} = {b['beta0']:g}°",
         colors,
     )
     if rm_extra:
@@ -283,30 +288,29 @@ def plot_fig7(
             axs[2],
             d,
             "v0",
-            "m/s",
+            " m/s",
             f"(c) as (b), max compression {c['max_compression']:g} (exploration)",
             colors,
         )
-    fig.text(0.01, 0.01, "filled marker: stable fixed point (|s| < 1); open: unstable", fontsize=6)
-    fig.tight_layout()
     _save(fig, out)
 
 
 def plot_fig8(rm: str, out: str) -> None:
-    """Fig. 8: return maps at several angles of attack."""
+    """Fig. 8: return maps at several angles of attack; a curve without a fixed point is
+    labelled so (Q9 needs each curve's)."""
     plt.rcParams.update(STYLE)
     d = json.loads(Path(rm).read_text())
     c = d["curves"][0]
-    fig, ax = plt.subplots(figsize=(4.2, 3.4))
+    fig, ax = plt.subplots(figsize=(4.6, 4.6), layout="constrained")
     _plot_map(
         ax,
         d,
         "alpha0",
         "°",
-        f"Fig. 8  v0 = {c['v0']:g} m/s, k~ = {c['k_tilde']:g}, β0 = {c['beta0']:g}°",
+        f"Fig. 8  {_SYMBOL['v0']} = {c['v0']:g} m/s, {_K} = {c['k_tilde']:g}, "
+        f"{_SYMBOL['beta0']} = {c['beta0']:g}°",
         {},
     )
-    fig.tight_layout()
     _save(fig, out)
 
 
@@ -320,12 +324,12 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
     panels = [
         ("v_highest", "highest stable speed [m/s]"),
         ("v_lowest", "lowest stable speed [m/s]"),
-        ("range", f"stable speeds at k~ = {r0['k_tilde']:g} [m/s]"),
+        ("range", f"stable speeds at {_K} = {r0['k_tilde']:g} [m/s]"),
         ("stable_cells", f"stable cells at {r0['v0']:g} m/s"),
-        ("alpha", f"α1 (line), α2 (dots) at {r0['v0']:g} m/s [deg]"),
-        ("k_min", f"minimum k~ at {r0['v0']:g} m/s [1]"),
+        ("alpha", r"$\alpha_1$ (line), $\alpha_2$ (dots)" + f" at {r0['v0']:g} m/s [deg]"),
+        ("k_min", f"minimum {_K} at {r0['v0']:g} m/s [1]"),
     ]
-    fig, axs = plt.subplots(2, 3, figsize=(10.5, 6.0), sharex=True)
+    fig, axs = plt.subplots(2, 3, figsize=(10.5, 6.4), sharex=True, layout="constrained")
     for i, leg in enumerate(legs):
         rs = [r for r in rows if r["leg"] == leg]
         b = np.array([r["beta0"] for r in rs])
@@ -355,10 +359,9 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
         for pb in paper_beta0s:
             ax.axvline(pb, color="0.5", lw=0.6, ls=":")
     for ax in axs[-1]:
-        ax.set_xlabel("knee angle β0 [deg] (dotted: the paper's)")
-    axs[0, 0].legend(loc="best")
-    fig.suptitle("Design map over the knee angle β0", fontsize=9)
-    fig.tight_layout()
+        ax.set_xlabel(r"knee angle $\beta_0$ [deg] (dotted: the paper's)")
+    fig.suptitle(r"Design map over the knee angle $\beta_0$", fontsize=9)
+    _legend_outside(fig, axs[0, 0], "lower center")
     _save(fig, out)
 
 
@@ -477,8 +480,8 @@ def plot_resolution(summary_json: str, out: str) -> None:
     key = [
         Line2D([], [], color="0.3", marker="o", ms=3, label="measured on each grid"),
         Line2D([], [], color="0.3", ls="--", lw=0.8, label="published"),
-        Line2D([], [], color="C0", lw=3, label="a claim's first number (lower speed, α1)"),
-        Line2D([], [], color="C1", lw=3, label="its second (upper speed, α2)"),
+        Line2D([], [], color="C0", lw=3, label=r"a claim's first number (lower speed, $\alpha_1$)"),
+        Line2D([], [], color="C1", lw=3, label=r"its second (upper speed, $\alpha_2$)"),
     ]
     fig.legend(handles=key, loc="outside lower center", ncol=4, frameon=False, fontsize=7)
     _save(fig, out)

@@ -55,7 +55,7 @@ def configuration_style(name: str, leg: dict, colors: dict[float, str]) -> dict:
         interp = leg["spring"].get("interpolation", "polynomial")
         label = f"{name} ({where} spring as data, {interp})"
     if b is not None:
-        label += f", β0 = {b:g}°"
+        label += rf", $\beta_0$ = {b:g}°"
     label += "".join(f", {text} {leg[k]:g}" for k, text in _EXTRA_LABEL.items() if k in leg)
     return {
         "color": SLIP_COLOR if b is None else colors.get(b, "gray"),
