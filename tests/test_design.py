@@ -79,13 +79,25 @@ def test_the_section_says_where_a_smaller_beta0_is_not_better():
             "beta0": b,
             "stable_cells": c,
             "v_highest": v,
-            "range_low": 5.0,
+            "v_lowest": lo,
+            "range_low": lo,
             "range_high": v,
+            "v_swept_min": 1.0,
             "v_swept_max": 41.0,
         }  # fmt: skip
-        for b, c, v in [(115.0, 9, 40.0), (140.0, 7, 41.0), (165.0, 3, 30.0), (170.0, 0, math.nan)]
+        for b, c, v, lo in [
+            (115.0, 9, 40.0, 1.0),
+            (140.0, 7, 41.0, 3.0),
+            (165.0, 3, 30.0, 5.0),
+            (170.0, 0, math.nan, math.nan),
+        ]
     ]
     text = design_section(rows, [115.0, 165.0], 29.0, 41.27)
+    # the table has a caption, and a speed at either end of the sweep is marked censored
+    assert "Table: per spring, the knee angle of the highest stable speed" in text
+    assert "| j | 140 | 3 | ≥ 41 | 7 | 3 to ≥ 41 |" in text
+    assert "| j | 115 | ≤ 1 | 40 | 9 | ≤ 1 to 40 |" in text
+    assert "lowest stable speed is the bottom of the swept speeds (1 m/s) for j at 115 deg" in text
     assert "- j, stable cells at 29 m/s: of 2 steps of beta0, 2 lose, 0 keep, 0 gain." in text
     assert (
         "- j, highest stable speed: of 2 steps of beta0, 1 lose, 0 keep, 1 gain "

@@ -21,6 +21,7 @@ COLUMNS = (
     "configuration",
     "v_lowest",
     "v_highest",
+    "v_swept_min",
     "v_swept_max",
     "k_tilde",
     "range_low",
@@ -57,6 +58,7 @@ def design_row(point: dict, per_speed: str, per_k: str, k_tilde: float, v0: floa
         "configuration": point["name"],
         "v_lowest": min(stable) if stable else math.nan,
         "v_highest": max(stable) if stable else math.nan,
+        "v_swept_min": min(r["v0"] for r in rows),
         "v_swept_max": max(r["v0"] for r in rows),
         "k_tilde": kr["k_tilde"],
         "range_low": kr["v_low"],
@@ -105,6 +107,26 @@ def _monotone(rows, key, lo, hi):
     return lose, keep, n - lose - keep, first
 
 
+def _fmt(v) -> str:
+    v = _nan_none(v)
+    return "none" if v is None else f"{v:g}"
+
+
+def _speed(row: dict, key: str) -> str:
+    """A speed of the design table [m/s], censored where it is the sweep's bottom or top:
+    "≤ 1" (the leg may be stable slower), "≥ 92" (or faster)."""
+    v = _nan_none(row[key])
+    if v is not None and v == row["v_swept_min"]:
+        return f"≤ {v:g}"
+    if v is not None and v == row["v_swept_max"]:
+        return f"≥ {v:g}"
+    return _fmt(v)
+
+
+def _swept(rows) -> str:
+    return f"{rows[0]['v_swept_min']:g}–{rows[0]['v_swept_max']:g} m/s"
+
+
 def design_section(rows, paper_beta0s, v0: float, k_tilde: float) -> str:
     """The report's design section (markdown): what the map shows, computed from ``rows``."""
     lo, hi = min(paper_beta0s), max(paper_beta0s)
@@ -117,14 +139,15 @@ def design_section(rows, paper_beta0s, v0: float, k_tilde: float) -> str:
         + ", ".join(f"{b:g}" for b in sorted(paper_beta0s))
         + " deg.",
         "",
-        f"| spring | beta0 [deg] | highest stable speed [m/s] | stable cells at {v0:g} m/s | "
-        f"speed range at k~ = {k_tilde:g} [m/s] |",
-        "|---|---|---|---|---|",
+        f"Table: per spring, the knee angle of the highest stable speed and, where another, "
+        f"the one of the most stable cells at {v0:g} m/s. A speed at the bottom or the top "
+        f"of the swept speeds ({_swept(rows)}) is censored, marked ≤ or ≥: the leg may run "
+        "slower or faster than the sweep could show.",
+        "",
+        "| spring | beta0 [deg] | lowest stable speed [m/s] | highest stable speed [m/s] | "
+        f"stable cells at {v0:g} m/s | speed range at k~ = {k_tilde:g} [m/s] |",
+        "|---|---|---|---|---|---|",
     ]
-
-    def fmt(v):
-        v = _nan_none(v)
-        return "none" if v is None else f"{v:g}"
 
     for leg, rs in _by_leg(rows).items():
         best = max(rs, key=lambda r: np.nan_to_num(r["v_highest"], nan=-1))
@@ -133,10 +156,11 @@ def design_section(rows, paper_beta0s, v0: float, k_tilde: float) -> str:
             rng = (
                 "none"
                 if _nan_none(r["range_low"]) is None
-                else f"{fmt(r['range_low'])}–{fmt(r['range_high'])}"
+                else f"{_speed(r, 'range_low')} to {_speed(r, 'range_high')}"
             )
             lines.append(
-                f"| {leg} | {r['beta0']:g} | {fmt(r['v_highest'])} | {r['stable_cells']} | {rng} |"
+                f"| {leg} | {r['beta0']:g} | {_speed(r, 'v_lowest')} | {_speed(r, 'v_highest')} "
+                f"| {r['stable_cells']} | {rng} |"
             )
     lines += [
         "",
@@ -155,17 +179,20 @@ def design_section(rows, paper_beta0s, v0: float, k_tilde: float) -> str:
             if first is not None:
                 text += (
                     f" (the first that does not lose: {first[0]:g} to {first[1]:g} deg, "
-                    f"{fmt(first[2])} to {fmt(first[3])})"
+                    f"{_fmt(first[2])} to {_fmt(first[3])})"
                 )
             lines.append(text + ".")
-    censored = [r for r in rows if r["v_highest"] == r["v_swept_max"]]
-    if censored:
-        lines.append(
-            "- Censored: the highest stable speed is the top of the swept speeds "
-            f"({censored[0]['v_swept_max']:g} m/s) for "
-            + ", ".join(f"{r['leg']} at {r['beta0']:g} deg" for r in censored)
-            + "; there the map is flat because the sweep ends, not the leg."
-        )
+    for key, where, what in (
+        ("v_highest", "v_swept_max", "highest stable speed is the top"),
+        ("v_lowest", "v_swept_min", "lowest stable speed is the bottom"),
+    ):
+        censored = [r for r in rows if r[key] == r[where]]
+        if censored:
+            lines.append(
+                f"- Censored: the {what} of the swept speeds ({censored[0][where]:g} m/s) for "
+                + ", ".join(f"{r['leg']} at {r['beta0']:g} deg" for r in censored)
+                + "; there the map is flat because the sweep ends, not the leg."
+            )
     straight = [r for r in rows if r["beta0"] > hi]
     if straight:
         lines += ["", f"Near-straight knees (beta0 above {hi:g} deg):"]
@@ -173,7 +200,7 @@ def design_section(rows, paper_beta0s, v0: float, k_tilde: float) -> str:
             lines.append(
                 f"- {leg}: "
                 + "; ".join(
-                    f"{r['beta0']:g} deg: top speed {fmt(r['v_highest'])} m/s, "
+                    f"{r['beta0']:g} deg: top speed {_speed(r, 'v_highest')} m/s, "
                     f"{r['stable_cells']} cells at {v0:g} m/s"
                     for r in rs
                 )
