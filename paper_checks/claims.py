@@ -408,10 +408,18 @@ def _fixed_points_by(rm, key):
     return curves, fps, exist, falling
 
 
-def _without_fixed_point(fps, key) -> dict:
-    """The details entry naming the curves with no fixed point (none: no entry)."""
-    lacking = [f"{v:g}" for fp, v in fps if fp is None]
-    return {"curves without a fixed point": f"{key} = {', '.join(lacking)}"} if lacking else {}
+def _without_fixed_point(fps, key, curves) -> dict:
+    """The details entries naming the curves with no fixed point and how far up each map
+    was searched for one (none: no entry); ``curves`` in the order of ``fps``."""
+    lacking = [(v, c) for (fp, v), c in zip(fps, curves, strict=True) if fp is None]
+    if not lacking:
+        return {}
+    return {
+        "curves without a fixed point": f"{key} = {', '.join(f'{v:g}' for v, _ in lacking)}",
+        "searched for one up to y [m]": {
+            f"{key}={v:g}": c.get("searched_to", c["y"][-1]) for v, c in lacking
+        },
+    }
 
 
 #: how a fixed-point ordering is said, per return-map parameter
@@ -432,7 +440,7 @@ def q_returnmap_fixed_points(p, e):
             det[f"{by}={c[by]:g} defined on y"] = [min(ok), max(ok)] if ok else None
         det["max_compression"] = rm["curves"][0]["max_compression"]
     det["all curves have a fixed point"] = exist
-    det.update(_without_fixed_point(fps, by))
+    det.update(_without_fixed_point(fps, by, curves))
     det[f"{_ORDER_WORDS[by]}, higher fixed point"] = ordered
     for name in e.get("explorations", []):
         x = p.returnmap(name)
@@ -487,7 +495,7 @@ def q_returnmap_alpha0_order(p, e):
     det = {f"alpha0={a:g}": fp for fp, a in fps}
     det["curves with a fixed point"] = f"{sum(fp is not None for fp, _ in fps)} of {len(fps)}"
     det["all curves have a fixed point"] = exist
-    det.update(_without_fixed_point(fps, "alpha0"))
+    det.update(_without_fixed_point(fps, "alpha0", curves))
     det["fixed point falls as alpha0 rises"] = fp_falls
     compared = not_lower = 0
     for c1, c2 in zip(curves[:-1], curves[1:], strict=True):

@@ -342,7 +342,8 @@ def test_fig7_and_fig8_legends_keep_off_the_maps(tmp_path, monkeypatch):
     labels = [t.get_text() for t in drawn[1].axes[0].get_legend().get_texts()]
     for c, label in zip(curves, labels, strict=False):
         assert label.startswith(f"$\\alpha_0$ = {c['alpha0']:g}°")
-        assert label.endswith("(no fixed point)") == (not c["fixed_points"])
+        lacking = f"(no fixed point up to y = {c['searched_to']:.3g} m)"
+        assert label.endswith(lacking) == (not c["fixed_points"])
 
 
 def test_the_design_map_legend_and_titles_keep_off_the_panels(tmp_path, monkeypatch):

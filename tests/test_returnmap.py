@@ -86,3 +86,37 @@ def test_return_map_rejects_bad_input():
         return_map(m, 50.0, -1.0)
     with pytest.raises(ValueError, match="alpha0"):
         return_map(m, 95.0, 3e4)
+
+
+def test_a_map_without_a_fixed_point_is_continued_until_it_finds_one():
+    """Issue 24 §3: a curve's fixed point is searched for beyond the map's span. Fig. 7a's
+    J leg (fixed point at about 0.823 m) on a first span of 0.02 m, which ends below it: the
+    continuation finds the same fixed point as the map drawn over the whole range."""
+    from springlegs.pipeline.jobs.returnmap import extended_map
+
+    m = sl.leg("jcurve", 18.75, 115.0)
+    integ = sl.Integrator()
+    whole = return_map(m, **FIG7A, span=0.1, n=41)
+    (fp,) = whole.fixed_points
+    y, y_next, fall, fps, first_end = extended_map(m, 50.0, FIG7A["energy"], 9, 0.02, integ)
+    assert first_end == pytest.approx(m.l0 * math.sin(math.radians(50)) + 0.02)
+    assert fp.y > first_end and [f.y for f in fps] == [pytest.approx(fp.y, abs=1e-10)]
+    # it stopped at the first span that holds a fixed point, on the first span's spacing
+    assert first_end < y[-1] < fp.y + 0.02 + 1e-12 and len(y) == len(set(y))
+    assert np.allclose(np.diff(y), 0.02 / 8, rtol=1e-6)
+    # every height is the map's own value there
+    for yi, yn in list(zip(y, y_next, strict=True))[::7]:
+        assert yn == _next_apex(m, FIG7A["energy"], yi, math.radians(50.0), integ)
+
+
+def test_a_map_with_no_fixed_point_is_searched_up_to_the_height_with_no_speed_left():
+    """Fig. 8's alpha0 = 44 deg at the study's bound has no fixed point anywhere: the map is
+    continued to E/(m g), where the body would stand still at its apex."""
+    from springlegs.pipeline.jobs.returnmap import extended_map
+
+    m = sl.leg("jcurve", 40.0, 115.0)
+    e = energy_of(m, 29.0)
+    y, y_next, fall, fps, first_end = extended_map(m, 44.0, e, 41, 1.0, sl.Integrator())
+    assert fps == [] and first_end < 2.0
+    assert y[-1] == pytest.approx(e / (m.m * m.g), rel=1e-8)
+    assert len(y) == len(y_next) == len(fall) and sorted(y) == y

@@ -259,7 +259,7 @@ def _cmd_returnmap(a) -> dict:
         "alpha0": a.alpha0,
         "y_range": [float(rm.y[0]), float(rm.y[-1])],
         "fixed_points": [fp.as_dict() for fp in rm.fixed_points],
-        "falls": fall_counts(rm),
+        "falls": fall_counts(rm.fall),
     }
 
 

@@ -170,7 +170,8 @@ def return_map(
     return ReturnMap(energy, a_deg, ys, y_next, fall, fps)
 
 
-def fall_counts(rm: ReturnMap) -> dict[str, int]:
-    """How many y_i of the map fall, by reason name."""
-    codes, counts = np.unique(rm.fall, return_counts=True)
+def fall_counts(fall) -> dict[str, int]:
+    """How many y_i of a map fall (``fall``: its fall codes, e.g. ``ReturnMap.fall``), by
+    reason name."""
+    codes, counts = np.unique(np.asarray(fall), return_counts=True)
     return {Fall(int(c)).name: int(k) for c, k in zip(codes, counts, strict=True) if c != 0}

@@ -225,6 +225,10 @@ def _plot_map(ax, doc, label_key, unit, title, colors):
     for i, c in enumerate(curves):
         y = np.array(c["y"])
         yn = np.array([np.nan if v is None else v for v in c["y_next"]])
+        # a map continued in search of a fixed point is drawn over its first span, and up
+        # to the fixed point it found beyond
+        end = max([c.get("y_map_end", y[-1])] + [fp["y"] + 0.05 for fp in c["fixed_points"]])
+        y, yn = y[y <= end], yn[y <= end]
         color = (
             colors.get(float(c["beta0"]), cmap(i / max(1, len(curves) - 1)))
             if label_key == "beta0"
@@ -232,7 +236,7 @@ def _plot_map(ax, doc, label_key, unit, title, colors):
         )
         label = f"{_SYMBOL[label_key]} = {c[label_key]:g}{unit}"
         if not c["fixed_points"]:
-            label += " (no fixed point)"
+            label += f" (no fixed point up to y = {c.get('searched_to', y[-1]):.3g} m)"
         ax.plot(y, yn, color=color, label=label)
         for fp in c["fixed_points"]:
             ax.plot(fp["y"], fp["y"], "o", ms=4, mfc=color if fp["stable"] else "white", mec=color)
@@ -247,7 +251,7 @@ def _plot_map(ax, doc, label_key, unit, title, colors):
     ax.set_xlabel(r"apex height $y_{\mathrm{apex},i}$ [m]")
     ax.set_ylabel(r"next apex height $y_{\mathrm{apex},i+1}$ [m]")
     ax.set_title(title)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False)
 
 
 def plot_fig7(
@@ -260,7 +264,7 @@ def plot_fig7(
     plt.rcParams.update(STYLE)
     docs = [json.loads(Path(p).read_text()) for p in (rm_a, rm_b)]
     n = 3 if rm_extra else 2
-    fig, axs = plt.subplots(1, n, figsize=(3.8 * n, 4.4), layout="constrained")
+    fig, axs = plt.subplots(1, n, figsize=(3.8 * n, 5.2), layout="constrained")
     a = docs[0]["curves"][0]
     _plot_map(
         axs[0],
@@ -301,7 +305,7 @@ def plot_fig8(rm: str, out: str) -> None:
     plt.rcParams.update(STYLE)
     d = json.loads(Path(rm).read_text())
     c = d["curves"][0]
-    fig, ax = plt.subplots(figsize=(4.6, 4.6), layout="constrained")
+    fig, ax = plt.subplots(figsize=(4.6, 5.6), layout="constrained")
     _plot_map(
         ax,
         d,
