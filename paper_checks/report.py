@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from .claims import QUANTITATIVE, difference, measure
+from .values import fmt, fmt_printed
 
 VERDICT_ORDER = ["reproduced", "reproduced within tolerance", "not reproduced", "not evaluated"]
 
@@ -19,33 +20,6 @@ FIGURE_9 = (
     "needs seven leg parameters of Schmiedeler and Waldron's design [32] that this "
     "paper does not give, and none are invented here."
 )
-
-
-def _fmt_printed(v, units="") -> str:
-    """A published value as the paper prints it (3.8, not 3.80)."""
-    if isinstance(v, float) and not isinstance(v, bool):
-        return f"{v:g}"
-    if isinstance(v, (list, tuple)):
-        if units == "m/s" and len(v) == 2:
-            return f"{_fmt_printed(v[0])}–{_fmt_printed(v[1])}"
-        return ", ".join(_fmt_printed(x) for x in v)
-    return _fmt(v, units)
-
-
-def _fmt(v, units="") -> str:
-    if v is None:
-        return "none"
-    if isinstance(v, bool):
-        return "yes" if v else "no"
-    if isinstance(v, (list, tuple)):
-        if units == "m/s" and len(v) == 2:
-            return f"{_fmt(v[0])}–{_fmt(v[1])}"
-        return ", ".join(_fmt(x) for x in v)
-    if isinstance(v, float):
-        if v.is_integer():
-            return str(int(v))
-        return f"{v:.2f}" if abs(v) >= 0.01 else f"{v:.3g}"
-    return str(v)
 
 
 def evaluate(registry: dict, provider, variant_docs: list[dict]):
@@ -153,7 +127,7 @@ def _off_by(c, name) -> str:
     d = difference(c["measured"][name], c["published"][name])
     det = c["details"].get(name, {}) if isinstance(c["details"], dict) else {}
     if c["measured"][name] is None or c["published"][name] is None or math.isinf(d):
-        return f"measured {_fmt(c['measured'][name])}, published {_fmt(c['published'][name])}"
+        return f"measured {fmt(c['measured'][name])}, published {fmt(c['published'][name])}"
     if "grid_cells" in det:
         n = det["grid_cells"]
         return f"off by {d:g} of {n} cells ({d / n:.2%})"
@@ -185,8 +159,9 @@ def finding(c) -> str | None:
         det = c["details"]
         failing = [k for k, v in det.items() if v is False]
         if "curves without a fixed point" in det:
+            upto = ", ".join(f"{y:.4g}" for y in det["searched for one up to y [m]"].values())
             failing = [
-                f"{k} (none at {det['curves without a fixed point']})"
+                f"{k} (none at {det['curves without a fixed point']}; searched up to y = {upto} m)"
                 if k == "all curves have a fixed point"
                 else k
                 for k in failing
@@ -230,7 +205,7 @@ def finding(c) -> str | None:
             best = min(tried, key=lambda r: (tried[r], *_misses(got_of[r], pub, rounding), r))
             why = (
                 f"no reading tried reproduces it (closest: `{best}`, "
-                f"{_fmt(got_of[best], c['units'])})"
+                f"{fmt(got_of[best], c['units'])})"
             )
         else:
             why = "no other reading was tried"
@@ -241,19 +216,19 @@ def finding(c) -> str | None:
 def _claim_row(cid, c) -> str:
     u = c["units"]
     if isinstance(c["published"], dict):
-        pub = "; ".join(f"{n}: {_fmt_printed(v, u)}" for n, v in c["published"].items())
+        pub = "; ".join(f"{n}: {fmt_printed(v, u)}" for n, v in c["published"].items())
         meas = (
             "—"
             if c["measured"] is None
-            else "; ".join(f"{n}: {_fmt(v, u)}" for n, v in c["measured"].items())
+            else "; ".join(f"{n}: {fmt(v, u)}" for n, v in c["measured"].items())
         )
         tol = (
             "—"
             if c["tolerance"] is None
-            else "; ".join(f"±{_fmt(t)}" for t in c["tolerance"].values())
+            else "; ".join(f"±{fmt(t)}" for t in c["tolerance"].values())
         )
     else:
-        pub, meas, tol = _fmt_printed(c["published"]), _fmt(c["measured"]), "—"
+        pub, meas, tol = fmt_printed(c["published"]), fmt(c["measured"]), "—"
     unit = f" [{u}]" if u and u != "1" else ""
     return f"| {cid} | {c['claim']}{unit} | {pub} | {meas} | {tol} | {c['verdict']} |"
 
@@ -268,22 +243,22 @@ def _section(cid, c) -> list[str]:
             "- Published"
             + unit
             + ": "
-            + "; ".join(f"{n}: {_fmt_printed(v, u)}" for n, v in c["published"].items())
+            + "; ".join(f"{n}: {fmt_printed(v, u)}" for n, v in c["published"].items())
         )
     else:
-        out.append(f"- Published: {_fmt_printed(c['published'])}")
+        out.append(f"- Published: {fmt_printed(c['published'])}")
     if c["verdict"] == "not evaluated" and "censored" not in c:
         return out + [f"- Verdict: not evaluated ({c['why']})", ""]
     if isinstance(c["published"], dict):
         for n in c["published"]:
             det = c["details"].get(n, {})
-            extra = f" ({', '.join(f'{k} {_fmt(v)}' for k, v in det.items())})" if det else ""
-            out.append(f"- Measured, {n}: {_fmt(c['measured'][n], u)}{extra}")
+            extra = f" ({', '.join(f'{k} {fmt(v)}' for k, v in det.items())})" if det else ""
+            out.append(f"- Measured, {n}: {fmt(c['measured'][n], u)}{extra}")
         for n in c["published"]:
             out.append(
-                f"- Tolerance, {n}: ±{_fmt(c['tolerance'][n])} = printed rounding "
-                f"{_fmt(rounding_of(c, n))} + noise sensitivity "
-                f"{_fmt(c['noise_sensitivity'][n])} (from "
+                f"- Tolerance, {n}: ±{fmt(c['tolerance'][n])} = printed rounding "
+                f"{fmt(rounding_of(c, n))} + noise sensitivity "
+                f"{fmt(c['noise_sensitivity'][n])} (from "
                 f"{', '.join(f'`{v}`' for v in c['noise_variants']) or 'no noise variant'}); "
                 f"{c['verdict_per_configuration'][n]}"
             )
@@ -295,13 +270,13 @@ def _section(cid, c) -> list[str]:
             for v, r in c["readings"].items():
                 knobs = ", ".join(f"{k} = {json.dumps(x)}" for k, x in r["knobs"].items())
                 mv = r["measured"]
-                mtxt = "—" if mv is None else "; ".join(f"{n}: {_fmt(x, u)}" for n, x in mv.items())
+                mtxt = "—" if mv is None else "; ".join(f"{n}: {fmt(x, u)}" for n, x in mv.items())
                 out.append(f"  - `{v}` ({knobs}): {mtxt}")
     else:
-        out.append(f"- Measured: {_fmt(c['measured'])}")
+        out.append(f"- Measured: {fmt(c['measured'])}")
         out.append(f"- Why: {c['reason']} (a yes/no statement: no tolerance)")
         for k, v in c["details"].items():
-            out.append(f"  - {k}: {json.dumps(v) if isinstance(v, (dict, list)) else _fmt(v)}")
+            out.append(f"  - {k}: {json.dumps(v) if isinstance(v, (dict, list)) else fmt(v)}")
     out.append(f"- Verdict: **{c['verdict']}**")
     if c.get("finding"):
         out.append(f"- Finding: {c['finding']}")

@@ -102,6 +102,7 @@ RUN_BY = {
     "paper_checks/probing.py": {"compute_variant"},
     "paper_checks/stale.py": {"check_claims"},
     "paper_checks/report.py": CHECKS,
+    "paper_checks/values.py": CHECKS,
     "paper_checks/run.py": CHECKS,
     "paper_checks/__main__.py": set(),
     "workflow/scripts/sweep_chunk.py": {"sweep_chunk"},
@@ -118,7 +119,10 @@ RUN_BY = {
     "workflow/scripts/design_table.py": set(),
     "workflow/scripts/plot_design.py": set(),
     # nor is the readings study (snakemake readings)
-    "paper_checks/readings.py": set(),
+    **{
+        f"paper_checks/readings/{m}.py": set()
+        for m in ("__init__", "design", "measure", "summary", "render")
+    },
     "workflow/scripts/readings_one_at_a_time.py": set(),
     "workflow/scripts/readings_factorial.py": set(),
     "workflow/scripts/readings_matrix.py": set(),

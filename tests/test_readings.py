@@ -12,8 +12,12 @@ import pytest
 import yaml
 
 import springlegs as sl
-from paper_checks import readings as R
+from paper_checks.claims import QUANTITATIVE
 from paper_checks.providers import ComputeProvider, stable_cells
+from paper_checks.readings import design as D
+from paper_checks.readings import measure as M
+from paper_checks.readings import summary as S
+from paper_checks.report import verdict
 from springlegs.pipeline.config import sweep_params
 from springlegs.simulate import cells_at_speed, cells_at_speeds
 from springlegs.store import read_store
@@ -24,20 +28,20 @@ REGISTRY = yaml.safe_load((ROOT / "paper_checks" / "claims.yaml").read_text())
 
 
 def section():
-    return R.check_readings(copy.deepcopy(BASE))
+    return D.check_readings(copy.deepcopy(BASE))
 
 
 # ----------------------------------------------------------------- the design
 def test_one_at_a_time_moves_one_knob_from_today():
     s = section()
-    oat = R.one_at_a_time(s)
-    n_values = sum(len(R.knob_values(s, k)) - 1 for k in R.KNOBS)
+    oat = D.one_at_a_time(s)
+    n_values = sum(len(D.knob_values(s, k)) - 1 for k in D.KNOBS)
     assert len(oat) == 1 + n_values
     assert oat[0] == s["today"]
     for r in oat[1:]:
-        moved = [k for k in R.KNOBS if r[k] != s["today"][k]]
+        moved = [k for k in D.KNOBS if r[k] != s["today"][k]]
         assert len(moved) == 1
-    names = [R.reading_name(r, s["today"]) for r in oat]
+    names = [D.reading_name(r, s["today"]) for r in oat]
     assert names[0] == "today" and len(set(names)) == len(names)
     assert "max_compression=none" in names
 
@@ -45,22 +49,22 @@ def test_one_at_a_time_moves_one_knob_from_today():
 def test_factorial_leaves_out_excluded_knobs_and_the_one_at_a_time_set():
     s = section()
     knobs = ["max_compression", "integrator", "grid"]
-    fac = R.factorial(s, knobs)
+    fac = D.factorial(s, knobs)
     n_mc, n_int = len(s["max_compression"]), len(s["integrator"])
     # grid is excluded (the resolution study); the 1 + (n_mc-1) + (n_int-1) readings with
     # at most one knob moved are the one-at-a-time set's
     assert len(fac) == n_mc * n_int - (1 + (n_mc - 1) + (n_int - 1))
     assert all(r["grid"] == s["today"]["grid"] for r in fac)
-    assert all(sum(r[k] != s["today"][k] for k in R.KNOBS) == 2 for r in fac)
+    assert all(sum(r[k] != s["today"][k] for k in D.KNOBS) == 2 for r in fac)
 
 
 def test_shares_partition_the_readings_keeping_simulations_whole():
     s = section()
-    fac = R.factorial(s, ["max_compression", "stability", "integrator", "g"])
-    shares = [R.chunk(fac, i, 4) for i in range(4)]
-    keys = [R._key(r) for sh in shares for r in sh]
-    assert sorted(keys) == sorted(R._key(r) for r in fac)  # every reading exactly once
-    sims = [{R.simulation_key(r) for r in sh} for sh in shares]
+    fac = D.factorial(s, ["max_compression", "stability", "integrator", "g"])
+    shares = [D.chunk(fac, i, 4) for i in range(4)]
+    keys = [D._key(r) for sh in shares for r in sh]
+    assert sorted(keys) == sorted(D._key(r) for r in fac)  # every reading exactly once
+    sims = [{D.simulation_key(r) for r in sh} for sh in shares]
     for i in range(4):
         for j in range(i + 1, 4):
             assert not sims[i] & sims[j]  # a simulation's criteria stay in one share
@@ -83,7 +87,7 @@ def test_todays_reading_is_the_studys_whatever_the_section_says():
     cfg["grid"].update(n_k=48, n_alpha=48)
     cfg["readings"]["stability"].pop("survive")
     cfg["readings"]["g"] = [9.8]
-    s = R.check_readings(cfg)
+    s = D.check_readings(cfg)
     t = s["today"]
     assert t["max_compression"] == 0.301 and 0.301 in s["max_compression"]
     assert s["max_compression"][-1] == "none"
@@ -112,8 +116,8 @@ def test_todays_reading_is_the_studys_whatever_the_section_says():
 def test_a_bad_readings_section_is_refused(edit, message):
     cfg = copy.deepcopy(BASE)
     edit(cfg)
-    with pytest.raises(R.ReadingsError, match=message):
-        R.check_readings(cfg)
+    with pytest.raises(D.ReadingsError, match=message):
+        D.check_readings(cfg)
 
 
 def test_a_bad_readings_section_fails_only_the_readings_target(tmp_path):
@@ -339,9 +343,9 @@ def test_todays_reading_measures_what_the_study_computes():
     params = {n: sweep_params(BASE, n) for n in BASE["configurations"]}
     reg = {"C8": REGISTRY["C8"]}
     checks = {"C8": {"measured": None, "tolerance": {n: 3.0 for n in reg["C8"]["published"]}}}
-    doc = R.measure_reading(s, s["today"], reg, checks, params, [29.0], BASE["grid"], {})
+    doc = M.measure_reading(s, s["today"], reg, checks, params, [29.0], BASE["grid"], {})
     g = sl.Grid(**BASE["grid"])
-    area = R.metrics_area(g)
+    area = M.metrics_area(g)
     for name in reg["C8"]["published"]:
         steps, _f = cells_at_speed(
             params[name]["model"], params[name]["beta0"], 29.0, g.k_tilde, g.alpha0
@@ -385,7 +389,7 @@ def test_summary_counts_sensitivity_and_findings():
         _reading("both", "factorial", {**today, "g": 9.8, "max_compression": 0.31}, 41.0, 10.0),
     ]
     reg = {"C4": {"kind": "highest_speed"}, "C8": {"kind": "stable_cells"}}
-    s = R.summarize(rs, reg)
+    s = S.summarize(rs, reg)
     assert s["claims"]["C4"]["reproduced"] == 2 and s["claims"]["C4"]["of"] == 4
     assert s["claims"]["C4"]["sensitive_to"] == ["max_compression"]
     assert s["claims"]["C8"]["sensitive_to"] == ["g"]
@@ -394,19 +398,19 @@ def test_summary_counts_sensitivity_and_findings():
     assert s["all_quantitative"]["closest"] in ("g=9.8", "today", "both")
     # no reading reproduces C8 when "both" misses too: the closest value is reported
     rs[3]["claims"]["C8"]["a"].update(verdict="not reproduced", gridfree=10.5, distance=0.5)
-    s = R.summarize(rs, reg)
+    s = S.summarize(rs, reg)
     assert s["claims"]["C8"]["reproduced_by"] == []
     assert s["claims"]["C8"]["closest"]["reading"] == "both"
     assert s["claims"]["C8"]["closest"]["values"]["a"]["measured"] == 10.5
 
 
 def test_verdict_is_the_reports_rule():
-    assert R.verdict(5.0, 5.0, 0.0, 0.0) == "reproduced"
-    assert R.verdict(5.004, 5.0, 0.005, 0.5) == "reproduced"
-    assert R.verdict(5.3, 5.0, 0.005, 0.5) == "reproduced within tolerance"
-    assert R.verdict(5.6, 5.0, 0.005, 0.5) == "not reproduced"
-    assert R.verdict(None, 5.0, 0.0, 1.0) == "not reproduced"
-    assert R.verdict([1.0, 2.0], [1.0, 2.0], 0.0, 0.0) == "reproduced"
+    assert verdict(5.0, 5.0, 0.0, 0.0) == "reproduced"
+    assert verdict(5.004, 5.0, 0.005, 0.5) == "reproduced"
+    assert verdict(5.3, 5.0, 0.005, 0.5) == "reproduced within tolerance"
+    assert verdict(5.6, 5.0, 0.005, 0.5) == "not reproduced"
+    assert verdict(None, 5.0, 0.0, 1.0) == "not reproduced"
+    assert verdict([1.0, 2.0], [1.0, 2.0], 0.0, 0.0) == "reproduced"
 
 
 # ----------------------------------------------------------------- the workflow
@@ -441,7 +445,7 @@ def test_snakemake_readings_on_the_smoke_study(smoke_workflow):
             assert all(x["verdict"] == "not evaluated" for x in c.values()), cid
             continue
         evaluated += 1
-        if REGISTRY[cid]["kind"] in R.QUANTITATIVE:
+        if REGISTRY[cid]["kind"] in QUANTITATIVE:
             for name, x in c.items():
                 assert x["measured"] == checks[cid]["measured"][name], (cid, name)
                 assert x["verdict"] == checks[cid]["verdict_per_configuration"][name], (cid, name)
@@ -452,12 +456,12 @@ def test_snakemake_readings_on_the_smoke_study(smoke_workflow):
     # node at C1-C3's k~, C4 is censored by its 9 m/s top, the rest need speeds it does not
     # sweep (tests/test_claims_on_outputs.py measures all 19 at the smoke study's coordinates)
     assert evaluated == 7
-    sec = R.check_readings(w.study)
-    n_oat = 1 + sum(len(R.knob_values(sec, k)) - 1 for k in R.KNOBS)
+    sec = D.check_readings(w.study)
+    n_oat = 1 + sum(len(D.knob_values(sec, k)) - 1 for k in D.KNOBS)
     summary = json.loads((res / "readings/summary.json").read_text())
     assert summary["one_at_a_time"] == n_oat
     moving = oat["moving_knobs"]
-    assert summary["factorial"] == len(R.factorial(sec, moving))
+    assert summary["factorial"] == len(D.factorial(sec, moving))
     with open(res / "readings/matrix.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
     per_reading = sum(len(c) for c in today["claims"].values())
