@@ -6,6 +6,7 @@ The report itself is written by the Snakemake rule ``check_claims``.
 
 import argparse
 import sys
+from pathlib import Path
 
 from .report import make_baseline, readme_table, same_config, verify
 
@@ -46,6 +47,12 @@ def main(argv=None) -> int:
         elif not found:
             print(f"paper_checks: every output under {a.results} is of {a.configfile}")
         return 0
+    if not Path(a.checks).is_file():
+        print(
+            f"paper_checks: {a.checks} does not exist: run the study first (`snakemake -j2`)",
+            file=sys.stderr,
+        )
+        return 2
     if a.command == "update-baseline":
         make_baseline(a.checks, a.baseline)
         print(f"wrote {a.baseline}")

@@ -28,7 +28,12 @@ pytestmark = pytest.mark.skipif(WHY is not None, reason=WHY or "")
 def report(smoke_workflow):
     w = smoke_workflow
     out = w.workdir / "results" / "report.html"
-    snakemake(w.workdir, w.config, "--report", str(out), snakefile=w.repo / "Snakefile", env=w.env)
+    r = snakemake(
+        w.workdir, w.config, "--report", str(out), snakefile=w.repo / "Snakefile", env=w.env
+    )
+    # issue 25 §7: the report builds with no warning (e.g. on missing metadata)
+    said = r.stdout + r.stderr
+    assert "warning" not in said.lower() and "missing metadata" not in said.lower(), said
     return out
 
 

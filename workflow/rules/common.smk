@@ -8,6 +8,7 @@ from springlegs.pipeline.sources import imported_files
 
 import paper_checks
 from paper_checks.claims import check_registry
+from paper_checks.readings import check_readings
 
 try:
     study.validate(config, root=workflow.basedir)
@@ -145,4 +146,49 @@ def final_targets():
         PATHS["report_html"],
         PATHS["walltime"],
         PATHS["walltime_html"],
+    ]
+
+
+# The targets of the design map and the readings study (functions live here, the rules in
+# design.smk and readings.smk: Snakemake's linter asks not to mix them in one file).
+
+
+def readings_section(wildcards=None):
+    """The config's `readings` with today's reading (the study's), checked only when a
+    readings job is asked for: a study edit never fails on it."""
+    try:
+        return check_readings(config)
+    except (KeyError, ValueError) as err:
+        sys.exit(f"invalid configuration: {err}")  # one line, as every config error
+
+
+READING_PATHS = {
+    "oat": "results/readings/one-at-a-time.json",
+    "factorial": "results/readings/factorial/{share}.json",
+    "matrix": "results/readings/matrix.csv",
+    "summary": "results/readings/summary.json",
+    "md": "results/readings/readings.md",
+}
+
+
+def design_targets(wildcards):
+    """The design map's outputs; its k~ is checked against the study's grid only when the
+    map is asked for (a study's grid edit never fails on it)."""
+    try:
+        study.check_design_k_tilde(config)
+    except ValueError as err:
+        sys.exit(f"invalid configuration: {err}")  # one line, as every config error
+    return [PATHS["design_csv"], PATHS["design_md"], PATHS["figure"].format(fig="design")]
+
+
+def readings_targets(wildcards):
+    if "readings" not in config:
+        sys.exit("the config has no `readings` section (see config/config.yaml): nothing to study")
+    readings_section()
+    return [
+        READING_PATHS["matrix"],
+        READING_PATHS["summary"],
+        READING_PATHS["md"],
+        PATHS["figure"].format(fig="readings"),
+        PATHS["figure"].format(fig="resolution"),
     ]

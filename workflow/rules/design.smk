@@ -44,16 +44,6 @@ rule plot_design:
         "../scripts/plot_design.py"
 
 
-def design_targets(wildcards):
-    """The design map's outputs; its k~ is checked against the study's grid only when the
-    map is asked for (a study's grid edit never fails on it)."""
-    try:
-        study.check_design_k_tilde(config)
-    except ValueError as err:
-        sys.exit(f"invalid configuration: {err}")  # one line (as common.smk's)
-    return [PATHS["design_csv"], PATHS["design_md"], PATHS["figure"].format(fig="design")]
-
-
 rule design:
     """The design map: its table, figure and report section."""
     input:

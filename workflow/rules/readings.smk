@@ -2,18 +2,6 @@
 # under every reading of config `readings`, one at a time and then the factorial of the
 # knobs that moved a claim. Tolerances and the walks' starting speeds come from checks.json.
 
-from paper_checks.readings import check_readings
-
-
-def readings_section(wildcards=None):
-    """The config's `readings` with today's reading (the study's), checked only when a
-    readings job is asked for: a study edit never fails on it."""
-    try:
-        return check_readings(config)
-    except (KeyError, ValueError) as err:
-        sys.exit(f"invalid configuration: {err}")  # one line (as common.smk's)
-
-
 READING_CHUNKS = [f"f{i}" for i in range(config.get("readings", {}).get("chunks", 0))]
 #: what the curve claims (Q1, Q7-Q9) are recomputed from
 READING_STUDY = {
@@ -22,13 +10,6 @@ READING_STUDY = {
     "returnmap_span": config["returnmap_span"],
     "max_compression": config["max_compression"],
     "fig4_beta0": config["figures"]["fig4_beta0"],
-}
-READING_PATHS = {
-    "oat": "results/readings/one-at-a-time.json",
-    "factorial": "results/readings/factorial/{share}.json",
-    "matrix": "results/readings/matrix.csv",
-    "summary": "results/readings/summary.json",
-    "md": "results/readings/readings.md",
 }
 
 
@@ -123,19 +104,6 @@ rule plot_readings:
         beta0s=BETA0S,
     script:
         "../scripts/plot_readings.py"
-
-
-def readings_targets(wildcards):
-    if "readings" not in config:
-        sys.exit("the config has no `readings` section (see config/config.yaml): nothing to study")
-    readings_section()
-    return [
-        READING_PATHS["matrix"],
-        READING_PATHS["summary"],
-        READING_PATHS["md"],
-        PATHS["figure"].format(fig="readings"),
-        PATHS["figure"].format(fig="resolution"),
-    ]
 
 
 rule readings:
