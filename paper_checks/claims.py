@@ -59,7 +59,7 @@ KEY_TYPES = {
     "v0": (_number, "a speed [m/s]"),
     "speeds": (_pair, "[lowest, highest] speed [m/s]"),
     "paper_sweep": (_pair, "[lowest, highest] speed [m/s]"),
-    "configurations": (_names, "a list of configuration names"),
+    "configurations": (lambda v: _names(v) and len(v) >= 2, "two or more configuration names"),
     "beta0": (lambda v: isinstance(v, list) and v and all(map(_number, v)), "knee angles [deg]"),
     "compression_split": (_number, "a compression dl/l0 [1]"),
     "compression_max": (_number, "a compression dl/l0 [1]"),
@@ -256,10 +256,10 @@ def m_speed_range(p, e, name):
         full = val
         val = None if n2 == 0 else [lo2, hi2]
         det["paper's sweep [m/s]"] = [a, b]
-        if full != val:
+        if full != val:  # the paper's sweep lies inside the whole one: full is not None
             det["note"] = (
                 f"over this run's whole sweep ({v[0]:g}-{v[-1]:g} m/s) the range is "
-                f"{'none' if full is None else f'{full[0]:g}-{full[1]:g}'} m/s"
+                f"{full[0]:g}-{full[1]:g} m/s"
             )
     return val, det
 
@@ -416,9 +416,7 @@ def _without_fixed_point(fps, key, curves) -> dict:
         return {}
     return {
         "curves without a fixed point": f"{key} = {', '.join(f'{v:g}' for v, _ in lacking)}",
-        "searched for one up to y [m]": {
-            f"{key}={v:g}": c.get("searched_to", c["y"][-1]) for v, c in lacking
-        },
+        "searched for one up to y [m]": {f"{key}={v:g}": c["searched_to"] for v, c in lacking},
     }
 
 

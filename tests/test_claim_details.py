@@ -366,3 +366,316 @@ def test_metrics_csv_text_is_exact_and_reads_back_typed(tmp_path):
         "ok": True,
         "name": "a b",
     }
+
+
+# ------------------------------------------------------------ boundaries the records turn on
+def test_a_k_tilde_exactly_a_thousandth_of_the_spacing_off_a_node_is_that_node():
+    v = [0.0, 1000.0, 2000.0]  # spacing 1000: the bound is 1.0 exactly
+    assert metrics.grid_row(v, 1001.0) == 1 and metrics.grid_row(v, 999.0) == 1
+    with pytest.raises(ValueError, match="k_tilde = 1001.5 is no node of the grid"):
+        metrics.grid_row(v, 1001.5)
+
+
+def test_the_metrics_of_an_empty_map_and_of_a_row_never_stable():
+    assert metrics.alpha_widths(np.zeros((0, 0), dtype=bool), 1.0) == (0, 0, 0.0, 0.0)
+    lo, hi, contiguous, n = metrics.speed_range(np.zeros((3, 4), dtype=bool), np.arange(3.0))
+    assert math.isnan(lo) and math.isnan(hi) and (contiguous, n) == (True, 0)
+    r = speed_range(stable_at(set()))
+    assert r["details"]["a"]["contiguous"] is True
+
+
+def test_the_metrics_tables_columns(tmp_path):
+    """The per-speed and per-k~ tables' columns (README, docs/results.md), in order."""
+    import springlegs as sl
+    from springlegs import store
+
+    ds = store.sweep(
+        "slip", None, [5.0], sl.Grid(0, 50, 6, 30, 90, 6), 4, 1.0, sl.Integrator(), progress=False
+    )
+    assert list(metrics.per_speed(ds)[0]) == [
+        "v0",
+        "stable_cells",
+        "alpha1_cells",
+        "alpha2_cells",
+        "alpha1_deg",
+        "alpha2_deg",
+        "k_min_index",
+        "k_min",
+    ]
+    assert list(metrics.per_k_tilde(ds)[0]) == [
+        "k_index",
+        "k_tilde",
+        "v_low",
+        "v_high",
+        "contiguous",
+        "n_speeds",
+    ]
+
+
+def test_metrics_csv_bytes_one_row_and_new_directories(tmp_path):
+    path = metrics.write_csv([{"a": 1.5, "b": "x"}], tmp_path / "new" / "deeper" / "t.csv")
+    assert path.read_bytes() == b"a,b\n1.5,x\n"  # \n line ends, not csv's default \r\n
+
+
+def test_the_lowest_k_row_is_a_minimum_k_tilde_like_any_other():
+    from test_claims import k_min_map
+
+    p = FakeProvider({"a": {3.0: k_min_map(0)}})
+    r = measure(p, "C10", {"kind": "minimum_k_tilde", "v0": 3, "published": {"a": 0.0}})
+    assert r == {"measured": {"a": 0.0}, "details": {"a": {"k_index": 0}}}
+
+
+def test_the_papers_sweep_and_a_comparisons_speeds_include_their_ends():
+    r = speed_range(stable_at({1.0, 2.0}), paper_sweep=[1, 4])
+    assert r["measured"] == {"a": [1.0, 2.0]}
+    p = two({"a": [9, 1, 1], "b": [4, 5, 6]})  # "a" is not the smallest only at 1 m/s
+    r = measure(p, "Q2", {"kind": "smallest_region", **COMPARE})
+    assert r["measured"] is False
+    assert r["details"]["counterexamples"] == [{"v0": 1.0, "a": [9], "b": [4]}]
+
+
+def two(cells_per_name, maker=cells):
+    return FakeProvider(
+        {n: {float(i + 1): maker(x) for i, x in enumerate(xs)} for n, xs in cells_per_name.items()}
+    )
+
+
+COMPARE = {"speeds": [1, 3], "configurations": ["a", "b"]}
+
+
+def test_a_comparison_lists_its_first_ten_counterexamples_and_counts_all():
+    p = two({"a": [9] * 12, "b": [4] * 12})
+    r = measure(
+        p, "Q2", {"kind": "smallest_region", "speeds": [1, 12], "configurations": ["a", "b"]}
+    )
+    assert r["measured"] is False
+    assert r["details"] == {
+        "compared": ["a", "b"],
+        "speeds": [1, 12],
+        "counterexamples": [{"v0": float(v), "a": [9], "b": [4]} for v in range(1, 11)],
+        "n_counterexamples": 12,
+    }
+
+
+@pytest.mark.parametrize(
+    "kind, a, b, maker, holds",
+    [
+        ("smallest_region", [4] * 3, [4] * 3, cells, False),  # a tie is not smaller
+        ("largest_region", [4] * 3, [4] * 3, cells, False),  # nor larger
+        ("lowest_k_min", [2] * 3, [2] * 3, None, False),  # nor a lower minimum
+        ("widest_alpha", [(3, 2)] * 3, [(3, 1)] * 3, None, True),  # a tie in alpha1 is as wide
+    ],
+)
+def test_comparisons_of_equal_values(kind, a, b, maker, holds):
+    from test_claims import alpha_map, k_min_map
+
+    maker = maker or (k_min_map if kind == "lowest_k_min" else (lambda x: alpha_map(*x)))
+    r = measure(two({"a": a, "b": b}, maker), "Q0", {"kind": kind, **COMPARE})
+    assert r["measured"] is holds
+
+
+def test_the_knee_angle_claim_details():
+    p = two({"a": [1, 9, 1], "b": [1, 4, 1]})
+    e = {"kind": "smaller_beta0_larger_region", "v0": 2, "configurations": ["a", "b"]}
+    assert measure(p, "Q6", e) == {
+        "measured": True,
+        "details": {"a": 9, "b": 4, "a has more stable cells than b at v0 = 2 m/s": True},
+    }
+
+
+def _forces(j=None, s=None, c=None):
+    """forces(j_low=True) with the J, SLIP or constant column replaced at some samples
+    (index -> value)."""
+    f = forces(j_low=True)
+    for col, change in (("jcurve-115", j), ("slip-115", s), ("constant-115", c)):
+        for i, v in (change or {}).items():
+            f[col][i] = v
+    return FakeProvider({}, forces=f)
+
+
+def test_force_ordering_turns_on_each_leg_and_each_sample():
+    base = FORCE | {"beta0": [115]}
+    key_lo = "beta0=115: jcurve below slip and constant for dl/l0 < 0.1"
+    key_hi = "beta0=115: jcurve above slip and constant for 0.1 < dl/l0 <= 0.3"
+    where_s = "beta0=115: dl/l0 where jcurve >= slip (below 0.1)"
+    where_c = "beta0=115: dl/l0 where jcurve >= constant (below 0.1)"
+    # J (0.25 at 0.05) above the constant leg there (0.2), still below SLIP (0.5)
+    d = measure(_forces(c={5: 0.2}), "Q1", base)["details"]
+    assert (d[key_lo], d[where_s], d[where_c]) == (False, None, pytest.approx([0.05, 0.05]))
+    # J equal to SLIP at 0.05 and at 0.07 (to the bit): not below, and both samples named
+    j = forces(j_low=True)["jcurve-115"]
+    d = measure(_forces(s={5: j[5], 7: j[7]}), "Q1", base)["details"]
+    assert (d[key_lo], d[where_s]) == (False, pytest.approx([0.05, 0.07]))
+    assert d[where_c] is None
+    # J equal to the constant leg at 0.05
+    d = measure(_forces(c={5: j[5]}), "Q1", base)["details"]
+    assert (d[key_lo], d[where_c]) == (False, pytest.approx([0.05, 0.05]))
+    # above 0.1: J equal to SLIP at the top sample 0.3, or to the constant leg at 0.2,
+    # or below the constant leg alone: each fails the statement
+    for change in ({"s": {30: j[30]}}, {"c": {20: j[20]}}, {"c": {20: j[20] + 1.0}}):
+        d = measure(_forces(**change), "Q1", base)["details"]
+        assert d[key_hi] is False, change
+    assert measure(_forces(), "Q1", base)["details"][key_hi] is True
+
+
+def _jcurves(*scales):
+    """Fig. 4 columns of J legs at beta0 115, 140, 165..., each the base J times its scale
+    (the same scale below and above 0.1), SLIP and constant as the base."""
+    f = forces(j_low=True)
+    out = {"compression": f["compression"]}
+    for b, k in zip((115, 140, 165), scales, strict=False):
+        out[f"jcurve-{b}"] = [k * y for y in f["jcurve-115"]]
+        out[f"constant-{b}"], out[f"slip-{b}"] = f["constant-115"], f["slip-115"]
+    return FakeProvider({}, forces=out)
+
+
+@pytest.mark.parametrize(
+    "scales, dec, inc",
+    [
+        ((1.0, 1.0), True, True),  # equal curves are ordered either way
+        ((1.0, 0.95, 0.9), True, False),  # three curves falling with beta0
+        ((0.9, 0.95, 1.0), False, True),  # three rising
+    ],
+)
+def test_force_ordering_of_knee_angles_with_ties_and_three_curves(scales, dec, inc):
+    e = FORCE | {"beta0": [115, 140, 165][: len(scales)]}
+    d = measure(_jcurves(*scales), "Q1", e)["details"]
+    assert d["§3.1/§3.2 first subinterval: larger beta0, smaller force"] is dec
+    assert d["§3.1 second subinterval: smaller beta0, larger force"] is dec
+    assert d["§3.2 second subinterval: larger beta0, larger force"] is inc
+
+
+def test_fixed_points_tied_or_out_of_order_among_three_curves():
+    def rm(*ys):
+        return {
+            "curves": [
+                curve("v0", v, [1.0], [1.0], [fp(y)])
+                for v, y in zip((25, 27, 29), ys, strict=False)
+            ]
+        }
+
+    e = {"kind": "returnmap_fixed_points", "returnmap": "m", "by": "v0"}
+    for ys, holds in (((1.3, 1.3), False), ((1.3, 1.2, 1.1), True), ((1.3, 1.2, 1.25), False)):
+        r = measure(FakeProvider({}, {"m": rm(*ys)}), "Q8", e)
+        assert r["details"]["lower speed, higher fixed point"] is holds, ys
+
+
+def test_fixed_point_details_of_two_curves_without_one_and_of_a_map_nowhere_defined():
+    rm = {
+        "curves": [
+            curve("v0", 29.0, [1.0, 1.2], [None, None], [], searched_to=43.0),
+            curve("v0", 31.0, [1.0, 1.2], [None, 1.0], [], searched_to=50.0),
+        ]
+    }
+    e = {"kind": "returnmap_fixed_points", "returnmap": "m", "by": "v0"}
+    d = measure(FakeProvider({}, {"m": rm}), "Q8", e)["details"]
+    assert d["curves without a fixed point"] == "v0 = 29, 31"
+    assert d["searched for one up to y [m]"] == {"v0=29": 43.0, "v0=31": 50.0}
+    assert d["v0=29 defined on y"] is None and d["v0=31 defined on y"] == [1.2, 1.2]
+    one = {"curves": [curve("v0", 29.0, [1.0], [1.0], [fp(1.0)], max_compression=0.35)]}
+    d = measure(FakeProvider({}, {"m": one}), "Q8", e)["details"]
+    assert d["max_compression"] == 0.35
+
+
+# ------------------------------------------------------------ the registry's own checks
+CONFIG = {
+    "configurations": {"a": {}, "b": {}},
+    "returnmaps": {"m": {"_x": 1, "k_tilde": 40}, "n": {}},
+}
+
+
+def entry(kind, **fields):
+    base = {"claim": "c", "where": "§0", "kind": kind, "rounding": 0, "reason": "r"}
+    return base | {"published": True} | fields
+
+
+@pytest.mark.parametrize(
+    "e, message",
+    [
+        (
+            entry("smallest_region", speeds=[5, 2], configurations=["a", "b"]),
+            "claims registry Q2.speeds: expected [lowest, highest] speed [m/s], got [5, 2]",
+        ),
+        (
+            entry("smallest_region", speeds=["a", "b"], configurations=["a", "b"]),
+            "claims registry Q2.speeds: expected [lowest, highest] speed [m/s], got ['a', 'b']",
+        ),
+        (
+            entry("smallest_region", speeds=[1, 2], configurations=["a"]),
+            "claims registry Q2.configurations: expected two or more configuration names, "
+            "got ['a']",
+        ),
+        (
+            entry("smallest_region", speeds=[1, 2], configurations=[]),
+            "claims registry Q2.configurations: expected two or more configuration names, got []",
+        ),
+        (
+            entry("smallest_region", speeds=[1, 2], configurations=[1, 2]),
+            "claims registry Q2.configurations: expected two or more configuration names, "
+            "got [1, 2]",
+        ),
+        (
+            entry("smallest_region", speeds=[1, 2], configurations=["a", "zz", "yy"]),
+            "claims registry Q2: configuration 'zz' does not exist; configured: a, b",
+        ),
+        (
+            entry("no_such_kind"),
+            "claims registry Q2.kind: 'no_such_kind' is not one of speed_range, highest_speed",
+        ),
+        (
+            entry("smallest_region", speeds=[1, 2], configurations=["a", "b"], x=1, y=2),
+            "claims registry Q2: unknown key(s) 'x', 'y' for kind smallest_region; allowed: "
+            "claim, configurations, kind, published, reason, rounding, speeds, units, where",
+        ),
+        (
+            entry("returnmap_fixed_points", returnmap="m", by="v0", explorations=["n", "zz"]),
+            "claims registry Q2: return map 'zz' is not configured (m, n)",
+        ),
+        ("not a mapping", "claims registry Q2: expected a mapping"),
+        (
+            entry("smallest_region", speeds=[1, 2], configurations=["a", "b"], claim="{claim}"),
+            "claims registry Q2.claim: bad placeholder ('claim')",  # a text never names itself
+        ),
+        (
+            entry("returnmap_fixed_points", returnmap="m", by="v0", claim="{map.nokey}"),
+            "claims registry Q2.claim: bad placeholder (the entry's return map has no key 'nokey')",
+        ),
+        (
+            entry("returnmap_fixed_points", returnmap="m", by="v0", claim="{map._x}"),
+            "claims registry Q2.claim: bad placeholder (the entry's return map has no key '_x')",
+        ),
+    ],
+)
+def test_a_malformed_registry_entry_is_named_in_one_message(e, message):
+    from paper_checks.claims import RegistryError, check_registry
+
+    with pytest.raises(RegistryError) as ex:
+        check_registry({"Q2": e}, CONFIG)
+    assert str(ex.value).startswith(message), str(ex.value)
+
+
+def test_a_speed_interval_of_one_speed_is_a_pair_and_one_with_no_sweep_speed_is_not_evaluated():
+    from paper_checks.claims import check_registry
+
+    e = entry("smallest_region", speeds=[3, 3], configurations=["a", "b"])
+    check_registry({"Q2": e}, CONFIG)  # [3, 3]: the speed 3 m/s alone
+    r = measure(two({"a": [1] * 3, "b": [2] * 3}), "Q2", e | {"speeds": [7, 9]})
+    assert r["not_evaluated"] == "no common sweep speed in [7, 9] m/s"
+
+
+def test_an_empty_registry_or_one_not_a_mapping_is_refused():
+    from paper_checks.claims import RegistryError, check_registry
+
+    for reg in ({}, [], None):
+        with pytest.raises(RegistryError) as ex:
+            check_registry(reg, CONFIG)
+        assert str(ex.value) == "claims registry: expected a mapping of claim ids"
+
+
+def test_claim_texts_write_numbers_with_g_and_a_return_maps_keys():
+    from paper_checks.claims import claim_text
+
+    e = entry("returnmap_fixed_points", returnmap="m", by="v0")
+    e["claim"] = "at {map.k_tilde}: {by} and {rounding}; the speeds {speeds}"
+    e["speeds"], e["rounding"] = [5.0, 40.5], 2.0
+    assert claim_text(e, CONFIG) == "at 40: v0 and 2; the speeds 5–40.5"

@@ -222,6 +222,7 @@ NO_FIXED_POINT_AT_31 = {
     "curves": [rm_by("v0", [(29, 1.3)])["curves"][0], {**rm_by("v0", [(31, 1.1)])["curves"][0]}]
 }
 NO_FIXED_POINT_AT_31["curves"][1]["fixed_points"] = []
+NO_FIXED_POINT_AT_31["curves"][1]["searched_to"] = 40.0
 QUAL_CASES = {
     # kind: (entry fields, provider when the claim holds, provider when it does not)
     "smallest_region": (
@@ -267,7 +268,13 @@ QUAL_CASES = {
             {
                 "m": {
                     "curves": rm_by("v0", [(29, 1.3)])["curves"]
-                    + [{**rm_by("v0", [(31, 1.1)])["curves"][0], "fixed_points": []}]
+                    + [
+                        {
+                            **rm_by("v0", [(31, 1.1)])["curves"][0],
+                            "fixed_points": [],
+                            "searched_to": 40.0,
+                        }
+                    ]
                 }
             },
         ),
@@ -310,6 +317,7 @@ def alpha0_map(curves):
                     "y": y,
                     "y_next": yn,
                     "fixed_points": fixed(fp) if fp else [],
+                    "searched_to": y[-1],
                     "max_compression": 0.3,
                 }
                 for a, y, yn, fp in curves

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Mutation testing of the claim checks and the metrics (issue 24 §2), with mutmut 3:
 #
-#   tools/mutation.sh            # ~10 min on 2 cores; prints the score and the survivors
+#   tools/mutation.sh            # ~3 min on 2 cores; prints the score and the survivors,
+#                                # writes each survivor's diff to results/mutation/survivors.diff
 #
 # mutmut mutates paper_checks/claims.py and src/springlegs/metrics.py in a copy of the
 # tree (mutants/) and reruns the tests that reach each mutant: tests/test_claims.py,
@@ -10,6 +11,7 @@
 # mutmut, and no installed springlegs (the mutants' copy is the one imported).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+repo=$PWD
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 git ls-files -co --exclude-standard | grep -v '^results/' | while read -r f; do
@@ -21,6 +23,14 @@ cd "$work/tree"
 export NUMBA_CACHE_DIR="$work/numba-cache"
 "$work/venv/bin/mutmut" run --max-children "$(nproc)" >/dev/null 2>&1 || true
 "$work/venv/bin/mutmut" results --all true > "$work/results.txt" 2>/dev/null || true
+# each survivor's diff, for docs/mutation.md's table (results/ is generated, never committed)
+out="$repo/results/mutation"
+mkdir -p "$out"
+: > "$out/survivors.diff"
+grep ': survived$' "$work/results.txt" | sed 's/: survived$//; s/^ *//' | while read -r m; do
+  "$work/venv/bin/mutmut" show "$m" >> "$out/survivors.diff" 2>/dev/null || true
+  echo >> "$out/survivors.diff"
+done
 python3 - "$work/results.txt" <<'PY'
 import collections, sys
 status = collections.Counter()
