@@ -237,9 +237,10 @@ def test_resolution_panels_come_in_claim_order_with_a_key(tmp_path, monkeypatch)
     import json
 
     def claim(v):
-        return {"values": {"64": v, "127": v, "253": v}, "published": v, "units": "m/s"}
+        # equal but for float noise, as one claim's value on three grids can be
+        return {"values": {"64": v, "127": v + 1e-17, "253": v}, "published": v, "units": "m/s"}
 
-    res = {cid: {"a": claim(1.0)} for cid in ("C10", "C2", "C1", "C9")}
+    res = {cid: {"a": claim(0.0)} for cid in ("C10", "C2", "C1", "C9")}
     (tmp_path / "s.json").write_text(json.dumps({"resolution": res}))
     drawn = {}
     monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.setdefault("fig", fig))
@@ -249,6 +250,9 @@ def test_resolution_panels_come_in_claim_order_with_a_key(tmp_path, monkeypatch)
     (key,) = drawn["fig"].legends
     assert [t.get_text() for t in key.get_texts()][:2] == ["measured on each grid", "published"]
     assert [t.get_text() for t in drawn["fig"].axes[0].get_xticklabels()] == ["64²", "127²", "253²"]
+    # a value the same on every grid but for 1e-17 is drawn with plain tick labels
+    drawn["fig"].canvas.draw()
+    assert all(ax.yaxis.get_offset_text().get_text() == "" for ax in drawn["fig"].axes)
 
 
 def _stores(tmp_path, cfg, speeds=(5.0, 7.0)):

@@ -313,7 +313,9 @@ def grid_at_speed(
 
     Parameters
     ----------
-    model_name : {"slip", "constant", "jcurve"}
+    model_name : {"slip", "constant", "jcurve", "segmented"}
+        ``segmented``: the two-segment leg with a knee spring given as data (``spring`` in
+        ``leg_kw``); ``slip`` takes one as its leg spring.
     beta0 : float or None
         Knee angle [deg] (None for SLIP, or the default 115 for a two-segment leg).
     v0 : float
@@ -325,7 +327,7 @@ def grid_at_speed(
     threads : int or None
         numba threads (None: all cores).
     **leg_kw
-        Other leg fields (e.g. ``max_compression``).
+        Other leg fields (e.g. ``max_compression``, ``spring``).
 
     Returns
     -------

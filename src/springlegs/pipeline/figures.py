@@ -478,6 +478,8 @@ def plot_resolution(summary_json: str, out: str) -> None:
         ax.set_title(f"{cid} {name}", fontsize=8)
         ax.set_ylabel(x["units"], fontsize=7)
         ax.tick_params(labelsize=7)
+        # values equal but for float noise: plain tick labels, no "1e-17" above the axis
+        ax.ticklabel_format(axis="y", style="plain", useOffset=False)
     for ax in list(axes.flat)[len(panels) :]:
         ax.axis("off")
     fig.suptitle("Claims against grid resolution (today's reading; dashed: published)", fontsize=9)
