@@ -217,8 +217,9 @@ _K = r"$\tilde{k}_{10\%}$"
 
 
 def _plot_map(ax, doc, label_key, unit, title, colors):
-    """One return-map panel: each curve of ``doc`` (labelled by ``label_key``, "(no fixed
-    point)" when it has none), its fixed points, the diagonal; the legend below the panel."""
+    """One return-map panel: each curve of ``doc`` over its first span (labelled by
+    ``label_key``, and by the height up to which it was searched when it has no fixed
+    point), its fixed points, the diagonal; the legend below the panel."""
     ys_all = []
     cmap = plt.get_cmap("viridis")
     curves = doc["curves"]
@@ -227,7 +228,7 @@ def _plot_map(ax, doc, label_key, unit, title, colors):
         yn = np.array([np.nan if v is None else v for v in c["y_next"]])
         # a map continued in search of a fixed point is drawn over its first span, and up
         # to the fixed point it found beyond
-        end = max([c.get("y_map_end", y[-1])] + [fp["y"] + 0.05 for fp in c["fixed_points"]])
+        end = max([c["y_map_end"]] + [fp["y"] + 0.05 for fp in c["fixed_points"]])
         y, yn = y[y <= end], yn[y <= end]
         color = (
             colors.get(float(c["beta0"]), cmap(i / max(1, len(curves) - 1)))
@@ -236,7 +237,7 @@ def _plot_map(ax, doc, label_key, unit, title, colors):
         )
         label = f"{_SYMBOL[label_key]} = {c[label_key]:g}{unit}"
         if not c["fixed_points"]:
-            label += f" (no fixed point up to y = {c.get('searched_to', y[-1]):.3g} m)"
+            label += f" (no fixed point up to y = {c['searched_to']:.3g} m)"
         ax.plot(y, yn, color=color, label=label)
         for fp in c["fixed_points"]:
             ax.plot(fp["y"], fp["y"], "o", ms=4, mfc=color if fp["stable"] else "white", mec=color)
