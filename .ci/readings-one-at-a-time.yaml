@@ -1,4 +1,4 @@
-# CI's readings study: the one-at-a-time set only (the full design runs ~7 min on 2 cores;
+# CI's readings study: the one-at-a-time set only (the full design runs ~15 min on 2 cores;
 # `snakemake -j2 readings` without this file). Merged over config/config.yaml.
 readings:
   chunks: 0
