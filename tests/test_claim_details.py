@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 import pytest
-from test_claims import K_TILDE, FakeProvider, cells, forces
+from test_claims import COMPARE, K_TILDE, FakeProvider, cells, forces
 
 from paper_checks.claims import _y_next_at, difference, measure
 from springlegs import metrics
@@ -438,9 +438,6 @@ def two(cells_per_name, maker=cells):
     return FakeProvider(
         {n: {float(i + 1): maker(x) for i, x in enumerate(xs)} for n, xs in cells_per_name.items()}
     )
-
-
-COMPARE = {"speeds": [1, 3], "configurations": ["a", "b"]}
 
 
 def test_a_comparison_lists_its_first_ten_counterexamples_and_counts_all():

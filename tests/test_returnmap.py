@@ -8,7 +8,7 @@ import pytest
 import springlegs as sl
 from springlegs import kernels
 from springlegs.integrators import Dop853
-from springlegs.returnmap import _next_apex, energy_of, return_map
+from springlegs.returnmap import _next_apex, energy_of, extended_map, return_map
 
 FIG7A = dict(alpha0=50.0, energy=34424.8)
 
@@ -92,8 +92,6 @@ def test_a_map_without_a_fixed_point_is_continued_until_it_finds_one():
     """Issue 24 §3: a curve's fixed point is searched for beyond the map's span. Fig. 7a's
     J leg (fixed point at about 0.823 m) on a first span of 0.02 m, which ends below it: the
     continuation finds the same fixed point as the map drawn over the whole range."""
-    from springlegs.pipeline.jobs.returnmap import extended_map
-
     m = sl.leg("jcurve", 18.75, 115.0)
     integ = sl.Integrator()
     whole = return_map(m, **FIG7A, span=0.1, n=41)
@@ -112,8 +110,6 @@ def test_a_map_without_a_fixed_point_is_continued_until_it_finds_one():
 def test_a_map_with_no_fixed_point_is_searched_up_to_the_height_with_no_speed_left():
     """Fig. 8's alpha0 = 44 deg at the study's bound has no fixed point anywhere: the map is
     continued to E/(m g), where the body would stand still at its apex."""
-    from springlegs.pipeline.jobs.returnmap import extended_map
-
     m = sl.leg("jcurve", 40.0, 115.0)
     e = energy_of(m, 29.0)
     y, y_next, fall, fps, first_end = extended_map(m, 44.0, e, 41, 1.0, sl.Integrator())

@@ -76,6 +76,15 @@ Y_SPAN = 1.5
 N_Y = 600
 
 
+#: the default map's top, a hair below E/(m g) (there the apex has no speed to step with)
+_BELOW_TOP = 1.0 - 1e-9
+
+
+def _no_speed_left(model: LegModel, energy: float) -> float:
+    """E/(m g) [m]: the apex height at which all of the energy ``energy`` [J] is potential."""
+    return energy / (model.m * model.g)
+
+
 def return_map(
     model: LegModel,
     alpha0: float,
@@ -117,7 +126,7 @@ def return_map(
     a = math.radians(a_deg)
     if not isinstance(n, (int, np.integer)) or n < 3:
         raise ParameterError("n", f"must be an integer >= 3, got {n!r}")
-    y_top = energy / (model.m * model.g)  # apex height with no speed left [m]
+    y_top = _no_speed_left(model, energy)
     y_td = model.l0 * math.sin(a)
     if y_top <= y_td:
         raise ParameterError(
@@ -135,7 +144,7 @@ def return_map(
             f"left at E = {energy:g} J), got {y_min!r}",
         )
     if y_max is None:
-        hi = min(y_top * (1.0 - 1e-9), lo + _finite("span", span, 0.0) * model.l0)
+        hi = min(y_top * _BELOW_TOP, lo + _finite("span", span, 0.0) * model.l0)
     else:
         hi = _finite("y_max", y_max, lo)
         if hi > y_top:
@@ -168,6 +177,30 @@ def return_map(
             s = _slope(model, energy, ystar, a, integrator)
             fps.append(FixedPoint(float(ystar), float(s), bool(abs(s) < 1.0), bool(s < 1.0)))
     return ReturnMap(energy, a_deg, ys, y_next, fall, fps)
+
+
+def extended_map(
+    model: LegModel, alpha0: float, energy: float, n: int, span: float, integrator: Integrator
+):
+    """:func:`return_map` on [y_td, y_td + span*l0] ([m]; ``n`` apex heights) and, while it
+    has no fixed point, its continuation in further spans of the same spacing, up to
+    E/(m g), the apex height with no speed left (a fixed point searched for wherever one
+    can be). Returns (y, y_next, fall, fixed points, where the first span ends [m])."""
+    rm = return_map(model, alpha0, energy, n=n, span=span, integrator=integrator)
+    y, y_next, fall = list(rm.y), list(rm.y_next), list(rm.fall)
+    fps = list(rm.fixed_points)
+    first_end = float(rm.y[-1])
+    y_top = _no_speed_left(model, energy) * _BELOW_TOP
+    spacing = (rm.y[-1] - rm.y[0]) / (n - 1)
+    while not fps and y[-1] < y_top:
+        lo, hi = float(y[-1]), min(float(y[-1]) + span * model.l0, y_top)
+        k = max(3, math.ceil((hi - lo) / spacing - 1e-9) + 1)
+        seg = return_map(model, alpha0, energy, y_min=lo, y_max=hi, n=k, integrator=integrator)
+        y += list(seg.y[1:])  # its first height is the last one already computed
+        y_next += list(seg.y_next[1:])
+        fall += list(seg.fall[1:])
+        fps += seg.fixed_points
+    return y, y_next, fall, fps, first_end
 
 
 def fall_counts(fall) -> dict[str, int]:

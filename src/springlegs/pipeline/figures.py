@@ -272,7 +272,7 @@ def plot_fig7(
         docs[0],
         "beta0",
         "°",
-        f"(a) E = {a['energy']:.1f} J, " + r"$\alpha_0$" + f" = {a['alpha0']:g}°, "
+        f"(a) E = {a['energy']:.1f} J, {_SYMBOL['alpha0']} = {a['alpha0']:g}°, "
         f"{_K} = {a['k_tilde']:g}",
         colors,
     )

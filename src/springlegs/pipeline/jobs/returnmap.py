@@ -7,7 +7,7 @@ import math
 from pathlib import Path
 
 from ...models import MAX_COMPRESSION, leg
-from ...returnmap import energy_of, fall_counts, return_map
+from ...returnmap import energy_of, extended_map, fall_counts
 from ...simulate import Integrator
 from ...store import config_hash, provenance
 
@@ -24,33 +24,11 @@ def _clean(a):
     return [None if (isinstance(v, float) and math.isnan(v)) else v for v in a]
 
 
-def extended_map(m, alpha0: float, energy: float, n: int, span: float, integrator: Integrator):
-    """The return map of ``m`` on [y_td, y_td + span*l0] ([m]; ``n`` apex heights) and, while
-    it has no fixed point, its continuation in further spans of the same spacing, up to
-    E/(m g), the apex height with no speed left (a fixed point searched for wherever one
-    can be). Returns (y, y_next, fall, fixed points, where the first span ends [m])."""
-    rm = return_map(m, alpha0, energy, n=n, span=span, integrator=integrator)
-    y, y_next, fall = list(rm.y), list(rm.y_next), list(rm.fall)
-    fps = list(rm.fixed_points)
-    first_end = float(rm.y[-1])
-    y_top = energy / (m.m * m.g) * (1.0 - 1e-9)  # as return_map's own top
-    spacing = (rm.y[-1] - rm.y[0]) / (n - 1)
-    while not fps and y[-1] < y_top:
-        lo, hi = float(y[-1]), min(float(y[-1]) + span * m.l0, y_top)
-        k = max(3, math.ceil((hi - lo) / spacing - 1e-9) + 1)
-        seg = return_map(m, alpha0, energy, y_min=lo, y_max=hi, n=k, integrator=integrator)
-        y += list(seg.y[1:])  # its first height is the last one already computed
-        y_next += list(seg.y_next[1:])
-        fall += list(seg.fall[1:])
-        fps += seg.fixed_points
-    return y, y_next, fall, fps, first_end
-
-
 def returnmap_curves(
     spec: dict, n_points: int, span: float, integrator: Integrator | None = None, **leg_kw
 ) -> list[dict]:
     """Every curve of one return-map figure (each beta0 x alpha0 x speed) with its fixed
-    points, a curve without one continued up to E/(m g) (:func:`extended_map`).
+    points, a curve without one continued up to E/(m g) (:func:`springlegs.returnmap.extended_map`).
     ``integrator`` and ``leg_kw`` (e.g. ``max_compression``, ``g``; the spec's own
     ``max_compression`` wins) are the readings study's knobs; by default the library's."""
     curves = []
