@@ -35,7 +35,7 @@ localrules:
     compute_metrics,
     compute_forces,
     compute_returnmaps,
-    compute_variant,
+    compute_reading,
     plot_fig4,
     plot_fig5,
     plot_fig6,

@@ -36,17 +36,6 @@ returnmaps:
 returnmap_points: 600                   # apex heights on each map
 returnmap_span: 1.5                     # y from y_td to y_td + span*l0 [m]
 
-# Re-computations of the claims with one knob moved. `noise` variants move a knob
-# within numerical noise and set each claim's tolerance; `reading` variants try
-# other readings of the paper to explain deviations (never used for tolerances).
-variants:
-  rtol-1e-9:     {kind: noise, integrator: {rtol: 1.0e-9, atol: 1.0e-10}}
-  comp-plus:     {kind: noise, max_compression: 0.300001}
-  comp-minus:    {kind: noise, max_compression: 0.299999}
-  no-comp-bound: {kind: reading, max_compression: 0.95}
-  comp-0.31:     {kind: reading, max_compression: 0.31}
-  loose-rk:      {kind: reading, integrator: {rtol: 1.0e-6, atol: 1.0e-8}}
-
 # The design map (`snakemake -j2 design`; docs/methods.md §6): each knee spring's metrics
 # over knee angles the paper did not sample. Points equal to a configuration reuse its sweep.
 design:
@@ -86,3 +75,14 @@ readings:
                                           # 63r+1 points refine the 64-point grid, keeping its nodes
   factorial_exclude: [grid]               # the grid is the resolution study: one at a time
   chunks: 4                               # jobs the factorial is split into
+  # The readings the default run (`snakemake -j2`) computes for check_claims, one knob at a
+  # time around today's, in the knobs' terms above; each recomputes the quantitative claims
+  # on the speeds that decide them.
+  noise:                                  # within numerical noise: each claim's tolerance
+    max_compression: [0.299999, 0.300001]
+    integrator:
+      dop853-rtol1e-9: {method: dop853, rtol: 1.0e-9, atol: 1.0e-10}
+  explain:                                # other readings a deviation's finding tries
+    max_compression: [0.31, none]
+    integrator:
+      dop853-rtol1e-6: {method: dop853, rtol: 1.0e-6, atol: 1.0e-8}

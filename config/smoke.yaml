@@ -21,8 +21,6 @@ returnmaps:
                      max_compression: 0.35}
 returnmap_points: 40
 returnmap_span: 1.0
-variants:
-  rtol-1e-9: {kind: noise, integrator: {rtol: 1.0e-9, atol: 1.0e-10}}
 design: {beta0: {start: 115, stop: 165, step: 25}, legs: [jcurve], k_tilde: 42.8571, v0: 7}
 readings:
   max_compression: [0.3, 0.31, none]
@@ -34,5 +32,6 @@ readings:
   grid: [8, 12]
   factorial_exclude: [grid]
   chunks: 2
+  noise: {integrator: {dop853-rtol1e-9: {method: dop853, rtol: 1.0e-9, atol: 1.0e-10}}}
 figures: {fig4_beta0: [115, 140, 165], fig6_speeds: [5, 7, 9]}
 claims_registry: paper_checks/claims.yaml

@@ -3,7 +3,7 @@
 A provider answers ``stable(config, v0, rows=None)`` (boolean k_tilde x alpha0
 map, or only the given k_tilde rows), ``speeds(config)``, ``k_tilde()``,
 ``d_alpha()``, ``returnmap(name)`` and ``forces()``. :class:`ResultsProvider`
-reads only ``results/``; variants use a provider that recomputes.
+reads only ``results/``; the readings use a provider that recomputes.
 """
 
 from __future__ import annotations
@@ -72,7 +72,7 @@ KEY_TYPES = {
 @dataclass(frozen=True)
 class Kind:
     """How a kind of claim is measured: the function, whether its value is a number per
-    configuration (quantitative: it gets a tolerance from the noise variants), and the
+    configuration (quantitative: it gets a tolerance from the noise readings), and the
     entry keys it requires and allows beyond :data:`COMMON_KEYS`."""
 
     measure: Callable

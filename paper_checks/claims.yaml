@@ -4,7 +4,7 @@
 # (kind; the keys each kind takes are paper_checks.claims.KINDS, and no other key is
 # allowed), the published value per configuration, the rounding of the printed
 # number, and the reason for the tolerance. The tolerance used is rounding + the largest change of the measured
-# value across the `noise` variants of the config (a measured sensitivity).
+# value across the config's `readings.noise` (a measured sensitivity).
 C1:
   claim: "speed range at k~10% = {k_tilde}, jcurve beta0 = 115 deg"
   where: "§3.3, Fig. 5a"
@@ -77,7 +77,7 @@ C8:
   published: {jcurve-115: 247, slip: 16, constant-115: 0}
   units: cells
   rounding: 0
-  reason: "a count of grid cells: exact, beyond the cells the noise variants measurably move"
+  reason: "a count of grid cells: exact, beyond the cells the noise readings measurably move"
 C9:
   claim: "stable cells at {v0} m/s (jcurve 115, jcurve 165)"
   where: "§3.3, Fig. 5c, Fig. 6"
@@ -86,7 +86,7 @@ C9:
   published: {jcurve-115: 205, jcurve-165: 10}
   units: cells
   rounding: 0
-  reason: "a count of grid cells: exact, beyond the cells the noise variants measurably move"
+  reason: "a count of grid cells: exact, beyond the cells the noise readings measurably move"
 C10:
   claim: "minimum k~10% at {v0} m/s (jcurve 115, SLIP, constant 115: none)"
   where: "§4 (Running at High Speed)"

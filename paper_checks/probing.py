@@ -1,6 +1,6 @@
 """Which speeds a claim is recomputed at under other knobs (a noise variant, a reading).
 
-One policy for the variants of check_claims and for the readings study: the claim's own
+One policy for every reading (those check_claims computes and the readings study's): the claim's own
 speed for the per-speed claims; one k~ row at every speed for a speed range; and for the
 highest / lowest stable speed a walk in the study's speed step from the study's value to
 the boundary under the new knobs (outward while stable, inward until stable), so a
@@ -8,6 +8,24 @@ boundary that moves by any number of steps is found, never only one step either 
 """
 
 from __future__ import annotations
+
+from springlegs import metrics
+
+
+def study_start(registry: dict, per_speed: dict) -> dict:
+    """Claim -> configuration -> the study's own highest / lowest stable speed, where a
+    walk starts (``per_speed``: configuration -> the study's per-speed metrics CSV); empty
+    for the other claims."""
+    out = {}
+    for cid, e in registry.items():
+        out[cid] = {}
+        if e["kind"] not in ("highest_speed", "lowest_speed"):
+            continue
+        for name in e["published"]:
+            stable = [r["v0"] for r in metrics.read_csv(per_speed[name]) if r["stable_cells"] > 0]
+            if stable:
+                out[cid][name] = stable[-1] if e["kind"] == "highest_speed" else stable[0]
+    return out
 
 
 def walk(p, name, start, allowed, up):

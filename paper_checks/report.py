@@ -22,11 +22,14 @@ FIGURE_9 = (
 )
 
 
-def evaluate(registry: dict, provider, variant_docs: list[dict]):
+def evaluate(registry: dict, provider, reading_docs: list[dict]):
     """Measure every claim from ``provider`` (e.g. a :class:`ResultsProvider`) and give each
-    a verdict. Returns the checks dict."""
-    noise = [d for d in variant_docs if d["kind"] == "noise"]
-    readings = [d for d in variant_docs if d["kind"] == "reading"]
+    a verdict. ``reading_docs``: the files of the readings of ``readings.noise`` (each
+    quantitative claim's tolerance: its rounding + the largest change they make) and
+    ``readings.explain`` (tried by a finding), ``{group, readings: [reading]}`` as
+    ``paper_checks.readings.run_group_reading`` writes them. Returns the checks dict."""
+    noise = [r for d in reading_docs if d["group"] == "noise" for r in d["readings"]]
+    readings = [r for d in reading_docs if d["group"] == "explain" for r in d["readings"]]
     checks = {}
     for cid, e in registry.items():
         m = measure(provider, cid, e)
@@ -51,9 +54,9 @@ def evaluate(registry: dict, provider, variant_docs: list[dict]):
                 meas = m["measured"][name]
                 s = 0.0
                 for d in noise:
-                    vm = d["claims"].get(cid, {})
+                    vm = d["claims"].get(cid, {}).get(name, {})
                     if vm.get("measured") is not None:
-                        s = max(s, difference(vm["measured"].get(name), meas))
+                        s = max(s, difference(vm["measured"], meas))
                 sens[name] = s
                 rounding = rounding_of(e, name)
                 tol[name] = rounding + s
@@ -69,13 +72,13 @@ def evaluate(registry: dict, provider, variant_docs: list[dict]):
             if rec.get("censored"):
                 rec["why"] = "; ".join(f"{n}: {w}" for n, w in rec["censored"].items())
             rec["readings"] = {
-                d["variant"]: {
+                d["name"]: {
                     "knobs": d["knobs"],
-                    "measured": d["claims"].get(cid, {}).get("measured"),
+                    "measured": {n: x["measured"] for n, x in d["claims"].get(cid, {}).items()},
                 }
                 for d in readings
             }
-            rec["noise_variants"] = [d["variant"] for d in noise]
+            rec["noise_readings"] = [d["name"] for d in noise]
         else:
             rec["tolerance"] = None
             rec["verdict"] = "reproduced" if m["measured"] == e["published"] else "not reproduced"
@@ -113,7 +116,7 @@ def rounding_of(c, name) -> float:
 
 def verdict(measured, published, rounding: float, tol: float) -> str:
     """A quantitative claim's verdict for one configuration: within the printed rounding,
-    within the tolerance (rounding + the noise variants' sensitivity), or not."""
+    within the tolerance (rounding + the noise readings' sensitivity), or not."""
     d = difference(measured, published)
     if d <= rounding + 1e-9:
         return "reproduced"
@@ -151,7 +154,7 @@ def _misses(measured, published, rounding: float) -> tuple[int, float]:
 
 
 def finding(c) -> str | None:
-    """One line, computed from the measurements and the variants, for a claim that is not
+    """One line, computed from the measurements and the readings, for a claim that is not
     reproduced: how far off it is, and which reading tried (if any) reproduces it."""
     if c["verdict"] != "not reproduced":
         return None
@@ -259,7 +262,7 @@ def _section(cid, c) -> list[str]:
                 f"- Tolerance, {n}: ±{fmt(c['tolerance'][n])} = printed rounding "
                 f"{fmt(rounding_of(c, n))} + noise sensitivity "
                 f"{fmt(c['noise_sensitivity'][n])} (from "
-                f"{', '.join(f'`{v}`' for v in c['noise_variants']) or 'no noise variant'}); "
+                f"{', '.join(f'`{v}`' for v in c['noise_readings']) or 'no noise reading'}); "
                 f"{c['verdict_per_configuration'][n]}"
             )
         for n, why in c.get("censored", {}).items():
@@ -328,7 +331,7 @@ def write_report(
         "",
         "Tolerance = the printed rounding of the published number + the largest change "
         "of the measured value when a knob moves within numerical noise (config "
-        "`variants` of kind `noise`).",
+        "`readings.noise`).",
         "",
         "## Deviations",
         "",
@@ -345,7 +348,7 @@ def write_report(
     if stale:
         lines += ["## Outputs not of this study", ""]
         lines += [
-            "Left by an earlier config (a configuration, return map or variant it no longer "
+            "Left by an earlier config (a configuration, return map or reading it no longer "
             "names); no claim above reads them. `python -m paper_checks stale --remove` "
             "deletes them.",
             "",

@@ -61,7 +61,7 @@ def check_claims(
     stores: dict,
     returnmaps: dict,
     forces,
-    variant_paths: list,
+    reading_paths: list,
     figures: list,
     expected: dict,
     speeds: list,
@@ -75,9 +75,9 @@ def check_claims(
     configuration (``expected``: name -> sweep parameters, ``speeds`` [m/s]). ``stale``:
     outputs of names the config no longer has (:mod:`paper_checks.stale`), listed."""
     registry = rendered(load_yaml(registry_path), config)
-    variants = [json.loads(Path(p).read_text()) for p in variant_paths]
+    readings = [json.loads(Path(p).read_text()) for p in reading_paths]
     provider = ResultsProvider(stores, returnmaps, forces, expected, speeds)
-    checks = evaluate(registry, provider, variants)
+    checks = evaluate(registry, provider, readings)
     attrs = provider.ds[next(iter(provider.ds))].attrs
     prov = {k: attrs.get(k, "unknown") for k in PROVENANCE_KEYS}
     prov["config_hash"] = config_hash(config)

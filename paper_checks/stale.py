@@ -11,11 +11,17 @@ from pathlib import Path
 from springlegs.pipeline.config import DESIGN_PREFIX, design_points
 
 
+def _slugs(config: dict, group: str) -> set:
+    from .readings.design import group_readings
+
+    return {r["slug"] for r in group_readings(config, group)}
+
+
 def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]:
-    """The sweep stores, metrics, return maps and variants under ``results`` of names that
-    ``config`` does not have. ``with_design``: the design map's points are the config's too
-    (False: they are left out of the listing, for a caller given the study without its
-    ``design`` section, as the report is)."""
+    """The sweep stores, metrics, return maps and default-run readings under ``results``
+    of names that ``config`` does not have. ``with_design``: the design map's points are
+    the config's too (False: they are left out of the listing, for a caller given the study
+    without its ``design`` section, as the report is)."""
     results = Path(results)
     sweeps = set(config["configurations"])
     if with_design and "design" in config:
@@ -24,7 +30,9 @@ def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]
         "sweeps": lambda p: p.name.removesuffix(".zarr") in sweeps,
         "metrics": lambda p: p.name == "fig4_forces.csv" or p.name.rsplit("_per_", 1)[0] in sweeps,
         "returnmaps": lambda p: p.stem in config["returnmaps"],
-        "variants": lambda p: p.stem in config.get("variants", {}),
+        "readings/noise": lambda p: p.stem in _slugs(config, "noise"),
+        "readings/explain": lambda p: p.stem in _slugs(config, "explain"),
+        "variants": lambda p: False,  # what readings.noise / explain replaced
     }
     out = []
     for folder, kept in keep.items():

@@ -1,7 +1,7 @@
 """The claim logic of paper_checks (measure, tolerance, verdict) on a small fake provider.
 
 Every quantitative kind is shown to yield each of its three verdicts: reproduced,
-reproduced within tolerance (the difference is covered by a noise variant's measured
+reproduced within tolerance (the difference is covered by a noise reading's measured
 sensitivity) and not reproduced. Qualitative kinds are yes/no statements with no
 tolerance: each is shown to yield reproduced and not reproduced.
 """
@@ -120,8 +120,16 @@ def entry(kind, fields, published):
     }
 
 
-def noise_variant(cid, measured):
-    return {"variant": "noise-x", "kind": "noise", "knobs": {}, "claims": {cid: measured}}
+def reading_file(group, name, cid, measured, knobs=None):
+    """A file of the default run's readings (paper_checks.readings.run_group_reading): one
+    reading, the claim's measured value per configuration."""
+    claims = {cid: {n: {"measured": v} for n, v in measured.items()}}
+    doc = {"name": name, "knobs": knobs or {}, "claims": claims}
+    return {"group": group, "readings": [doc]}
+
+
+def noise_reading(cid, measured):
+    return reading_file("noise", "max_compression=0.300001", cid, measured)
 
 
 def test_every_kind_is_covered():
@@ -141,15 +149,15 @@ def test_quantitative_kind_yields_each_verdict(kind):
     exact = evaluate(reg, FakeProvider(provider_of(pub)), [])["X1"]
     assert exact["verdict"] == "reproduced" and exact["tolerance"] == {"a": 0.0}
 
-    # off by d, and a noise variant moved the measured value by the same d: within tolerance
-    moved = noise_variant("X1", {"measured": {"a": pub}})
+    # off by d, and a noise reading moved the measured value by the same d: within tolerance
+    moved = noise_reading("X1", {"a": pub})
     within = evaluate(reg, FakeProvider(provider_of(off)), [moved])["X1"]
     d = float(np.max(np.abs(np.subtract(off, pub))))
     assert within["noise_sensitivity"] == {"a": d} and within["tolerance"] == {"a": d}
     assert within["verdict"] == "reproduced within tolerance"
 
     # off by d with no measured sensitivity: not reproduced
-    still = noise_variant("X1", {"measured": {"a": off}})
+    still = noise_reading("X1", {"a": off})
     not_rep = evaluate(reg, FakeProvider(provider_of(off)), [still])["X1"]
     assert not_rep["verdict"] == "not reproduced" and not_rep["tolerance"] == {"a": 0.0}
 
@@ -402,15 +410,13 @@ def test_a_value_censored_by_the_sweep_is_not_judged_as_a_value(kind, published,
 def test_findings_say_how_far_off_and_which_reading_explains_it():
     fields, pub, provider_of, off = QUANT_CASES["stable_cells"]
     reg = {"X1": entry("stable_cells", fields, pub)}
-    reading = {
-        "variant": "wide",
-        "kind": "reading",
-        "knobs": {"max_compression": 0.31},
-        "claims": {"X1": {"measured": {"a": pub}}},
-    }
-    other = {**reading, "variant": "loose", "claims": {"X1": {"measured": {"a": 14}}}}
-    c = evaluate(reg, FakeProvider(provider_of(off)), [reading, other])["X1"]
+    reading = reading_file("explain", "wide", "X1", {"a": pub}, {"max_compression": 0.31})
+    other = reading_file("explain", "loose", "X1", {"a": 14})
+    # a noise reading is never tried by a finding
+    noise = noise_reading("X1", {"a": pub + 2})
+    c = evaluate(reg, FakeProvider(provider_of(off)), [reading, other, noise])["X1"]
     assert c["finding"] == "a: off by 2 of 36 cells (5.56%); explained by reading `wide`"
+    assert c["readings"]["wide"] == {"knobs": {"max_compression": 0.31}, "measured": {"a": pub}}
     c = evaluate(reg, FakeProvider(provider_of(off)), [other])["X1"]
     assert c["finding"] == (
         "a: off by 2 of 36 cells (5.56%); no reading tried reproduces it (closest: `loose`, 14)"
@@ -422,14 +428,13 @@ def test_findings_say_how_far_off_and_which_reading_explains_it():
 
 
 def test_the_closest_reading_of_a_tie_is_the_one_matching_more_published_numbers():
-    """C6 on the default study: `comp-0.31` (12.38, 8.57) and `loose-rk` (11.43, 8.57) are
-    both 0.95 deg from the published (11.43, 7.62) at worst; `loose-rk` matches alpha1 and
-    is named (it was `comp-0.31`, first by name)."""
+    """C6 on the default study: `max_compression=0.31` (12.38, 8.57) and
+    `integrator=dop853-rtol1e-6` (11.43, 8.57) are both 0.95 deg from the published (11.43,
+    7.62) at worst; the second matches alpha1 and is named (the first comes first by name)."""
     fields, pub, provider_of, off = QUANT_CASES["alpha_widths"]
     reg = {"X": entry("alpha_widths", fields, pub)}
-    reading = {"kind": "reading", "knobs": {}}
-    both_off = {**reading, "variant": "a-both", "claims": {"X": {"measured": {"a": [5.0, 3.0]}}}}
-    one_off = {**reading, "variant": "b-one", "claims": {"X": {"measured": {"a": [4.0, 3.0]}}}}
+    both_off = reading_file("explain", "a-both", "X", {"a": [5.0, 3.0]})
+    one_off = reading_file("explain", "b-one", "X", {"a": [4.0, 3.0]})
     c = evaluate(reg, FakeProvider(provider_of(off)), [both_off, one_off])["X"]
     assert "closest: `b-one`" in c["finding"]
 
@@ -501,9 +506,9 @@ def test_no_claim_text_retypes_a_number():
 @pytest.mark.parametrize("step", [1.0, 2.0])
 @pytest.mark.parametrize("shift", [-3, 0, 4])
 def test_the_probes_walk_to_a_boundary_moved_by_any_number_of_steps(step, shift):
-    """One probing policy for the noise variants and the readings (paper_checks.probing):
-    the variants probed one step either side of the study's boundary (and 1 m/s, whatever
-    the speed step), so a boundary moved further was measured at that step's end."""
+    """One probing policy for every reading (paper_checks.probing): the former variants
+    probed one step either side of the study's boundary (and 1 m/s, whatever the speed
+    step), so a boundary moved further was measured at that step's end."""
     from paper_checks.probing import probes
 
     allowed = [1.0 + step * i for i in range(12)]

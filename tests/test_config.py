@@ -60,7 +60,19 @@ CASES = [
     (("max_compression",), math.nan, "max_compression"),
     (("returnmaps", "fig8", "k_tilde"), math.nan, "returnmaps.fig8.k_tilde"),
     (("returnmaps", "fig8", "alpha0"), [44, math.inf], "returnmaps.fig8.alpha0.1"),
-    (("variants", "rtol-1e-9", "integrator", "atol"), math.inf, "variants.rtol-1e-9.integrator"),
+    (
+        ("readings", "noise", "integrator", "dop853-rtol1e-9", "atol"),
+        math.inf,
+        "readings.noise.integrator.dop853-rtol1e-9.atol",
+    ),
+    (
+        ("readings", "explain", "integrator", "dop853-rtol1e-6", "rtol"),
+        0,
+        "readings.explain.integrator.dop853-rtol1e-6.rtol",
+    ),
+    (("readings", "noise", "grid"), [127], "readings.noise"),  # the grid is no noise knob
+    # the key of earlier versions points to where it went
+    (("variants",), {"rtol-1e-9": {"kind": "noise"}}, "variants: now readings.noise"),
     # issue 9: 40000 steps overflowed the int16 store (stored -25536, "0 stable cells")
     (("max_steps",), 32768, "max_steps"),
     # issue 9: SLIP has no knee angle; it was silently ignored

@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from springlegs.pipeline.config import chunks
+from paper_checks.readings import group_readings
+from springlegs.pipeline.config import GROUPS, chunks
 from workflow import ROOT, dry_run_jobs, jobs_after_editing, snakemake
 
 ALL_RULES = {
@@ -24,7 +25,7 @@ ALL_RULES = {
     "plot_fig6",
     "plot_fig7",
     "plot_fig8",
-    "compute_variant",
+    "compute_reading",
     "check_claims",
     "report_walltime",
 }
@@ -45,10 +46,10 @@ CHECKS = {"check_claims", "report_walltime"}
 CONSUMERS = {
     "sweep_chunk": {"merge_sweep", "report_walltime"},
     "merge_sweep": {"compute_metrics", "plot_fig6", "check_claims", "report_walltime"},
-    "compute_metrics": {"plot_fig5", "compute_variant", "report_walltime"},
+    "compute_metrics": {"plot_fig5", "compute_reading", "report_walltime"},
     "compute_forces": {"plot_fig4", "check_claims"},
     "compute_returnmaps": {"plot_fig7", "plot_fig8", "check_claims", "report_walltime"},
-    "compute_variant": {"check_claims", "report_walltime"},
+    "compute_reading": {"check_claims", "report_walltime"},
     "check_claims": {"report_walltime"},
 }
 
@@ -71,14 +72,14 @@ CORE = [
     "src/springlegs/pipeline/__init__.py",
     "workflow/scripts/_common.py",
 ]
-PAPER_CHECKS = {"compute_variant", "check_claims", "report_walltime"}
+PAPER_CHECKS = {"compute_reading", "check_claims", "report_walltime"}
 
 #: file -> the rules whose script imports it (directly or not); the rest of the rerun set
 #: follows from CONSUMERS
 RUN_BY = {
     **{f: ALL_RULES for f in CORE},
     "src/springlegs/metrics.py": {"compute_metrics", "compute_forces", *PLOTS, *PAPER_CHECKS},
-    "src/springlegs/returnmap.py": {"compute_returnmaps"},
+    "src/springlegs/returnmap.py": {"compute_returnmaps", "compute_reading"},
     "src/springlegs/cli.py": set(),
     "src/springlegs/__main__.py": set(),
     "src/springlegs/pipeline/sources.py": set(),  # run by Snakemake itself, not by a job
@@ -94,15 +95,16 @@ RUN_BY = {
     },
     "src/springlegs/pipeline/jobs/sweep.py": {"sweep_chunk", "merge_sweep"},
     "src/springlegs/pipeline/jobs/metrics.py": {"compute_metrics", "compute_forces"},
-    "src/springlegs/pipeline/jobs/returnmap.py": {"compute_returnmaps"},
+    # ... and the readings package recomputes return maps (the readings study's curve claims)
+    "src/springlegs/pipeline/jobs/returnmap.py": {"compute_returnmaps", "compute_reading"},
     "paper_checks/__init__.py": PAPER_CHECKS,
     "paper_checks/claims.py": PAPER_CHECKS,
     "paper_checks/providers.py": PAPER_CHECKS,
-    "paper_checks/variants.py": {"compute_variant"},
-    "paper_checks/probing.py": {"compute_variant"},
+    "paper_checks/probing.py": {"compute_reading"},
     "paper_checks/stale.py": {"check_claims"},
-    "paper_checks/report.py": CHECKS,
-    "paper_checks/values.py": CHECKS,
+    # the readings' verdicts are the report's (compute_reading)
+    "paper_checks/report.py": {*CHECKS, "compute_reading"},
+    "paper_checks/values.py": {*CHECKS, "compute_reading"},
     "paper_checks/run.py": CHECKS,
     "paper_checks/__main__.py": set(),
     "workflow/scripts/sweep_chunk.py": {"sweep_chunk"},
@@ -111,16 +113,18 @@ RUN_BY = {
     "workflow/scripts/compute_forces.py": {"compute_forces"},
     "workflow/scripts/compute_returnmaps.py": {"compute_returnmaps"},
     **{f"workflow/scripts/{p}.py": {p} for p in PLOTS},
-    "workflow/scripts/compute_variant.py": {"compute_variant"},
+    "workflow/scripts/compute_reading.py": {"compute_reading"},
     "workflow/scripts/check_claims.py": {"check_claims"},
     "workflow/scripts/report_walltime.py": {"report_walltime"},
     # the design map is not part of `all` (snakemake design): editing it reruns none of it
     "src/springlegs/pipeline/jobs/design.py": set(),
     "workflow/scripts/design_table.py": set(),
     "workflow/scripts/plot_design.py": set(),
-    # nor is the readings study (snakemake readings)
+    # the readings package: the default run's readings (compute_reading) and the stale
+    # listing of the report (check_claims) import it; the readings study's own scripts are
+    # not part of `all` (snakemake readings)
     **{
-        f"paper_checks/readings/{m}.py": set()
+        f"paper_checks/readings/{m}.py": {"compute_reading", "check_claims"}
         for m in ("__init__", "design", "measure", "summary", "render")
     },
     "workflow/scripts/readings_one_at_a_time.py": set(),
@@ -171,7 +175,7 @@ def job_counts(study) -> dict:
         "merge_sweep": len(study["configurations"]),
         "compute_metrics": len(study["configurations"]),
         "compute_returnmaps": 1,  # every map in one job: each costs less than a job's start
-        "compute_variant": len(study["variants"]),
+        "compute_reading": sum(len(group_readings(study, g)) for g in GROUPS),
     }
     return {r: per.get(r, 1) for r in ALL_RULES}
 
@@ -208,7 +212,8 @@ def _dry_run_with(smoke_workflow, tmp_path, change) -> dict:
 def test_editing_one_return_map_reruns_only_the_maps_their_figures_and_the_checks(
     smoke_workflow, tmp_path
 ):
-    """Issue 9: `params: study=config` made every config edit rerun every variant. The maps
+    """Issue 9: `params: study=config` made every config edit rerun every variant (now the
+    default run's readings). The maps
     are one job (each costs less than a job's start), so all are recomputed, and the two
     figures that draw them are redrawn; nothing else."""
     jobs = _dry_run_with(
@@ -239,7 +244,7 @@ def test_editing_one_configuration_reruns_only_its_sweep_and_what_reads_it(
         "compute_metrics": 1,
         "plot_fig5": 1,
         "plot_fig6": 1,
-        "compute_variant": len(smoke_workflow.study["variants"]),
+        "compute_reading": sum(len(group_readings(smoke_workflow.study, g)) for g in GROUPS),
         "check_claims": 1,
         "report_walltime": 1,
         "all": 1,

@@ -342,8 +342,10 @@ def test_todays_reading_measures_what_the_study_computes():
     s = section()
     params = {n: sweep_params(BASE, n) for n in BASE["configurations"]}
     reg = {"C8": REGISTRY["C8"]}
-    checks = {"C8": {"measured": None, "tolerance": {n: 3.0 for n in reg["C8"]["published"]}}}
-    doc = M.measure_reading(s, s["today"], reg, checks, params, [29.0], BASE["grid"], {})
+    tol = {"C8": {n: 3.0 for n in reg["C8"]["published"]}}
+    ctx = M.Context(reg, params, [29.0], BASE["grid"], {}, tol)
+    knobs = M.variant_of(s, s["today"])
+    doc = M.measure_reading(ctx, "today", s["today"], knobs, BASE["grid"]["n_k"], {})
     g = sl.Grid(**BASE["grid"])
     area = M.metrics_area(g)
     for name in reg["C8"]["published"]:
@@ -484,3 +486,34 @@ def test_a_store_without_a_probed_speed_is_a_store_error_naming_it(tmp_path):
     p = ComputeProvider(params, {"max_compression": 0.31}, g.k_tilde, g.alpha0, {}, base=base)
     with pytest.raises(StoreError, match=r"no sweep at v0 = 31 m/s, which the claims probe"):
         p.stable("jcurve-115", 31.0)
+
+
+def test_the_default_runs_readings_are_one_knob_at_a_time_in_the_readings_terms():
+    """readings.noise and readings.explain (what check_claims computes) name knob values as
+    the readings study does; each value is one reading, the rest at today's (the study's
+    own), and a value equal to today's is today's reading, left out."""
+    cfg = copy.deepcopy(BASE)
+    cfg["readings"]["noise"] = {
+        "max_compression": [0.299999, cfg["max_compression"]],
+        "integrator": {
+            "again": {"method": "dop853", **cfg["integrator"]},  # today's: left out
+            "tight": {"method": "dop853", "rtol": 1e-12, "atol": 1e-13},
+        },
+        "g": [9.81, 9.8],
+    }
+    got = D.group_readings(cfg, "noise")
+    assert [(r["name"], r["slug"], r["knobs"], r["provider"]) for r in got] == [
+        ("max_compression=0.299999", "max-compression-0.299999", {"max_compression": 0.299999},
+         {"max_compression": 0.299999}),
+        ("integrator=tight", "integrator-tight", {"integrator": "tight"},
+         {"integrator": {"method": "dop853", "rtol": 1e-12, "atol": 1e-13}}),
+        ("g=9.8", "g-9.8", {"g": 9.8}, {"g": 9.8}),
+    ]  # fmt: skip
+    explain = D.group_readings(BASE, "explain")
+    assert [r["provider"] for r in explain] == [
+        {"max_compression": 0.31},
+        {"max_compression": None},  # none: no bound, as everywhere
+        {"integrator": {"method": "dop853", "rtol": 1e-6, "atol": 1e-8}},
+    ]
+    del cfg["readings"]
+    assert D.group_readings(cfg, "noise") == []  # no readings section: rounding only

@@ -201,7 +201,7 @@ def test_j1_and_j2_and_job_size_give_identical_results(smoke_workflow, tmp_path)
         "metrics/jcurve-115_per_speed.csv",
         "metrics/fig4_forces.csv",
         "returnmaps/fig7a.json",
-        "variants/rtol-1e-9.json",
+        "readings/noise/integrator-dop853-rtol1e-9.json",
     ]
     for rel in rels:
         a = (wd1 / "results" / rel).read_bytes()

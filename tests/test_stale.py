@@ -6,6 +6,7 @@ import sys
 
 import yaml
 
+from paper_checks.readings import group_readings
 from paper_checks.stale import stale_outputs
 from springlegs.pipeline.config import load_yaml
 from workflow import ROOT, copy_repo, repo_env, snakemake
@@ -13,7 +14,11 @@ from workflow import ROOT, copy_repo, repo_env, snakemake
 SMOKE = load_yaml(ROOT / "config" / "smoke.yaml")
 
 
-def _results(tmp_path, sweeps, returnmaps, variants):
+def _slugs(cfg, group):
+    return [r["slug"] for r in group_readings(cfg, group)]
+
+
+def _results(tmp_path, sweeps, returnmaps, noise, old_variants=()):
     r = tmp_path / "results"
     for n in sweeps:
         (r / "sweeps" / f"{n}.zarr").mkdir(parents=True)
@@ -22,7 +27,11 @@ def _results(tmp_path, sweeps, returnmaps, variants):
         for kind in ("per_speed", "per_k"):
             (r / "metrics" / f"{n}_{kind}.csv").write_text("v0\n")
     (r / "metrics" / "fig4_forces.csv").write_text("compression\n")
-    for folder, names in (("returnmaps", returnmaps), ("variants", variants)):
+    for folder, names in (
+        ("returnmaps", returnmaps),
+        ("readings/noise", noise),
+        ("variants", old_variants),  # an earlier version's
+    ):
         (r / folder).mkdir(parents=True)
         for n in names:
             (r / folder / f"{n}.json").write_text("{}")
@@ -36,7 +45,8 @@ def test_outputs_of_names_no_longer_in_the_config_are_listed(tmp_path):
         tmp_path,
         [*cfg["configurations"], "jcurve-140", *design],
         [*cfg["returnmaps"], "fig9"],
-        [*cfg["variants"], "old-variant"],
+        [*_slugs(cfg, "noise"), "integrator-gone"],
+        ["rtol-1e-9"],
     )
     got = {str(p.relative_to(r)) for p in stale_outputs(r, cfg)}
     assert got == {
@@ -44,8 +54,10 @@ def test_outputs_of_names_no_longer_in_the_config_are_listed(tmp_path):
         "metrics/jcurve-140_per_speed.csv",
         "metrics/jcurve-140_per_k.csv",
         "returnmaps/fig9.json",
-        "variants/old-variant.json",
+        "readings/noise/integrator-gone.json",
+        "variants/rtol-1e-9.json",
     }
+    assert _slugs(cfg, "noise")  # the smoke study's own noise reading is kept
     # without its design section (the report's view) the design points are not listed
     study = {k: v for k, v in cfg.items() if k != "design"}
     assert {str(p.relative_to(r)) for p in stale_outputs(r, study, with_design=False)} == got

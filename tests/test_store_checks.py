@@ -11,8 +11,8 @@ import xarray as xr
 
 import springlegs as sl
 from paper_checks.providers import ResultsProvider
+from paper_checks.readings import Context, group_readings, run_group_reading
 from paper_checks.run import check_claims
-from paper_checks.variants import run_variant
 from springlegs import store
 from springlegs.pipeline import figures, styles
 from springlegs.pipeline.config import speeds as config_speeds
@@ -130,10 +130,10 @@ def test_figure_and_claims_stages_check_their_stores(tmp_path):
 
 
 # ------------------------------------------------------------- declared inputs only
-def test_claims_and_variants_read_only_the_paths_they_are_given(smoke_workflow, tmp_path):
-    """Issue 9: check_claims and compute_variant were handed "results" and rebuilt paths.
-    Given the smoke run's files under other names, in another directory, they give the
-    same checks.json and variant as the workflow did."""
+def test_claims_and_readings_read_only_the_paths_they_are_given(smoke_workflow, tmp_path):
+    """Issue 9: check_claims and the default run's readings were handed "results" and
+    rebuilt paths. Given the smoke run's files under other names, in another directory,
+    they give the same checks.json and reading files as the workflow did."""
     res = smoke_workflow.workdir / "results"
     study = smoke_workflow.study
     validate(study, root=ROOT)
@@ -156,11 +156,14 @@ def test_claims_and_variants_read_only_the_paths_they_are_given(smoke_workflow, 
 
     reg = yaml.safe_load(registry.read_text())
     variants = []
-    for v, spec in study["variants"].items():
-        out = moved / f"variant-{v}"
-        run_variant(v, spec, params, speeds, reg, per_speed, out)
-        assert out.read_bytes() == (res / "variants" / f"{v}.json").read_bytes()
-        variants.append(out)
+    ctx = Context(reg, params, speeds, study["grid"], per_speed, stores={**stores})
+    for g in ("noise", "explain"):
+        for r in group_readings(study, g):
+            out = moved / f"reading-{g}-{r['slug']}"
+            run_group_reading(g, r, ctx, out)
+            assert out.read_bytes() == (res / "readings" / g / f"{r['slug']}.json").read_bytes()
+            variants.append(out)
+    assert variants  # the smoke study has a noise reading
     from springlegs.pipeline.config import study_of
 
     check_claims(

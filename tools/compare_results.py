@@ -1,6 +1,6 @@
 """Compare two results/ trees: stores (data and coordinates), metrics, return maps,
-variants, checks.json, the report and the figures. Prints what differs and exits 1 if
-anything but provenance does.
+the default run's readings, checks.json, the report and the figures. Prints what differs
+and exits 1 if anything but provenance does.
 
     python tools/compare_results.py OLD_RESULTS NEW_RESULTS [--figures-exist]
 
@@ -45,7 +45,8 @@ def main(old: str, new: str, figure_bytes: bool = True) -> int:
         same &= a.steps.dtype == b.steps.dtype and a.fall.dtype == b.fall.dtype
         print(f"{'same' if same else 'DIFFERS'}  sweeps/{store.name} (steps, fall, coordinates)")
         bad += not same
-    for sub, pattern in (("metrics", "*.csv"), ("variants", "*.json"), ("returnmaps", "*.json")):
+    subs = ("metrics", "readings/noise", "readings/explain", "returnmaps")
+    for sub, pattern in zip(subs, ("*.csv", "*.json", "*.json", "*.json"), strict=True):
         for f in sorted((old / sub).glob(pattern)):
             g = new / sub / f.name
             if f.suffix == ".json":

@@ -6,11 +6,16 @@ one-at-a-time set around today's reading (the study's own, which stays the defau
 full factorial of the knobs that move any claim in the one-at-a-time set (less those in
 ``factorial_exclude``: the grid is the resolution study, varied one at a time).
 
+The default run computes readings too, in the same terms and by the same path
+(:func:`group_readings`, :func:`run_group_reading`): ``readings.noise``, knob values within
+numerical noise of today's, whose largest change of a quantitative claim is its tolerance,
+and ``readings.explain``, the readings a deviation's finding tries.
+
 Each reading recomputes only what its claims need (``ComputeProvider``): the claim's own
 speed for the per-speed claims, one k_tilde row at every speed for the speed ranges, and
 for the highest / lowest stable speed a walk from today's value to the reading's
 boundary (full maps at the speeds walked). Verdicts use the tolerances of checks.json
-(rounding + the noise variants' sensitivity); claims counted in grid cells are compared
+(rounding + the noise readings' sensitivity); claims counted in grid cells are compared
 in grid-free units (stable region as an area in deg x k_tilde), so that readings on
 other grids are comparable.
 
@@ -21,15 +26,25 @@ the jobs), :mod:`.summary` (the matrix, the per-claim summary, the resolution st
 :mod:`paper_checks.values`, as in the report.
 """
 
-from .design import KNOBS, ReadingsError, check_readings
-from .measure import run_factorial_chunk, run_one_at_a_time
+from .design import KNOBS, ReadingsError, check_readings, group_readings
+from .measure import (
+    Context,
+    run_factorial_chunk,
+    run_group_reading,
+    run_one_at_a_time,
+    study_context,
+)
 from .render import write_matrix
 
 __all__ = [
     "KNOBS",
+    "Context",
     "ReadingsError",
     "check_readings",
+    "group_readings",
     "run_factorial_chunk",
+    "run_group_reading",
     "run_one_at_a_time",
+    "study_context",
     "write_matrix",
 ]

@@ -7,6 +7,7 @@ from __future__ import annotations
 import copy
 import itertools
 import json
+import re
 
 from springlegs.models import GRAVITY
 
@@ -81,6 +82,38 @@ def check_readings(config: dict) -> dict:
         "grid": g["n_k"],
     }
     return r
+
+
+def group_readings(config: dict, group: str) -> list[dict]:
+    """The readings of ``readings.<group>`` (``noise``: the tolerances; ``explain``: the
+    readings a finding tries), as the default run computes them for check_claims: each
+    value of each knob the group names, the rest at today's (the study's own: its
+    max_compression and integrator, g = 9.81, "survive"); a value equal to today's is left
+    out. Each is ``{name, slug, knobs, provider}``: ``knobs`` the moved knob as the config
+    names it, ``provider`` the same as ComputeProvider knobs. Only the study's keys and the
+    group are read, so a config without the rest of ``readings`` has them too."""
+    today = {
+        "max_compression": float(config["max_compression"]),
+        "stability": {"rule": "survive"},
+        "integrator": {"method": "dop853", **config["integrator"]},
+        "g": GRAVITY,
+    }
+    out = []
+    for k in KNOBS:
+        values = config.get("readings", {}).get(group, {}).get(k, [])
+        for v in values:
+            if k in ("stability", "integrator"):
+                provider = {k: dict(values[v])}
+            elif k == "max_compression":
+                provider = {k: None if v == "none" else float(v)}
+            else:
+                provider = {k: float(v)}
+            if provider[k] == today[k]:
+                continue
+            name = f"{k}={_label(v)}"
+            slug = re.sub(r"[^a-z0-9.+-]+", "-", name.lower()).strip("-")
+            out.append({"name": name, "slug": slug, "knobs": {k: v}, "provider": provider})
+    return out
 
 
 def knob_values(section: dict, knob: str) -> list:

@@ -5,13 +5,15 @@ from __future__ import annotations
 
 import json
 import sys
+from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 
 from springlegs import metrics
 from springlegs.simulate import Grid
 
 from ..claims import QUANTITATIVE, difference, measure
-from ..probing import probes
+from ..probing import probes, study_start
 from ..providers import ComputeProvider
 from ..report import censored, rounding_of, verdict
 from ..values import plain
@@ -103,52 +105,69 @@ def grid_free(kind: str, value, cell_area: float):
     return value
 
 
-def measure_reading(
-    section: dict,
-    reading: dict,
-    registry: dict,
-    checks: dict,
-    params: dict,
-    speeds: list[float],
-    study_grid: dict,
-    cache: dict,
-    study: dict | None = None,
-) -> dict:
-    """Every claim of the registry under one reading: the quantitative ones, those of
-    :data:`QUALITATIVE_KINDS` and, given ``study`` (:class:`CurveProvider`), those of
-    :data:`CURVE_KINDS`.
+@dataclass
+class Context:
+    """What every reading is measured against: the study's own results and claims.
 
-    ``checks``: today's checks.json claims (tolerances, the walks' start); ``params``:
-    configuration -> sweep parameters; ``cache``: shared between readings of one
-    simulation. Returns ``{name, knobs, claims: {cid: {configuration: {...}}}, cells}``."""
-    n = int(reading["grid"])
-    grid = Grid(**{**study_grid, "n_k": n, "n_alpha": n})
-    g0 = Grid(**study_grid)
-    area0 = metrics_area(g0)
+    ``registry``: the claims measured; ``params``: configuration -> sweep parameters;
+    ``speeds``: the study's speeds [m/s]; ``grid``: the study's (config ``grid``);
+    ``per_speed``: configuration -> the study's per-speed metrics CSV (where the walks of a
+    highest / lowest speed start, :func:`paper_checks.probing.study_start`);
+    ``tolerances``: claim -> configuration -> tolerance, None for the rounding alone;
+    ``stores``: configuration -> the study's store, whose cells a looser compression bound
+    reuses (``ComputeProvider._reuses_base``); ``curves``: what :class:`CurveProvider`
+    recomputes the curve claims from (None: no curve claims)."""
+
+    registry: dict
+    params: dict
+    speeds: list
+    grid: dict
+    per_speed: dict
+    tolerances: dict = field(default_factory=dict)
+    stores: dict | None = None
+    curves: dict | None = None
+
+    @cached_property
+    def start(self) -> dict:
+        return study_start(self.registry, self.per_speed)
+
+
+def measure_reading(
+    ctx: Context, name: str, knobs: dict, provider_knobs: dict, n: int | None, cache: dict
+) -> dict:
+    """Every claim of ``ctx.registry`` under one reading: the quantitative ones, those of
+    :data:`QUALITATIVE_KINDS` and, given ``ctx.curves``, those of :data:`CURVE_KINDS`.
+
+    ``name``, ``knobs``: the reading as the config names it; ``provider_knobs``: the same
+    as ComputeProvider knobs; ``n``: its grid (n x n over the study's ranges; None: the
+    study's grid); ``cache``: shared between readings of one simulation. Returns
+    ``{name, knobs, claims: {cid: {configuration: {...}}}, cells}``."""
+    grid = Grid(**ctx.grid) if n is None else Grid(**{**ctx.grid, "n_k": n, "n_alpha": n})
+    area0 = metrics_area(Grid(**ctx.grid))
     area = metrics_area(grid)
-    knobs = variant_of(section, reading)
-    base = ComputeProvider(params, knobs, grid.k_tilde, grid.alpha0, {}, cache)
+    base = ComputeProvider(
+        ctx.params, provider_knobs, grid.k_tilde, grid.alpha0, {}, cache, ctx.stores
+    )
     cells0 = base.cells[0]
-    allowed = [float(v) for v in speeds]
+    allowed = [float(v) for v in ctx.speeds]
     claims = {}
-    for cid, e in registry.items():
+    for cid, e in ctx.registry.items():
         if e["kind"] in QUANTITATIVE:
-            c = checks[cid]
-            pr = probes(e, base, c.get("measured") or {}, allowed)
+            pr = probes(e, base, ctx.start[cid], allowed)
             m = measure(base.with_speeds(pr), cid, e)
             rec = {}
-            for name, pub in e["published"].items():
-                meas = None if m["measured"] is None else m["measured"][name]
-                rounding = rounding_of(e, name)
-                tol = c["tolerance"][name] if c.get("tolerance") else rounding
+            for cfg, pub in e["published"].items():
+                meas = None if m["measured"] is None else m["measured"][cfg]
+                rounding = rounding_of(e, cfg)
+                tol = (ctx.tolerances.get(cid) or {}).get(cfg, rounding)
                 gf = grid_free(e["kind"], meas, area)
                 pub_gf = grid_free(e["kind"], pub, area0)
                 scale = area0 if e["kind"] == "stable_cells" else 1.0
-                det = m["details"].get(name, {})
+                det = m["details"].get(cfg, {})
                 judged = "not_evaluated" not in m and not censored(
                     meas, pub, det, tol, e.get("units", "")
                 )
-                rec[name] = {
+                rec[cfg] = {
                     "measured": meas,
                     "gridfree": gf,
                     "published_gridfree": pub_gf,
@@ -156,6 +175,7 @@ def measure_reading(
                     if judged
                     else "not evaluated",
                     "distance": difference(gf, pub_gf) if judged else None,
+                    "probed_speeds": pr[cfg],
                 }
             claims[cid] = rec
         elif e["kind"] in QUALITATIVE_KINDS:
@@ -167,15 +187,10 @@ def measure_reading(
             needed = {n_: vs for n_ in e["configurations"]}
             m = measure(base.with_speeds(needed), cid, e)
             claims[cid] = _yes_no(m, e)
-        elif e["kind"] in CURVE_KINDS and study is not None:
-            m = measure(CurveProvider(study, knobs, cache), cid, e)
+        elif e["kind"] in CURVE_KINDS and ctx.curves is not None:
+            m = measure(CurveProvider(ctx.curves, provider_knobs, cache), cid, e)
             claims[cid] = _yes_no(m, e)
-    return {
-        "name": reading_name(reading, section["today"]),
-        "knobs": {k: reading[k] for k in KNOBS},
-        "claims": claims,
-        "cells": base.cells[0] - cells0,
-    }
+    return {"name": name, "knobs": knobs, "claims": claims, "cells": base.cells[0] - cells0}
 
 
 def _yes_no(m: dict, e: dict) -> dict:
@@ -199,11 +214,9 @@ def metrics_area(grid: Grid) -> float:
     return metrics.spacing(grid.alpha0) * metrics.spacing(grid.k_tilde)
 
 
-def run_readings(
-    section, readings, registry, checks, params, speeds, study_grid, out, progress=None, study=None
-) -> dict:
-    """Measure ``readings`` (sorted by simulation, so each shares its maps); the JSON
-    document, also written to ``out`` unless it is None."""
+def run_readings(section, readings, ctx: Context, out, progress=None) -> dict:
+    """Measure ``readings`` of the readings study (sorted by simulation, so each shares its
+    maps); the JSON document, also written to ``out`` unless it is None."""
     docs = []
     by_sim = {}
     for r in readings:
@@ -211,16 +224,31 @@ def run_readings(
     for i, (_sim, rs) in enumerate(sorted(by_sim.items())):
         cache = {}
         for r in rs:
+            name = reading_name(r, section["today"])
+            knobs = {k: r[k] for k in KNOBS}
             docs.append(
-                measure_reading(
-                    section, r, registry, checks, params, speeds, study_grid, cache, study
-                )
+                measure_reading(ctx, name, knobs, variant_of(section, r), int(r["grid"]), cache)
             )
         if progress:
             progress(i + 1, len(by_sim), rs[0])
     doc = {"readings": docs}
     if out is not None:
         _write(doc, out)
+    return doc
+
+
+def run_group_reading(group: str, r: dict, ctx: Context, out) -> dict:
+    """One reading ``r`` of ``readings.<group>`` (one record of ``design.group_readings``)
+    for check_claims: the quantitative claims on the study's grid, with the rounding as the
+    tolerance (the tolerances are what the noise readings decide). Writes
+    ``{group, readings: [doc]}``."""
+    quantitative = {c: e for c, e in ctx.registry.items() if e["kind"] in QUANTITATIVE}
+    ctx = replace(ctx, registry=quantitative, tolerances={}, curves=None)
+    doc = {
+        "group": group,
+        "readings": [measure_reading(ctx, r["name"], r["knobs"], r["provider"], None, {})],
+    }
+    _write(doc, out)
     return doc
 
 
@@ -237,40 +265,24 @@ def _progress(what):
     return report
 
 
-def _run_job(what, section, readings, registry, checks_path, params, speeds, grid, out, study):
-    """A readings job: today's checks.json, then :func:`run_readings` with progress lines."""
+def study_context(registry, checks_path, params, speeds, grid, per_speed, stores, curves):
+    """The :class:`Context` of the readings study's jobs: today's tolerances from
+    checks.json."""
     checks = json.loads(Path(checks_path).read_text())
-    args = (section, readings, registry, checks, params, speeds, grid, out)
-    return run_readings(*args, _progress(what), study)
+    tol = {cid: c.get("tolerance") for cid, c in checks.items()}
+    return Context(registry, params, speeds, grid, per_speed, tol, stores, curves)
 
 
-def run_one_at_a_time(section, registry, checks_path, params, speeds, study_grid, out, study=None):
+def run_one_at_a_time(section, ctx: Context, out):
     """The one-at-a-time readings, and the knobs that move a claim (for the factorial)."""
-    oat = one_at_a_time(section)
-    doc = _run_job(
-        "one-at-a-time",
-        section,
-        oat,
-        registry,
-        checks_path,
-        params,
-        speeds,
-        study_grid,
-        None,
-        study,
-    )
+    doc = run_readings(section, one_at_a_time(section), ctx, None, _progress("one-at-a-time"))
     doc["moving_knobs"] = moving_knobs(doc)
     _write(doc, out)
     return doc
 
 
-def run_factorial_chunk(
-    section, registry, checks_path, oat_path, i, n, params, speeds, study_grid, out, study=None
-):
+def run_factorial_chunk(section, ctx: Context, oat_path, i, n, out):
     """Share ``i`` of ``n`` of the factorial readings (knobs from the one-at-a-time set)."""
     knobs = json.loads(Path(oat_path).read_text())["moving_knobs"]
     mine = chunk(factorial(section, knobs), i, n)
-    what = f"factorial share {i + 1}/{n}"
-    return _run_job(
-        what, section, mine, registry, checks_path, params, speeds, study_grid, out, study
-    )
+    return run_readings(section, mine, ctx, out, _progress(f"factorial share {i + 1}/{n}"))

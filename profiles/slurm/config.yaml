@@ -21,8 +21,8 @@ slurm-status-command: squeue
 slurm-init-seconds-before-status-checks: 1
 seconds-between-status-checks: 2
 # Only the sweeps and the readings' computations are cluster jobs: the Snakefile's
-# `localrules` (merge, metrics, return maps, variants, figures, checks; a few seconds of work
-# each) run where Snakemake runs, since a cluster job costs two Snakemake starts (the sbatch
+# `localrules` (merge, metrics, return maps, the default run's readings, figures, checks; a
+# few seconds of work each) run where Snakemake runs, since a cluster job costs two Snakemake starts (the sbatch
 # step and the srun step) and its scheduling, more than their work. For the same reason one
 # sweep job computes every five configurations at all their speeds (the paper's study is
 # then one job). The job layout changes no result (it is in no hash, and CI compares every

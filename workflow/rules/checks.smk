@@ -1,27 +1,30 @@
-# Stage 5: the claims re-measured under knob variants, then checked and reported.
+# Stage 5: the quantitative claims re-measured under the readings of readings.noise and
+# readings.explain, then every claim checked and reported.
 
 
-rule compute_variant:
-    """The quantitative claims recomputed with one knob moved, on the speeds that decide them."""
+rule compute_reading:
+    """The quantitative claims under one reading of readings.noise or readings.explain, on
+    the speeds that decide them."""
     input:
-        code=code_of("compute_variant.py"),
+        code=code_of("compute_reading.py"),
         stores=all_of("sweep_root", name=NAMES),
         per_speed=all_of("per_speed", name=NAMES),
         registry=REGISTRY_PATH,
     output:
-        PATHS["variant"],
+        PATHS["reading"],
     log:
-        "results/logs/compute_variant/{variant}.log",
+        "results/logs/compute_reading/{group}/{reading}.log",
     benchmark:
-        "results/benchmarks/rules/compute_variant/{variant}.tsv"
+        "results/benchmarks/rules/compute_reading/{group}/{reading}.tsv"
     threads: 1
     params:
-        spec=variant_spec,
         names=NAMES,
         sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
+        grid=config["grid"],
+        reading=run_reading,
     script:
-        "../scripts/compute_variant.py"
+        "../scripts/compute_reading.py"
 
 
 rule check_claims:
@@ -31,7 +34,7 @@ rule check_claims:
         stores=all_of("sweep_root", name=NAMES),
         returnmaps=all_of("returnmap", rm=RETURNMAPS),
         forces=PATHS["forces"],
-        variants=all_of("variant", variant=VARIANTS),
+        readings=RUN_READING_FILES,
         registry=REGISTRY_PATH,
     output:
         checks=PATHS["checks"],

@@ -8,7 +8,7 @@ from springlegs.pipeline.sources import imported_files
 
 import paper_checks
 from paper_checks.claims import check_registry
-from paper_checks.readings import check_readings
+from paper_checks.readings import check_readings, group_readings
 
 try:
     study.validate(config, root=workflow.basedir)
@@ -26,7 +26,8 @@ wildcard_constraints:
     batch="[a-z][a-z0-9.-]*",
     chunk="c[0-9]+",
     rm="[a-z0-9][a-z0-9.-]*",
-    variant="[a-z0-9][a-z0-9.+-]*",
+    group="noise|explain",
+    reading="[a-z0-9][a-z0-9.+-]*",
     fig="fig[0-9]+",
 
 
@@ -35,7 +36,8 @@ SPEEDS = study.speeds(config)
 #: the speeds of each sweep job of a configuration (the same for every configuration)
 SPEED_CHUNKS = study.chunks(config)
 RETURNMAPS = list(config["returnmaps"])
-VARIANTS = list(config["variants"])
+#: the readings the default run computes for check_claims: group -> slug -> reading
+RUN_READINGS = {g: {r["slug"]: r for r in group_readings(config, g)} for g in study.GROUPS}
 SWEEP_PARAMS = {n: study.sweep_params(config, n) for n in NAMES}
 STUDY_SWEEPS = dict(SWEEP_PARAMS)  # the study's own (what figures and checks are given)
 # the design map's sweeps (rules/design.smk): extra configurations of the sweep rules
@@ -55,6 +57,10 @@ PAPER_BETA0S = sorted(
 BETA0S = study.study_beta0s(config)  # knee angles the figures colour, one colour each
 STUDY = study.study_of(config)  # the config less the job size (what the report hashes)
 
+RUN_READING_FILES = [
+    f"results/readings/{g}/{r}.json" for g, slugs in RUN_READINGS.items() for r in slugs
+]
+
 PATHS = {
     # a sweep job's output: one store per configuration of its batch (jobs.sweep.chunk_store)
     "chunk": "results/sweeps/chunks/{batch}/{chunk}",
@@ -67,7 +73,7 @@ PATHS = {
     "per_k": "results/metrics/{name}_per_k.csv",
     "forces": "results/metrics/fig4_forces.csv",
     "returnmap": "results/returnmaps/{rm}.json",
-    "variant": "results/variants/{variant}.json",
+    "reading": "results/readings/{group}/{reading}.json",
     "figure": "results/figures/{fig}.pdf",
     "checks": "results/report/checks.json",
     "provenance": "results/report/provenance.json",
@@ -117,8 +123,9 @@ def chunks_of(wildcards):
     return expand(PATHS["chunk"], batch=BATCH_OF[wildcards.name], chunk=chunk_ids())
 
 
-def variant_spec(wildcards):
-    return config["variants"][wildcards.variant]
+def run_reading(wildcards):
+    """One reading of the default run (its knobs only: another config edit reruns none)."""
+    return RUN_READINGS[wildcards.group][wildcards.reading]
 
 
 def all_of(key, **kw):
@@ -132,7 +139,7 @@ def benchmark_files():
     files += [f"{b}/merge_sweep/{n}.tsv" for n in NAMES]
     files += [f"{b}/compute_metrics/{n}.tsv" for n in NAMES]
     files += [f"{b}/compute_returnmaps.tsv"]
-    files += [f"{b}/compute_variant/{v}.tsv" for v in VARIANTS]
+    files += [f"{b}/compute_reading/{g}/{r}.tsv" for g, rs in RUN_READINGS.items() for r in rs]
     return files
 
 

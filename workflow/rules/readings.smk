@@ -1,6 +1,7 @@
 # The readings study (`snakemake -j2 readings`; docs/methods.md §7): the claims recomputed
 # under every reading of config `readings`, one at a time and then the factorial of the
-# knobs that moved a claim. Tolerances and the walks' starting speeds come from checks.json.
+# knobs that moved a claim. Tolerances come from checks.json, the walks' starting speeds
+# from the study's per-speed metrics, and a looser compression bound reuses the study's cells.
 
 READING_CHUNKS = [f"f{i}" for i in range(config.get("readings", {}).get("chunks", 0))]
 #: what the curve claims (Q1, Q7-Q9) are recomputed from
@@ -19,6 +20,8 @@ rule readings_one_at_a_time:
         code=code_of("readings_one_at_a_time.py"),
         checks=PATHS["checks"],
         registry=REGISTRY_PATH,
+        stores=all_of("sweep_root", name=NAMES),
+        per_speed=all_of("per_speed", name=NAMES),
     output:
         READING_PATHS["oat"],
     log:
@@ -28,6 +31,7 @@ rule readings_one_at_a_time:
     threads: 2  # runs alone: the factorial's shares wait for it
     params:
         section=readings_section,
+        names=NAMES,
         sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
         grid=config["grid"],
@@ -42,6 +46,8 @@ rule readings_factorial:
         code=code_of("readings_factorial.py"),
         checks=PATHS["checks"],
         registry=REGISTRY_PATH,
+        stores=all_of("sweep_root", name=NAMES),
+        per_speed=all_of("per_speed", name=NAMES),
         oat=READING_PATHS["oat"],
     output:
         READING_PATHS["factorial"],
@@ -54,6 +60,7 @@ rule readings_factorial:
     threads: 1
     params:
         section=readings_section,
+        names=NAMES,
         sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
         grid=config["grid"],

@@ -3,7 +3,7 @@ description: Configuration of the replication study (config/config.yaml).
 type: object
 additionalProperties: false
 required: [configurations, speeds, speeds_per_job, grid, max_steps, y0, max_compression,
-           integrator, returnmaps, returnmap_points, returnmap_span, variants, figures,
+           integrator, returnmaps, returnmap_points, returnmap_span, figures,
            claims_registry]
 $defs:
   model:
@@ -44,6 +44,44 @@ $defs:
              exclusiveMinimum: 0, exclusiveMaximum: 1}
       atol: {description: "absolute tolerance [m, m/s], in (0, 1)", type: number,
              exclusiveMinimum: 0, exclusiveMaximum: 1}
+  reading_max_compression:
+    description: "fall bounds on dl/l0 [1] in (0, 1), or none (no bound)"
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {anyOf: [{$ref: "#/$defs/fraction"}, {const: none}]}
+  reading_stability:
+    description: "criteria for a cell that survived max_steps: name -> rule survive | period1 (|y_N - y_N-1| <= tol [m]) | period12 (or |y_N - y_N-2| <= tol)"
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[a-z0-9][a-z0-9.+-]*$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [rule]
+      properties:
+        rule: {enum: [survive, period1, period12]}
+        tol: {description: "apex-height tolerance [m]", type: number, exclusiveMinimum: 0}
+  reading_integrator:
+    description: "stance integrators: name -> method dop853 | dp54 (ode45's Dormand-Prince 5(4); rtol/atol are RelTol/AbsTol) with rtol, atol; or rk4 with its fixed step dt [s]"
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[a-z0-9][a-z0-9.+-]*$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [method]
+      properties:
+        method: {enum: [dop853, dp54, rk4]}
+        rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        atol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        dt: {description: "fixed step [s]", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+  reading_g:
+    description: "gravity [m/s^2]"
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: number, exclusiveMinimum: 0}
 properties:
   configurations:
     description: the sweeps, name -> leg; names are used in paths and in the claims registry
@@ -133,18 +171,6 @@ properties:
     description: apex heights from y_td to y_td + span*l0 [l0], > 0
     type: number
     exclusiveMinimum: 0
-  variants:
-    description: "claims recomputed with one knob moved: kind noise sets tolerances, kind reading explores deviations"
-    type: object
-    propertyNames: {pattern: "^[a-z0-9][a-z0-9.+-]*$"}
-    additionalProperties:
-      type: object
-      additionalProperties: false
-      required: [kind]
-      properties:
-        kind: {description: "noise (tolerance) or reading (exploration)", enum: [noise, reading]}
-        max_compression: {$ref: "#/$defs/fraction"}
-        integrator: {$ref: "#/$defs/integrator"}
   design:
     description: "the design map (`snakemake -j2 design`): the study's metrics of each knee spring over a range of knee angles"
     type: object
@@ -170,44 +196,10 @@ properties:
     additionalProperties: false
     required: [max_compression, stability, integrator, g, grid, factorial_exclude, chunks]
     properties:
-      max_compression:
-        description: "fall bounds on dl/l0 [1] in (0, 1), or none (no bound)"
-        type: array
-        minItems: 1
-        uniqueItems: true
-        items: {anyOf: [{$ref: "#/$defs/fraction"}, {const: none}]}
-      stability:
-        description: "criteria for a cell that survived max_steps: name -> rule survive | period1 (|y_N - y_N-1| <= tol [m]) | period12 (or |y_N - y_N-2| <= tol)"
-        type: object
-        minProperties: 1
-        propertyNames: {pattern: "^[a-z0-9][a-z0-9.+-]*$"}
-        additionalProperties:
-          type: object
-          additionalProperties: false
-          required: [rule]
-          properties:
-            rule: {enum: [survive, period1, period12]}
-            tol: {description: "apex-height tolerance [m]", type: number, exclusiveMinimum: 0}
-      integrator:
-        description: "stance integrators: name -> method dop853 | dp54 (ode45's Dormand-Prince 5(4); rtol/atol are RelTol/AbsTol) with rtol, atol; or rk4 with its fixed step dt [s]"
-        type: object
-        minProperties: 1
-        propertyNames: {pattern: "^[a-z0-9][a-z0-9.+-]*$"}
-        additionalProperties:
-          type: object
-          additionalProperties: false
-          required: [method]
-          properties:
-            method: {enum: [dop853, dp54, rk4]}
-            rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
-            atol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
-            dt: {description: "fixed step [s]", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
-      g:
-        description: "gravity [m/s^2]"
-        type: array
-        minItems: 1
-        uniqueItems: true
-        items: {type: number, exclusiveMinimum: 0}
+      max_compression: {$ref: "#/$defs/reading_max_compression"}
+      stability: {$ref: "#/$defs/reading_stability"}
+      integrator: {$ref: "#/$defs/reading_integrator"}
+      g: {$ref: "#/$defs/reading_g"}
       grid:
         description: "grid resolutions: n x n cells over the study's k_tilde and alpha0 ranges"
         type: array
@@ -220,6 +212,26 @@ properties:
         uniqueItems: true
         items: {enum: [max_compression, stability, integrator, g, grid]}
       chunks: {description: "jobs the factorial readings are split into; 0: the one-at-a-time set only", type: integer, minimum: 0, maximum: 64}
+      noise:
+        description: "readings within numerical noise of today's, one knob at a time (as the knobs above; no grid): each quantitative claim's tolerance is its rounding plus the largest change they make (check_claims)"
+        type: object
+        additionalProperties: false
+        minProperties: 1
+        properties:
+          max_compression: {$ref: "#/$defs/reading_max_compression"}
+          stability: {$ref: "#/$defs/reading_stability"}
+          integrator: {$ref: "#/$defs/reading_integrator"}
+          g: {$ref: "#/$defs/reading_g"}
+      explain:
+        description: "other readings the default run tries, one knob at a time (as the knobs above; no grid): a deviation's finding names those that reproduce it, or the closest (never a tolerance)"
+        type: object
+        additionalProperties: false
+        minProperties: 1
+        properties:
+          max_compression: {$ref: "#/$defs/reading_max_compression"}
+          stability: {$ref: "#/$defs/reading_stability"}
+          integrator: {$ref: "#/$defs/reading_integrator"}
+          g: {$ref: "#/$defs/reading_g"}
   figures:
     description: what the figures show beyond the configurations (all of which they draw)
     type: object

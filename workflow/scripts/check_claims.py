@@ -15,7 +15,7 @@ check_claims(
     stores=dict(zip(p.names, map(store_dir, i.stores), strict=True)),
     returnmaps=dict(zip(p.returnmaps, i.returnmaps, strict=True)),
     forces=i.forces,
-    variant_paths=list(i.variants),
+    reading_paths=list(i.readings),
     figures=list(p.figures),
     expected=dict(p.sweep),
     speeds=list(p.speeds),

@@ -87,6 +87,12 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
         raise ConfigError("config: expected a mapping of keys (is the file empty?)")
     schema = load_yaml(schema or Path(root) / "workflow" / "schemas" / "config.schema.yaml")
     validator = jsonschema.Draft202012Validator(schema)
+    if "variants" in config:  # the key of earlier versions: say where it went
+        raise ConfigError(
+            "config key variants: now readings.noise (the tolerances) and readings.explain "
+            "(the readings a finding tries), knob -> values one at a time, as the readings' "
+            "own knobs (config/config.yaml)"
+        )
     bad = _non_finite(config)  # YAML's .nan/.inf pass the schema's numeric bounds
     if bad:
         raise ConfigError(f"config key {bad[0]}: must be a finite number, got {bad[1]!r}")
@@ -157,17 +163,13 @@ def _library_checks(config: dict) -> None:
         Integrator(**config["integrator"])
     except ParameterError as e:
         raise _as_key("integrator.", e) from None
-    for name, v in config["variants"].items():
-        if "integrator" in v:
+    readings = config.get("readings", {})
+    for where, section in (("", readings), *((f"{g}.", readings.get(g, {})) for g in GROUPS)):
+        for name, v in section.get("integrator", {}).items():
             try:
-                Integrator(**v["integrator"])
+                Integrator(**v)
             except ParameterError as e:
-                raise _as_key(f"variants.{name}.integrator.", e) from None
-    for name, v in config.get("readings", {}).get("integrator", {}).items():
-        try:
-            Integrator(**v)
-        except ParameterError as e:
-            raise _as_key(f"readings.integrator.{name}.", e) from None
+                raise _as_key(f"readings.{where}integrator.{name}.", e) from None
     for section in ("configurations", "returnmaps"):
         for name, c in config[section].items():
             if c["model"] != "slip" and "beta0" not in c:
@@ -223,7 +225,8 @@ def batches(config: dict, names: list[str]) -> dict[str, list[str]]:
 
 
 #: config keys that change no claim: how the work is split into jobs (never a result),
-#: and the design map (its own target, `snakemake design`, which the claims do not read)
+#: the design map and the readings study (their own targets, which the claims do not read;
+#: the readings' ``noise`` and ``explain``, which check_claims reads, stay: :func:`study_of`)
 JOB_LAYOUT_KEYS = ("speeds_per_job", "configurations_per_job", "design", "readings")
 
 
@@ -232,12 +235,20 @@ JOB_LAYOUT_KEYS = ("speeds_per_job", "configurations_per_job", "design", "readin
 FIGURE_ONLY_KEYS = ("fig6_speeds",)
 
 
+#: the readings the default run computes for check_claims (config ``readings``): ``noise``
+#: sets the tolerances, ``explain`` the readings a finding tries
+GROUPS = ("noise", "explain")
+
+
 def study_of(config: dict) -> dict:
     """The study whose claims the report checks: the config less :data:`JOB_LAYOUT_KEYS`
     and :data:`FIGURE_ONLY_KEYS` (the report's config hash is this one's, so reruns with
     another job size, another design map or another Fig. 6 give the same report, and the
     drift check still compares it with the baseline)."""
     out = {k: v for k, v in config.items() if k not in JOB_LAYOUT_KEYS}
+    groups = {g: config["readings"][g] for g in GROUPS if g in config.get("readings", {})}
+    if groups:  # the readings check_claims computes stay (the readings study's do not)
+        out["readings"] = groups
     if isinstance(out.get("figures"), dict):
         out["figures"] = {k: v for k, v in out["figures"].items() if k not in FIGURE_ONLY_KEYS}
     return out
