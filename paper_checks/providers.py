@@ -10,6 +10,7 @@ import numpy as np
 
 from springlegs import metrics
 from springlegs.falls import Fall
+from springlegs.models import GRAVITY
 from springlegs.simulate import Integrator, cells_at_speed
 
 
@@ -150,7 +151,11 @@ class ComputeProvider:
         p = self.params[name]
         own = simulation_knobs(p, {})
         integ, mc, g = simulation_knobs(p, self.variant)
-        if (integ, g) != (own[0], own[2]) or own[1] is None or not (mc is None or mc > own[1]):
+        # the same simulation however the knobs spell it (DOP853 named or by default, g
+        # named or the model's)
+        same = Integrator(**dict(integ)) == Integrator(**dict(own[0]))
+        same &= (GRAVITY if g is None else g) == (GRAVITY if own[2] is None else own[2])
+        if not same or own[1] is None or not (mc is None or mc > own[1]):
             return None
         stores = self._cache.setdefault("__stores__", {})
         if name not in stores:

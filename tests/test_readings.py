@@ -286,12 +286,14 @@ def _base_store(tmp_path, params, speeds):
     return str(tmp_path / "base.zarr")
 
 
+@pytest.mark.parametrize("spelled", [False, True])
 @pytest.mark.parametrize("mc", [0.300001, 0.31, 0.95, None])
-def test_a_looser_bound_takes_the_other_cells_from_the_store_exactly(tmp_path, mc):
-    """A variant that only loosens the compression bound computes again only the cells that
+def test_a_looser_bound_takes_the_other_cells_from_the_store_exactly(tmp_path, mc, spelled):
+    """A reading that only loosens the compression bound computes again only the cells that
     fell by over-compression and takes the others from the configuration's store: every
     cell's steps equal computing them all (the bound never changes a step before it is
-    crossed; if it did, this would fail)."""
+    crossed; if it did, this would fail). ``spelled``: the other knobs named at the
+    study's values, as the readings study's ``variant_of`` gives them."""
     cfg = copy.deepcopy(BASE)
     cfg["grid"].update(n_k=12, n_alpha=12)
     params = {"jcurve-115": sweep_params(cfg, "jcurve-115")}
@@ -302,6 +304,9 @@ def test_a_looser_bound_takes_the_other_cells_from_the_store_exactly(tmp_path, m
     fell = stored.fall.values == int(sl.Fall.OVER_COMPRESSION)
     assert fell.any() and not fell.all()
     knobs = {"max_compression": mc}
+    if spelled:
+        integ = {"method": "dop853", **cfg["integrator"]}
+        knobs.update(integrator=integ, g=9.81, stability={"rule": "survive"})
     full = ComputeProvider(params, knobs, g.k_tilde, g.alpha0, {})
     part = ComputeProvider(params, knobs, g.k_tilde, g.alpha0, {}, base=base)
     for v in speeds:
