@@ -3,14 +3,16 @@ costs of the compiled pieces, for one leg at one speed over a sample of its grid
 
     python tools/stance_breakdown.py counts [--model jcurve --beta0 115 --v0 29]
     python tools/stance_breakdown.py costs  [--model jcurve --beta0 115 --v0 29]
+    python tools/stance_breakdown.py table  [...]   # both, as a row of BENCHMARKS.md's table
 
 ``counts`` runs the kernels with ``SPRINGLEGS_NO_JIT=1`` (it sets it) and counts, per
 stance: force evaluations (``equations.stance_derivs``) by phase (the accepted and
 rejected integrator steps, event location, lift-off polishing, touchdown), integrator
 steps accepted and rejected, and the event refinements. ``costs`` times the compiled
 pieces: one force evaluation, one DOP853 step, one stance, one whole apex-to-apex step,
-each in a compiled loop, min over rounds. The sample is every 8th k~ row and alpha0 column
-of the study's 64 x 64 grid (64 cells), up to 50 steps each, as a sweep runs them.
+each in a compiled loop, min over rounds. Both run the same cells: every ``--every``-th k~
+row and alpha0 column of the study's 64 x 64 grid, up to 50 steps each without the early
+exit (so that every stance is run), one thread.
 """
 
 from __future__ import annotations
@@ -25,11 +27,12 @@ from collections import Counter
 
 def _args(argv):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mode", choices=["counts", "costs"])
+    ap.add_argument("mode", choices=["counts", "costs", "table"])
     ap.add_argument("--model", default="jcurve", choices=["slip", "constant", "jcurve"])
     ap.add_argument("--beta0", type=float, default=115.0)
     ap.add_argument("--v0", type=float, default=29.0)
-    ap.add_argument("--every", type=int, default=8, help="sample every n-th row and column")
+    ap.add_argument("--every", type=int, default=2, help="sample every n-th row and column")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
     return ap.parse_args(argv)
 
 
@@ -82,7 +85,8 @@ def counts(a) -> dict:
     n_cells = 0
     for k, alpha in _cells(a.every):
         leg_kw = {} if a.model == "slip" else {"beta0": a.beta0}
-        r = simulate.steps_to_fall(models.leg(a.model, k_tilde=k, **leg_kw), a.v0, alpha)
+        leg = models.leg(a.model, k_tilde=k, **leg_kw)
+        r = simulate.steps_to_fall(leg, a.v0, alpha, early_exit=False)
         fall[str(r.fall)] += 1
         n_cells += 1
     n = c["stances"]
@@ -95,17 +99,11 @@ def counts(a) -> dict:
 
 
 def costs(a) -> dict:
-    import numpy as np
-
-    from springlegs import _dop853_step, equations, kernels, models, simulate
+    from springlegs import _dop853_step, equations, integrators, models, simulate
     from springlegs._jit import jit
 
-    cells = _cells(a.every)
     leg_kw = {} if a.model == "slip" else {"beta0": a.beta0}
-    integ = simulate.Integrator().kernel()
-    legs = [models.leg(a.model, k_tilde=k, **leg_kw).kernel_leg() for k, _ in cells]
-    alphas = np.radians([al for _, al in cells])
-    leg0 = legs[len(legs) // 2]
+    leg0 = models.leg(a.model, k_tilde=25.0, **leg_kw).kernel_leg()
 
     @jit
     def many_derivs(n, leg):
@@ -126,15 +124,21 @@ def costs(a) -> dict:
         return s
 
     @jit
-    def all_stances(legs_y, legs_v, alpha, leg, integ):
-        n = 0
-        for i in range(alpha.size):
-            l0 = leg.l0
-            y_td = l0 * math.sin(alpha[i])
-            vy = -math.sqrt(2.0 * leg.g * (legs_y - y_td)) if legs_y > y_td else -0.1
-            r = kernels.stance(-l0 * math.cos(alpha[i]), y_td, legs_v, vy, leg, integ)
-            n += r[0]
-        return n
+    def chained_derivs(n, leg):
+        x = -0.3
+        for _i in range(n):  # each evaluation waits for the last: its latency
+            ax, ay, db = equations.stance_derivs(x, 0.9, 10.0, -1.0, 0.1, leg)
+            x = -0.3 + 1e-12 * (ax + ay + db)
+        return x
+
+    @jit
+    def many_controls(n, integ):
+        h, h_prev, err_prev = 1e-4, 0.0, 1.0
+        for i in range(n):  # each waits for the last, as the next step waits for h
+            err = 0.3 + 1e-3 * (i % 7) + 1e-9 * h
+            h, h_prev, err_prev = integrators.next_step(h, err, h_prev, err_prev, False, 1.0, integ)
+            h = min(max(h, 1e-5), 1e-3)
+        return h
 
     def best(f, *args, rounds=5):
         f(*args)  # compile
@@ -146,21 +150,87 @@ def costs(a) -> dict:
         return t
 
     n = 2_000_000
-    out = {"force evaluation [ns]": best(many_derivs, n, leg0) / n * 1e9}
+    out = {"force evaluation, independent ones [ns]": best(many_derivs, n, leg0) / n * 1e9}
+    out["force evaluation, each waiting for the last [ns]"] = (
+        best(chained_derivs, n, leg0) / n * 1e9
+    )
     m = 200_000
     out["DOP853 step [ns]"] = best(many_steps, m, leg0, 1e-11, 1e-12) / m * 1e9
-    reps = np.repeat(alphas, 20)
-    out["one stance from a 1 m apex [us]"] = (
-        best(all_stances, 1.0, a.v0, reps, leg0, integ) / reps.size * 1e6
-    )
+    integ = simulate.Integrator().kernel()
+    out["step control [ns]"] = best(many_controls, n, integ) / n * 1e9
+    g = simulate.Grid()
+    ks, als = g.k_tilde[:: a.every], g.alpha0[:: a.every]
+
+    def grid(ks=ks, als=als):
+        return simulate.cells_at_speed(
+            a.model, None if a.model == "slip" else a.beta0, a.v0, ks, als,
+            early_exit=False, threads=1,
+        )  # fmt: skip
+
+    # less the call's own cost (legs, arrays, the kernel's launch): one cell that falls
+    # at its first apex (alpha0 = 90 deg: touchdown above the 1 m apex)
+    t = best(grid) - best(grid, ks[:1], [90.0])
+    steps, fall = grid()
+    from springlegs.falls import Fall
+
+    # a run whose apex is below touchdown has no stance
+    stances = int(steps.sum() + ((fall != 0) & (fall != int(Fall.APEX_BELOW_TOUCHDOWN))).sum())
+    out["stances (one thread, no early exit)"] = stances
+    out["one stance, whole step (flight, stance, events) [us]"] = t / stances * 1e6
     return out
+
+
+def table(a) -> str:
+    """One Markdown row per model of where one stance's time goes (``counts`` in a child
+    process, as plain Python, then ``costs``)."""
+    import json
+    import subprocess
+
+    cmd = [sys.executable, __file__, "counts", "--model", a.model, "--beta0", str(a.beta0)]
+    cmd += ["--v0", str(a.v0), "--every", str(a.every), "--json"]
+    c = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+    k = costs(a)
+    total = k["one stance, whole step (flight, stance, events) [us]"] * 1e3  # ns
+    step = k["DOP853 step [ns]"]
+    lat = k["force evaluation, each waiting for the last [ns]"]
+    tried = c["steps tried per stance"]
+    rej = c["steps rejected per stance"]
+    evals_steps = c["evals.step per stance"]
+    liftoff = c["evals.lift-off per stance"] / 12.0 * step
+    events = c.get("evals.events per stance", 0.0) / 12.0 * step
+    parts = {
+        "accepted steps": (tried - rej) * step,
+        "rejected steps": rej * step,
+        "lift-off polishing": liftoff,
+        "event location": events,
+        "step control": (tried - rej) * k["step control [ns]"],
+    }
+    rest = total - sum(parts.values())
+    evals = evals_steps + c["evals.lift-off per stance"] + c.get("evals.events per stance", 0) + 1
+    name = a.model if a.model == "slip" else f"{a.model} {a.beta0:g}"
+    cells = ", ".join(f"{v:.0f} ns ({v / total:.0%})" for v in [*parts.values(), rest])
+    return (
+        f"| {name} | {total / 1e3:.2f} | {tried:.1f} ({rej:.2f} rejected) | "
+        f"{evals:.0f} | {lat:.1f} ({k['force evaluation, independent ones [ns]']:.1f}) | "
+        f"{step:.0f} | "
+        f"{cells} |"
+    )
 
 
 def main(argv=None):
     a = _args(argv)
+    if a.mode == "table":
+        print(table(a))
+        return 0
     res = counts(a) if a.mode == "counts" else costs(a)
+    if a.json:
+        import json
+
+        print(json.dumps(res))
+        return 0
     for k, v in res.items():
         print(f"{k}: {v:.4g}" if isinstance(v, float) else f"{k}: {v}")
+    return 0
 
 
 if __name__ == "__main__":
