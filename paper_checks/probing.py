@@ -1,4 +1,4 @@
-"""Which speeds a claim is recomputed at under other knobs (a noise variant, a reading).
+"""Which speeds a claim is recomputed at under other knobs (any reading).
 
 One policy for every reading (those check_claims computes and the readings study's): the claim's own
 speed for the per-speed claims; one k~ row at every speed for a speed range; and for the

@@ -92,7 +92,7 @@ def stable_cells(steps, conv, max_steps: int, stability: dict | None):
 def simulation_knobs(params: dict, knobs: dict) -> tuple:
     """The knobs that decide a recomputation of one configuration: integrator (a dict for
     ``simulate.Integrator``), max_compression (None: no bound) and g [m/s^2] (None: the
-    model's). ``knobs`` (a variant's or a reading's) replace the configuration's."""
+    model's). ``knobs`` (a reading's) replace the configuration's."""
     integ = {**params["integrator"], **knobs.get("integrator", {})}
     mc = knobs.get("max_compression", params["max_compression"])
     return (
@@ -103,10 +103,10 @@ def simulation_knobs(params: dict, knobs: dict) -> tuple:
 
 
 class ComputeProvider:
-    """Recomputes stable maps on demand with a variant's (or a reading's) knobs, on given
+    """Recomputes stable maps on demand with a reading's knobs, on given
     speeds only.
 
-    ``variant`` may set ``integrator`` (rtol, atol, method, dt), ``max_compression``
+    ``knobs`` may set ``integrator`` (rtol, atol, method, dt), ``max_compression``
     (None: no over-compression bound), ``g`` [m/s^2] and ``stability`` (``{rule, tol}``,
     :func:`stable_cells`). Maps are cached per (configuration, simulation knobs, v0,
     k_tilde row) in ``cache`` (shared by :meth:`with_speeds` and by readings that differ
@@ -115,10 +115,10 @@ class ComputeProvider:
     """
 
     def __init__(
-        self, sweep_params: dict, variant: dict, k_tilde, alpha0, speeds, cache=None, base=None
+        self, sweep_params: dict, knobs: dict, k_tilde, alpha0, speeds, cache=None, base=None
     ):
         self.params = sweep_params  # name -> springlegs.pipeline.config.sweep_params(...)
-        self.variant = variant
+        self.knobs = knobs
         self._k = np.asarray(k_tilde, dtype=float)
         self._a = np.asarray(alpha0, dtype=float)
         self._speeds = speeds  # name -> list of speeds visible to the claim
@@ -131,7 +131,7 @@ class ComputeProvider:
 
     def with_speeds(self, speeds):
         return ComputeProvider(
-            self.params, self.variant, self._k, self._a, speeds, self._cache, self._base
+            self.params, self.knobs, self._k, self._a, speeds, self._cache, self._base
         )
 
     def _reuses_base(self, name: str):
@@ -146,11 +146,11 @@ class ComputeProvider:
         one, to the same end. Only the cells that fell by over-compression are computed
         again (``tests/test_readings.py`` compares with computing every cell)."""
         path = self._base.get(name)
-        if path is None or stability_rule(self.variant.get("stability")) != "survive":
+        if path is None or stability_rule(self.knobs.get("stability")) != "survive":
             return None
         p = self.params[name]
         own = simulation_knobs(p, {})
-        integ, mc, g = simulation_knobs(p, self.variant)
+        integ, mc, g = simulation_knobs(p, self.knobs)
         # the same simulation however the knobs spell it (DOP853 named or by default, g
         # named or the model's)
         same = Integrator(**dict(integ)) == Integrator(**dict(own[0]))
@@ -180,7 +180,7 @@ class ComputeProvider:
     def stable(self, name, v0, rows=None):
         rows = tuple(range(self._k.size)) if rows is None else tuple(rows)
         p = self.params[name]
-        sim = simulation_knobs(p, self.variant)
+        sim = simulation_knobs(p, self.knobs)
         base = self._reuses_base(name)
         # reused cells have no convergence distances: their entries are kept apart
         key = (name, sim, self._k.tobytes(), self._a.tobytes(), float(v0), base is not None)
@@ -235,5 +235,5 @@ class ComputeProvider:
             np.stack([s for s, _ in st]),
             np.stack([c for _, c in st]),
             p["max_steps"],
-            self.variant.get("stability"),
+            self.knobs.get("stability"),
         )

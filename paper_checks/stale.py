@@ -1,5 +1,5 @@
 """Outputs under results/ that the config no longer names (a configuration, return map or
-variant removed or renamed): listed in the report, removed by
+reading removed or renamed): listed in the report, removed by
 ``python -m paper_checks stale --remove``. No claim reads them; the workflow never
 deletes an output it did not make in this run."""
 

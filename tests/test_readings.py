@@ -293,7 +293,7 @@ def test_a_looser_bound_takes_the_other_cells_from_the_store_exactly(tmp_path, m
     fell by over-compression and takes the others from the configuration's store: every
     cell's steps equal computing them all (the bound never changes a step before it is
     crossed; if it did, this would fail). ``spelled``: the other knobs named at the
-    study's values, as the readings study's ``variant_of`` gives them."""
+    study's values, as the readings study's ``as_provider_knobs`` gives them."""
     cfg = copy.deepcopy(BASE)
     cfg["grid"].update(n_k=12, n_alpha=12)
     params = {"jcurve-115": sweep_params(cfg, "jcurve-115")}
@@ -349,7 +349,7 @@ def test_todays_reading_measures_what_the_study_computes():
     reg = {"C8": REGISTRY["C8"]}
     tol = {"C8": {n: 3.0 for n in reg["C8"]["published"]}}
     ctx = M.Context(reg, params, [29.0], BASE["grid"], {}, tol)
-    knobs = M.variant_of(s, s["today"])
+    knobs = M.as_provider_knobs(s, s["today"])
     doc = M.measure_reading(ctx, "today", s["today"], knobs, BASE["grid"]["n_k"], {})
     g = sl.Grid(**BASE["grid"])
     area = M.metrics_area(g)

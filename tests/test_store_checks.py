@@ -155,15 +155,15 @@ def test_claims_and_readings_read_only_the_paths_they_are_given(smoke_workflow, 
     import yaml
 
     reg = yaml.safe_load(registry.read_text())
-    variants = []
+    reading_files = []
     ctx = Context(reg, params, speeds, study["grid"], per_speed, stores={**stores})
     for g in ("noise", "explain"):
         for r in group_readings(study, g):
             out = moved / f"reading-{g}-{r['slug']}"
             run_group_reading(g, r, ctx, out)
             assert out.read_bytes() == (res / "readings" / g / f"{r['slug']}.json").read_bytes()
-            variants.append(out)
-    assert variants  # the smoke study has a noise reading
+            reading_files.append(out)
+    assert reading_files  # the smoke study has a noise reading
     from springlegs.pipeline.config import study_of
 
     check_claims(
@@ -172,7 +172,7 @@ def test_claims_and_readings_read_only_the_paths_they_are_given(smoke_workflow, 
         stores,
         rms,
         forces,
-        variants,
+        reading_files,
         [],
         params,
         speeds,

@@ -197,7 +197,7 @@ def chunk(readings: list[dict], i: int, n: int) -> list[dict]:
     return [r for r in readings if simulation_key(r) in mine]
 
 
-def variant_of(section: dict, reading: dict) -> dict:
+def as_provider_knobs(section: dict, reading: dict) -> dict:
     """A reading as ComputeProvider knobs. Today's compression bound is left to each
     configuration (one may set its own), so that today's reading is the study's."""
     mc = reading["max_compression"]

@@ -19,13 +19,13 @@ from ..report import censored, rounding_of, verdict
 from ..values import plain
 from .design import (
     KNOBS,
+    as_provider_knobs,
     chunk,
     factorial,
     moving_knobs,
     one_at_a_time,
     reading_name,
     simulation_key,
-    variant_of,
 )
 
 #: the qualitative claims a reading decides from stable maps: comparisons over a speed
@@ -47,7 +47,7 @@ CURVE_KINDS = ("force_ordering", "returnmap_fixed_points", "returnmap_alpha0_ord
 
 class CurveProvider:
     """Fig. 4's forces and the return maps of the study, recomputed under a reading's knobs
-    (``variant_of``): the provider interface of the curve claims (``forces``,
+    (``as_provider_knobs``): the provider interface of the curve claims (``forces``,
     ``returnmap``). ``study``: the config's returnmaps, returnmap_points, returnmap_span,
     max_compression. Maps are cached in ``cache`` per knobs (the grid and the stability
     criterion do not reach them)."""
@@ -227,7 +227,9 @@ def run_readings(section, readings, ctx: Context, out, progress=None) -> dict:
             name = reading_name(r, section["today"])
             knobs = {k: r[k] for k in KNOBS}
             docs.append(
-                measure_reading(ctx, name, knobs, variant_of(section, r), int(r["grid"]), cache)
+                measure_reading(
+                    ctx, name, knobs, as_provider_knobs(section, r), int(r["grid"]), cache
+                )
             )
         if progress:
             progress(i + 1, len(by_sim), rs[0])

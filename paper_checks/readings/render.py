@@ -32,7 +32,7 @@ def report_md(summary: dict, res: dict, section: dict, registry: dict, knobs_mov
             else "no factorial (config readings.chunks = 0; the knobs that moved a claim one "
             f"at a time: {', '.join(knobs_moving) or 'none'}"
         )
-        + "). Tolerances are today's (rounding + noise variants); claims counted in grid "
+        + "). Tolerances are today's (rounding + noise readings); claims counted in grid "
         "cells are compared as areas (deg x k~).",
         "",
         "Knobs and values (today's in bold):",
