@@ -90,15 +90,16 @@ def stable_cells(steps, conv, max_steps: int, stability: dict | None):
 
 
 def simulation_knobs(params: dict, knobs: dict) -> tuple:
-    """The knobs that decide a recomputation of one configuration: integrator (a dict for
-    ``simulate.Integrator``), max_compression (None: no bound) and g [m/s^2] (None: the
-    model's). ``knobs`` (a reading's) replace the configuration's."""
-    integ = {**params["integrator"], **knobs.get("integrator", {})}
+    """The knobs that decide a recomputation of one configuration, one spelling per
+    simulation: integrator (``simulate.Integrator.as_dict``: DOP853 named or by default
+    is one), max_compression (None: no bound) and g [m/s^2] (the model's, 9.81, when not
+    set). ``knobs`` (a reading's) replace the configuration's."""
+    integ = Integrator(**{**params["integrator"], **knobs.get("integrator", {})})
     mc = knobs.get("max_compression", params["max_compression"])
     return (
-        tuple(sorted(integ.items())),
+        tuple(sorted(integ.as_dict().items())),
         mc,
-        knobs.get("g"),
+        float(knobs.get("g", GRAVITY)),
     )
 
 
@@ -151,11 +152,7 @@ class ComputeProvider:
         p = self.params[name]
         own = simulation_knobs(p, {})
         integ, mc, g = simulation_knobs(p, self.knobs)
-        # the same simulation however the knobs spell it (DOP853 named or by default, g
-        # named or the model's)
-        same = Integrator(**dict(integ)) == Integrator(**dict(own[0]))
-        same &= (GRAVITY if g is None else g) == (GRAVITY if own[2] is None else own[2])
-        if not same or own[1] is None or not (mc is None or mc > own[1]):
+        if (integ, g) != (own[0], own[2]) or own[1] is None or not (mc is None or mc > own[1]):
             return None
         stores = self._cache.setdefault("__stores__", {})
         if name not in stores:
@@ -187,9 +184,7 @@ class ComputeProvider:
         missing = [j for j in rows if key + (j,) not in self._cache]
         if missing:
             integ, mc, g = sim
-            leg_kw = {"max_compression": mc}
-            if g is not None:
-                leg_kw["g"] = g
+            leg_kw = {"max_compression": mc, "g": g}
             if p.get("spring") is not None:
                 leg_kw["spring"] = p["spring"]
 

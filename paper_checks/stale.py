@@ -8,13 +8,9 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from springlegs.pipeline.config import DESIGN_PREFIX, design_points
+from springlegs.pipeline.config import DESIGN_PREFIX, GROUPS, design_points
 
-
-def _slugs(config: dict, group: str) -> set:
-    from .readings.design import group_readings
-
-    return {r["slug"] for r in group_readings(config, group)}
+from .readings.design import group_readings
 
 
 def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]:
@@ -26,12 +22,14 @@ def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]
     sweeps = set(config["configurations"])
     if with_design and "design" in config:
         sweeps |= {p["name"] for p in design_points(config)}
+    readings = {g: {r["slug"] for r in group_readings(config, g)} for g in GROUPS}
     keep = {
         "sweeps": lambda p: p.name.removesuffix(".zarr") in sweeps,
         "metrics": lambda p: p.name == "fig4_forces.csv" or p.name.rsplit("_per_", 1)[0] in sweeps,
         "returnmaps": lambda p: p.stem in config["returnmaps"],
-        "readings/noise": lambda p: p.stem in _slugs(config, "noise"),
-        "readings/explain": lambda p: p.stem in _slugs(config, "explain"),
+        **{
+            f"readings/{g}": lambda p, slugs=slugs: p.stem in slugs for g, slugs in readings.items()
+        },
         "variants": lambda p: False,  # what readings.noise / explain replaced
     }
     out = []

@@ -28,6 +28,11 @@ def _label(v) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
+def todays_integrator(config: dict) -> dict:
+    """The study's stance integrator as a reading names one (its method spelled out)."""
+    return {"method": "dop853", **config["integrator"]}
+
+
 def check_readings(config: dict) -> dict:
     """The ``readings`` section with today's reading, the study's own, derived from the
     study (so the default study keeps it, whatever the config says): its compression bound,
@@ -60,7 +65,7 @@ def check_readings(config: dict) -> dict:
     if not survive:
         r["stability"] = {"survive": {"rule": "survive"}, **r["stability"]}
         survive = ["survive"]
-    study_i = {"method": "dop853", **config["integrator"]}
+    study_i = todays_integrator(config)
     same = [n for n, v in r["integrator"].items() if v == study_i]
     if not same:
         if "study" in r["integrator"]:
@@ -95,7 +100,7 @@ def group_readings(config: dict, group: str) -> list[dict]:
     today = {
         "max_compression": float(config["max_compression"]),
         "stability": {"rule": "survive"},
-        "integrator": {"method": "dop853", **config["integrator"]},
+        "integrator": todays_integrator(config),
         "g": GRAVITY,
     }
     out = []

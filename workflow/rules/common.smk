@@ -57,10 +57,6 @@ PAPER_BETA0S = sorted(
 BETA0S = study.study_beta0s(config)  # knee angles the figures colour, one colour each
 STUDY = study.study_of(config)  # the config less the job size (what the report hashes)
 
-RUN_READING_FILES = [
-    f"results/readings/{g}/{r}.json" for g, slugs in RUN_READINGS.items() for r in slugs
-]
-
 PATHS = {
     # a sweep job's output: one store per configuration of its batch (jobs.sweep.chunk_store)
     "chunk": "results/sweeps/chunks/{batch}/{chunk}",
@@ -85,6 +81,9 @@ PATHS = {
     "design_md": "results/design/design.md",
 }
 FIGURES = ["fig4", "fig5", "fig6", "fig7", "fig8"]
+RUN_READING_FILES = [
+    PATHS["reading"].format(group=g, reading=r) for g, slugs in RUN_READINGS.items() for r in slugs
+]
 
 # The code each job runs (its script and the project modules that script imports,
 # transitively): a rule lists it as input `code`, so that editing any of it reruns
