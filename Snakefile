@@ -23,6 +23,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/checks.smk"
 include: "workflow/rules/design.smk"
 include: "workflow/rules/readings.smk"
+include: "workflow/rules/optimize.smk"
 
 
 # Rules that read a few files and write one, in at most a few seconds: on a cluster they run
@@ -49,6 +50,9 @@ localrules:
     readings_matrix,
     plot_readings,
     readings,
+    optimize_study,
+    plot_optimize,
+    optimize,
 
 
 rule all:

@@ -335,3 +335,50 @@ def test_rerun_after_editing_one_figure(benchmark, fresh_clone, edit):
         fig.write_text(fig.read_text() + "\n# edited\n")
     benchmark.pedantic(_snakemake, (fresh_clone,), rounds=1, iterations=1)
     benchmark.extra_info["jobs"] = _jobs_run(fresh_clone)
+
+
+def _search_trials(n: int = 8, seed: int = 7) -> list[dict]:
+    """``n`` designs of the default search's space, drawn uniformly with a fixed seed."""
+    from springlegs.pipeline import optimize as opt
+
+    s = opt.settings(DEFAULT_CONFIG)
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        params = {"beta0": float(rng.integers(100, 176))}
+        params |= {f"dy{i + 1}": float(rng.random()) for i in range(len(s["interior_x"]) + 1)}
+        out.append(opt.design_of(params, s))
+    return out
+
+
+def test_one_search_trial(benchmark):
+    """One trial of the default spring search (issue 27 §4: at most 2 s on 2 cores): the
+    three objectives of a design drawn from the search's space, in this process (JIT
+    excluded), averaged over eight seeded uniform draws."""
+    from springlegs.pipeline import optimize as opt
+
+    s = opt.settings(DEFAULT_CONFIG)
+    designs = _search_trials()
+    opt.evaluate(DEFAULT_CONFIG, s, {**designs[0], "beta0": 140.0})  # compile
+
+    def trials():
+        for c in designs:
+            opt.evaluate(DEFAULT_CONFIG, s, c)
+
+    benchmark.pedantic(trials, rounds=1, iterations=1)
+    benchmark.extra_info["trials"] = len(designs)
+    if not benchmark.disabled:
+        benchmark.extra_info["seconds_per_trial"] = benchmark.stats.stats.mean / len(designs)
+
+
+def test_default_search_whole_process(benchmark, fresh_clone):
+    """`snakemake -j2 optimize` of the default config from a fresh clone: 200 trials, two
+    workers, the kernels' compilation included (issue 27 §4: at most 10 min)."""
+    if benchmark.disabled:  # quick mode (CI): .ci/run runs a small search instead
+        pytest.skip("quick mode: CI runs the small search of config/smoke.yaml")
+    d, env = fresh_clone
+    cmd = [sys.executable, "-m", "snakemake", "optimize", "-j2", "-q"]
+    benchmark.pedantic(
+        subprocess.run, (cmd,), {"cwd": d, "env": env, "check": True}, rounds=1, iterations=1
+    )
+    assert (d / "results" / "optimize" / "pareto.csv").is_file()

@@ -52,6 +52,22 @@ figures:
 
 claims_registry: paper_checks/claims.yaml
 
+# The spring search (`snakemake -j2 optimize`; docs/methods.md §8): of all monotone knee
+# springs (pchip through (0, 0), points at interior_x, (1, 1)) and knee angles, which run
+# best by the paper's own measures, on the study's grid and speeds.
+optimize:
+  family: knee                          # knee: model segmented's knee spring and beta0; leg: slip's leg spring
+  interior_x: [0.2, 0.4, 0.6, 0.8]      # x of the searched points (their y are the parameters)
+  beta0: {low: 100, high: 175, step: 1} # knee angles [deg]
+  objectives: [speed_range, highest_speed, stable_cells]  # each maximised
+  k_tilde: 41.2698                      # row of the speed range (as C1-C3)
+  v0: 29                                # speed of the stable cells (as C6)
+  trials: 200                           # in all: a rerun with more continues the search
+  workers: 2                            # Snakemake jobs sharing the storage
+  seed: 2026
+  startup_trials: 20                    # random trials before TPE
+  storage: null                         # null: sqlite:///results/optimize/search.db; a URL; journal:PATH
+
 # The readings study (`snakemake -j2 readings`; docs/methods.md §7): every claim recomputed
 # under other plausible readings of the methods. A reading is one value per knob; the
 # design is the one-at-a-time set around today's reading (the study's own, taken from the

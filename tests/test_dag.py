@@ -31,6 +31,13 @@ ALL_RULES = {
 }
 #: the design map's own rules (`snakemake design`; its sweeps are sweep_chunk jobs)
 DESIGN_RULES = {"design_table", "plot_design", "design"}
+OPTIMIZE_RULES = {
+    "optimize_study",
+    "optimize_worker",
+    "optimize_tables",
+    "plot_optimize",
+    "optimize",
+}
 #: the readings study's rules (`snakemake readings`)
 READINGS_RULES = {
     "readings_one_at_a_time",
@@ -131,6 +138,12 @@ RUN_BY = {
     "workflow/scripts/readings_factorial.py": set(),
     "workflow/scripts/readings_matrix.py": set(),
     "workflow/scripts/plot_readings.py": set(),
+    # the spring search is not part of `all` (snakemake optimize)
+    "src/springlegs/objectives.py": set(),
+    "src/springlegs/pipeline/optimize.py": set(),
+    "src/springlegs/pipeline/jobs/optimize.py": set(),
+    **{f"workflow/scripts/{s}.py": set() for s in ("optimize_study", "optimize_worker")},
+    **{f"workflow/scripts/{s}.py": set() for s in ("optimize_tables", "plot_optimize")},
 }
 
 
@@ -308,11 +321,12 @@ def test_the_slurm_profile_names_only_rules_of_the_workflow():
     or is a cluster job with measured resources; the heavy stages are cluster jobs."""
     prof = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
     local, cluster = _localrules(), set(prof["set-resources"])
-    rules = ALL_RULES | {"all"} | DESIGN_RULES | READINGS_RULES
+    rules = ALL_RULES | {"all"} | DESIGN_RULES | READINGS_RULES | OPTIMIZE_RULES
     assert local <= rules and cluster <= rules
     assert not local & cluster
     assert local | cluster == rules
     assert {"sweep_chunk", "readings_one_at_a_time", "readings_factorial"} <= cluster
+    assert {"optimize_worker", "optimize_tables"} <= cluster
     assert "groups" not in prof  # measured slower: one srun step and Snakemake start each
     assert prof["slurm-status-command"] == "squeue"  # the CI cluster has no accounting
     assert prof["executor"] == "slurm"

@@ -29,6 +29,7 @@ wildcard_constraints:
     group="noise|explain",
     reading="[a-z0-9][a-z0-9.+-]*",
     fig="fig[0-9]+",
+    worker="[0-9]+",
 
 
 NAMES = list(config["configurations"])
@@ -79,6 +80,12 @@ PATHS = {
     "walltime_html": "results/report/walltime.html",
     "design_csv": "results/design/design.csv",
     "design_md": "results/design/design.md",
+    "optimize_study": "results/optimize/study.json",
+    "optimize_worker": "results/optimize/workers/{worker}.json",
+    "optimize_trials": "results/optimize/trials.csv",
+    "optimize_pareto": "results/optimize/pareto.csv",
+    "optimize_references": "results/optimize/references.csv",
+    "optimize_md": "results/optimize/optimize.md",
 }
 FIGURES = ["fig4", "fig5", "fig6", "fig7", "fig8"]
 RUN_READING_FILES = [
@@ -197,4 +204,32 @@ def readings_targets(wildcards):
         READING_PATHS["md"],
         PATHS["figure"].format(fig="readings"),
         PATHS["figure"].format(fig="resolution"),
+    ]
+
+
+def optimize_search(wildcards=None):
+    """The config's spring search checked and completed (``pipeline.optimize.settings``),
+    only when a search job is asked for: a study edit never fails on it."""
+    if "optimize" not in config:
+        sys.exit("the config has no `optimize` section (see config/config.yaml): no search")
+    from springlegs.pipeline import optimize as search
+
+    try:
+        return search.settings(config)
+    except ValueError as err:
+        sys.exit(f"invalid configuration: {err}")  # one line, as every config error
+
+
+def optimize_workers(wildcards=None):
+    return expand(PATHS["optimize_worker"], worker=range(optimize_search()["workers"]))
+
+
+def optimize_targets(wildcards):
+    optimize_search()
+    return [
+        PATHS["optimize_trials"],
+        PATHS["optimize_pareto"],
+        PATHS["optimize_references"],
+        PATHS["optimize_md"],
+        PATHS["figure"].format(fig="optimize"),
     ]

@@ -190,6 +190,39 @@ properties:
              type: array, minItems: 1, uniqueItems: true, items: {type: string}}
       k_tilde: {description: "the stiffness row [1] whose stable speed range the map gives", type: number, minimum: 0}
       v0: {description: "the speed [m/s] of the map's stable cells, alpha widths and minimum k_tilde", type: number, exclusiveMinimum: 0}
+  optimize:
+    description: "the spring search (`snakemake -j2 optimize`): a seeded multi-objective Optuna search over monotone springs (pchip through (0, 0), interior_x and (1, 1)) and, for the knee family, beta0"
+    type: object
+    additionalProperties: false
+    required: [family, interior_x, objectives, k_tilde, v0, trials, workers, seed, startup_trials]
+    properties:
+      family: {description: "knee: the knee spring of model segmented and beta0; leg: the leg spring of slip", enum: [knee, leg]}
+      interior_x:
+        description: "x of the spring's interior points, increasing, strictly inside (0, 1); their y are searched"
+        type: array
+        minItems: 1
+        items: {type: number}
+      beta0:
+        description: "knee angles [deg] searched (family knee): low to high, in steps of step if given"
+        type: object
+        additionalProperties: false
+        required: [low, high]
+        properties:
+          low: {type: number}
+          high: {type: number}
+          step: {type: number, exclusiveMinimum: 0}
+      objectives:
+        description: "what is maximised: speed_range (in the row k_tilde), highest_speed, stable_cells (at v0)"
+        type: array
+        minItems: 1
+        items: {type: string}
+      k_tilde: {description: "the stiffness row [1] of the speed range (a node of the grid)", type: number, minimum: 0}
+      v0: {description: "the speed [m/s] of the stable cells (one of the swept speeds)", type: number, exclusiveMinimum: 0}
+      trials: {description: "trials in all (a rerun with more continues the search)", type: integer}
+      workers: {description: "Snakemake jobs running trials against the one storage", type: integer}
+      seed: {description: "seed of the sampler (TPE)", type: integer}
+      startup_trials: {description: "random trials before TPE models the front", type: integer, minimum: 0}
+      storage: {description: "an Optuna storage: null (sqlite:///results/optimize/search.db), a database URL, or journal:PATH (a JournalStorage file, e.g. on a cluster's shared filesystem)", type: [string, "null"]}
   readings:
     description: "the readings study (`snakemake -j2 readings`): the claims under other readings of the methods, one knob at a time around today's (the study's own: its max_compression, integrator and grid, g = 9.81, rule survive; added to the values when missing) and in the factorial of the knobs that move a claim"
     type: object

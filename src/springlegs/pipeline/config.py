@@ -225,9 +225,16 @@ def batches(config: dict, names: list[str]) -> dict[str, list[str]]:
 
 
 #: config keys that change no claim: how the work is split into jobs (never a result),
-#: the design map and the readings study (their own targets, which the claims do not read;
+#: the design map, the readings study and the spring search (their own targets, which the
+#: claims do not read;
 #: the readings' ``noise`` and ``explain``, which check_claims reads, stay: :func:`study_of`)
-JOB_LAYOUT_KEYS = ("speeds_per_job", "configurations_per_job", "design", "readings")
+JOB_LAYOUT_KEYS = (
+    "speeds_per_job",
+    "configurations_per_job",
+    "design",
+    "readings",
+    "optimize",
+)
 
 
 #: keys of ``figures`` that only a figure reads (Fig. 6's speeds); Fig. 4's knee angles

@@ -492,3 +492,103 @@ def plot_resolution(summary_json: str, out: str) -> None:
     ]
     fig.legend(handles=key, loc="outside lower center", ncol=4, frameon=False, fontsize=7)
     _save(fig, out)
+
+
+#: an objective of the spring search as an axis label
+_OBJECTIVE_LABEL = {
+    "speed_range": "speed range at {k} = {k_tilde:g} [m/s]",
+    "highest_speed": "highest stable speed [m/s]",
+    "stable_cells": "stable cells at {v0:g} m/s",
+}
+
+
+def plot_optimize(trials_csv, pareto_csv, references_csv, s: dict, out: str) -> None:
+    """The spring search (``jobs.optimize`` tables; ``s`` the search's settings): the
+    front in each pair of objectives (every trial grey, the Pareto designs coloured, the
+    paper's legs marked), the Pareto designs' force-elongation curves beside Table 1's J
+    curve and the linear spring, and each objective's best so far against the trial."""
+    from ..equations import j_curve
+    from ..springs import Spring
+
+    plt.rcParams.update(STYLE)
+    trials, pareto = metrics.read_csv(trials_csv), metrics.read_csv(pareto_csv)
+    refs = [r for r in metrics.read_csv(references_csv) if r["role"] == "configuration"]
+    objs = s["objectives"]
+    label = {o: _OBJECTIVE_LABEL[o].format(k=_K, k_tilde=s["k_tilde"], v0=s["v0"]) for o in objs}
+    pairs = [(a, b) for i, a in enumerate(objs) for b in objs[i + 1 :]]
+    top = [f"p{i}" for i in range(len(pairs)) for _ in range(2)]
+    bottom = ["c"] * max(1, len(pairs)) + ["g"] * max(1, len(pairs))
+    fig, ax = plt.subplot_mosaic(
+        [top, bottom] if pairs else [bottom],
+        figsize=(3.2 * max(2, len(pairs)), 6.0 if pairs else 3.2),
+        layout="constrained",
+    )
+    colors = {r["trial"]: styles.PALETTE[i % len(styles.PALETTE)] for i, r in enumerate(pareto)}
+    markers = "sD^v<>ph"
+    for i, (a, b) in enumerate(pairs):
+        p = ax[f"p{i}"]
+        p.scatter(
+            [t[a] for t in trials],
+            [t[b] for t in trials],
+            s=8,
+            color="0.75",
+            label="trials" if i == 0 else None,
+        )
+        for r in pareto:
+            p.scatter(
+                r[a],
+                r[b],
+                s=22,
+                color=colors[r["trial"]],
+                edgecolor="k",
+                lw=0.4,
+                label="Pareto designs" if i == 0 and r is pareto[0] else None,
+                zorder=3,
+            )
+        for j, r in enumerate(refs):
+            p.scatter(
+                r[a],
+                r[b],
+                s=40,
+                marker=markers[j % len(markers)],
+                facecolor="none",
+                edgecolor="k",
+                lw=1.0,
+                label=r["name"] if i == 0 else None,
+                zorder=4,
+            )
+        p.set_xlabel(label[a])
+        p.set_ylabel(label[b])
+    c = ax["c"]
+    x = np.linspace(0, 1, 201)
+    for r in pareto:
+        pts = [tuple(float(v) for v in q.split(",")) for q in r["spring_points"].split()]
+        c.plot(x, Spring(pts, "pchip")(x), color=colors[r["trial"]], lw=1.0)
+    c.plot(x, [j_curve(v) for v in x], color="k", ls="--", lw=1.4, label="Table 1's J curve")
+    c.plot(x, x, color="k", ls=":", lw=1.0, label="linear spring")
+    c.set_xlabel("elongation x (1: 30 % leg compression)")
+    c.set_ylabel("force y (1 at x = 1)")
+    c.set_title("Pareto designs' springs")
+    c.legend(loc="upper left", frameon=False)
+    g = ax["g"]
+    order = sorted(trials, key=lambda t: t["trial"])
+    for k, o in enumerate(objs):
+        best = np.maximum.accumulate([t[o] for t in order])
+        top_v = best[-1] if best[-1] else 1.0
+        g.step(
+            range(1, len(order) + 1),
+            best / top_v,
+            where="post",
+            color=styles.PALETTE[k % len(styles.PALETTE)],
+            label=o,
+        )
+    g.set_xlabel("trials complete")
+    g.set_ylabel("best so far / best found")
+    g.set_title("search progress")
+    g.legend(loc="lower right", frameon=False)
+    fig.suptitle(
+        f"Spring search: {len(trials)} trials, {len(pareto)} on the Pareto front", fontsize=9
+    )
+    if pairs:
+        _legend_outside(fig, ax["p0"], "lower center")
+    _save(fig, out)

@@ -1,0 +1,320 @@
+"""The spring search (`snakemake optimize`, springlegs.pipeline.optimize): designs, exact
+objectives, a seeded study, workers sharing one storage, a killed worker, bad input."""
+
+import copy
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from springlegs import metrics
+from springlegs.objectives import leg_objectives
+from springlegs.pipeline import config as study
+from springlegs.pipeline import optimize as opt
+from springlegs.pipeline.jobs.design import design_row
+from springlegs.simulate import sweep_cells
+from springlegs.springs import Spring
+from workflow import ROOT, repo_env, snakemake
+
+SMOKE = study.load_yaml(ROOT / "config" / "smoke.yaml")
+
+
+def search_config(storage: str = "sqlite:////tmp/unused.db", **optimize) -> dict:
+    """The smoke study on more speeds (so the three objectives differ between springs)
+    with a small search."""
+    c = copy.deepcopy(SMOKE)
+    c["speeds"] = {"start": 5, "stop": 29, "step": 4}
+    c["figures"]["fig6_speeds"] = [5, 9, 13]
+    c["optimize"] = {**c["optimize"], "v0": 9, "storage": storage, **optimize}
+    return c
+
+
+def _complete(cfg):
+    return opt.complete_trials(cfg, opt.settings(cfg))
+
+
+# -- designs ------------------------------------------------------------------------------
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(0.0, 1.0), min_size=4, max_size=4), st.floats(100, 175))
+def test_every_draw_is_a_monotone_spring_through_the_ends(dy, beta0):
+    s = opt.settings(search_config("sqlite:////tmp/unused.db"))
+    params = {"beta0": beta0} | {f"dy{i + 1}": v for i, v in enumerate(dy)}
+    c = opt.design_of(params, s)
+    pts = c["spring"]["points"]
+    assert pts[0] == [0.0, 0.0] and pts[-1] == [1.0, 1.0]
+    assert [p[0] for p in pts[1:-1]] == s["interior_x"]
+    ys = [p[1] for p in pts]
+    assert all(a <= b for a, b in zip(ys, ys[1:], strict=False))
+    curve = Spring(tuple(map(tuple, pts)), "pchip")  # the library's own checks, the curve's too
+    x = np.linspace(0, 1, 401)
+    assert np.all(np.diff(curve(x)) >= -1e-12)
+
+
+def test_a_design_pastes_into_a_configuration_and_the_cli():
+    from springlegs.pipeline.jobs.optimize import spring_points_text
+    from springlegs.springs import parse_points
+
+    s = opt.settings(search_config("sqlite:////tmp/unused.db"))
+    c = opt.design_of({"beta0": 131.0, "dy1": 0.1, "dy2": 0.3, "dy3": 0.2, "dy4": 0.7}, s)
+    text = spring_points_text(c["spring"]["points"])
+    assert [list(p) for p in parse_points(text)] == c["spring"]["points"]  # exact floats
+    cfg = copy.deepcopy(SMOKE)
+    cfg["configurations"]["found"] = json.loads(json.dumps(c))
+    study.validate(cfg, root=ROOT)
+
+
+# -- objectives: exact, as the full sweep's metrics ----------------------------------------
+
+
+LEGS = [
+    {"model": "jcurve", "beta0": 115},
+    {"model": "constant", "beta0": 165},
+    {"model": "slip"},
+    {
+        "model": "segmented",
+        "beta0": 140,
+        "spring": {"points": [[0, 0], [0.3, 0.05], [0.6, 0.3], [1, 1]], "interpolation": "pchip"},
+    },
+]
+
+
+@pytest.mark.parametrize("leg", LEGS, ids=lambda c: f"{c['model']}-{c.get('beta0', '')}")
+def test_objectives_are_the_full_sweeps_metrics(leg, tmp_path):
+    """The objectives from the cells they need equal the design table's values from the
+    whole sweep's metrics (every speed, every cell)."""
+    cfg = search_config("sqlite:////tmp/unused.db")
+    s = opt.settings(cfg)
+    p = study.leg_sweep_params(cfg, leg)
+    v = study.speeds(cfg)
+    steps, _ = sweep_cells(p, v)
+    import xarray as xr
+
+    g = p["grid"]
+    ds = xr.Dataset(
+        {"steps": (("v0", "k_tilde", "alpha0"), steps)},
+        coords={
+            "v0": v,
+            "k_tilde": np.linspace(g["k_min"], g["k_max"], g["n_k"]),
+            "alpha0": np.linspace(g["alpha_min"], g["alpha_max"], g["n_alpha"]),
+        },
+        attrs={"max_steps": p["max_steps"]},
+    )
+    metrics.write_csv(metrics.per_speed(ds), tmp_path / "s.csv")
+    metrics.write_csv(metrics.per_k_tilde(ds), tmp_path / "k.csv")
+    row = design_row(
+        {"leg": "x", "beta0": 0, "name": "x"},
+        tmp_path / "s.csv",
+        tmp_path / "k.csv",
+        s["k_tilde"],
+        s["v0"],
+    )
+    got = leg_objectives(p, v, s["k_tilde"], s["v0"])
+    assert got == {
+        "speed_range": np.nan_to_num(row["range_high"] - row["range_low"]),
+        "highest_speed": np.nan_to_num(row["v_highest"]),
+        "stable_cells": row["stable_cells"],
+    }
+    # and the same on one thread: a trial is a pure function of its parameters
+    assert leg_objectives(p, v, s["k_tilde"], s["v0"], threads=1) == got
+
+
+# -- the study: seeded, shared, resumable ----------------------------------------------------
+
+
+def test_one_seeded_worker_gives_the_same_study_run_to_run(tmp_path):
+    runs = []
+    for i in range(2):
+        cfg = search_config(f"sqlite:///{tmp_path}/{i}.db", trials=8, workers=1)
+        opt.create_study(cfg)
+        rec = opt.run_worker(cfg, 0, progress=False)
+        assert rec["trials"] == list(range(8))
+        runs.append([(r["params"], r["values"]) for r in _complete(cfg)])
+    assert runs[0] == runs[1]
+    assert len({json.dumps(p) for p, _ in runs[0]}) == 8  # eight different draws
+
+
+def test_a_rerun_with_more_trials_continues_and_draws_anew(tmp_path):
+    cfg = search_config(f"sqlite:///{tmp_path}/s.db", trials=5, workers=1)
+    opt.create_study(cfg)
+    opt.run_worker(cfg, 0, progress=False)
+    first = _complete(cfg)
+    assert opt.run_worker(cfg, 0, progress=False)["trials"] == []  # nothing left to do
+    cfg["optimize"]["trials"] = 9
+    assert opt.run_worker(cfg, 0, progress=False)["slots"] == [5, 6, 7, 8]
+    rows = _complete(cfg)
+    assert rows[:5] == first and [r["slot"] for r in rows] == list(range(9))
+    assert len({json.dumps(r["params"]) for r in rows}) == 9  # no draw of the first run repeated
+
+
+def _worker_process(cfg, worker, tmp_path):
+    path = tmp_path / f"cfg-{worker}.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    code = (
+        "import sys; from springlegs.pipeline import config, optimize as o;"
+        "o.run_worker(config.load_yaml(sys.argv[1]), int(sys.argv[2]), progress=False)"
+    )
+    return subprocess.Popen(
+        [sys.executable, "-c", code, str(path), str(worker)],
+        env=repo_env(ROOT),
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+@pytest.mark.parametrize("storage", ["sqlite", "journal"])
+def test_two_workers_on_one_storage_complete_exactly_the_trials_asked_for(tmp_path, storage):
+    spec = f"sqlite:///{tmp_path}/s.db" if storage == "sqlite" else f"journal:{tmp_path}/s.log"
+    cfg = search_config(spec, trials=9, workers=2)
+    opt.create_study(cfg)
+    procs = [_worker_process(cfg, w, tmp_path) for w in (0, 1)]
+    for p in procs:
+        assert p.wait(timeout=300) == 0, p.stderr.read()
+    rows = _complete(cfg)
+    assert sorted(r["slot"] for r in rows) == list(range(9))
+    assert {r["worker"] for r in rows} == {0, 1}
+    assert len({json.dumps(r["params"]) for r in rows}) == 9
+
+
+@pytest.mark.parametrize("storage", ["sqlite", "journal"])
+def test_a_killed_workers_trial_is_failed_and_run_again(tmp_path, storage):
+    """A worker killed mid-trial leaves a RUNNING trial; its rerun fails it, runs its
+    parameters again, and the search still ends with exactly the trials asked for."""
+    import optuna
+    from optuna.trial import TrialState
+
+    spec = f"sqlite:///{tmp_path}/s.db" if storage == "sqlite" else f"journal:{tmp_path}/s.log"
+    # a finer grid: a trial lasts long enough to be killed in
+    cfg = search_config(spec, trials=4, workers=1)
+    cfg["grid"] |= {"n_k": 24, "n_alpha": 24}
+    cfg["optimize"]["k_tilde"] = 50 * 20 / 23
+    opt.create_study(cfg)
+    s = opt.settings(cfg)
+    store = opt.open_storage(spec)
+    name = opt.study_name(cfg, s)
+    killed = None
+    for _attempt in range(5):
+        p = _worker_process(cfg, 0, tmp_path)
+        deadline = time.time() + 120
+        while killed is None and time.time() < deadline and p.poll() is None:
+            ts = optuna.load_study(study_name=name, storage=store).get_trials(deepcopy=False)
+            running = [t for t in ts if t.state == TrialState.RUNNING and t.params]
+            if running and running[0].number >= 1:  # the second trial, drawn, computing
+                p.send_signal(signal.SIGKILL)
+                p.wait()
+                t = optuna.load_study(study_name=name, storage=store).trials[running[0].number]
+                killed = t if t.state == TrialState.RUNNING else None
+            time.sleep(0.02)
+        if killed is not None:
+            break
+        p.kill()
+        p.wait()
+    assert killed is not None, "no worker was killed mid-trial in five attempts"
+    rec = opt.run_worker(cfg, 0, progress=False)
+    assert rec["recovered"] == [killed.number]
+    ts = optuna.load_study(study_name=name, storage=store).trials
+    assert ts[killed.number].state == TrialState.FAIL
+    rows = _complete(cfg)
+    assert sorted(r["slot"] for r in rows) == list(range(4))
+    again = [r for r in rows if r["retry_of"] == killed.number]
+    assert len(again) == 1 and again[0]["params"] == killed.params
+
+
+# -- bad input: one line naming the key, before any work ----------------------------------
+
+
+BAD = [
+    ({"beta0": {"low": 170, "high": 110}}, "optimize.beta0"),
+    ({"interior_x": [0.5, 0.25]}, "optimize.interior_x"),
+    ({"interior_x": []}, "interior_x"),
+    ({"objectives": ["fastest"]}, "optimize.objectives"),
+    ({"trials": 0}, "optimize.trials"),
+    ({"storage": f"sqlite:///{__file__}/s.db"}, "optimize.storage"),  # under a file
+    ({"storage": "not a url"}, "optimize.storage"),
+    ({"v0": 11}, "optimize.v0"),
+    ({"k_tilde": 40}, "optimize.k_tilde"),
+]
+
+
+@pytest.mark.parametrize("change,key", BAD, ids=[k + str(i) for i, (_, k) in enumerate(BAD)])
+def test_bad_search_input_is_one_line_naming_the_key(change, key):
+    cfg = search_config(**change)
+    with pytest.raises(ValueError, match=key.replace(".", r"\.")):
+        study.validate(cfg, root=ROOT)
+        opt.settings(cfg)
+
+
+@pytest.mark.parametrize("change,key", [BAD[0], BAD[5]])
+def test_snakemake_optimize_refuses_bad_input_before_any_job(tmp_path, change, key):
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text(yaml.safe_dump(search_config(**{"storage": "sqlite:///s.db", **change})))
+    r = snakemake(tmp_path, cfg, "-j1", "optimize", check=False)
+    out = r.stdout + r.stderr
+    # Snakemake's banner, then the one line as it builds the DAG (the search's keys are
+    # checked only when it is asked for), no job run
+    assert r.returncode != 0 and "Traceback" not in out, out
+    assert out.splitlines()[-1].startswith("invalid configuration: config key " + key), out
+    assert out.count("invalid configuration") == 1
+    assert not (tmp_path / "results").exists() and not (tmp_path / "s.db").exists()
+
+
+# -- the pipeline: the Pareto designs recomputed as configurations -------------------------
+
+
+@pytest.fixture(scope="module")
+def searched(tmp_path_factory):
+    """`snakemake -j2 optimize` on the small search, in a directory of its own."""
+    wd = tmp_path_factory.mktemp("search")
+    cfg = wd / "search.yaml"
+    cfg.write_text(yaml.safe_dump(search_config("sqlite:///results/optimize/search.db")))
+    snakemake(wd, cfg, "-j2", "optimize", "-q", env=repo_env(ROOT))
+    return wd
+
+
+def test_the_search_writes_its_tables_and_figure(searched):
+    res = searched / "results"
+    trials = metrics.read_csv(res / "optimize" / "trials.csv")
+    assert [t["slot"] for t in sorted(trials, key=lambda t: t["slot"])] == list(range(12))
+    pareto = metrics.read_csv(res / "optimize" / "pareto.csv")
+    objs = opt.settings(search_config("sqlite:///results/optimize/search.db"))["objectives"]
+    front = opt.pareto_front([{"values": t} for t in trials], objs)
+    assert sorted(p["trial"] for p in pareto) == sorted(t["values"]["trial"] for t in front)
+    md = (res / "optimize" / "optimize.md").read_text()
+    assert f"holds {len(pareto)} design(s)" in md and "jcurve-115" in md
+    assert (res / "figures" / "optimize.pdf").stat().st_size > 10_000
+    # a second run has nothing to do
+    r = snakemake(searched, searched / "search.yaml", "-n", "optimize", env=repo_env(ROOT))
+    assert "Nothing to be done" in r.stdout + r.stderr
+
+
+def test_each_pareto_design_through_the_pipeline_gives_the_searchs_values(searched, tmp_path):
+    pareto = metrics.read_csv(searched / "results" / "optimize" / "pareto.csv")
+    cfg = search_config("sqlite:///results/optimize/search.db")
+    s = opt.settings(cfg)
+    found = {f"found-{p['trial']}": json.loads(p["configuration"]) for p in pareto}
+    cfg["configurations"] |= found
+    del cfg["optimize"]
+    path = tmp_path / "found.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    targets = [f"results/metrics/{n}_per_{w}.csv" for n in found for w in ("speed", "k")]
+    snakemake(tmp_path, path, "-j2", *targets, "-q", env=repo_env(ROOT))
+    for p in pareto:
+        n = f"found-{p['trial']}"
+        row = design_row(
+            {"leg": n, "beta0": 0, "name": n},
+            tmp_path / f"results/metrics/{n}_per_speed.csv",
+            tmp_path / f"results/metrics/{n}_per_k.csv",
+            s["k_tilde"],
+            s["v0"],
+        )
+        assert p["speed_range"] == np.nan_to_num(row["range_high"] - row["range_low"])
+        assert p["highest_speed"] == np.nan_to_num(row["v_highest"])
+        assert p["stable_cells"] == row["stable_cells"]
