@@ -318,3 +318,48 @@ def test_each_pareto_design_through_the_pipeline_gives_the_searchs_values(search
         assert p["speed_range"] == np.nan_to_num(row["range_high"] - row["range_low"])
         assert p["highest_speed"] == np.nan_to_num(row["v_highest"])
         assert p["stable_cells"] == row["stable_cells"]
+
+
+def test_the_ci_check_of_a_search_passes_and_fails_on_a_broken_table(searched, tmp_path):
+    import shutil
+
+    sys.path.insert(0, str(ROOT / "tools"))
+    from check_search import problems
+
+    cfg = search_config("sqlite:///results/optimize/search.db")
+    assert problems(searched, cfg) == []
+    copy_ = tmp_path / "copy"
+    shutil.copytree(searched / "results", copy_ / "results")
+    trials = copy_ / "results" / "optimize" / "trials.csv"
+    lines = trials.read_text().splitlines(keepends=True)
+    trials.write_text("".join(lines[:-1]))  # a trial lost
+    assert any("slots" in p for p in problems(copy_, cfg))
+    trials.write_text("".join(lines))
+    pareto = copy_ / "results" / "optimize" / "pareto.csv"
+    rows = metrics.read_csv(pareto)
+    rows[0]["stable_cells"] += 1  # a Pareto value that is not its trial's
+    metrics.write_csv(rows, pareto)
+    assert any("not its trials.csv row" in p for p in problems(copy_, cfg))
+
+
+def test_the_leg_family_searches_slips_leg_spring(tmp_path):
+    """Family leg: the design is slip with a pchip leg spring (no beta0), compared with
+    SLIP's linear spring; the tables and findings are written."""
+    from springlegs.pipeline.jobs.optimize import write_tables
+
+    cfg = search_config(f"sqlite:///{tmp_path}/s.db", family="leg", trials=3, workers=1)
+    opt.create_study(cfg)
+    opt.run_worker(cfg, 0, progress=False)
+    rows = _complete(cfg)
+    assert all(set(r["params"]) == {"dy1", "dy2", "dy3", "dy4"} for r in rows)
+    c = opt.design_of(rows[0]["params"], opt.settings(cfg))
+    assert c["model"] == "slip" and "beta0" not in c
+    out = {k: tmp_path / f"{k}.csv" for k in ("trials", "pareto", "references")}
+    out["md"] = tmp_path / "optimize.md"
+    got = write_tables(cfg, out, threads=1)
+    assert [r["name"] for r in got["references"]] == ["slip", "slip"]
+    assert {r["role"] for r in got["references"]} == {"configuration", "same beta0"}
+    slip = opt.evaluate(cfg, opt.settings(cfg), {"model": "slip"})
+    for p in got["pareto"]:
+        assert all(p[f"gain_{o}"] == p[o] - slip[o] for o in slip)
+    assert "gain over the slip leg" in out["md"].read_text().lower()

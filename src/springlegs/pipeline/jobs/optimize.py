@@ -106,7 +106,11 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
         f"Study `{opt.study_name(config, s)}`: {len(trials)} trials of the {s['family']} "
         f"family ({opt.FAMILIES[s['family']]} with a pchip spring through (0, 0), points at "
         f"x = {', '.join(f'{x:g}' for x in xs)} and (1, 1)"
-        + (f", beta0 {s['beta0']['low']:g}–{s['beta0']['high']:g} deg" if "beta0" in s else "")
+        + (
+            f", beta0 {s['beta0']['low']:g}–{s['beta0']['high']:g} deg"
+            if s["family"] == "knee"
+            else ""
+        )
         + f"), seed {s['seed']}, {s['workers']} worker(s). Objectives, each maximised: "
         + ", ".join(objs)
         + f" (speed range in the row k~ = {s['k_tilde']:g}, stable cells at v0 = "
@@ -161,7 +165,7 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
             f"worst {min(g):+g}; {sum(v > 0 for v in g)} of {len(g)} gain."
         )
     lines += ["", "**What the Pareto designs have in common:**", ""]
-    if "beta0" in s:
+    if s["family"] == "knee":
         b = [p["beta0"] for p in pareto]
         lines.append(
             f"- beta0: {min(b):g}–{max(b):g} deg, median {statistics.median(b):g} deg "

@@ -1,0 +1,70 @@
+"""Check a finished spring search's outputs (`snakemake optimize`), as .ci/run does:
+
+    python tools/check_search.py WORKDIR CONFIG
+
+Exactly the trials asked for, each slot once; every trial's draw a different design; the
+Pareto table the front of the trials; the paper's legs of the family evaluated; the
+findings and the figure written. Exits 1 with what is wrong.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from springlegs import metrics
+from springlegs.pipeline import config as study
+from springlegs.pipeline import optimize as opt
+
+
+def problems(workdir: Path, config: dict) -> list[str]:
+    s = opt.settings(config)
+    res = workdir / "results"
+    trials = metrics.read_csv(res / "optimize" / "trials.csv")
+    out = []
+    slots = sorted(t["slot"] for t in trials)
+    if slots != list(range(s["trials"])):
+        out.append(f"trials.csv: slots {slots}, not 0..{s['trials'] - 1} once each")
+    params = [k for k in trials[0] if k == "beta0" or k.startswith("dy")]
+    if len({tuple(t[k] for k in params) for t in trials}) != len(trials):
+        out.append("trials.csv: two trials drew the same design")
+    objs = s["objectives"]
+    front = {r["values"]["trial"] for r in opt.pareto_front([{"values": t} for t in trials], objs)}
+    pareto = metrics.read_csv(res / "optimize" / "pareto.csv")
+    if {p["trial"] for p in pareto} != front:
+        out.append(
+            f"pareto.csv: trials {sorted(p['trial'] for p in pareto)}, front {sorted(front)}"
+        )
+    for p in pareto:
+        t = next(t for t in trials if t["trial"] == p["trial"])
+        if any(p[o] != t[o] for o in objs) or json.loads(p["configuration"]) != opt.design_of(
+            {k: t[k] for k in params}, s
+        ):
+            out.append(f"pareto.csv: trial {p['trial']} is not its trials.csv row")
+    refs = {r["name"] for r in metrics.read_csv(res / "optimize" / "references.csv")}
+    family = ("jcurve", "constant", "segmented") if s["family"] == "knee" else ("slip",)
+    want = {n for n, c in config["configurations"].items() if c["model"] in family}
+    if not want <= refs:
+        out.append(f"references.csv: misses {sorted(want - refs)}")
+    md = (res / "optimize" / "optimize.md").read_text()
+    if f"holds {len(pareto)} design(s)" not in md:
+        out.append("optimize.md: does not give the front's size")
+    if not (res / "figures" / "optimize.pdf").stat().st_size:
+        out.append("optimize.pdf is empty")
+    return out
+
+
+def main() -> int:
+    workdir, config = Path(sys.argv[1]), study.load_yaml(sys.argv[2])
+    bad = problems(workdir, config)
+    for b in bad:
+        print(b)
+    if not bad:
+        n = config["optimize"]["trials"]
+        print(f"the search in {workdir}: {n} trials, each slot once; Pareto table, references ok")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
