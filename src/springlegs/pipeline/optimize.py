@@ -48,8 +48,9 @@ JOURNAL_PREFIX = "journal:"
 #: Optuna's heartbeat on a database storage [s]: a trial whose worker has not beaten for
 #: GRACE seconds is failed and queued again by the next trial of any worker
 HEARTBEAT, GRACE = 20, 60
-#: the columns of trials.csv before the parameters
-TRIAL_COLUMNS = ("trial", "slot", "worker", "retry_of", "seconds")
+#: the columns of trials.csv before the parameters (a trial's time stays in the storage:
+#: the table is the same bytes for the same trials)
+TRIAL_COLUMNS = ("trial", "slot", "worker", "retry_of")
 
 
 def _hash(obj) -> str:
