@@ -79,6 +79,7 @@ def write_tables(config: dict, out: dict, threads=None) -> dict:
             {"trial": r["trial"], "model": c["model"], "beta0": c.get("beta0", "")}
             | r["values"]
             | {f"gain_{o}": r["values"][o] - ref[o] for o in objs}
+            | {f"y{i + 1}": q[1] for i, q in enumerate(c["spring"]["points"][1:-1])}
             | {
                 "spring_points": spring_points_text(c["spring"]["points"]),
                 "configuration": json.dumps(c),
@@ -164,28 +165,35 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
             f"- {o}: median {statistics.median(g):+g} {UNITS[o]}, best {max(g):+g}, "
             f"worst {min(g):+g}; {sum(v > 0 for v in g)} of {len(g)} gain."
         )
-    lines += ["", "**What the Pareto designs have in common:**", ""]
-    if s["family"] == "knee":
-        b = [p["beta0"] for p in pareto]
-        lines.append(
-            f"- beta0: {min(b):g}–{max(b):g} deg, median {statistics.median(b):g} deg "
-            f"(searched {s['beta0']['low']:g}–{s['beta0']['high']:g})."
-        )
-    ys = np.array(
-        [[pt[1] for pt in json.loads(p["configuration"])["spring"]["points"][1:-1]] for p in pareto]
-    )
-    jy = [equations.j_curve(x) for x in xs]
-    med = np.median(ys, axis=0)
+    lines += ["", "**What the best designs have in common:**", ""]
+    lines += _in_common("the Pareto designs", pareto, s)
+    share = max(3, len(trials) // 10)  # the best tenth by each objective, at least three
+    for o in objs:
+        best = sorted(trials, key=lambda t: (-t[o], t["trial"]))[:share]
+        lines += _in_common(f"the {len(best)} best trials by {o}", best, s)
     lines.append(
-        "- median force y at x = "
-        + ", ".join(f"{x:g}: {m:.3g}" for x, m in zip(xs, med, strict=True))
-        + " (a linear spring: y = x; Table 1's J: "
-        + ", ".join(f"{v:.3g}" for v in jy)
-        + ")."
-    )
-    soft = int(np.all(ys <= np.array(xs), axis=1).sum())
-    lines.append(
-        f"- {soft} of {len(pareto)} are soft then stiff (every interior point on or below "
-        "the linear spring, as the J curve is)."
+        "- (A linear spring has y = x; Table 1's J curve has y = "
+        + ", ".join(f"{equations.j_curve(x):.3g}" for x in xs)
+        + f" at x = {', '.join(f'{x:g}' for x in xs)}.)"
     )
     return "\n".join(lines) + "\n"
+
+
+def _in_common(what: str, rows, s: dict) -> list[str]:
+    """One finding line: the knee angles of ``rows`` (trials.csv or pareto.csv rows), the
+    median force at each interior x, and how many are soft then stiff (every interior
+    point on or below the linear spring, as the J curve is)."""
+    xs = s["interior_x"]
+    ys = np.array([[r[f"y{i + 1}"] for i in range(len(xs))] for r in rows], dtype=float)
+    text = f"- {what}: "
+    if s["family"] == "knee":
+        b = [r["beta0"] for r in rows]
+        text += f"beta0 {min(b):g}–{max(b):g} deg (median {statistics.median(b):g}); "
+    med = np.median(ys, axis=0)
+    soft = int(np.all(ys <= np.array(xs), axis=1).sum())
+    return [
+        text
+        + "median y "
+        + ", ".join(f"{m:.3g}" for m in med)
+        + f"; {soft} of {len(rows)} soft then stiff."
+    ]
