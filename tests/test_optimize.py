@@ -371,3 +371,45 @@ def test_the_leg_family_searches_slips_leg_spring(tmp_path):
     for p in got["pareto"]:
         assert all(p[f"gain_{o}"] == p[o] - slip[o] for o in slip)
     assert "gain over the slip leg" in out["md"].read_text().lower()
+
+
+def test_the_heartbeat_fails_a_dead_workers_trial_while_another_runs(tmp_path, monkeypatch):
+    """On a database storage a worker killed mid-trial is found by the others: once its
+    heartbeat is older than the grace period, the next trial of a live worker fails it and
+    runs its parameters again (Optuna's heartbeat and RetryHeartbeatStaleTrialCallback);
+    the dead worker's rerun then has nothing to recover, and the count is exact."""
+    import optuna
+    from optuna.trial import TrialState
+
+    spec = f"sqlite:///{tmp_path}/s.db"
+    cfg = search_config(spec, trials=6, workers=2)
+    cfg["grid"] |= {"n_k": 24, "n_alpha": 24}
+    cfg["optimize"]["k_tilde"] = 50 * 20 / 23
+    opt.create_study(cfg)
+    name = opt.study_name(cfg, opt.settings(cfg))
+    store = opt.open_storage(spec)
+    killed = None
+    for _attempt in range(5):
+        p = _worker_process(cfg, 0, tmp_path)
+        while killed is None and p.poll() is None:
+            ts = optuna.load_study(study_name=name, storage=store).get_trials(deepcopy=False)
+            running = [t for t in ts if t.state == TrialState.RUNNING and t.params]
+            if running:
+                p.send_signal(signal.SIGKILL)
+                p.wait()
+                t = optuna.load_study(study_name=name, storage=store).trials[running[0].number]
+                killed = t if t.state == TrialState.RUNNING else None
+            time.sleep(0.02)
+        if killed is not None:
+            break
+    assert killed is not None, "no worker was killed mid-trial in five attempts"
+    monkeypatch.setattr(opt, "HEARTBEAT", 1)
+    monkeypatch.setattr(opt, "GRACE", 2)
+    time.sleep(3)  # the dead worker's last heartbeat is older than the grace period
+    opt.run_worker(cfg, 1, progress=False)
+    ts = optuna.load_study(study_name=name, storage=store).trials
+    assert ts[killed.number].state == TrialState.FAIL
+    again = [r for r in _complete(cfg) if r["retry_of"] == killed.number]
+    assert len(again) == 1 and again[0]["params"] == killed.params and again[0]["worker"] == 1
+    assert opt.run_worker(cfg, 0, progress=False)["recovered"] == []
+    assert sorted(r["slot"] for r in _complete(cfg)) == list(range(6))

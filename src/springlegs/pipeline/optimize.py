@@ -306,13 +306,21 @@ def complete_trials(config: dict, s: dict) -> list[dict]:
                 "trial": t.number,
                 "slot": slot,
                 "worker": t.user_attrs.get("worker"),
-                "retry_of": t.user_attrs.get("retry_of"),
+                # requeued by a worker's recovery, or by the heartbeat's callback
+                "retry_of": t.user_attrs.get("retry_of", retried(t)),
                 "seconds": t.user_attrs.get("seconds"),
                 "params": dict(t.params),
                 "values": values,
             }
         )
     return sorted(out, key=lambda r: r["trial"])
+
+
+def retried(trial) -> int | None:
+    """The trial a heartbeat-stale retry runs again (Optuna's record of it), or None."""
+    from optuna.storages import RetryHeartbeatStaleTrialCallback
+
+    return RetryHeartbeatStaleTrialCallback.retried_trial_number(trial)
 
 
 def dominates(a: dict, b: dict, objectives) -> bool:
