@@ -36,7 +36,7 @@ def test_every_rule_runs_its_own_script_through_the_script_directive():
     with_script = {r: m.group(1) for r, m in scripts.items() if m}
     assert all(r == s for r, s in with_script.items()), with_script
     # the rules without a script only gather targets (and `all`, in the Snakefile)
-    assert {r for r in rules if r not in with_script} == {"design", "readings"}
+    assert {r for r in rules if r not in with_script} == {"design", "readings", "optimize"}
     on_disk = {p.stem for p in SCRIPTS.glob("*.py")} - {"_common"}
     assert on_disk == set(with_script.values())
     profile = yaml.safe_load((ROOT / "profiles" / "default" / "config.yaml").read_text())
