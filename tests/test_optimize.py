@@ -365,7 +365,8 @@ def test_the_leg_family_searches_slips_leg_spring(tmp_path):
     out = {k: tmp_path / f"{k}.csv" for k in ("trials", "pareto", "references")}
     out["md"] = tmp_path / "optimize.md"
     got = write_tables(cfg, out, threads=1)
-    assert [r["name"] for r in got["references"]] == ["slip", "slip"]
+    names = [r["name"] for r in got["references"]]
+    assert names == [*cfg["configurations"], "slip"]
     assert {r["role"] for r in got["references"]} == {"configuration", "same beta0"}
     slip = opt.evaluate(cfg, opt.settings(cfg), {"model": "slip"})
     for p in got["pareto"]:

@@ -3,7 +3,7 @@
     python tools/check_search.py WORKDIR CONFIG
 
 Exactly the trials asked for, each slot once; every trial's draw a different design; the
-Pareto table the front of the trials; the paper's legs of the family evaluated; the
+Pareto table the front of the trials; the study's legs evaluated; the
 findings and the figure written. Exits 1 with what is wrong.
 """
 
@@ -37,14 +37,16 @@ def problems(workdir: Path, config: dict) -> list[str]:
             f"pareto.csv: trials {sorted(p['trial'] for p in pareto)}, front {sorted(front)}"
         )
     for p in pareto:
-        t = next(t for t in trials if t["trial"] == p["trial"])
+        t = next((t for t in trials if t["trial"] == p["trial"]), None)
+        if t is None:
+            out.append(f"pareto.csv: trial {p['trial']} is not in trials.csv")
+            continue
         if any(p[o] != t[o] for o in objs) or json.loads(p["configuration"]) != opt.design_of(
             {k: t[k] for k in params}, s
         ):
             out.append(f"pareto.csv: trial {p['trial']} is not its trials.csv row")
     refs = {r["name"] for r in metrics.read_csv(res / "optimize" / "references.csv")}
-    family = ("jcurve", "constant", "segmented") if s["family"] == "knee" else ("slip",)
-    want = {n for n, c in config["configurations"].items() if c["model"] in family}
+    want = set(config["configurations"])
     if not want <= refs:
         out.append(f"references.csv: misses {sorted(want - refs)}")
     md = (res / "optimize" / "optimize.md").read_text()

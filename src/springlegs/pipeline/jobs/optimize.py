@@ -29,15 +29,11 @@ def _trial_row(r: dict, s: dict) -> dict:
 
 
 def references(config: dict, s: dict, beta0s, threads=None) -> list[dict]:
-    """The study's own legs of the search's family (its configurations), and the family's
-    reference leg (the J leg; SLIP) at each knee angle of ``beta0s``, by the search's
-    objectives: rows of name, role, model, beta0 and the objective values."""
-    models = ("jcurve", "constant", "segmented") if s["family"] == "knee" else ("slip",)
-    legs = [
-        (name, "configuration", c)
-        for name, c in config["configurations"].items()
-        if c["model"] in models
-    ]
+    """The study's own legs (its configurations: the paper's J, constant and linear
+    springs), and the family's reference leg (the J leg; SLIP) at each knee angle of
+    ``beta0s``, by the search's objectives: rows of name, role, model, beta0 and the
+    objective values."""
+    legs = [(name, "configuration", c) for name, c in config["configurations"].items()]
     ref = opt.REFERENCE_MODEL[s["family"]]
     if s["family"] == "knee":
         legs += [(f"{ref}-{b:g}", "same beta0", {"model": ref, "beta0": b}) for b in beta0s]
