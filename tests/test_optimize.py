@@ -206,8 +206,9 @@ def test_a_killed_workers_trial_is_failed_and_run_again(tmp_path, storage):
         deadline = time.time() + 120
         while killed is None and time.time() < deadline and p.poll() is None:
             ts = optuna.load_study(study_name=name, storage=store).get_trials(deepcopy=False)
-            running = [t for t in ts if t.state == TrialState.RUNNING and t.params]
-            if running and running[0].number >= 1:  # the second trial, drawn, computing
+            running = [t for t in ts if t.state == TrialState.RUNNING and len(t.params) == 5]
+            # the second trial, every parameter drawn (beta0 and dy1-dy4), computing
+            if running and running[0].number >= 1:
                 p.send_signal(signal.SIGKILL)
                 p.wait()
                 t = optuna.load_study(study_name=name, storage=store).trials[running[0].number]
@@ -394,8 +395,8 @@ def test_the_heartbeat_fails_a_dead_workers_trial_while_another_runs(tmp_path, m
         p = _worker_process(cfg, 0, tmp_path)
         while killed is None and p.poll() is None:
             ts = optuna.load_study(study_name=name, storage=store).get_trials(deepcopy=False)
-            running = [t for t in ts if t.state == TrialState.RUNNING and t.params]
-            if running:
+            running = [t for t in ts if t.state == TrialState.RUNNING and len(t.params) == 5]
+            if running:  # a trial with every parameter drawn, computing
                 p.send_signal(signal.SIGKILL)
                 p.wait()
                 t = optuna.load_study(study_name=name, storage=store).trials[running[0].number]
