@@ -127,11 +127,20 @@ def study_name(config: dict, s: dict) -> str:
     """The Optuna study of a search: its family and a hash of everything a trial's values
     and the sampler's draws depend on (so another space, grid or seed is another study,
     and ``trials``, ``workers`` or the storage can change and the search continue)."""
-    base = leg_sweep_params(config, {"model": "slip"})
-    base.pop("model"), base.pop("beta0")
-    keys = ("family", "interior_x", "beta0", "objectives", "k_tilde", "v0", "seed")
-    keys += ("startup_trials",)
-    what = {k: s.get(k) for k in keys} | {"sweep": base, "speeds": speeds(config)}
+    # the study's sweep settings (grid, steps, y0, integrator, fall bound), less the leg
+    sweep = leg_sweep_params(config, {"model": "slip"})
+    del sweep["model"], sweep["beta0"]
+    keys = (
+        "family",
+        "interior_x",
+        "beta0",
+        "objectives",
+        "k_tilde",
+        "v0",
+        "seed",
+        "startup_trials",
+    )
+    what = {k: s.get(k) for k in keys} | {"sweep": sweep, "speeds": speeds(config)}
     return f"{s['family']}-{_hash(what)}"
 
 
