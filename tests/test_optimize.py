@@ -170,6 +170,46 @@ def _worker_process(cfg, worker, tmp_path):
     )
 
 
+def _slow_search(spec: str, **optimize) -> dict:
+    """A search on a finer grid (a trial lasts long enough to be killed in), its study made."""
+    cfg = search_config(spec, **optimize)
+    cfg["grid"] |= {"n_k": 24, "n_alpha": 24}
+    cfg["optimize"]["k_tilde"] = 50 * 20 / 23
+    opt.create_study(cfg)
+    return cfg
+
+
+def _kill_mid_trial(cfg, worker: int, tmp_path, first: int = 0):
+    """Start a worker process and SIGKILL it while a trial numbered ``first`` or later has
+    drawn every parameter (beta0 and dy1-dy4) and computes; returns that trial as the
+    storage then holds it (RUNNING). Five attempts, in case a trial ends in between."""
+    import optuna
+    from optuna.trial import TrialState
+
+    s = opt.settings(cfg)
+    store, name = opt.open_storage(s["storage"]), opt.study_name(cfg, s)
+    for _attempt in range(5):
+        p = _worker_process(cfg, worker, tmp_path)
+        deadline = time.time() + 120
+        while time.time() < deadline and p.poll() is None:
+            ts = optuna.load_study(study_name=name, storage=store).get_trials(deepcopy=False)
+            running = [
+                t
+                for t in ts
+                if t.state == TrialState.RUNNING and len(t.params) == 5 and t.number >= first
+            ]
+            if running:
+                p.send_signal(signal.SIGKILL)
+                p.wait()
+                t = optuna.load_study(study_name=name, storage=store).trials[running[0].number]
+                if t.state == TrialState.RUNNING:
+                    return t
+            time.sleep(0.02)
+        p.kill()
+        p.wait()
+    raise AssertionError("no worker was killed mid-trial in five attempts")
+
+
 @pytest.mark.parametrize("storage", ["sqlite", "journal"])
 def test_two_workers_on_one_storage_complete_exactly_the_trials_asked_for(tmp_path, storage):
     spec = f"sqlite:///{tmp_path}/s.db" if storage == "sqlite" else f"journal:{tmp_path}/s.log"
@@ -192,33 +232,9 @@ def test_a_killed_workers_trial_is_failed_and_run_again(tmp_path, storage):
     from optuna.trial import TrialState
 
     spec = f"sqlite:///{tmp_path}/s.db" if storage == "sqlite" else f"journal:{tmp_path}/s.log"
-    # a finer grid: a trial lasts long enough to be killed in
-    cfg = search_config(spec, trials=4, workers=1)
-    cfg["grid"] |= {"n_k": 24, "n_alpha": 24}
-    cfg["optimize"]["k_tilde"] = 50 * 20 / 23
-    opt.create_study(cfg)
-    s = opt.settings(cfg)
-    store = opt.open_storage(spec)
-    name = opt.study_name(cfg, s)
-    killed = None
-    for _attempt in range(5):
-        p = _worker_process(cfg, 0, tmp_path)
-        deadline = time.time() + 120
-        while killed is None and time.time() < deadline and p.poll() is None:
-            ts = optuna.load_study(study_name=name, storage=store).get_trials(deepcopy=False)
-            running = [t for t in ts if t.state == TrialState.RUNNING and len(t.params) == 5]
-            # the second trial, every parameter drawn (beta0 and dy1-dy4), computing
-            if running and running[0].number >= 1:
-                p.send_signal(signal.SIGKILL)
-                p.wait()
-                t = optuna.load_study(study_name=name, storage=store).trials[running[0].number]
-                killed = t if t.state == TrialState.RUNNING else None
-            time.sleep(0.02)
-        if killed is not None:
-            break
-        p.kill()
-        p.wait()
-    assert killed is not None, "no worker was killed mid-trial in five attempts"
+    cfg = _slow_search(spec, trials=4, workers=1)
+    store, name = opt.open_storage(spec), opt.study_name(cfg, opt.settings(cfg))
+    killed = _kill_mid_trial(cfg, 0, tmp_path, first=1)  # the second trial
     rec = opt.run_worker(cfg, 0, progress=False)
     assert rec["recovered"] == [killed.number]
     ts = optuna.load_study(study_name=name, storage=store).trials
@@ -384,27 +400,9 @@ def test_the_heartbeat_fails_a_dead_workers_trial_while_another_runs(tmp_path, m
     from optuna.trial import TrialState
 
     spec = f"sqlite:///{tmp_path}/s.db"
-    cfg = search_config(spec, trials=6, workers=2)
-    cfg["grid"] |= {"n_k": 24, "n_alpha": 24}
-    cfg["optimize"]["k_tilde"] = 50 * 20 / 23
-    opt.create_study(cfg)
-    name = opt.study_name(cfg, opt.settings(cfg))
-    store = opt.open_storage(spec)
-    killed = None
-    for _attempt in range(5):
-        p = _worker_process(cfg, 0, tmp_path)
-        while killed is None and p.poll() is None:
-            ts = optuna.load_study(study_name=name, storage=store).get_trials(deepcopy=False)
-            running = [t for t in ts if t.state == TrialState.RUNNING and len(t.params) == 5]
-            if running:  # a trial with every parameter drawn, computing
-                p.send_signal(signal.SIGKILL)
-                p.wait()
-                t = optuna.load_study(study_name=name, storage=store).trials[running[0].number]
-                killed = t if t.state == TrialState.RUNNING else None
-            time.sleep(0.02)
-        if killed is not None:
-            break
-    assert killed is not None, "no worker was killed mid-trial in five attempts"
+    cfg = _slow_search(spec, trials=6, workers=2)
+    store, name = opt.open_storage(spec), opt.study_name(cfg, opt.settings(cfg))
+    killed = _kill_mid_trial(cfg, 0, tmp_path)
     monkeypatch.setattr(opt, "HEARTBEAT", 1)
     monkeypatch.setattr(opt, "GRACE", 2)
     time.sleep(3)  # the dead worker's last heartbeat is older than the grace period

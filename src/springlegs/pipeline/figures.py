@@ -508,7 +508,7 @@ def plot_optimize(trials_csv, pareto_csv, references_csv, s: dict, out: str) -> 
     paper's legs marked), the Pareto designs' force-elongation curves beside Table 1's J
     curve and the linear spring, and each objective's best so far against the trial."""
     from ..equations import j_curve
-    from ..springs import Spring
+    from ..springs import Spring, parse_points
 
     plt.rcParams.update(STYLE)
     trials, pareto = metrics.read_csv(trials_csv), metrics.read_csv(pareto_csv)
@@ -562,8 +562,8 @@ def plot_optimize(trials_csv, pareto_csv, references_csv, s: dict, out: str) -> 
     c = ax["c"]
     x = np.linspace(0, 1, 201)
     for r in pareto:
-        pts = [tuple(float(v) for v in q.split(",")) for q in r["spring_points"].split()]
-        c.plot(x, Spring(pts, "pchip")(x), color=colors[r["trial"]], lw=1.0)
+        curve = Spring(parse_points(r["spring_points"]), "pchip")
+        c.plot(x, curve(x), color=colors[r["trial"]], lw=1.0)
     c.plot(x, [j_curve(v) for v in x], color="k", ls="--", lw=1.4, label="Table 1's J curve")
     c.plot(x, x, color="k", ls=":", lw=1.0, label="linear spring")
     c.set_xlabel("elongation x (1: 30 % leg compression)")

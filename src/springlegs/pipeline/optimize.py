@@ -62,10 +62,9 @@ def settings(config: dict) -> dict:
     canonical order, the storage's default); ConfigError naming the key otherwise."""
     s = dict(config["optimize"])
     key = "config key optimize."
-    if s["family"] not in FAMILIES:
-        raise ConfigError(f"{key}family: must be one of {', '.join(FAMILIES)}, got {s['family']!r}")
+    # the schema has the family and at least one interior x
     xs = [float(x) for x in s["interior_x"]]
-    if not xs or not all(a < b for a, b in zip([0.0, *xs], [*xs, 1.0], strict=True)):
+    if not all(a < b for a, b in zip([0.0, *xs], [*xs, 1.0], strict=True)):
         raise ConfigError(
             f"{key}interior_x: must be one or more increasing x strictly inside (0, 1), got {xs}"
         )
@@ -210,10 +209,13 @@ def open_storage(spec: str):
 def _study(config: dict, s: dict, storage, sampler=None):
     import optuna
 
-    name = study_name(config, s)
-    kw = {"study_name": name, "storage": storage}
-    optuna.create_study(directions=["maximize"] * len(s["objectives"]), load_if_exists=True, **kw)
-    return optuna.load_study(sampler=sampler, **kw)
+    return optuna.create_study(
+        study_name=study_name(config, s),
+        storage=storage,
+        sampler=sampler,
+        directions=["maximize"] * len(s["objectives"]),
+        load_if_exists=True,
+    )
 
 
 def create_study(config: dict) -> dict:
@@ -296,8 +298,8 @@ def run_worker(config: dict, worker: int, threads: int | None = None, progress=T
 
 def complete_trials(config: dict, s: dict) -> list[dict]:
     """The search's complete trials of slots 0 .. trials-1, by trial number: ``trial``,
-    ``slot``, ``worker``, ``retry_of``, ``seconds``, ``params`` and ``values`` (objective
-    -> value; stable cells as int)."""
+    ``slot``, ``worker``, ``retry_of``, ``params`` and ``values`` (objective -> value;
+    stable cells as int)."""
     from optuna.trial import TrialState
 
     _quiet_optuna()
@@ -317,7 +319,6 @@ def complete_trials(config: dict, s: dict) -> list[dict]:
                 "worker": t.user_attrs.get("worker"),
                 # requeued by a worker's recovery, or by the heartbeat's callback
                 "retry_of": t.user_attrs.get("retry_of", retried(t)),
-                "seconds": t.user_attrs.get("seconds"),
                 "params": dict(t.params),
                 "values": values,
             }

@@ -20,12 +20,15 @@ def spring_points_text(points) -> str:
     return " ".join(f"{float(x)!r},{float(y)!r}" for x, y in points)
 
 
+def _interior_y(c: dict) -> dict:
+    """A design's interior force values as table columns y1 .. yn."""
+    return {f"y{i + 1}": p[1] for i, p in enumerate(c["spring"]["points"][1:-1])}
+
+
 def _trial_row(r: dict, s: dict) -> dict:
-    c = opt.design_of(r["params"], s)
     row = {k: ("" if r[k] is None else r[k]) for k in opt.TRIAL_COLUMNS}
     row |= {k: float(v) for k, v in r["params"].items()}
-    row |= {f"y{i + 1}": p[1] for i, p in enumerate(c["spring"]["points"][1:-1])}
-    return row | r["values"]
+    return row | _interior_y(opt.design_of(r["params"], s)) | r["values"]
 
 
 def references(config: dict, s: dict, beta0s, threads=None) -> list[dict]:
@@ -75,7 +78,7 @@ def write_tables(config: dict, out: dict, threads=None) -> dict:
             {"trial": r["trial"], "model": c["model"], "beta0": c.get("beta0", "")}
             | r["values"]
             | {f"gain_{o}": r["values"][o] - ref[o] for o in objs}
-            | {f"y{i + 1}": q[1] for i, q in enumerate(c["spring"]["points"][1:-1])}
+            | _interior_y(c)
             | {
                 "spring_points": spring_points_text(c["spring"]["points"]),
                 "configuration": json.dumps(c),
@@ -86,10 +89,15 @@ def write_tables(config: dict, out: dict, threads=None) -> dict:
     return {"trials": trials, "pareto": pareto, "references": refs}
 
 
+def _num(o: str, v, top: float) -> str:
+    """An objective's value; a highest speed at the sweep's top is censored ("≥ top": the
+    leg may be stable faster)."""
+    return f"{'≥ ' if o == 'highest_speed' and v >= top else ''}{v:g}"
+
+
 def _v(o: str, v, top: float) -> str:
-    """An objective's value with its unit; a highest speed at the sweep's top is censored
-    ("≥ top": the leg may be stable faster)."""
-    return f"{'≥ ' if o == 'highest_speed' and v >= top else ''}{v:g} {UNITS[o]}"
+    """:func:`_num` with the objective's unit."""
+    return f"{_num(o, v, top)} {UNITS[o]}"
 
 
 def findings(config: dict, s: dict, trials, pareto, refs) -> str:
@@ -126,7 +134,7 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
     for p in pareto:
         lines.append(
             f"| {p['trial']} | {p['beta0'] if p['beta0'] == '' else format(p['beta0'], 'g')} | "
-            + " | ".join(_v(o, p[o], top).rsplit(" ", 1)[0] for o in objs)
+            + " | ".join(_num(o, p[o], top) for o in objs)
             + " | "
             + " | ".join(f"{p['gain_' + o]:+g}" for o in objs)
             + " |"
@@ -162,11 +170,11 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
             f"worst {min(g):+g}; {sum(v > 0 for v in g)} of {len(g)} gain."
         )
     lines += ["", "**What the best designs have in common:**", ""]
-    lines += _in_common("the Pareto designs", pareto, s)
+    lines.append(_in_common("the Pareto designs", pareto, s))
     share = max(3, len(trials) // 10)  # the best tenth by each objective, at least three
     for o in objs:
         best = sorted(trials, key=lambda t: (-t[o], t["trial"]))[:share]
-        lines += _in_common(f"the {len(best)} best trials by {o}", best, s)
+        lines.append(_in_common(f"the {len(best)} best trials by {o}", best, s))
     lines.append(
         "- (A linear spring has y = x; Table 1's J curve has y = "
         + ", ".join(f"{equations.j_curve(x):.3g}" for x in xs)
@@ -175,7 +183,7 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _in_common(what: str, rows, s: dict) -> list[str]:
+def _in_common(what: str, rows, s: dict) -> str:
     """One finding line: the knee angles of ``rows`` (trials.csv or pareto.csv rows), the
     median force at each interior x, and how many are soft then stiff (every interior
     point on or below the linear spring, as the J curve is)."""
@@ -187,9 +195,9 @@ def _in_common(what: str, rows, s: dict) -> list[str]:
         text += f"beta0 {min(b):g}–{max(b):g} deg (median {statistics.median(b):g}); "
     med = np.median(ys, axis=0)
     soft = int(np.all(ys <= np.array(xs), axis=1).sum())
-    return [
+    return (
         text
         + "median y "
         + ", ".join(f"{m:.3g}" for m in med)
         + f"; {soft} of {len(rows)} soft then stiff."
-    ]
+    )
