@@ -23,7 +23,9 @@ one line on stderr says so.
 
 from __future__ import annotations
 
+import atexit
 import functools
+import gc
 import hashlib
 import inspect
 import numbers
@@ -296,6 +298,17 @@ def call_kernel(parallel, serial, *args):
 def max_threads() -> int:
     """The most numba threads this process can use (its cores, or NUMBA_NUM_THREADS)."""
     return numba.config.NUMBA_NUM_THREADS
+
+
+def end_without_final_collection() -> None:
+    """Let this process end without the interpreter's final garbage collection.
+
+    After numba has loaded the kernels, that collection walks its typing and registry
+    objects for nothing: 0.2-0.3 s of every process that ends after its work (the CLI,
+    each Snakemake job; BENCHMARKS.md). ``gc.freeze`` in an atexit hook, which runs
+    before it, leaves them out. For a process's entry point only, not for a library call.
+    """
+    atexit.register(gc.freeze)
 
 
 def set_threads(n: int | None) -> int:

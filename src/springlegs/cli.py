@@ -14,7 +14,7 @@ import os
 import sys
 from pathlib import Path
 
-from . import __version__
+from . import __version__, _jit
 from .errors import ParameterError
 from .models import MAX_COMPRESSION, MODELS
 from .simulate import MAX_STEPS, Y0, Grid
@@ -342,6 +342,7 @@ def _human(cmd, r) -> str:
 
 
 def main(argv=None) -> int:
+    _jit.end_without_final_collection()
     ap = build_parser()
     a = ap.parse_args(argv)
     cmd = {

@@ -7,12 +7,15 @@ from pathlib import Path
 
 def start(snakemake, kernels: bool = False) -> None:
     """Begin a job: its stderr goes to the job's log (if the rule has one) and, for a job
-    that runs the compiled kernels (``kernels``), numba runs on the job's ``threads``."""
+    that runs the compiled kernels (``kernels``), numba runs on the job's ``threads``; the
+    process ends without the interpreter's final garbage collection
+    (``_jit.end_without_final_collection``)."""
+    from springlegs import _jit
+
+    _jit.end_without_final_collection()
     if snakemake.log:
         sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - the job's whole life
     if kernels:
-        from springlegs import _jit
-
         _jit.set_threads(min(max(int(snakemake.threads), 1), _jit.max_threads()))
 
 
