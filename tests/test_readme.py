@@ -73,6 +73,14 @@ def readme_commands(text: str) -> list[str]:
     return list(dict.fromkeys(c for cmd in cmds for c in _expand(cmd)))
 
 
+#: the tools that measure (the study's cells at two tolerances, the stance, the bounds)
+_MEASUREMENTS = (
+    "tools/compare_tolerances.py",
+    "tools/stance_breakdown.py",
+    "tools/speed_bounds.py",
+)
+
+
 def form(cmd: str) -> str:
     """How the test runs ``cmd`` (the module's docstring); KeyError for a command no form
     covers, so that a new kind of command needs a decision here."""
@@ -94,7 +102,7 @@ def form(cmd: str) -> str:
         return "run" if w[3] == "stale" else "parse"
     if exe == "python" and w[1] == "-m" and w[2] == "pytest":
         return "dry"
-    if w[:2] == ["python", "tools/compare_tolerances.py"]:
+    if w[0] == "python" and w[1] in _MEASUREMENTS:  # minutes of measuring: their --help
         return "help"
     if exe == "python" and w[1].startswith("tools/"):
         return "parse"
