@@ -206,41 +206,41 @@ def _exit(every):
         )
         print(f"| {ms} | {time.perf_counter() - t:.2f} | {int((s == ms).sum())} |")
 
-    cfg = pconfig.load_yaml(ROOT / "config/config.yaml")
-    integ = simulate.Integrator(**cfg["integrator"]).kernel()
-    tols = (1e-12, 1e-10, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4)
-    alphas = np.radians(grid.alpha0)
-    apex = np.empty(51)
     runs = []
-    for name, leg in cfg["configurations"].items():
-        unit = simulate.leg(
-            leg["model"], 1.0, leg.get("beta0"), max_compression=cfg["max_compression"]
-        ).kernel_leg()
-        for v in np.arange(cfg["speeds"]["start"], cfg["speeds"]["stop"] + 1)[::every]:
-            for k in grid.k_tilde:
+    cfg = pconfig.load_yaml(ROOT / "config/config.yaml")
+    for name, p, speeds_of in pconfig.study_work(cfg):  # each configuration's sweep
+        g = simulate.Grid(**p["grid"])
+        integ = simulate.Integrator(**p["integrator"]).kernel()
+        leg_kw = {"max_compression": p["max_compression"], "spring": p.get("spring")}
+        unit = simulate.leg(p["model"], 1.0, p["beta0"], **leg_kw).kernel_leg()
+        apex = np.empty(p["max_steps"] + 1)
+        for v in speeds_of[::every]:
+            for k in g.k_tilde:
                 kl = kernels.with_stiffness(unit, unit.stiffness * k)
-                for a in alphas:
-                    n = kernels.steps_to_fall(cfg["y0"], float(v), a, kl, integ, 50, False, apex)[0]
+                for a in np.radians(g.alpha0):
+                    n = kernels.steps_to_fall(
+                        p["y0"], float(v), a, kl, integ, p["max_steps"], False, apex
+                    )[0]
                     if n >= 2:
                         runs.append(apex.copy())
         print(f"{name}: {len(runs)} cells with two or more steps so far", file=sys.stderr)
     A = np.array(runs)
-    stable = ~np.isnan(A[:, 50])
+    n_steps = A.shape[1] - 1
+    stable = ~np.isnan(A[:, -1])
     D = np.abs(np.diff(A, axis=1))  # D[:, i - 1]: |y_i - y_i-1|
-    full = 50 * int(stable.sum())
+    full = n_steps * int(stable.sum())
     print(
-        f"\nDefault study, every {every}. speed, no early exit: {int(stable.sum())} stable "
+        f"\nDefault study (every {every} speed(s)), no early exit: {int(stable.sum())} stable "
         f"cells, {full} stances in them."
     )
     print(
-        "| exit when the apex repeats within [m] | stable cells' stances | of all 50 | "
+        f"| exit when the apex repeats within [m] | stable cells' stances | of all {n_steps} | "
         "median exit step | cells counted stable that fall |"
     )
     print("|---|---|---|---|---|")
-    for tol in tols:
+    for tol in (1e-12, 1e-10, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4):
         hit = D <= tol
-        first = np.where(hit.any(1), hit.argmax(1) + 1, 50)
-        run = np.minimum(first, 50)
+        run = np.where(hit.any(1), hit.argmax(1) + 1, n_steps)  # stances run, with this exit
         wrong = int(((~stable) & hit.any(1)).sum())
         print(
             f"| {tol:g} | {int(run[stable].sum())} | {run[stable].sum() / full:.2f} | "
