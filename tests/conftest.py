@@ -34,3 +34,13 @@ def smoke_workflow(tmp_path_factory):
     return types.SimpleNamespace(
         workdir=wd, repo=repo, config=cfg, env=env, study=yaml.safe_load(cfg.read_text())
     )
+
+
+def pytest_collection_modifyitems(items):
+    """Groups for ``pytest -n auto --dist loadgroup`` (pytest-xdist, the README's test
+    command): every test that reads the smoke study runs on one worker, so the study is
+    run once; every other module's tests run together, so a module fixture is built once."""
+    for item in items:
+        uses_smoke = "smoke_workflow" in getattr(item, "fixturenames", ())
+        group = "smoke_workflow" if uses_smoke else item.nodeid.split("::")[0]
+        item.add_marker(pytest.mark.xdist_group(group))

@@ -52,7 +52,7 @@ elif [ -z "$beside" ]; then
   echo "-- $resolution: every package is the lock's version: its test suite is the lock's run"
 else
   echo "-- $resolution: beside the lock: $beside"
-  "$env/bin/python" -m pytest -q -p no:cacheprovider
+  "$env/bin/python" -m pytest -q -p no:cacheprovider -n auto --dist loadgroup
 fi
 wd="$base/smoke"
 mkdir "$wd"
