@@ -36,10 +36,12 @@ def smoke_workflow(tmp_path_factory):
     )
 
 
+@pytest.hookimpl(tryfirst=True)
 def pytest_collection_modifyitems(items):
     """Groups for ``pytest -n auto --dist loadgroup`` (pytest-xdist, the README's test
     command): every test that reads the smoke study runs on one worker, so the study is
-    run once; every other module's tests run together, so a module fixture is built once."""
+    run once; every other module's tests run together, so a module fixture is built once.
+    First of the hooks: pytest-xdist before 3.9 reads the groups in a hook of its own."""
     for item in items:
         uses_smoke = "smoke_workflow" in getattr(item, "fixturenames", ())
         group = "smoke_workflow" if uses_smoke else item.nodeid.split("::")[0]
