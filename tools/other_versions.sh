@@ -2,7 +2,8 @@
 # Every version pyproject allows (issue 26 §3): install the project without the lock into a
 # new environment, with the newest releases pyproject allows (`highest`) or the oldest
 # (`lowest-direct`: each direct dependency at its lower bound), run the default test suite
-# and the smoke study there, and compare the smoke study's results with the lock's.
+# and the smoke study there, and compare the smoke study's results with the lock's. An
+# environment whose every package is the lock's version runs neither: both are the lock's.
 #
 #   tools/other_versions.sh highest|lowest-direct REFERENCE_RESULTS [--smoke-only]
 #
@@ -49,7 +50,10 @@ PY
 if [ "$smoke_only" = "--smoke-only" ]; then
   echo "-- $resolution: the smoke study only (--smoke-only); beside the lock: $beside"
 elif [ -z "$beside" ]; then
-  echo "-- $resolution: every package is the lock's version: its test suite is the lock's run"
+  # the same packages and the same code: the suite and the smoke study would be the lock's
+  # runs again (REFERENCE_RESULTS is that smoke study)
+  echo "-- $resolution: every package is the lock's version: its test suite and smoke study are the lock's runs"
+  exit 0
 else
   echo "-- $resolution: beside the lock: $beside"
   "$env/bin/python" -m pytest -q -p no:cacheprovider -n auto --dist loadgroup
