@@ -22,7 +22,10 @@ trap 'rm -rf "$base"' EXIT
 chmod 755 "$base"
 env="$base/venv"
 .venv/bin/uv venv -q --seed -p "$(.venv/bin/python -c 'import sys; print(sys.executable)')" "$env"
-VIRTUAL_ENV="$env" .venv/bin/uv pip install -q --resolution "$resolution" -e '.[test]'
+# bytecode compiled at install, as pip does: uv leaves it to each first import, which
+# writes nothing under PYTHONDONTWRITEBYTECODE, and then every process of the suite and
+# every job compile the packages' sources again (3.4 s a process)
+VIRTUAL_ENV="$env" .venv/bin/uv pip install -q --compile-bytecode --resolution "$resolution" -e '.[test]'
 echo "-- $resolution: $(VIRTUAL_ENV="$env" .venv/bin/uv pip list 2>/dev/null |
   grep -iE '^(numpy|scipy|numba|xarray|zarr|matplotlib|snakemake|jsonschema|pyyaml|tqdm) ' |
   awk '{printf "%s %s, ", $1, $2}')"
