@@ -421,10 +421,11 @@ def test_verdict_is_the_reports_rule():
 
 
 # ----------------------------------------------------------------- the workflow
-def test_snakemake_readings_on_the_smoke_study(smoke_workflow):
+def test_snakemake_readings_on_the_smoke_study(smoke_workflow, tmp_path):
     """`snakemake readings` on the smoke study: today's reading measures what checks.json
     measured from the full sweeps (so computing only what each claim needs changes
-    nothing), and every output is there and consistent."""
+    nothing), every output is there and consistent, and the same readings in other
+    shares give the same matrix, summary and report section byte for byte."""
     import csv
     import json
 
@@ -478,6 +479,27 @@ def test_snakemake_readings_on_the_smoke_study(smoke_workflow):
         assert f"| {cid} | " in md
     for f in ("readings", "resolution"):
         assert (res / f"figures/{f}.pdf").stat().st_size > 10_000
+    # readings.chunks is a job layout: the factorial's readings dealt into three shares,
+    # last first, give the same files (the shares' order once decided the matrix's)
+    from paper_checks.readings.render import write_matrix
+
+    docs = [json.loads(p.read_text()) for p in sorted((res / "readings/factorial").glob("*"))]
+    assert len(docs) == sec["chunks"] > 1
+    got = [r for d in docs for r in d["readings"]][::-1]
+    paths = []
+    for i in range(3):
+        paths.append(tmp_path / f"share{i}.json")
+        paths[-1].write_text(json.dumps({"readings": got[i::3]}))
+    out = [tmp_path / f for f in ("matrix.csv", "summary.json", "readings.md")]
+    registry = yaml.safe_load((w.repo / "paper_checks" / "claims.yaml").read_text())
+    write_matrix(res / "readings/one-at-a-time.json", paths, registry, sec, *out)
+    for f in out:
+        assert f.read_bytes() == (res / "readings" / f.name).read_bytes(), f.name
+    n = len(got)
+    assert n == summary["factorial"] >= 2
+    paths[0].write_text(json.dumps({"readings": got[1:]}))  # a reading lost
+    with pytest.raises(ValueError, match=f"shares hold {n - 1} readings, the design {n}"):
+        write_matrix(res / "readings/one-at-a-time.json", paths[:1], registry, sec, *out)
 
 
 def test_a_store_without_a_probed_speed_is_a_store_error_naming_it(tmp_path):

@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 from ..values import fmt
-from .design import KNOBS, _label, knob_values, moving_knobs
+from .design import KNOBS, _label, factorial, knob_values, moving_knobs
 from .summary import MATRIX_COLUMNS, _reproduced, combine, matrix_rows, resolution, summarize
 
 
@@ -106,9 +106,10 @@ def write_matrix(oat_path, factorial_paths, registry, section, out_csv, out_summ
 
     oat = json.loads(Path(oat_path).read_text())
     fac = [json.loads(Path(p).read_text()) for p in factorial_paths]
-    readings = combine(oat, fac)
+    knobs = oat.get("moving_knobs", moving_knobs(oat))
+    readings = combine(oat, fac, factorial(section, knobs) if fac else [])
     summary = summarize(readings, registry)
-    summary["moving_knobs"] = oat.get("moving_knobs", moving_knobs(oat))
+    summary["moving_knobs"] = knobs
     summary["resolution"] = resolution(readings, registry)
     Path(out_csv).parent.mkdir(parents=True, exist_ok=True)
     with open(out_csv, "w", newline="") as fh:

@@ -9,7 +9,7 @@ import math
 from ..claims import QUANTITATIVE
 from ..report import VERDICT_ORDER
 from ..values import cell
-from .design import KNOBS, _label, _values_key, sensitivity
+from .design import KNOBS, _key, _label, _values_key, sensitivity
 
 #: matrix.csv columns (the knobs after ``design``)
 MATRIX_COLUMNS = (
@@ -43,12 +43,21 @@ def _reproduced(v: str) -> bool:
     return v in ("reproduced", "reproduced within tolerance")
 
 
-def combine(oat: dict, factorial_docs: list[dict]) -> list[dict]:
-    """The design's readings in order (one-at-a-time, then factorial), each tagged."""
+def combine(oat: dict, factorial_docs: list[dict], factorial: list[dict]) -> list[dict]:
+    """The design's readings in order, each tagged: the one-at-a-time set's, then the
+    factorial's in the order of ``factorial`` (``design.factorial``), whatever shares its
+    documents came in (``readings.chunks`` is a job layout, not part of the results)."""
     out = [{**r, "design": "one-at-a-time"} for r in oat["readings"]]
-    for d in factorial_docs:
-        out += [{**r, "design": "factorial"} for r in d["readings"]]
-    return out
+    order = {_key(r): i for i, r in enumerate(factorial)}
+    got = [r for d in factorial_docs for r in d["readings"]]
+    stray = [r["name"] for r in got if _key(r["knobs"]) not in order]
+    if stray or len(got) != len(order):
+        raise ValueError(
+            f"the factorial shares hold {len(got)} readings, the design {len(order)}"
+            + (f" (not in it: {', '.join(stray)})" if stray else "")
+        )
+    got.sort(key=lambda r: order[_key(r["knobs"])])
+    return out + [{**r, "design": "factorial"} for r in got]
 
 
 def summarize(readings: list[dict], registry: dict) -> dict:
