@@ -500,6 +500,9 @@ def test_snakemake_readings_on_the_smoke_study(smoke_workflow, tmp_path):
     paths[0].write_text(json.dumps({"readings": got[1:]}))  # a reading lost
     with pytest.raises(ValueError, match=f"shares hold {n - 1} readings, the design {n}"):
         write_matrix(res / "readings/one-at-a-time.json", paths[:1], registry, sec, *out)
+    paths[0].write_text(json.dumps({"readings": [got[0], *got[:-1]]}))  # one twice, one lost
+    with pytest.raises(ValueError, match=f"design {n}; held twice: {got[0]['name']}"):
+        write_matrix(res / "readings/one-at-a-time.json", paths[:1], registry, sec, *out)
 
 
 def test_a_store_without_a_probed_speed_is_a_store_error_naming_it(tmp_path):

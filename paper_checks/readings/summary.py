@@ -50,11 +50,14 @@ def combine(oat: dict, factorial_docs: list[dict], factorial: list[dict]) -> lis
     out = [{**r, "design": "one-at-a-time"} for r in oat["readings"]]
     order = {_key(r): i for i, r in enumerate(factorial)}
     got = [r for d in factorial_docs for r in d["readings"]]
-    stray = [r["name"] for r in got if _key(r["knobs"]) not in order]
-    if stray or len(got) != len(order):
+    keys = [_key(r["knobs"]) for r in got]
+    if sorted(keys) != sorted(order):
+        stray = [r["name"] for r, k in zip(got, keys, strict=True) if k not in order]
+        twice = sorted({r["name"] for r, k in zip(got, keys, strict=True) if keys.count(k) > 1})
         raise ValueError(
             f"the factorial shares hold {len(got)} readings, the design {len(order)}"
-            + (f" (not in it: {', '.join(stray)})" if stray else "")
+            + (f"; not in the design: {', '.join(stray)}" if stray else "")
+            + (f"; held twice: {', '.join(twice)}" if twice else "")
         )
     got.sort(key=lambda r: order[_key(r["knobs"])])
     return out + [{**r, "design": "factorial"} for r in got]
