@@ -428,6 +428,7 @@ def test_snakemake_readings_on_the_smoke_study(smoke_workflow, tmp_path):
     shares give the same matrix, summary and report section byte for byte."""
     import csv
     import json
+    import re
 
     from workflow import snakemake
 
@@ -501,7 +502,7 @@ def test_snakemake_readings_on_the_smoke_study(smoke_workflow, tmp_path):
     with pytest.raises(ValueError, match=f"shares hold {n - 1} readings, the design {n}"):
         write_matrix(res / "readings/one-at-a-time.json", paths[:1], registry, sec, *out)
     paths[0].write_text(json.dumps({"readings": [got[0], *got[:-1]]}))  # one twice, one lost
-    with pytest.raises(ValueError, match=f"design {n}; held twice: {got[0]['name']}"):
+    with pytest.raises(ValueError, match=f"design {n}; held twice: {re.escape(got[0]['name'])}"):
         write_matrix(res / "readings/one-at-a-time.json", paths[:1], registry, sec, *out)
 
 
