@@ -252,7 +252,8 @@ def test_kernel_cache_is_keyed_on_every_package_module(tmp_path):
         shutil.copy(f, tmp_path / f.name)
     d0 = _jit.source_digest(tmp_path)
     assert _jit.CACHE_DIR is not None, "the test machine has a writable cache"
-    assert d0 == _jit.source_digest(pkg) and _jit.CACHE_DIR.name == f"numba-{d0}"
+    assert d0 == _jit.source_digest(pkg)
+    assert _jit.CACHE_DIR.name == f"numba-{_jit.numba.__version__}-{d0}"
     with open(tmp_path / "_dop853_step.py", "a") as fh:
         fh.write("# edited\n")
     assert _jit.source_digest(tmp_path) != d0
@@ -263,6 +264,26 @@ def test_kernel_cache_is_keyed_on_every_package_module(tmp_path):
         -0.9, 0.9, 5.0, -1.0, sl.leg("jcurve", 25.0, 115.0).kernel_leg(), sl.Integrator().kernel()
     )
     assert any(_jit.CACHE_DIR.rglob("kernels.stance-*.nbi"))
+
+
+def test_each_numba_release_keeps_kernels_of_its_own(tmp_path):
+    """numba keeps one release's kernels per index file and overwrites another's (its
+    index is stamped with numba's version): two environments of one user with other
+    numba releases get a directory each, so switching between them loads the kernels
+    instead of compiling them again (BENCHMARKS.md, "The oldest releases")."""
+    from springlegs import _jit
+
+    if _jit.NO_JIT:
+        pytest.skip("kernels not compiled")
+    env = {"XDG_CACHE_HOME": str(tmp_path)}
+    old, new = (_jit.kernel_cache_dir(env, "d0", v) for v in ("0.60.0", "0.68.1"))
+    assert old != new and old.parent == new.parent == tmp_path / "springlegs"
+    assert _jit.kernel_cache_dir(env, "d0") == tmp_path / "springlegs" / (
+        f"numba-{_jit.numba.__version__}-d0"
+    )
+    # a directory its parent chose for another release is not taken as this one's
+    assert _jit.kernel_cache_dir({"NUMBA_CACHE_DIR": str(old)}, "d0", "0.68.1") != old
+    assert _jit.kernel_cache_dir({"NUMBA_CACHE_DIR": str(new)}, "d0", "0.68.1") == new
 
 
 def test_numba_imported_first_with_another_cache_compiles_uncached_and_says_so(tmp_path):

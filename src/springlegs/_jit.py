@@ -9,7 +9,10 @@ numba checks a cached function only against its own source file, not against the
 functions it calls from other files (the generated DOP853 step, the equations):
 editing those would silently reuse stale machine code. So the cache lives in a
 directory named after a digest of all the package's top-level modules
-(``numba-<digest>``); any edit there compiles afresh.
+(``numba-<version>-<digest>``); any edit there compiles afresh. The name holds numba's
+version too: numba keeps one release's kernels per index file and overwrites another's,
+so two environments of one user with other numba releases sharing one directory would
+compile afresh at every switch.
 
 Where that directory is (:func:`cache_root`): under ``$NUMBA_CACHE_DIR`` when it is
 set, else in the per-user cache (``$XDG_CACHE_HOME``, default ``~/.cache``,
@@ -32,6 +35,7 @@ import numbers
 import os
 import sys
 import tempfile
+from importlib import metadata
 from pathlib import Path
 
 from .errors import ParameterError
@@ -59,15 +63,17 @@ def cache_root(environ=os.environ) -> Path:
     return Path(environ.get("HOME") or os.path.expanduser("~")) / ".cache" / "springlegs"
 
 
-def kernel_cache_dir(environ=os.environ, digest: str | None = None) -> Path:
-    """The kernel cache of this source: ``cache_root()/numba-<digest>``, or
-    ``$NUMBA_CACHE_DIR`` itself when it already is one (set by the process that started
-    this one, :data:`CACHE_DIR`)."""
-    digest = digest or source_digest()
+def kernel_cache_dir(
+    environ=os.environ, digest: str | None = None, numba_version: str | None = None
+) -> Path:
+    """The kernel cache of this source and numba release (default: the installed one's):
+    ``cache_root()/numba-<version>-<digest>``, or ``$NUMBA_CACHE_DIR`` itself when it
+    already is one (set by the process that started this one, :data:`CACHE_DIR`)."""
+    name = f"numba-{numba_version or metadata.version('numba')}-{digest or source_digest()}"
     given = environ.get("NUMBA_CACHE_DIR")
-    if given and Path(given).name == f"numba-{digest}" and Path(given).parent.name == "springlegs":
+    if given and Path(given).name == name and Path(given).parent.name == "springlegs":
         return Path(given)
-    return cache_root(environ) / f"numba-{digest}"
+    return cache_root(environ) / name
 
 
 def _writable_dir(path: Path) -> str | None:
