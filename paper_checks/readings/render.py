@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 from ..values import fmt
-from .design import KNOBS, _label, factorial, knob_values, moving_knobs
+from .design import KNOBS, _label, factorial, knob_values
 from .summary import MATRIX_COLUMNS, _reproduced, combine, matrix_rows, resolution, summarize
 
 
@@ -106,7 +106,7 @@ def write_matrix(oat_path, factorial_paths, registry, section, out_csv, out_summ
 
     oat = json.loads(Path(oat_path).read_text())
     fac = [json.loads(Path(p).read_text()) for p in factorial_paths]
-    knobs = oat.get("moving_knobs", moving_knobs(oat))
+    knobs = oat["moving_knobs"]  # the one-at-a-time job's (measure.run_one_at_a_time)
     readings = combine(oat, fac, factorial(section, knobs) if fac else [])
     summary = summarize(readings, registry)
     summary["moving_knobs"] = knobs
