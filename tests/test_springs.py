@@ -1,5 +1,7 @@
 """Issue 13 §1: a spring curve as data, with the paper's legs as special cases."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -53,6 +55,20 @@ def test_a_curve_that_falls_between_its_rising_points_is_refused_naming_the_inte
     x = np.linspace(0.0, 1.0, 2001)
     assert np.polyval(Spring(pts, "pchip").pieces()[1][0], 0.0) == 0.0
     assert np.all(np.diff(Spring(pts, "pchip")(x)) >= -1e-15)
+
+
+def test_pchip_through_a_subnormal_rise_is_flat_there_and_silent():
+    """A rise of 5e-324 between two points (the smallest double; hypothesis draws such
+    values for the spring search) overflows scipy's harmonic mean of the slopes; its
+    limit, slope 0 there, is the curve's, with no RuntimeWarning from the library."""
+    pts = ((0, 0), (0.2, 5e-324), (0.4, 1e-323), (0.6, 0.3), (1, 1))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        curve = Spring(pts, "pchip")
+    _, coefs = curve.pieces()
+    assert coefs[1, 2] == 0.0  # the slope at x = 0.2, a knot between two tiny rises
+    x = np.linspace(0.0, 1.0, 401)
+    assert np.all(np.isfinite(curve(x))) and np.all(np.diff(curve(x)) >= 0.0)
 
 
 def test_a_polynomial_through_many_points_is_refused_and_pchip_suggested():

@@ -191,7 +191,10 @@ class Spring:
             return np.zeros(1), np.ascontiguousarray(coefs)
         from scipy.interpolate import PchipInterpolator
 
-        c = PchipInterpolator(x, y).c  # (4, n - 1), highest power first, local coordinate
+        # A secant slope below ~1e-308 overflows scipy's harmonic mean of slopes to inf,
+        # whose limit, slope 0, is the right one; check_curve tests the curve after.
+        with np.errstate(over="ignore"):
+            c = PchipInterpolator(x, y).c  # (4, n - 1), highest first, local coordinate
         return np.ascontiguousarray(x[:-1]), np.ascontiguousarray(c.T)
 
     def __call__(self, x) -> np.ndarray:
