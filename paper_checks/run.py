@@ -91,11 +91,12 @@ def check_claims(
 
 
 def _rule_of(bench_file: Path) -> str:
-    """The rule of a benchmark file ``.../benchmarks/rules/<rule>/[<wildcards>/]<job>.tsv``."""
+    """The rule of a benchmark file ``.../benchmarks/rules/<rule>/[<wildcards>/]<job>.tsv``,
+    or ``.../benchmarks/rules/<rule>.tsv`` for a rule that runs one job."""
     parts = bench_file.parts
-    for i in range(1, len(parts) - 2):
+    for i in range(1, len(parts) - 1):
         if parts[i - 1 : i + 1] == ("benchmarks", "rules"):
-            return parts[i + 1]
+            return parts[i + 1] if i + 2 < len(parts) else bench_file.stem
     return bench_file.parent.name
 
 

@@ -29,6 +29,21 @@ def test_every_output_exists(smoke_run):
         assert (res / "report" / f).is_file()
 
 
+def test_walltime_table_has_a_row_per_timed_rule(smoke_run):
+    """Each timed rule's jobs are summed under its own name, the one-job rules' too (a
+    file directly under benchmarks/rules/ was once counted under a rule called "rules")."""
+    res = smoke_run / "results"
+    bench = res / "benchmarks" / "rules"
+    jobs = {}
+    for f in bench.rglob("*.tsv"):
+        rule = f.relative_to(bench).parts[0].removesuffix(".tsv")
+        jobs[rule] = jobs.get(rule, 0) + 1
+    rows = (res / "report" / "walltime.md").read_text().splitlines()[4:]
+    table = {r.split(" | ")[0].strip("| "): int(r.split(" | ")[1]) for r in rows}
+    assert "compute_returnmaps" in jobs and "sweep_chunk" in jobs
+    assert table == jobs
+
+
 def test_merged_store_matches_library(smoke_run, smoke_workflow):
     import springlegs as sl
 
