@@ -504,6 +504,22 @@ def test_snakemake_readings_on_the_smoke_study(smoke_workflow, tmp_path):
     paths[0].write_text(json.dumps({"readings": [got[0], *got[:-1]]}))  # one twice, one lost
     with pytest.raises(ValueError, match=f"design {n}; held twice: {re.escape(got[0]['name'])}"):
         write_matrix(res / "readings/one-at-a-time.json", paths[:1], registry, sec, *out)
+    # and Snakemake reruns a job whose params change: re-splitting the factorial reruns its
+    # shares and what reads them, never the one-at-a-time set (5 minutes at the paper's size)
+    from workflow import dry_run_jobs
+
+    cfg = yaml.safe_load(Path(w.config).read_text())
+    cfg["readings"]["chunks"] = sec["chunks"] + 1
+    resplit = tmp_path / "resplit.yaml"
+    resplit.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    r = snakemake(w.workdir, resplit, "-n", "--quiet", "rules", "--", "readings",
+                  snakefile=w.repo / "Snakefile", env=w.env)  # fmt: skip
+    assert dry_run_jobs(r.stdout + r.stderr) == {
+        "readings_factorial": sec["chunks"] + 1,
+        "readings_matrix": 1,
+        "plot_readings": 1,
+        "readings": 1,
+    }
 
 
 def test_a_store_without_a_probed_speed_is_a_store_error_naming_it(tmp_path):

@@ -26,7 +26,7 @@ the jobs), :mod:`.summary` (the matrix, the per-claim summary, the resolution st
 :mod:`paper_checks.values`, as in the report.
 """
 
-from .design import KNOBS, ReadingsError, check_readings, group_readings
+from .design import KNOBS, ReadingsError, check_readings, group_readings, without_layout
 from .measure import (
     Context,
     run_factorial_chunk,
@@ -46,5 +46,6 @@ __all__ = [
     "run_group_reading",
     "run_one_at_a_time",
     "study_context",
+    "without_layout",
     "write_matrix",
 ]

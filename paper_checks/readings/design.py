@@ -33,6 +33,17 @@ def todays_integrator(config: dict) -> dict:
     return {"method": "dop853", **config["integrator"]}
 
 
+#: keys of the section that say how the work is split into jobs, never what is computed
+LAYOUT_KEYS = ("chunks",)
+
+
+def without_layout(section: dict) -> dict:
+    """The section less its job layout (``chunks``, the factorial's shares): what a job
+    that does not split the factorial reads, so that re-splitting it reruns only the
+    shares and the matrix (Snakemake reruns a job whose params change)."""
+    return {k: v for k, v in section.items() if k not in LAYOUT_KEYS}
+
+
 def check_readings(config: dict) -> dict:
     """The ``readings`` section with today's reading, the study's own, derived from the
     study (so the default study keeps it, whatever the config says): its compression bound,

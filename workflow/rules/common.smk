@@ -8,7 +8,7 @@ from springlegs.pipeline.sources import imported_files
 
 import paper_checks
 from paper_checks.claims import check_registry
-from paper_checks.readings import check_readings, group_readings
+from paper_checks.readings import check_readings, group_readings, without_layout
 
 try:
     study.validate(config, root=workflow.basedir)
@@ -173,6 +173,12 @@ def readings_section(wildcards=None):
         return check_readings(config)
     except (KeyError, ValueError) as err:
         sys.exit(f"invalid configuration: {err}")  # one line, as every config error
+
+
+def readings_section_unsplit(wildcards=None):
+    """:func:`readings_section` less its job layout, for the jobs that do not split the
+    factorial: re-splitting it (`readings.chunks`) never reruns the one-at-a-time set."""
+    return without_layout(readings_section())
 
 
 READING_PATHS = {

@@ -30,7 +30,7 @@ rule readings_one_at_a_time:
         "results/benchmarks/rules/readings_one_at_a_time/one-at-a-time.tsv"
     threads: 2  # runs alone: the factorial's shares wait for it
     params:
-        section=readings_section,
+        section=readings_section_unsplit,
         names=NAMES,
         sweep=STUDY_SWEEPS,
         speeds=SPEEDS,
