@@ -15,14 +15,16 @@ from .readings.design import group_readings
 
 def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]:
     """The sweep stores, metrics, return maps and default-run readings under ``results``
-    of names that ``config`` does not have. ``with_design``: the design map's points are
-    the config's too (False: they are left out of the listing, for a caller given the study
-    without its ``design`` section, as the report is)."""
+    of names that ``config`` does not have, and the readings study's factorial shares
+    beyond its ``readings.chunks`` (when the config has it). ``with_design``: the design
+    map's points are the config's too (False: they are left out of the listing, for a
+    caller given the study without its ``design`` section, as the report is)."""
     results = Path(results)
     sweeps = set(config["configurations"])
     if with_design and "design" in config:
         sweeps |= {p["name"] for p in design_points(config)}
     readings = {g: {r["slug"] for r in group_readings(config, g)} for g in GROUPS}
+    chunks = config.get("readings", {}).get("chunks")  # absent from the report's view
     keep = {
         "sweeps": lambda p: p.name.removesuffix(".zarr") in sweeps,
         "metrics": lambda p: p.name == "fig4_forces.csv" or p.name.rsplit("_per_", 1)[0] in sweeps,
@@ -32,6 +34,8 @@ def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]
         },
         "variants": lambda p: False,  # what readings.noise / explain replaced
     }
+    if chunks is not None:  # the readings study's shares of an earlier readings.chunks
+        keep["readings/factorial"] = lambda p: p.stem in {f"f{i}" for i in range(chunks)}
     out = []
     for folder, kept in keep.items():
         d = results / folder

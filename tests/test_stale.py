@@ -66,6 +66,23 @@ def test_outputs_of_names_no_longer_in_the_config_are_listed(tmp_path):
     assert len(stale_outputs(r, cfg)) == len(got) + 3 * len(design)
 
 
+def test_factorial_shares_of_an_earlier_split_are_listed(tmp_path):
+    """readings.chunks is a job layout: after 6 shares, a config of 2 leaves f2-f5, whose
+    readings f0 and f1 now hold too. The report's view of the study has no chunks and
+    lists none of them (the report is not rerun for the readings study's layout)."""
+    from springlegs.pipeline.config import study_of
+
+    cfg = copy.deepcopy(SMOKE)
+    r = _results(tmp_path, list(cfg["configurations"]), list(cfg["returnmaps"]), [])
+    (r / "readings" / "factorial").mkdir(parents=True)
+    for i in range(6):
+        (r / "readings" / "factorial" / f"f{i}.json").write_text("{}")
+    assert cfg["readings"]["chunks"] == 2
+    got = {str(p.relative_to(r)) for p in stale_outputs(r, cfg)}
+    assert got == {f"readings/factorial/f{i}.json" for i in range(2, 6)}
+    assert stale_outputs(r, study_of(cfg), with_design=False) == []
+
+
 def test_the_command_lists_and_removes_them(tmp_path):
     cfg = copy.deepcopy(SMOKE)
     r = _results(tmp_path, [*cfg["configurations"], "gone"], list(cfg["returnmaps"]), [])
