@@ -15,8 +15,9 @@ from .readings.design import group_readings
 
 def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]:
     """The sweep stores, metrics, return maps and default-run readings under ``results``
-    of names that ``config`` does not have, and the readings study's factorial shares
-    beyond its ``readings.chunks`` (when the config has it). ``with_design``: the design
+    of names that ``config`` does not have, and the readings study's factorial shares and
+    the spring search's worker records beyond its ``readings.chunks`` and
+    ``optimize.workers`` (when the config has them). ``with_design``: the design
     map's points are the config's too (False: they are left out of the listing, for a
     caller given the study without its ``design`` section, as the report is)."""
     results = Path(results)
@@ -36,6 +37,9 @@ def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]
     }
     if chunks is not None:  # the readings study's shares of an earlier readings.chunks
         keep["readings/factorial"] = lambda p: p.stem in {f"f{i}" for i in range(chunks)}
+    workers = config.get("optimize", {}).get("workers")
+    if workers is not None:  # the spring search's workers of an earlier optimize.workers
+        keep["optimize/workers"] = lambda p: p.stem in {str(w) for w in range(workers)}
     out = []
     for folder, kept in keep.items():
         d = results / folder

@@ -66,20 +66,25 @@ def test_outputs_of_names_no_longer_in_the_config_are_listed(tmp_path):
     assert len(stale_outputs(r, cfg)) == len(got) + 3 * len(design)
 
 
-def test_factorial_shares_of_an_earlier_split_are_listed(tmp_path):
-    """readings.chunks is a job layout: after 6 shares, a config of 2 leaves f2-f5, whose
-    readings f0 and f1 now hold too. The report's view of the study has no chunks and
-    lists none of them (the report is not rerun for the readings study's layout)."""
+def test_shares_and_workers_of_an_earlier_split_are_listed(tmp_path):
+    """readings.chunks and optimize.workers are job layouts: after 6 shares, a config of 2
+    leaves f2-f5, whose readings f0 and f1 now hold too; after 5 search workers, a config
+    of 2 leaves workers 2-4. The report's view of the study has neither key and lists none
+    of them (the report is not rerun for those targets' layout)."""
     from springlegs.pipeline.config import study_of
 
     cfg = copy.deepcopy(SMOKE)
     r = _results(tmp_path, list(cfg["configurations"]), list(cfg["returnmaps"]), [])
-    (r / "readings" / "factorial").mkdir(parents=True)
-    for i in range(6):
-        (r / "readings" / "factorial" / f"f{i}.json").write_text("{}")
-    assert cfg["readings"]["chunks"] == 2
+    for folder, stems in (("readings/factorial", [f"f{i}" for i in range(6)]),
+                          ("optimize/workers", [str(w) for w in range(5)])):  # fmt: skip
+        (r / folder).mkdir(parents=True)
+        for n in stems:
+            (r / folder / f"{n}.json").write_text("{}")
+    assert cfg["readings"]["chunks"] == 2 and cfg["optimize"]["workers"] == 2
     got = {str(p.relative_to(r)) for p in stale_outputs(r, cfg)}
-    assert got == {f"readings/factorial/f{i}.json" for i in range(2, 6)}
+    assert got == {f"readings/factorial/f{i}.json" for i in range(2, 6)} | {
+        f"optimize/workers/{w}.json" for w in range(2, 5)
+    }
     assert stale_outputs(r, study_of(cfg), with_design=False) == []
 
 
