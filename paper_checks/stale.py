@@ -25,7 +25,6 @@ def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]
     if with_design and "design" in config:
         sweeps |= {p["name"] for p in design_points(config)}
     readings = {g: {r["slug"] for r in group_readings(config, g)} for g in GROUPS}
-    chunks = config.get("readings", {}).get("chunks")  # absent from the report's view
     keep = {
         "sweeps": lambda p: p.name.removesuffix(".zarr") in sweeps,
         "metrics": lambda p: p.name == "fig4_forces.csv" or p.name.rsplit("_per_", 1)[0] in sweeps,
@@ -35,11 +34,13 @@ def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]
         },
         "variants": lambda p: False,  # what readings.noise / explain replaced
     }
-    if chunks is not None:  # the readings study's shares of an earlier readings.chunks
-        keep["readings/factorial"] = lambda p: p.stem in {f"f{i}" for i in range(chunks)}
-    workers = config.get("optimize", {}).get("workers")
-    if workers is not None:  # the spring search's workers of an earlier optimize.workers
-        keep["optimize/workers"] = lambda p: p.stem in {str(w) for w in range(workers)}
+    # the jobs of an earlier layout (keys absent from the report's view of the study)
+    for folder, n, stem in (
+        ("readings/factorial", config.get("readings", {}).get("chunks"), "f{}"),
+        ("optimize/workers", config.get("optimize", {}).get("workers"), "{}"),
+    ):
+        if n is not None:
+            keep[folder] = lambda p, stems={stem.format(i) for i in range(n)}: p.stem in stems
     out = []
     for folder, kept in keep.items():
         d = results / folder
