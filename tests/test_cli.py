@@ -167,6 +167,8 @@ BAD_INPUT = [
     ("returnmap --model slip --k-tilde 1 --alpha0 50 --energy 0", "--energy"),
     ("returnmap --model slip --k-tilde 1 --alpha0 50 --energy inf", "--energy"),
     ("returnmap --model slip --k-tilde 1 --alpha0 50 --v0 5 --n 2", "--n"),
+    # `--n 0` ran the default 600 heights
+    ("returnmap --model slip --k-tilde 1 --alpha0 50 --v0 5 --n 0", "--n"),
     ("returnmap --model slip --k-tilde 1 --alpha0 50 --v0 5 --y-min 1.2 --y-max 1.0", "--y-max"),
     # issue 9: an energy below the touchdown height printed an inverted y range
     (f"{RM} --energy 500", "--energy"),
@@ -192,6 +194,27 @@ BAD_INPUT = [
     # issue 9: a missing parent directory gave a traceback
     ("sweep --model slip --v0 3 --out nodir/x.zarr", "--out"),
 ]
+
+
+def test_every_option_says_what_it_is_and_its_default():
+    """`springlegs CMD --help` explains every option, and where an option has a default the
+    text shows it, as the parser has it (a default written into the text by hand drifts)."""
+    from springlegs import cli
+
+    commands = cli.build_parser().commands
+    assert set(commands) == {"point", "force", "returnmap", "sweep"}
+    for name, parser in commands.items():
+        assert {"json", "model"} <= set(parser.options)
+        for dest, action in parser.options.items():
+            if dest == "help":
+                continue
+            flag = action.option_strings[0]
+            assert action.help, f"{name} {flag} has no help"
+            d = action.default
+            if d is None or isinstance(d, bool):
+                continue
+            shown = f"{d:g}" if isinstance(d, float) else str(d)
+            assert shown in action.help, f"{name} {flag}: default {d!r} not in {action.help!r}"
 
 
 @pytest.mark.parametrize("args, option", BAD_INPUT)

@@ -17,15 +17,16 @@ from pathlib import Path
 from . import __version__, _jit
 from .errors import ParameterError
 from .models import MAX_COMPRESSION, MODELS
-from .simulate import MAX_STEPS, Y0, Grid
+from .returnmap import N_Y, Y_SPAN
+from .simulate import MAX_STEPS, Y0, Grid, Integrator
 
 
 class _Parser(argparse.ArgumentParser):
-    """One line on error; ``flags``: each option's flag by its destination (the library's
+    """One line on error; ``options``: each option by its destination (the library's
     parameter name), so that a :class:`ParameterError` names the option a user typed."""
 
     def __init__(self, *args, **kwargs):
-        self.flags: dict[str, str] = {}
+        self.options: dict[str, argparse.Action] = {}
         self.commands: dict[str, _Parser] = {}
         super().__init__(*args, **kwargs)
 
@@ -34,7 +35,7 @@ class _Parser(argparse.ArgumentParser):
 
     def record(self, action: argparse.Action) -> argparse.Action:
         if action.option_strings:
-            self.flags[action.dest] = action.option_strings[0]
+            self.options[action.dest] = action
         return action
 
     def error(self, message):  # one line, status 2, no usage dump or traceback
@@ -111,8 +112,19 @@ def _add_leg(p, k_tilde=True):
 
 
 def _add_integ(p):
-    p.add_argument("--rtol", type=_TOL, default=None, help="stance integrator rtol")
-    p.add_argument("--atol", type=_TOL, default=None, help="stance integrator atol")
+    d = Integrator()
+    p.add_argument(
+        "--rtol",
+        type=_TOL,
+        default=None,
+        help=f"relative tolerance of the stance integrator, DOP853 (default {d.rtol:g})",
+    )
+    p.add_argument(
+        "--atol",
+        type=_TOL,
+        default=None,
+        help=f"absolute tolerance of the stance integrator (default {d.atol:g})",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -139,7 +151,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="angle of attack from the horizontal [deg]",
     )
     p.add_argument(
-        "--max-steps", type=_STEPS, default=MAX_STEPS, help=f"steps counted (default {MAX_STEPS})"
+        "--max-steps",
+        type=_STEPS,
+        default=MAX_STEPS,
+        metavar="N",
+        help=f"apex-to-apex steps run; a point that runs them all is stable (default {MAX_STEPS})",
     )
     p.add_argument(
         "--y0", type=_POS, default=Y0, metavar="M", help=f"first apex height [m] (default {Y0:g})"
@@ -154,44 +170,107 @@ def build_parser() -> argparse.ArgumentParser:
         type=_number("a compression dl/l0"),
         required=True,
         metavar="X",
+        help="leg compression dl/l0 [1] (0.1: the force F10%% the stiffness is normalised at)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("returnmap", help="apex return map at fixed energy and its fixed points")
     ap.commands["returnmap"] = p
     _add_leg(p)
-    p.add_argument("--alpha0", type=_ALPHA, required=True, metavar="DEG")
+    p.add_argument(
+        "--alpha0",
+        type=_ALPHA,
+        required=True,
+        metavar="DEG",
+        help="angle of attack from the horizontal [deg]",
+    )
     e = p.add_mutually_exclusive_group(required=True)
     p.record(
-        e.add_argument("--v0", type=_SPEED, metavar="M/S", help="energy of an apex at 1 m with v0")
+        e.add_argument(
+            "--v0",
+            type=_SPEED,
+            metavar="M/S",
+            help=f"the map's energy as that of an apex at {Y0:g} m with this speed [m/s]",
+        )
     )
-    p.record(e.add_argument("--energy", type=_POS, metavar="J", help="total energy [J]"))
+    p.record(e.add_argument("--energy", type=_POS, metavar="J", help="the map's energy [J]"))
     p.add_argument(
         "--n",
         type=_number("an integer", integer=True),
-        default=None,
-        help="number of apex heights on the map",
+        default=N_Y,
+        metavar="N",
+        help=f"apex heights on the map, evenly spaced (default {N_Y})",
     )
-    p.add_argument("--y-min", type=_NONNEG, default=None, metavar="M")
-    p.add_argument("--y-max", type=_POS, default=None, metavar="M")
+    p.add_argument(
+        "--y-min",
+        type=_NONNEG,
+        default=None,
+        metavar="M",
+        help="lowest apex height of the map [m] (default: the touchdown height l0 sin(alpha0))",
+    )
+    p.add_argument(
+        "--y-max",
+        type=_POS,
+        default=None,
+        metavar="M",
+        help=f"highest apex height of the map [m] (default: {Y_SPAN:g} l0 above y-min, at "
+        "most the height where the apex has no speed left)",
+    )
     _add_integ(p)
 
     p = sub.add_parser("sweep", help="steps-to-fall grids at several speeds -> zarr store")
     ap.commands["sweep"] = p
     _add_leg(p, k_tilde=False)
-    p.add_argument("--v0", type=_SPEED, nargs="+", required=True, metavar="V")
+    p.add_argument(
+        "--v0",
+        type=_SPEED,
+        nargs="+",
+        required=True,
+        metavar="M/S",
+        help="horizontal speeds at the first apex [m/s], one grid each",
+    )
     p.add_argument("--out", required=True, metavar="PATH.zarr", help="output zarr store")
     g = Grid()  # the paper's grid: the defaults
-    p.add_argument("--n-k", type=_GRIDN, default=g.n_k, help=f"k_tilde grid points ({g.n_k})")
     p.add_argument(
-        "--n-alpha", type=_GRIDN, default=g.n_alpha, help=f"alpha0 grid points ({g.n_alpha})"
+        "--n-k", type=_GRIDN, default=g.n_k, metavar="N", help=f"k_tilde grid points ({g.n_k})"
     )
-    p.add_argument("--k-min", type=_NONNEG, default=g.k_min)
-    p.add_argument("--k-max", type=_POS, default=g.k_max)
-    p.add_argument("--alpha-min", type=_ALPHA, default=g.alpha_min, metavar="DEG")
-    p.add_argument("--alpha-max", type=_ALPHA, default=g.alpha_max, metavar="DEG")
-    p.add_argument("--max-steps", type=_STEPS, default=MAX_STEPS)
-    p.add_argument("--threads", type=_THREADS, default=None, help="numba threads (all cores)")
+    p.add_argument(
+        "--n-alpha",
+        type=_GRIDN,
+        default=g.n_alpha,
+        metavar="N",
+        help=f"alpha0 grid points ({g.n_alpha})",
+    )
+    p.add_argument(
+        "--k-min", type=_NONNEG, default=g.k_min, metavar="K", help=f"lowest k_tilde ({g.k_min:g})"
+    )
+    p.add_argument(
+        "--k-max", type=_POS, default=g.k_max, metavar="K", help=f"highest k_tilde ({g.k_max:g})"
+    )
+    p.add_argument(
+        "--alpha-min",
+        type=_ALPHA,
+        default=g.alpha_min,
+        metavar="DEG",
+        help=f"lowest alpha0 [deg] ({g.alpha_min:g})",
+    )
+    p.add_argument(
+        "--alpha-max",
+        type=_ALPHA,
+        default=g.alpha_max,
+        metavar="DEG",
+        help=f"highest alpha0 [deg] ({g.alpha_max:g})",
+    )
+    p.add_argument(
+        "--max-steps",
+        type=_STEPS,
+        default=MAX_STEPS,
+        metavar="N",
+        help=f"apex-to-apex steps run; a cell that runs them all is stable ({MAX_STEPS})",
+    )
+    p.add_argument(
+        "--threads", type=_THREADS, default=None, metavar="N", help="numba threads (all cores)"
+    )
     p.add_argument(
         "--force", action="store_true", help="replace the store at --out if there is one"
     )
@@ -249,11 +328,11 @@ def _cmd_force(a) -> dict:
 
 
 def _cmd_returnmap(a) -> dict:
-    from .returnmap import N_Y, energy_of, fall_counts, return_map
+    from .returnmap import energy_of, fall_counts, return_map
 
     m = _leg(a)
     energy = a.energy if a.energy is not None else energy_of(m, a.v0)
-    rm = return_map(m, a.alpha0, energy, a.y_min, a.y_max, a.n or N_Y, _integrator(a))
+    rm = return_map(m, a.alpha0, energy, a.y_min, a.y_max, a.n, _integrator(a))
     return {
         "energy": energy,
         "alpha0": a.alpha0,
@@ -371,7 +450,8 @@ _LIBRARY_NAMES = {"grid": "--v0 / --n-k / --n-alpha"}
 
 def _as_option_error(parser: _Parser, e: ParameterError) -> str:
     """'y_max must be ...' -> 'argument --y-max: must be ...' (the option a user typed)."""
-    flag = parser.flags.get(e.name) or _LIBRARY_NAMES.get(e.name)
+    option = parser.options.get(e.name)
+    flag = option.option_strings[0] if option else _LIBRARY_NAMES.get(e.name)
     return f"argument {flag}: {e.message}" if flag else str(e)
 
 

@@ -6,7 +6,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq
 
 from . import _jit, kernels
 from .errors import ParameterError
@@ -158,6 +157,8 @@ def return_map(
     fall = np.empty(n, dtype=np.int8)
     args = (energy, ys, a, model.kernel_leg(), integrator.kernel(), y_next, fall)
     _jit.call_kernel(kernels.return_map_kernel, kernels.return_map_kernel_serial, *args)
+    from scipy.optimize import brentq  # here: the CLI imports this module for its defaults
+
     g = y_next - ys
     fps = []
     for i in range(n - 1):
