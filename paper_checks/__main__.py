@@ -13,8 +13,35 @@ from .report import make_baseline, readme_table, same_config, verify
 BASELINE = "paper_checks/baseline.json"
 
 
+#: the options: each says which commands read it, and its default
+OPTIONS = {
+    "--results": {"default": "results", "help": "stale: the results directory (default results)"},
+    "--configfile": {
+        "default": "config/config.yaml",
+        "help": "stale: the study's config (default config/config.yaml)",
+    },
+    "--remove": {"action": "store_true", "help": "stale: delete what it lists"},
+    "--checks": {
+        "default": "results/report/checks.json",
+        "help": "verify, update-baseline, readme, readme-check: the report's measured values "
+        "(default results/report/checks.json)",
+    },
+    "--baseline": {
+        "default": BASELINE,
+        "help": f"verify, update-baseline: the pinned measured values (default {BASELINE})",
+    },
+    "--strict": {
+        "action": "store_true",
+        "help": "verify: fail when the report's config hash is not the baseline's "
+        "(nothing compared)",
+    },
+}
+
+
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="paper_checks")
+    ap = argparse.ArgumentParser(
+        prog="paper_checks", description="Run from the repository's root; paths are relative."
+    )
     ap.add_argument(
         "command",
         choices=["verify", "update-baseline", "readme", "readme-check", "stale"],
@@ -23,16 +50,8 @@ def main(argv=None) -> int:
         " readme-check: fail if README.md's table is not the current one; stale: list the "
         "outputs under --results of names the --configfile no longer has",
     )
-    ap.add_argument("--results", default="results", help="stale: the results directory")
-    ap.add_argument("--configfile", default="config/config.yaml", help="stale: the config")
-    ap.add_argument("--remove", action="store_true", help="stale: delete what it lists")
-    ap.add_argument("--checks", default="results/report/checks.json")
-    ap.add_argument("--baseline", default=BASELINE)
-    ap.add_argument(
-        "--strict",
-        action="store_true",
-        help="verify: fail when the report's config hash is not the baseline's (nothing compared)",
-    )
+    for flag, kw in OPTIONS.items():
+        ap.add_argument(flag, **kw)
     a = ap.parse_args(argv)
     if a.command == "stale":
         from springlegs.pipeline.config import load_yaml

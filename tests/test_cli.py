@@ -217,6 +217,20 @@ def test_every_option_says_what_it_is_and_its_default():
             assert shown in action.help, f"{name} {flag}: default {d!r} not in {action.help!r}"
 
 
+def test_paper_checks_options_say_what_they_are_and_their_default():
+    """The same for `python -m paper_checks --help`: every option names the commands that
+    read it, and shows its default."""
+    from paper_checks.__main__ import OPTIONS
+
+    commands = {"verify", "update-baseline", "readme", "readme-check", "stale"}
+    assert {"--results", "--checks", "--baseline"} <= set(OPTIONS)
+    for flag, kw in OPTIONS.items():
+        readers = kw["help"].split(":")[0].split(", ")
+        assert readers and set(readers) <= commands, f"{flag}: {kw['help']!r}"
+        if "default" in kw:
+            assert f"(default {kw['default']})" in kw["help"], f"{flag}: {kw['help']!r}"
+
+
 @pytest.mark.parametrize("args, option", BAD_INPUT)
 def test_bad_input_exits_2_with_one_line(args, option, tmp_path, monkeypatch, capsys):
     """In-process (the same ``main`` the console script calls): exit status 2, one line on
