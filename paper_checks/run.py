@@ -90,14 +90,22 @@ def check_claims(
     return checks
 
 
-def _rule_of(bench_file: Path) -> str:
-    """The rule of a benchmark file ``.../benchmarks/rules/<rule>/[<wildcards>/]<job>.tsv``,
-    or ``.../benchmarks/rules/<rule>.tsv`` for a rule that runs one job."""
-    parts = bench_file.parts
-    for i in range(1, len(parts) - 1):
-        if parts[i - 1 : i + 1] == ("benchmarks", "rules"):
-            return parts[i + 1] if i + 2 < len(parts) else bench_file.stem
-    return bench_file.parent.name
+def rule_of(bench_file: Path, root: Path | None = None) -> str:
+    """The rule of a benchmark file ``ROOT/<rule>/[<wildcards>/]<job>.tsv``, or
+    ``ROOT/<rule>.tsv`` for a rule that runs one job; ``root``: the folder of the benchmark
+    files (default: the ``benchmarks/rules`` folder in the file's path)."""
+    bench_file = Path(bench_file)
+    if root is not None:
+        parts = bench_file.relative_to(root).parts
+    else:
+        parts = bench_file.parts
+        for i in range(1, len(parts) - 1):
+            if parts[i - 1 : i + 1] == ("benchmarks", "rules"):
+                parts = parts[i + 1 :]
+                break
+        else:
+            return bench_file.parent.name
+    return parts[0] if len(parts) > 1 else bench_file.stem
 
 
 def walltime_report(bench_files, out, out_html=None) -> None:
@@ -106,7 +114,7 @@ def walltime_report(bench_files, out, out_html=None) -> None:
     for p in map(Path, bench_files):
         if not p.is_file():
             continue
-        rule = _rule_of(p)
+        rule = rule_of(p)
         with open(p, newline="") as fh:
             rows = list(csv.DictReader(fh, delimiter="\t"))
         if rows:

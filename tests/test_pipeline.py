@@ -1,6 +1,9 @@
 """The smoke study through the real ``snakemake`` command, end to end (config/smoke.yaml)."""
 
 import json
+import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -42,6 +45,30 @@ def test_walltime_table_has_a_row_per_timed_rule(smoke_run):
     table = {r.split(" | ")[0].strip("| "): int(r.split(" | ")[1]) for r in rows}
     assert "compute_returnmaps" in jobs and "sweep_chunk" in jobs
     assert table == jobs
+
+
+def test_slurm_resources_has_a_line_per_timed_rule(smoke_run, tmp_path):
+    """tools/slurm_resources.py prints a set-resources line per rule under the rule's own
+    name (it once printed "compute_returnmaps.tsv", a rule no profile can name), also for a
+    copy of the benchmark files in a folder of another name."""
+    bench = smoke_run / "results" / "benchmarks" / "rules"
+    jobs = {}
+    for f in bench.rglob("*.tsv"):
+        rule = f.relative_to(bench).parts[0].removesuffix(".tsv")
+        jobs[rule] = jobs.get(rule, 0) + 1
+    copy = tmp_path / "timings"
+    shutil.copytree(bench, copy)
+    for root in (bench, copy):
+        out = subprocess.run(
+            [sys.executable, "tools/slurm_resources.py", str(root)],
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=ROOT,
+        ).stdout.splitlines()
+        assert out[0] == "set-resources:"
+        got = {x.split(":")[0].strip(): int(x.split("# ")[1].split(" job")[0]) for x in out[1:]}
+        assert got == jobs
 
 
 def test_merged_store_matches_library(smoke_run, smoke_workflow):

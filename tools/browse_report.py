@@ -127,9 +127,11 @@ def browse(
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("report")
-    ap.add_argument("--checks", required=True)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("report", help="Snakemake's HTML report (snakemake --report FILE)")
+    ap.add_argument("--checks", required=True, help="the study's results/report/checks.json")
     ap.add_argument("--figures", nargs="*", default=None, help="figure paths that must be listed")
     ap.add_argument(
         "--category",
@@ -138,7 +140,11 @@ def main(argv=None) -> int:
         metavar="NAME=FILE,FILE",
         help="a report category and the result files it must list (repeatable)",
     )
-    ap.add_argument("--screenshot", default=None)
+    ap.add_argument(
+        "--screenshot",
+        default=None,
+        help="save the claims table here (PNG) and the figures list as NAME.figures.png",
+    )
     a = ap.parse_args(argv)
     cats = dict(c.split("=", 1) for c in a.category)
     why = available()

@@ -9,6 +9,7 @@ findings and the figure written. Exits 1 with what is wrong.
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from pathlib import Path
@@ -57,8 +58,14 @@ def problems(workdir: Path, config: dict) -> list[str]:
     return out
 
 
-def main() -> int:
-    workdir, config = Path(sys.argv[1]), study.load_yaml(sys.argv[2])
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("workdir", type=Path, help="the run's directory (it holds results/)")
+    ap.add_argument("config", help="the config the search ran with")
+    a = ap.parse_args(argv)
+    workdir, config = a.workdir, study.load_yaml(a.config)
     bad = problems(workdir, config)
     for b in bad:
         print(b)

@@ -31,10 +31,21 @@ def study(config: dict, rtol: float) -> dict[str, tuple[np.ndarray, np.ndarray]]
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--config", default="config/config.yaml")
-    ap.add_argument("--rtol", type=float, default=kernels.RTOL)
-    ap.add_argument("--against", type=float, default=1e-13)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument(
+        "--config", default="config/config.yaml", help="the study (default config/config.yaml)"
+    )
+    ap.add_argument(
+        "--rtol",
+        type=float,
+        default=kernels.RTOL,
+        help=f"the first tolerance, atol rtol/10 (default {kernels.RTOL:g}, the study's)",
+    )
+    ap.add_argument(
+        "--against", type=float, default=1e-13, help="the second tolerance (default 1e-13)"
+    )
     a = ap.parse_args(argv)
     config = cfg.validate(cfg.load_yaml(a.config))
     one, two = study(config, a.rtol), study(config, a.against)

@@ -12,17 +12,20 @@ Measure a run made with the cluster profile's job layout (its ``config:`` line, 
 those of the configurations and speeds it computes.
 """
 
+import argparse
 import csv
 import math
 import sys
 from pathlib import Path
+
+from paper_checks.run import rule_of
 
 
 def measured(root: Path) -> dict:
     """rule -> (longest wall time [s], largest max_rss [MB], jobs)."""
     out = {}
     for f in sorted(root.rglob("*.tsv")):
-        rule = f.relative_to(root).parts[0]
+        rule = rule_of(f, root)
         with open(f, newline="") as fh:
             rows = list(csv.DictReader(fh, delimiter="\t"))
         if not rows:
@@ -40,8 +43,18 @@ def resources(t: float, rss: float) -> dict:
     }
 
 
-def main(argv) -> int:
-    root = Path(argv[0] if argv else "results/benchmarks/rules")
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument(
+        "root",
+        nargs="?",
+        type=Path,
+        default=Path("results/benchmarks/rules"),
+        help="the benchmark files' folder (default results/benchmarks/rules)",
+    )
+    root = ap.parse_args(argv).root
     m = measured(root)
     if not m:
         print(f"no benchmark files under {root}: run `snakemake -j2` first", file=sys.stderr)
@@ -51,10 +64,10 @@ def main(argv) -> int:
         r = resources(t, rss)
         print(
             f"  {rule}: {{runtime: {r['runtime']}, mem_mb: {r['mem_mb']}}}"
-            f"  # {n} jobs: longest {t:.1f} s, largest {rss:.0f} MB"
+            f"  # {n} job{'' if n == 1 else 's'}: longest {t:.1f} s, largest {rss:.0f} MB"
         )
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(main())

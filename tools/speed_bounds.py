@@ -310,11 +310,19 @@ def _start(runs):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mode", choices=["lanes", "exit", "start"])
-    ap.add_argument("--widths", type=int, nargs="+", default=[8, 16, 32, 64, 128])
-    ap.add_argument("--every", type=int, default=1, help="exit: every n-th speed")
-    ap.add_argument("--runs", type=int, default=3, help="start: processes timed")
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("mode", choices=["lanes", "exit", "start"], help="see above")
+    ap.add_argument(
+        "--widths",
+        type=int,
+        nargs="+",
+        default=[8, 16, 32, 64, 128],
+        help="lanes: the lane counts W timed (8 16 32 64 128)",
+    )
+    ap.add_argument("--every", type=int, default=1, help="exit: every n-th speed (1)")
+    ap.add_argument("--runs", type=int, default=3, help="start: processes timed (3)")
     a = ap.parse_args(argv)
     if a.mode == "lanes":
         if not _lanes(a.widths):

@@ -26,12 +26,21 @@ from collections import Counter
 
 
 def _args(argv):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mode", choices=["counts", "costs", "table"])
-    ap.add_argument("--model", default="jcurve", choices=["slip", "constant", "jcurve"])
-    ap.add_argument("--beta0", type=float, default=115.0)
-    ap.add_argument("--v0", type=float, default=29.0)
-    ap.add_argument("--every", type=int, default=2, help="sample every n-th row and column")
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("mode", choices=["counts", "costs", "table"], help="see above")
+    ap.add_argument(
+        "--model",
+        default="jcurve",
+        choices=["slip", "constant", "jcurve"],
+        help="leg model (jcurve)",
+    )
+    ap.add_argument(
+        "--beta0", type=float, default=115.0, help="knee angle [deg] (115; not for slip)"
+    )
+    ap.add_argument("--v0", type=float, default=29.0, help="speed at the first apex [m/s] (29)")
+    ap.add_argument("--every", type=int, default=2, help="sample every n-th row and column (2)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     return ap.parse_args(argv)
 
