@@ -81,6 +81,10 @@ class Kind:
     optional: tuple[str, ...] = ()
 
 
+#: what a study of one's own does about a name the registry reads and its config lacks
+_KEEP = " (a study of your own keeps what the claims read and adds its configurations beside it)"
+
+
 def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str]) -> None:
     """Raise RegistryError unless entry ``cid`` is well formed (the closed schema of its
     kind, :data:`KINDS`) and refers to configured things."""
@@ -119,7 +123,7 @@ def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str
         if n not in configurations:
             raise RegistryError(
                 f"claims registry {cid}: configuration {n!r} does not exist; "
-                f"configured: {', '.join(sorted(configurations))}"
+                f"configured: {', '.join(sorted(configurations))}{_KEEP}"
             )
     if kind.quantitative and not isinstance(e["published"], dict):
         raise RegistryError(f"claims registry {cid}.published: expected configuration -> value")
@@ -129,7 +133,7 @@ def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str
         if rm not in returnmaps:
             raise RegistryError(
                 f"claims registry {cid}: return map {rm!r} is not configured "
-                f"({', '.join(sorted(returnmaps))})"
+                f"({', '.join(sorted(returnmaps))}){_KEEP}"
             )
 
 

@@ -218,3 +218,22 @@ def test_each_readme_command_runs_as_written(cmd, repo, tmp_path):
         assert lints == {"* Specify a conda environment or container for each rule.:"}, lints
     else:
         assert r.returncode == 0, out[-3000:]
+
+
+def test_the_names_a_study_of_its_own_keeps_are_the_registrys():
+    """The README names the configurations and return maps a study of one's own must keep:
+    exactly those the claims registry reads (a claim added or moved changes them)."""
+    import yaml
+
+    registry = yaml.safe_load((ROOT / "paper_checks" / "claims.yaml").read_text())
+    configurations, returnmaps = set(), set()
+    for e in registry.values():
+        if isinstance(e["published"], dict):
+            configurations |= set(e["published"])
+        configurations |= set(e.get("configurations", []))
+        returnmaps |= {e["returnmap"]} if "returnmap" in e else set()
+        returnmaps |= set(e.get("explorations", []))
+    text = " ".join(README.split("Such a study keeps what the")[1].split(";")[0].split())
+    said = text.split("the configurations")[1].split("the return maps")
+    assert set(re.findall(r"`([^`]+)`", said[0])) == configurations
+    assert set(re.findall(r"`([^`]+)`", said[1])) == returnmaps
