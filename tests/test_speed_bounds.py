@@ -45,3 +45,21 @@ def test_a_lane_step_equal_only_in_exact_arithmetic_is_caught(monkeypatch, capsy
     monkeypatch.setattr(speed_bounds, "lane_step_source", lambda: src.replace("/ 25.0)", "* 0.04)"))
     assert speed_bounds._lanes([4]) is False
     assert "| False |" in capsys.readouterr().out
+
+
+def test_the_two_thread_shares_are_the_parallel_calls_cells():
+    """`threads` times the parallel kernel's two static shares alone: they must cover the
+    cells the parallel call computes, each once, or it times another computation."""
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "tools" / "speed_bounds.py"), "threads", "--every", "44",
+         "--runs", "1"],
+        capture_output=True, text=True, cwd=ROOT,
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    assert "the two shares give the parallel call's cells: True" in out.stdout
+
+
+def test_a_share_that_misses_a_cell_is_caught(capsys):
+    speed_bounds = _tool()
+    assert speed_bounds._threads(1, 44, lambda n: ((0, n // 2), (n // 2, n - 1))) is False
+    assert "the two shares give the parallel call's cells: False" in capsys.readouterr().out

@@ -1,10 +1,11 @@
 """How far the steps-to-fall sweep could go faster with every cell kept (issue 28 §2):
-three measured upper bounds, each a lever the stance breakdown left
+measured upper bounds, each a lever the stance breakdown left
 (``tools/stance_breakdown.py``; BENCHMARKS.md "What is left of the 1.6x").
 
     python tools/speed_bounds.py lanes [--widths 8 16 32 64 128]
     python tools/speed_bounds.py exit  [--every 1]
     python tools/speed_bounds.py start [--runs 3]
+    python tools/speed_bounds.py threads [--runs 3 --every 1]
 
 ``lanes``: the DOP853 step of W cells at once, stage by stage over the lanes (each stage
 one loop over W, the form numba's loop vectorizer takes), generated from the scalar step
@@ -22,6 +23,13 @@ before step 50 (with ``--every n``, every n-th speed).
 
 ``start``: the whole-process sweep of one speed, by phase: interpreter and imports of
 springlegs, xarray (pandas), zarr, numba's first cached kernel, the cells, the store.
+
+``threads``: how well the parallel sweep shares its cells between the two cores. The J 115
+sweep (5-92 m/s, 64 x 64; with ``--every n``, every n-th speed) as the parallel kernel's two
+static shares (its scrambled cell order split in halves), each run alone on one thread, then
+the parallel call on two threads, ``--runs`` rounds back to back. Checks that the two
+shares together give every cell the parallel call gives, bit for bit; a parallel call much
+slower than the longer share is time the cores did not give the sweep.
 """
 
 from __future__ import annotations
@@ -309,11 +317,67 @@ def _start(runs):
         )
 
 
+def _halves(n):
+    """numba's static schedule of n iterations on two threads: two contiguous halves"""
+    return ((0, n // 2), (n // 2, n))
+
+
+def _threads(runs, every, split=_halves):
+    import math
+
+    import numpy as np
+
+    from springlegs import kernels, simulate
+
+    g = simulate.Grid()
+    from numba import njit  # after springlegs, which sets numba's kernel cache
+
+    @njit
+    def share(lo, hi, y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out):
+        """cells lo..hi-1 of the parallel kernel's scrambled order, on this thread"""
+        ncell = v0s.shape[0] * k_tildes.shape[0] * alpha0s.shape[0]
+        stride = kernels.scramble_stride(ncell)
+        for cc in range(lo, hi):
+            c = (cc * stride) % ncell
+            kernels._grid_cell(
+                c, y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out
+            )
+
+    speeds = np.arange(5.0, 93.0)[::every]
+    shape = (speeds.size, g.n_k, g.n_alpha)
+    steps, fall = np.zeros(shape, np.int16), np.zeros(shape, np.int8)
+    leg = simulate.leg("jcurve", 1.0, 115.0).kernel_leg()
+    integ = simulate.Integrator().kernel()
+    args = (simulate.Y0, speeds, np.radians(g.alpha0), leg, g.k_tilde, integ)
+    args += (simulate.MAX_STEPS, True, (steps, fall, np.empty((0, 0, 0, 2))))
+    n = math.prod(shape)
+    halves = split(n)
+    share(0, 1, *args)
+    simulate.cells_at_speeds("jcurve", 115.0, [29.0], g.k_tilde[:2], g.alpha0[:2], threads=2)
+    print(f"J 115, {speeds.size} speeds of 5-92 m/s, 64 x 64:")
+    print("| round | first share, one thread [s] | second share [s] | both, two threads [s] "
+          "| two threads / the longer share |\n|---|---|---|---|---|")  # fmt: skip
+    same = True
+    for r in range(runs):
+        ts = []
+        for lo, hi in halves:
+            t = time.perf_counter()
+            share(lo, hi, *args)
+            ts.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        s2, f2 = simulate.cells_at_speeds("jcurve", 115.0, speeds, g.k_tilde, g.alpha0, threads=2)
+        both = time.perf_counter() - t
+        same &= bool(np.array_equal(s2, steps) and np.array_equal(f2, fall))
+        print(f"| {r + 1} | {ts[0]:.2f} | {ts[1]:.2f} | {both:.2f} | {both / max(ts):.2f} |")
+    print(f"the two shares give the parallel call's cells: {same}")
+    return same
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    ap.add_argument("mode", choices=["lanes", "exit", "start"], help="see above")
+    ap.add_argument("mode", choices=["lanes", "exit", "start", "threads"], help="see above")
     ap.add_argument(
         "--widths",
         type=int,
@@ -321,14 +385,19 @@ def main(argv=None):
         default=[8, 16, 32, 64, 128],
         help="lanes: the lane counts W timed (8 16 32 64 128)",
     )
-    ap.add_argument("--every", type=int, default=1, help="exit: every n-th speed (1)")
-    ap.add_argument("--runs", type=int, default=3, help="start: processes timed (3)")
+    ap.add_argument("--every", type=int, default=1, help="exit, threads: every n-th speed (1)")
+    ap.add_argument(
+        "--runs", type=int, default=3, help="start: processes timed; threads: rounds (3)"
+    )
     a = ap.parse_args(argv)
     if a.mode == "lanes":
         if not _lanes(a.widths):
             sys.exit("the lane step is not bit for bit the scalar DOP853 step")
     elif a.mode == "exit":
         _exit(a.every)
+    elif a.mode == "threads":
+        if not _threads(a.runs, a.every):
+            sys.exit("the two shares do not give the parallel call's cells")
     else:
         _start(a.runs)
 
