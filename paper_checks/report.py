@@ -176,12 +176,14 @@ def finding(c) -> str | None:
                 f"{det['compared'][0]} against {', '.join(det['compared'][1:])} at "
                 f"{det['n_counterexamples']} speed(s): v0 = {at}{more} m/s"
             )
-        line = "does not hold: " + ("; ".join(failing) if failing else "the statement as a whole")
+        line = (
+            "does not hold; false: " + "; ".join(failing) if failing else "does not hold as a whole"
+        )
         explored = [v for k, v in c["details"].items() if k.startswith("exploration ")]
         if explored:
             n = sum(v is not None for v in explored)
             line += (
-                f"; in the explorations (other readings, never the verdict) {n} of "
+                f". In the explorations (other readings, never the verdict) {n} of "
                 f"{len(explored)} curves have a fixed point"
             )
             for k, v in c["details"].items():

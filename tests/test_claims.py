@@ -451,7 +451,7 @@ def test_a_qualitative_finding_names_what_does_not_hold():
         **fields,
     }
     c = evaluate({"Q0": e}, fails, [])["Q0"]
-    assert c["finding"] == "does not hold: smaller beta0, higher fixed point"
+    assert c["finding"] == "does not hold; false: smaller beta0, higher fixed point"
 
 
 # ------------------------------------------------------------------ claim texts
