@@ -36,7 +36,7 @@ returnmaps:
 returnmap_points: 600                   # apex heights on each map
 returnmap_span: 1.5                     # y from y_td to y_td + span*l0 [m]
 
-# The design map (`snakemake -j2 design`; docs/methods.md §6): each knee spring's metrics
+# The design map (`snakemake -j2 design`; README "What the pipeline does"): each knee spring's metrics
 # over knee angles the paper did not sample. Points equal to a configuration reuse its sweep.
 design:
   beta0: {start: 100, stop: 175, step: 5}   # knee angles [deg]
@@ -52,7 +52,7 @@ figures:
 
 claims_registry: paper_checks/claims.yaml
 
-# The spring search (`snakemake -j2 optimize`; docs/methods.md §8): of all monotone knee
+# The spring search (`snakemake -j2 optimize`; docs/methods.md §9): of all monotone knee
 # springs (pchip through (0, 0), points at interior_x, (1, 1)) and knee angles, which run
 # best by the paper's own measures, on the study's grid and speeds.
 optimize:
@@ -68,7 +68,7 @@ optimize:
   startup_trials: 20                    # random trials before TPE
   storage: null                         # null: sqlite:///results/optimize/search.db; a URL; journal:PATH
 
-# The readings study (`snakemake -j2 readings`; docs/methods.md §7): every claim recomputed
+# The readings study (`snakemake -j2 readings`; docs/methods.md §8): every claim recomputed
 # under other plausible readings of the methods. A reading is one value per knob; the
 # design is the one-at-a-time set around today's reading (the study's own, taken from the
 # keys above: max_compression, integrator, grid, g = 9.81, "survive"; it stays the default)
@@ -80,7 +80,7 @@ readings:
     period1-1mm: {rule: period1, tol: 1.0e-3}     # and |y_N - y_N-1| <= tol [m]
     period1-1um: {rule: period1, tol: 1.0e-6}
     period12-1mm: {rule: period12, tol: 1.0e-3}   # or a period-2 orbit, |y_N - y_N-2| <= tol
-  integrator:                             # the stance integrator (docs/methods.md §7)
+  integrator:                             # the stance integrator (docs/methods.md §8)
     dop853: {method: dop853, rtol: 1.0e-11, atol: 1.0e-12}
     ode45: {method: dp54, rtol: 1.0e-3, atol: 1.0e-6}        # MATLAB's defaults
     ode45-rtol1e-6: {method: dp54, rtol: 1.0e-6, atol: 1.0e-6}

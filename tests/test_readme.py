@@ -237,3 +237,43 @@ def test_the_names_a_study_of_its_own_keeps_are_the_registrys():
     said = text.split("the configurations")[1].split("the return maps")
     assert set(re.findall(r"`([^`]+)`", said[0])) == configurations
     assert set(re.findall(r"`([^`]+)`", said[1])) == returnmaps
+
+
+#: words of a line that cites docs/methods.md, and the section whose topic they name
+_TOPICS = {
+    "spring search": "The spring search",
+    "objectives of a search": "The spring search",
+    "readings study": "The readings study",
+    "readings`": "The readings study",
+    "the stance integrator": "The readings study",  # the readings' integrator knob
+    "design map": None,  # the design map has no section: the README says how it is made
+}
+
+
+def test_every_reference_to_a_section_of_the_methods_names_that_section():
+    """A "docs/methods.md §N" anywhere in the repository cites a section that exists, and
+    one about a topic of the table above cites that topic's section (a section inserted
+    once left seven of them one behind)."""
+    titles = {
+        int(m[1]): m[2]
+        for m in re.finditer(r"^## (\d+)\. (.+)$", (ROOT / "docs/methods.md").read_text(), re.M)
+    }
+    seen = 0
+    for path in ROOT.rglob("*"):
+        rel = path.relative_to(ROOT)
+        if rel.parts[0] in {".venv", ".git", "results", ".snakemake", "studies"} or not (
+            path.is_file() and path.suffix in {".py", ".smk", ".yaml", ".md", ".rst", ""}
+        ):
+            continue
+        for n, line in enumerate(path.read_text(errors="replace").splitlines(), 1):
+            for m in re.finditer(r"methods\.md §(\d+)(?:-(\d+))?", line):
+                seen += 1
+                for sec in filter(None, m.groups()):
+                    assert int(sec) in titles, f"{rel}:{n}: no section {sec}"
+                low = line.lower()
+                for word, title in _TOPICS.items():
+                    if word in low:
+                        assert title is not None, f"{rel}:{n}: the {word} has no section"
+                        want = next(k for k, t in titles.items() if t.startswith(title))
+                        assert int(m[1]) == want, f"{rel}:{n}: §{m[1]} for §{want}, {title}"
+    assert seen >= 10

@@ -1,4 +1,4 @@
-"""A leg's running measures as objectives of a search (docs/methods.md §8).
+"""A leg's running measures as objectives of a search (docs/methods.md §9).
 
 Each is one of the paper's own measures, computed from steps-to-fall cells of the leg's
 sweep (``simulate.sweep_parameters``) by the same functions as the study's metrics

@@ -1,4 +1,4 @@
-# The spring search (`snakemake -j2 optimize`; docs/methods.md §8): optimize.workers
+# The spring search (`snakemake -j2 optimize`; docs/methods.md §9): optimize.workers
 # Snakemake jobs run trials against one Optuna storage; the tables, the findings and the
 # figure are made from the storage once every trial is complete.
 

@@ -1,4 +1,4 @@
-# The readings study (`snakemake -j2 readings`; docs/methods.md §7): the claims recomputed
+# The readings study (`snakemake -j2 readings`; docs/methods.md §8): the claims recomputed
 # under every reading of config `readings`, one at a time and then the factorial of the
 # knobs that moved a claim. Tolerances come from checks.json, the walks' starting speeds
 # from the study's per-speed metrics, and a looser compression bound reuses the study's cells.

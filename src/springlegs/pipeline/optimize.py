@@ -1,4 +1,4 @@
-"""The spring search (`snakemake -j2 optimize`, docs/methods.md §8): a seeded
+"""The spring search (`snakemake -j2 optimize`, docs/methods.md §9): a seeded
 multi-objective Optuna search over monotone springs, resumable and shared by workers.
 
 A design is a spring curve given as data, ``pchip`` through (0, 0), points at the fixed
