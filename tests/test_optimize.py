@@ -313,7 +313,8 @@ def test_the_search_writes_its_tables_and_figure(searched):
     assert f"(median {b:g})" in md
     best = sorted(trials, key=lambda t: (-t["stable_cells"], t["trial"]))[:3]
     soft = sum(all(t[f"y{i}"] <= x for i, x in ((1, 0.25), (2, 0.5), (3, 0.75))) for t in best)
-    assert "the 3 best trials by stable_cells: " in md and f"{soft} of 3 soft then stiff" in md
+    assert "the 3 best trials by stable_cells: " in md
+    assert f"{soft} of 3 on or below the linear spring at every x" in md
     assert (res / "figures" / "optimize.pdf").stat().st_size > 10_000
     # a second run has nothing to do
     r = snakemake(searched, searched / "search.yaml", "-n", "optimize", env=repo_env(ROOT))

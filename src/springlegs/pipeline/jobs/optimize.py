@@ -199,5 +199,6 @@ def _in_common(what: str, rows, s: dict) -> str:
         text
         + "median y "
         + ", ".join(f"{m:.3g}" for m in med)
-        + f"; {soft} of {len(rows)} soft then stiff."
+        + f"; {soft} of {len(rows)} on or below the linear spring at every x (soft then stiff, "
+        "as the J curve)."
     )
