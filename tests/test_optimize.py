@@ -171,10 +171,12 @@ def _worker_process(cfg, worker, tmp_path):
 
 
 def _slow_search(spec: str, **optimize) -> dict:
-    """A search on a finer grid (a trial lasts long enough to be killed in), its study made."""
+    """A search on a finer grid, its study made: a trial lasts 0.6-1.2 s, long enough for
+    the poll of :func:`_kill_mid_trial` to see it running (on 24 x 24 it lasted 50 ms, and
+    under the full suite a poll could miss every trial of the search)."""
     cfg = search_config(spec, **optimize)
-    cfg["grid"] |= {"n_k": 24, "n_alpha": 24}
-    cfg["optimize"]["k_tilde"] = 50 * 20 / 23
+    cfg["grid"] |= {"n_k": 185, "n_alpha": 185}
+    cfg["optimize"]["k_tilde"] = 50 * 160 / 184
     opt.create_study(cfg)
     return cfg
 
