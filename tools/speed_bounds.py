@@ -327,10 +327,9 @@ def _threads(runs, every, split=_halves):
 
     import numpy as np
 
-    from springlegs import kernels, simulate
+    from springlegs import _jit, kernels, simulate
 
-    g = simulate.Grid()
-    from numba import njit  # after springlegs, which sets numba's kernel cache
+    njit = _jit.numba.njit  # numba, imported once springlegs has set its cache directory
 
     @njit
     def share(lo, hi, y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out):
@@ -343,6 +342,7 @@ def _threads(runs, every, split=_halves):
                 c, y0, v0s, alpha0s, unit_leg, k_tildes, integ, max_steps, early_exit, out
             )
 
+    g = simulate.Grid()
     speeds = np.arange(5.0, 93.0)[::every]
     shape = (speeds.size, g.n_k, g.n_alpha)
     steps, fall = np.zeros(shape, np.int16), np.zeros(shape, np.int8)
