@@ -32,15 +32,20 @@ def test_every_output_exists(smoke_run):
         assert (res / "report" / f).is_file()
 
 
-def test_walltime_table_has_a_row_per_timed_rule(smoke_run):
-    """Each timed rule's jobs are summed under its own name, the one-job rules' too (a
-    file directly under benchmarks/rules/ was once counted under a rule called "rules")."""
-    res = smoke_run / "results"
-    bench = res / "benchmarks" / "rules"
+def _jobs_per_rule(bench: Path) -> dict[str, int]:
+    """The benchmark files under ``bench`` per rule, read off the folder layout."""
     jobs = {}
     for f in bench.rglob("*.tsv"):
         rule = f.relative_to(bench).parts[0].removesuffix(".tsv")
         jobs[rule] = jobs.get(rule, 0) + 1
+    return jobs
+
+
+def test_walltime_table_has_a_row_per_timed_rule(smoke_run):
+    """Each timed rule's jobs are summed under its own name, the one-job rules' too (a
+    file directly under benchmarks/rules/ was once counted under a rule called "rules")."""
+    res = smoke_run / "results"
+    jobs = _jobs_per_rule(res / "benchmarks" / "rules")
     rows = (res / "report" / "walltime.md").read_text().splitlines()[4:]
     table = {r.split(" | ")[0].strip("| "): int(r.split(" | ")[1]) for r in rows}
     assert "compute_returnmaps" in jobs and "sweep_chunk" in jobs
@@ -52,10 +57,7 @@ def test_slurm_resources_has_a_line_per_timed_rule(smoke_run, tmp_path):
     name (it once printed "compute_returnmaps.tsv", a rule no profile can name), also for a
     copy of the benchmark files in a folder of another name."""
     bench = smoke_run / "results" / "benchmarks" / "rules"
-    jobs = {}
-    for f in bench.rglob("*.tsv"):
-        rule = f.relative_to(bench).parts[0].removesuffix(".tsv")
-        jobs[rule] = jobs.get(rule, 0) + 1
+    jobs = _jobs_per_rule(bench)
     copy = tmp_path / "timings"
     shutil.copytree(bench, copy)
     for root in (bench, copy):
