@@ -85,6 +85,15 @@ class Kind:
 _KEEP = " (a study of your own keeps what the claims read and adds its configurations beside it)"
 
 
+def names_read(e: dict) -> tuple[list[str], list[str]]:
+    """The configurations and the return maps a registry entry reads (its published
+    values' and compared configurations; its return map and explorations)."""
+    names = list(e["published"]) if isinstance(e["published"], dict) else []
+    names += list(e.get("configurations", []))
+    maps = ([e["returnmap"]] if "returnmap" in e else []) + list(e.get("explorations", []))
+    return names, maps
+
+
 def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str]) -> None:
     """Raise RegistryError unless entry ``cid`` is well formed (the closed schema of its
     kind, :data:`KINDS`) and refers to configured things."""
@@ -117,8 +126,7 @@ def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str
             raise RegistryError(
                 f"claims registry {cid}.{key}: expected {KEY_TYPES[key][1]}, got {value!r}"
             )
-    names = list(e["published"]) if isinstance(e["published"], dict) else []
-    names += list(e.get("configurations", []))
+    names, maps = names_read(e)
     for n in names:
         if n not in configurations:
             raise RegistryError(
@@ -129,7 +137,7 @@ def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str
         raise RegistryError(f"claims registry {cid}.published: expected configuration -> value")
     if not kind.quantitative and not isinstance(e["published"], bool):
         raise RegistryError(f"claims registry {cid}.published: expected true or false")
-    for rm in ([e["returnmap"]] if "returnmap" in e else []) + list(e.get("explorations", [])):
+    for rm in maps:
         if rm not in returnmaps:
             raise RegistryError(
                 f"claims registry {cid}: return map {rm!r} is not configured "

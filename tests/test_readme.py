@@ -225,14 +225,14 @@ def test_the_names_a_study_of_its_own_keeps_are_the_registrys():
     exactly those the claims registry reads (a claim added or moved changes them)."""
     import yaml
 
+    from paper_checks.claims import names_read
+
     registry = yaml.safe_load((ROOT / "paper_checks" / "claims.yaml").read_text())
     configurations, returnmaps = set(), set()
     for e in registry.values():
-        if isinstance(e["published"], dict):
-            configurations |= set(e["published"])
-        configurations |= set(e.get("configurations", []))
-        returnmaps |= {e["returnmap"]} if "returnmap" in e else set()
-        returnmaps |= set(e.get("explorations", []))
+        names, maps = names_read(e)
+        configurations |= set(names)
+        returnmaps |= set(maps)
     text = " ".join(README.split("Such a study keeps what the")[1].split(";")[0].split())
     said = text.split("the configurations")[1].split("the return maps")
     assert set(re.findall(r"`([^`]+)`", said[0])) == configurations
