@@ -9,7 +9,7 @@ configurations:            # one steps-to-fall sweep each: name -> leg
   jcurve-165:   {model: jcurve, beta0: 165}
 
 speeds: {start: 1, stop: 92, step: 1}   # v0 [m/s], whole m/s, stop included
-speeds_per_job: 46                      # speeds one sweep job computes (interleaved)
+speeds_per_job: 46                      # speeds one sweep job computes (interleaved; a design point: all)
 configurations_per_job: 1               # configurations one sweep job computes (profiles/slurm: 5)
 
 grid:                                   # spec §3: 64 x 64

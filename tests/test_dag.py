@@ -289,6 +289,30 @@ def test_editing_the_design_map_reruns_nothing_of_the_study(smoke_workflow, tmp_
     assert jobs == {}
 
 
+def test_a_design_points_sweep_is_one_job_of_all_its_speeds(smoke_workflow, tmp_path):
+    """`snakemake design`: each design point the study does not have is one sweep job of
+    every speed and one merge (the study's configurations are split into chunks of
+    speeds_per_job, which would make the smoke study's each a job per two speeds)."""
+    from springlegs.pipeline.config import design_points
+
+    w = smoke_workflow
+    new = [p for p in design_points(w.study) if p["name"] not in w.study["configurations"]]
+    assert new and len(chunks(w.study)) > 1
+    r = snakemake(
+        w.workdir, w.config, "-n", "--quiet", "rules", "--", "design",
+        snakefile=w.repo / "Snakefile", env=w.env,
+    )  # fmt: skip
+    jobs = dry_run_jobs(r.stdout + r.stderr)
+    assert jobs == {
+        "sweep_chunk": len(new),
+        "merge_sweep": len(new),
+        "compute_metrics": len(new),
+        "design_table": 1,
+        "plot_design": 1,
+        "design": 1,
+    }
+
+
 def test_editing_the_readings_study_reruns_nothing_of_the_study(smoke_workflow, tmp_path):
     """The readings study is its own target too (`snakemake readings`)."""
     jobs = _dry_run_with(smoke_workflow, tmp_path, lambda c: c["readings"].update(chunks=3))

@@ -34,8 +34,6 @@ wildcard_constraints:
 
 NAMES = list(config["configurations"])
 SPEEDS = study.speeds(config)
-#: the speeds of each sweep job of a configuration (the same for every configuration)
-SPEED_CHUNKS = study.chunks(config)
 RETURNMAPS = list(config["returnmaps"])
 #: the readings the default run computes for check_claims: group -> slug -> reading
 RUN_READINGS = {g: {r["slug"]: r for r in group_readings(config, g)} for g in study.GROUPS}
@@ -51,6 +49,10 @@ for _p in DESIGN:
 STUDY_BATCHES = study.batches(config, NAMES)
 BATCHES = {**STUDY_BATCHES, **study.batches(config, [n for n in SWEEP_PARAMS if n not in NAMES])}
 BATCH_OF = {n: b for b, names in BATCHES.items() for n in names}
+#: the speeds of each sweep job of a batch: the study's in chunks of speeds_per_job; a
+#: design point's all in one job (the design map's parallel work is its many points, and
+#: each job's start costs about as much as computing half its speeds)
+SPEED_CHUNKS = {b: study.chunks(config) if b in STUDY_BATCHES else [SPEEDS] for b in BATCHES}
 #: the knee angles the study's configurations sample (the design map marks them)
 PAPER_BETA0S = sorted(
     {float(c["beta0"]) for c in config["configurations"].values() if "beta0" in c}
@@ -111,13 +113,13 @@ def code_of(script):
     return imported_files(SCRIPTS / script, CODE_ROOTS)  # sorted paths
 
 
-def chunk_ids():
-    return [f"c{i:03d}" for i in range(len(SPEED_CHUNKS))]
+def chunk_ids(batch):
+    return [f"c{i:03d}" for i in range(len(SPEED_CHUNKS[batch]))]
 
 
 def chunk_parts(wildcards):
     """What one sweep job computes: each configuration of its batch at its chunk of speeds."""
-    v = SPEED_CHUNKS[int(wildcards.chunk[1:])]
+    v = SPEED_CHUNKS[wildcards.batch][int(wildcards.chunk[1:])]
     return [{"name": n, "sweep": SWEEP_PARAMS[n], "speeds": v} for n in BATCHES[wildcards.batch]]
 
 
@@ -126,7 +128,8 @@ def sweep_params(wildcards):
 
 
 def chunks_of(wildcards):
-    return expand(PATHS["chunk"], batch=BATCH_OF[wildcards.name], chunk=chunk_ids())
+    batch = BATCH_OF[wildcards.name]
+    return expand(PATHS["chunk"], batch=batch, chunk=chunk_ids(batch))
 
 
 def run_reading(wildcards):
@@ -141,7 +144,7 @@ def all_of(key, **kw):
 def benchmark_files():
     """The benchmark files of this DAG's timed jobs (stale ones of other configs excluded)."""
     b = "results/benchmarks/rules"
-    files = [f"{b}/sweep_chunk/{n}/{c}.tsv" for n in STUDY_BATCHES for c in chunk_ids()]
+    files = [f"{b}/sweep_chunk/{n}/{c}.tsv" for n in STUDY_BATCHES for c in chunk_ids(n)]
     files += [f"{b}/merge_sweep/{n}.tsv" for n in NAMES]
     files += [f"{b}/compute_metrics/{n}.tsv" for n in NAMES]
     files += [f"{b}/compute_returnmaps.tsv"]

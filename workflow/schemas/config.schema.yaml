@@ -108,7 +108,7 @@ properties:
       stop: {$ref: "#/$defs/speed"}
       step: {$ref: "#/$defs/speed"}
   speeds_per_job:
-    description: number of speeds one sweep job computes [1], >= 1
+    description: "number of speeds one sweep job of the study's configurations computes [1], >= 1 (a design point's sweep is one job of all its speeds)"
     type: integer
     minimum: 1
   configurations_per_job:
