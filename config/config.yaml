@@ -50,7 +50,7 @@ figures:
   fig4_beta0: [115, 140, 165]           # knee angles [deg] of the force curves (Fig. 4)
   fig6_speeds: [7, 29, 36]              # speeds [m/s] of the steps-to-fall maps (Fig. 6)
 
-claims_registry: paper_checks/claims.yaml
+claims_registry: paper_checks/claims.yaml  # null: a study that checks no claims (README)
 
 # The spring search (`snakemake -j2 optimize`; docs/methods.md §9): of all monotone knee
 # springs (pchip through (0, 0), points at interior_x, (1, 1)) and knee angles, which run

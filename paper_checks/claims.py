@@ -82,7 +82,10 @@ class Kind:
 
 
 #: what a study of one's own does about a name the registry reads and its config lacks
-_KEEP = " (a study of your own keeps what the claims read and adds its configurations beside it)"
+_KEEP = (
+    " (a study of your own keeps what the claims read and adds its configurations beside "
+    "it, or checks no claims: config claims_registry: null)"
+)
 
 
 def names_read(e: dict) -> tuple[list[str], list[str]]:

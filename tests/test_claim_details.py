@@ -614,7 +614,8 @@ def entry(kind, **fields):
         (
             entry("smallest_region", speeds=[1, 2], configurations=["a", "zz", "yy"]),
             "claims registry Q2: configuration 'zz' does not exist; configured: a, b (a study "
-            "of your own keeps what the claims read and adds its configurations beside it)",
+            "of your own keeps what the claims read and adds its configurations beside it, or "
+            "checks no claims: config claims_registry: null)",
         ),
         (
             entry("no_such_kind"),
@@ -628,7 +629,8 @@ def entry(kind, **fields):
         (
             entry("returnmap_fixed_points", returnmap="m", by="v0", explorations=["n", "zz"]),
             "claims registry Q2: return map 'zz' is not configured (m, n) (a study of your "
-            "own keeps what the claims read and adds its configurations beside it)",
+            "own keeps what the claims read and adds its configurations beside it, or checks "
+            "no claims: config claims_registry: null)",
         ),
         ("not a mapping", "claims registry Q2: expected a mapping"),
         (

@@ -138,6 +138,57 @@ def test_a_study_of_its_own_runs_in_its_own_directory_not_over_the_papers(tmp_pa
     assert not (repo / "results").exists()
 
 
+def test_a_study_with_no_claims_runs_its_own_leg_alone(tmp_path):
+    """`claims_registry: null`: a study of one's own knee spring alone (no configuration or
+    return map of the paper's) runs its sweep, metrics, Fig. 4-6 and the wall-time table;
+    the checks, the report and the readings study stop in one line. With the paper's
+    registry the same study is refused, naming what the claims read."""
+    import numpy as np
+
+    import springlegs as sl
+    from springlegs import store
+    from springlegs.simulate import cells_at_speeds
+    from springlegs.springs import Spring
+
+    cfg = copy.deepcopy(SMOKE)
+    knee = {"points": [[0, 0], [0.5, 0.3], [1, 1]], "interpolation": "pchip"}
+    cfg["configurations"] = {"my-knee": {"model": "segmented", "beta0": 140, "spring": knee}}
+    cfg["returnmaps"] = {}
+    cfg["claims_registry"] = None
+    path = tmp_path / "own.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    wd = tmp_path / "wd"
+    wd.mkdir()
+    snakemake(wd, path, "-j2", "-q")
+    res = wd / "results"
+    assert sorted(p.name for p in (res / "figures").iterdir()) == [
+        "fig4.pdf",
+        "fig5.pdf",
+        "fig6.pdf",
+    ]
+    assert not (res / "report" / "checks.json").exists() and not (res / "returnmaps").exists()
+    assert "| sweep_chunk |" in (res / "report" / "walltime.md").read_text()
+    ds = store.read_store(res / "sweeps" / "my-knee.zarr")
+    g = sl.Grid(**cfg["grid"])
+    steps, fall = cells_at_speeds(
+        "segmented", 140.0, ds.v0.values, g.k_tilde, g.alpha0, cfg["max_steps"], cfg["y0"],
+        sl.Integrator(**cfg["integrator"]), max_compression=cfg["max_compression"],
+        spring=Spring(knee["points"], "pchip"),
+    )  # fmt: skip
+    assert np.array_equal(ds.steps.values, steps) and np.array_equal(ds.fall.values, fall)
+    assert "my-knee" in (res / "metrics" / "my-knee_per_speed.csv").name
+    for target in ("readings", "results/report/checks.json"):
+        r = snakemake(wd, path, "-j1", "-q", "--", target, check=False)
+        out = r.stdout + r.stderr
+        assert r.returncode != 0 and "Traceback" not in out, out[-2000:]
+        assert "config claims_registry is null (a study with no claims)" in out
+    cfg["claims_registry"] = SMOKE["claims_registry"]
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    r = snakemake(wd, path, "-n", "-q", check=False)
+    out = r.stdout + r.stderr
+    assert r.returncode != 0 and "does not exist" in out and "claims_registry: null" in out
+
+
 def test_the_report_lists_outputs_not_of_this_study(smoke_workflow):
     w = smoke_workflow
     gone = w.workdir / "results" / "sweeps" / "gone.zarr"

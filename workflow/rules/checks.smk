@@ -9,7 +9,7 @@ rule compute_reading:
         code=code_of("compute_reading.py"),
         stores=all_of("sweep_root", name=NAMES),
         per_speed=all_of("per_speed", name=NAMES),
-        registry=REGISTRY_PATH,
+        registry=registry,
     output:
         PATHS["reading"],
     log:
@@ -35,7 +35,7 @@ rule check_claims:
         returnmaps=all_of("returnmap", rm=RETURNMAPS),
         forces=PATHS["forces"],
         readings=RUN_READING_FILES,
-        registry=REGISTRY_PATH,
+        registry=registry,
     output:
         checks=PATHS["checks"],
         provenance=PATHS["provenance"],
@@ -60,7 +60,7 @@ rule report_walltime:
     """Wall time per rule from the benchmark files (not byte-stable, so kept apart)."""
     input:
         code=code_of("report_walltime.py"),
-        checks=PATHS["checks"],
+        checks=checks_of_the_run,
         benchmarks=benchmark_files(),
     output:
         md=PATHS["walltime"],

@@ -12,9 +12,11 @@ from paper_checks.readings import check_readings, group_readings, without_layout
 
 try:
     study.validate(config, root=workflow.basedir)
-    REGISTRY_PATH = str(Path(workflow.basedir) / config["claims_registry"])
-    REGISTRY = study.load_yaml(REGISTRY_PATH)
-    check_registry(REGISTRY, config)
+    #: None: a study of its own with no claims (config claims_registry: null)
+    REGISTRY_PATH = None
+    if config["claims_registry"] is not None:
+        REGISTRY_PATH = str(Path(workflow.basedir) / config["claims_registry"])
+        check_registry(study.load_yaml(REGISTRY_PATH), config)
     study.check_own_directory(config, workflow.basedir, Path.cwd())
 except ValueError as err:
     # one line, message first (a WorkflowError adds the file, line and a traceback frame)
@@ -36,7 +38,10 @@ NAMES = list(config["configurations"])
 SPEEDS = study.speeds(config)
 RETURNMAPS = list(config["returnmaps"])
 #: the readings the default run computes for check_claims: group -> slug -> reading
-RUN_READINGS = {g: {r["slug"]: r for r in group_readings(config, g)} for g in study.GROUPS}
+RUN_READINGS = {
+    g: {r["slug"]: r for r in group_readings(config, g)} if REGISTRY_PATH else {}
+    for g in study.GROUPS
+}
 SWEEP_PARAMS = {n: study.sweep_params(config, n) for n in NAMES}
 STUDY_SWEEPS = dict(SWEEP_PARAMS)  # the study's own (what figures and checks are given)
 # the design map's sweeps (rules/design.smk): extra configurations of the sweep rules
@@ -89,7 +94,11 @@ PATHS = {
     "optimize_references": "results/optimize/references.csv",
     "optimize_md": "results/optimize/optimize.md",
 }
-FIGURES = ["fig4", "fig5", "fig6", "fig7", "fig8"]
+#: the paper's figures: Fig. 7 and 8 draw its return maps, which a study with no claims
+#: may leave out
+FIGURES = ["fig4", "fig5", "fig6"]
+FIGURES += ["fig7"] if {"fig7a", "fig7b"} <= set(RETURNMAPS) else []
+FIGURES += ["fig8"] if "fig8" in RETURNMAPS else []
 RUN_READING_FILES = [
     PATHS["reading"].format(group=g, reading=r) for g, slugs in RUN_READINGS.items() for r in slugs
 ]
@@ -147,19 +156,35 @@ def benchmark_files():
     files = [f"{b}/sweep_chunk/{n}/{c}.tsv" for n in STUDY_BATCHES for c in chunk_ids(n)]
     files += [f"{b}/merge_sweep/{n}.tsv" for n in NAMES]
     files += [f"{b}/compute_metrics/{n}.tsv" for n in NAMES]
-    files += [f"{b}/compute_returnmaps.tsv"]
+    files += [f"{b}/compute_returnmaps.tsv"] if RETURNMAPS else []
     files += [f"{b}/compute_reading/{g}/{r}.tsv" for g, rs in RUN_READINGS.items() for r in rs]
     return files
 
 
+def registry(wildcards=None):
+    """The claims registry, for the jobs that check or recompute claims; a study with no
+    registry (claims_registry: null) asking for one of them stops in one line."""
+    if REGISTRY_PATH is None:
+        sys.exit(
+            "config claims_registry is null (a study with no claims): it has no checks, "
+            "replication report or readings study"
+        )
+    return REGISTRY_PATH
+
+
+def checks_of_the_run(wildcards=None):
+    """checks.json, where the study checks claims (the wall-time table comes after it)."""
+    return [PATHS["checks"]] if REGISTRY_PATH else []
+
+
 def final_targets():
+    claims = [PATHS["checks"], PATHS["report"], PATHS["report_html"]]
     return [
         *all_of("sweep_root", name=NAMES),
         *all_of("per_speed", name=NAMES),
+        *all_of("returnmap", rm=RETURNMAPS),
         *all_of("figure", fig=FIGURES),
-        PATHS["checks"],
-        PATHS["report"],
-        PATHS["report_html"],
+        *(claims if REGISTRY_PATH else []),
         PATHS["walltime"],
         PATHS["walltime_html"],
     ]
@@ -204,6 +229,7 @@ def design_targets(wildcards):
 
 
 def readings_targets(wildcards):
+    registry()
     if "readings" not in config:
         sys.exit("the config has no `readings` section (see config/config.yaml): nothing to study")
     readings_section()

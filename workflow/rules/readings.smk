@@ -19,7 +19,7 @@ rule readings_one_at_a_time:
     input:
         code=code_of("readings_one_at_a_time.py"),
         checks=PATHS["checks"],
-        registry=REGISTRY_PATH,
+        registry=registry,
         stores=all_of("sweep_root", name=NAMES),
         per_speed=all_of("per_speed", name=NAMES),
     output:
@@ -45,7 +45,7 @@ rule readings_factorial:
     input:
         code=code_of("readings_factorial.py"),
         checks=PATHS["checks"],
-        registry=REGISTRY_PATH,
+        registry=registry,
         stores=all_of("sweep_root", name=NAMES),
         per_speed=all_of("per_speed", name=NAMES),
         oat=READING_PATHS["oat"],
@@ -73,7 +73,7 @@ rule readings_matrix:
     """The claims x readings matrix, its summary and the report section."""
     input:
         code=code_of("readings_matrix.py"),
-        registry=REGISTRY_PATH,
+        registry=registry,
         oat=READING_PATHS["oat"],
         factorial=expand(READING_PATHS["factorial"], share=READING_CHUNKS),
     output:

@@ -276,6 +276,6 @@ properties:
       fig6_speeds: {description: "speeds [m/s] of Fig. 6's maps, one column each (a speed not swept is marked so)",
                     type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/speed"}}
   claims_registry:
-    description: path of the registry of published claims (YAML), relative to the repository
-    type: string
+    description: "path of the registry of published claims (YAML), relative to the repository; null: a study with no claims (its sweeps, metrics, return maps and figures; no checks, replication report or readings study)"
+    type: [string, "null"]
     minLength: 1

@@ -141,8 +141,8 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
                 check_leg("jcurve", 1.0, b)
             except ParameterError as e:
                 raise _as_key("design.", e) from None
-    reg = Path(root) / config["claims_registry"]
-    if not reg.is_file():
+    reg = config["claims_registry"]
+    if reg is not None and not (reg := Path(root) / reg).is_file():
         raise ConfigError(f"config key claims_registry: no such file {str(reg)!r}")
     return config
 
