@@ -97,6 +97,15 @@ def names_read(e: dict) -> tuple[list[str], list[str]]:
     return names, maps
 
 
+def beta0s_read(registry: dict, configurations: dict) -> list[float]:
+    """The knee angles [deg] of the configurations the claims of ``registry`` read, sorted
+    (the paper's; a study's own legs beside them are not)."""
+    names = {n for e in registry.values() for n in names_read(e)[0]}
+    return sorted(
+        {float(configurations[n]["beta0"]) for n in names if "beta0" in configurations[n]}
+    )
+
+
 def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str]) -> None:
     """Raise RegistryError unless entry ``cid`` is well formed (the closed schema of its
     kind, :data:`KINDS`) and refers to configured things."""

@@ -107,6 +107,29 @@ def test_the_section_says_where_a_smaller_beta0_is_not_better():
     assert "(41 m/s) for j at 140 deg; there the map is flat" in text
 
 
+def test_the_paper_knee_angles_are_those_the_claims_read():
+    """The design map marks as the paper's the knee angles of the configurations the claims
+    read: a study's own leg at another angle is not one, and a study with no claims has
+    none, so its section says nothing of the paper or of Q6."""
+    from paper_checks.claims import beta0s_read
+    from springlegs.pipeline.config import load_yaml
+
+    registry = load_yaml(ROOT / BASE["claims_registry"])
+    own = {**BASE["configurations"], "my-knee": {"model": "segmented", "beta0": 140}}
+    assert beta0s_read(registry, BASE["configurations"]) == [115.0, 165.0]
+    assert beta0s_read(registry, own) == [115.0, 165.0]
+    assert beta0s_read({}, own) == []
+    rows = [
+        {"leg": "j", "beta0": b, "stable_cells": 3, "v_highest": 9.0, "v_lowest": 5.0,
+         "range_low": 5.0, "range_high": 9.0, "v_swept_min": 5.0, "v_swept_max": 9.0}
+        for b in (115.0, 140.0)
+    ]  # fmt: skip
+    text = design_section(rows, [], 7.0, 42.86)
+    assert "| j | 115 | ≤ 5 | ≥ 9 | 3 | ≤ 5 to ≥ 9 |" in text
+    assert "paper" not in text and "Q6" not in text
+    assert "The paper sampled beta0 = 115, 165 deg." in design_section(rows, [115, 165], 7, 43)
+
+
 def test_snakemake_design_gives_the_study_values_at_its_knee_angles(tmp_path):
     """`snakemake design` on the smoke study: the rows at the study's knee angles equal the
     metrics computed from the study's own stores (not from the design's CSVs)."""

@@ -7,16 +7,17 @@ from springlegs.pipeline import config as study
 from springlegs.pipeline.sources import imported_files
 
 import paper_checks
-from paper_checks.claims import check_registry
+from paper_checks.claims import beta0s_read, check_registry
 from paper_checks.readings import check_readings, group_readings, without_layout
 
 try:
     study.validate(config, root=workflow.basedir)
     #: None: a study of its own with no claims (config claims_registry: null)
-    REGISTRY_PATH = None
+    REGISTRY_PATH, REGISTRY = None, {}
     if config["claims_registry"] is not None:
         REGISTRY_PATH = str(Path(workflow.basedir) / config["claims_registry"])
-        check_registry(study.load_yaml(REGISTRY_PATH), config)
+        REGISTRY = study.load_yaml(REGISTRY_PATH)
+        check_registry(REGISTRY, config)
     study.check_own_directory(config, workflow.basedir, Path.cwd())
 except ValueError as err:
     # one line, message first (a WorkflowError adds the file, line and a traceback frame)
@@ -58,10 +59,9 @@ BATCH_OF = {n: b for b, names in BATCHES.items() for n in names}
 #: design point's all in one job (the design map's parallel work is its many points, and
 #: each job's start costs about as much as computing half its speeds)
 SPEED_CHUNKS = {b: study.chunks(config) if b in STUDY_BATCHES else [SPEEDS] for b in BATCHES}
-#: the knee angles the study's configurations sample (the design map marks them)
-PAPER_BETA0S = sorted(
-    {float(c["beta0"]) for c in config["configurations"].values() if "beta0" in c}
-)
+#: the paper's knee angles, which the design map marks: those of the configurations the
+#: claims read (none in a study with no claims; a study's own legs are not the paper's)
+PAPER_BETA0S = beta0s_read(REGISTRY, config["configurations"])
 BETA0S = study.study_beta0s(config)  # knee angles the figures colour, one colour each
 STUDY = study.study_of(config)  # the config less the job size (what the report hashes)
 

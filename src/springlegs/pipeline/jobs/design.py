@@ -128,16 +128,21 @@ def _swept(rows) -> str:
 
 
 def design_section(rows, paper_beta0s, v0: float, k_tilde: float) -> str:
-    """The report's design section (markdown): what the map shows, computed from ``rows``."""
-    lo, hi = min(paper_beta0s), max(paper_beta0s)
+    """The report's design section (markdown): what the map shows, computed from ``rows``;
+    what it says about Q6 between the paper's knee angles ``paper_beta0s`` [deg], where
+    the study has two (a study with no claims has none)."""
+    paper = sorted(paper_beta0s)
+    sampled = (
+        " The paper sampled beta0 = " + ", ".join(f"{b:g}" for b in paper) + " deg."
+        if paper
+        else ""
+    )
     lines = [
         "## Design map over beta0",
         "",
         f"Each knee spring swept at beta0 = {rows[0]['beta0']:g}–{rows[-1]['beta0']:g} deg "
         "on the study's speeds and grid (`results/design/design.csv`, "
-        "`results/figures/design.pdf`). The paper sampled beta0 = "
-        + ", ".join(f"{b:g}" for b in sorted(paper_beta0s))
-        + " deg.",
+        f"`results/figures/design.pdf`).{sampled}",
         "",
         f"Table: per spring, the knee angle of the highest stable speed and, where another, "
         f"the one of the most stable cells at {v0:g} m/s. A speed at the bottom or the top "
@@ -162,6 +167,9 @@ def design_section(rows, paper_beta0s, v0: float, k_tilde: float) -> str:
                 f"| {leg} | {r['beta0']:g} | {_speed(r, 'v_lowest')} | {_speed(r, 'v_highest')} "
                 f"| {r['stable_cells']} | {rng} |"
             )
+    if len(paper) < 2:
+        return "\n".join(lines) + "\n"
+    lo, hi = paper[0], paper[-1]
     lines += [
         "",
         f"Q6 (a smaller beta0 gives a larger stable region) between {lo:g} and {hi:g} deg:",
