@@ -308,6 +308,7 @@ def test_the_search_writes_its_tables_and_figure(searched):
     assert sorted(p["trial"] for p in pareto) == sorted(t["values"]["trial"] for t in front)
     md = (res / "optimize" / "optimize.md").read_text()
     assert f"holds {len(pareto)} design(s)" in md and "jcurve-115" in md
+    assert "**The study's configurations against the front**" in md  # a study's own legs too
     import statistics
 
     b = statistics.median(p["beta0"] for p in pareto)

@@ -145,7 +145,12 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
             f"A highest speed of ≥ {top:g} m/s is the sweep's top: the design may run stable "
             "faster (widen config key speeds to see how much).",
         ]
-    lines += ["", "**The paper's legs against the front** (evaluated by the same objectives):", ""]
+    lines += [
+        "",
+        "**The study's configurations against the front** (in the paper's study, its legs; "
+        "evaluated by the same objectives):",
+        "",
+    ]
     for r in refs:
         if r["role"] != "configuration":
             continue
