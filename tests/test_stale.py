@@ -147,6 +147,7 @@ def test_a_study_with_no_claims_runs_its_own_leg_alone(tmp_path):
 
     import springlegs as sl
     from springlegs import store
+    from springlegs.metrics import read_csv
     from springlegs.simulate import cells_at_speeds
     from springlegs.springs import Spring
 
@@ -176,7 +177,9 @@ def test_a_study_with_no_claims_runs_its_own_leg_alone(tmp_path):
         spring=Spring(knee["points"], "pchip"),
     )  # fmt: skip
     assert np.array_equal(ds.steps.values, steps) and np.array_equal(ds.fall.values, fall)
-    assert "my-knee" in (res / "metrics" / "my-knee_per_speed.csv").name
+    per_speed = read_csv(res / "metrics" / "my-knee_per_speed.csv")
+    assert [r["v0"] for r in per_speed] == list(ds.v0.values)
+    assert [r["stable_cells"] for r in per_speed] == list((steps == cfg["max_steps"]).sum((1, 2)))
     for target in ("readings", "results/report/checks.json"):
         r = snakemake(wd, path, "-j1", "-q", "--", target, check=False)
         out = r.stdout + r.stderr
