@@ -141,9 +141,10 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
                 check_leg("jcurve", 1.0, b)
             except ParameterError as e:
                 raise _as_key("design.", e) from None
-    reg = config["claims_registry"]
-    if reg is not None and not (reg := Path(root) / reg).is_file():
-        raise ConfigError(f"config key claims_registry: no such file {str(reg)!r}")
+    if config["claims_registry"] is not None:  # null: a study that checks no claims
+        reg = Path(root) / config["claims_registry"]
+        if not reg.is_file():
+            raise ConfigError(f"config key claims_registry: no such file {str(reg)!r}")
     return config
 
 
