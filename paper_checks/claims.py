@@ -106,9 +106,13 @@ def beta0s_read(registry: dict, configurations: dict) -> list[float]:
     )
 
 
-def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str]) -> None:
+def check_entry(
+    cid: str, e: dict, configurations: set[str], returnmaps: set[str], fig4_beta0: set[float]
+) -> None:
     """Raise RegistryError unless entry ``cid`` is well formed (the closed schema of its
-    kind, :data:`KINDS`) and refers to configured things."""
+    kind, :data:`KINDS`) and refers to configured things: its configurations, its return
+    maps and, for Fig. 4's forces, knee angles [deg] of ``fig4_beta0`` (config
+    ``figures.fig4_beta0``, the angles the forces table holds)."""
     if not isinstance(cid, str) or not CLAIM_ID.match(cid):
         raise RegistryError(
             f"claims registry: claim id {cid!r} is not a capital letter and a number (e.g. C1, Q7)"
@@ -138,6 +142,14 @@ def check_entry(cid: str, e: dict, configurations: set[str], returnmaps: set[str
             raise RegistryError(
                 f"claims registry {cid}.{key}: expected {KEY_TYPES[key][1]}, got {value!r}"
             )
+    if e["kind"] == "force_ordering":
+        missing = [b for b in e["beta0"] if float(b) not in fig4_beta0]
+        if missing:
+            raise RegistryError(
+                f"claims registry {cid}: reads Fig. 4's forces at beta0 = {_text(missing)} "
+                f"deg, which figures.fig4_beta0 ({_text(sorted(fig4_beta0))}) does not "
+                f"draw{_KEEP}"
+            )
     names, maps = names_read(e)
     for n in names:
         if n not in configurations:
@@ -163,7 +175,13 @@ def check_registry(registry, config: dict) -> None:
     if not isinstance(registry, dict) or not registry:
         raise RegistryError("claims registry: expected a mapping of claim ids")
     for cid, entry in registry.items():
-        check_entry(cid, entry, set(config["configurations"]), set(config["returnmaps"]))
+        check_entry(
+            cid,
+            entry,
+            set(config["configurations"]),
+            set(config["returnmaps"]),
+            {float(b) for b in config["figures"]["fig4_beta0"]},
+        )
         try:
             claim_text(entry, config)
         except (KeyError, AttributeError, IndexError, ValueError) as ex:

@@ -144,6 +144,22 @@ def test_bad_registry_names_the_entry(mutate, match):
         check_registry(reg, BASE)
 
 
+def test_a_study_without_the_knee_angles_of_fig4s_claim_is_refused_naming_it():
+    """Q1 reads Fig. 4's forces at beta0 = 115/140/165 deg, and the forces table holds the
+    angles of figures.fig4_beta0: a study drawing others is refused before any job, naming
+    the claim and the angles (check_claims failed on it with a KeyError)."""
+    cfg = copy.deepcopy(BASE)
+    cfg["figures"]["fig4_beta0"] = [115, 130, 150]
+    with pytest.raises(
+        RegistryError,
+        match=r"Q1: reads Fig\. 4's forces at beta0 = 140/165 deg, which figures\.fig4_beta0 "
+        r"\(115/130/150\) does not draw \(a study of your own keeps what the claims read",
+    ):
+        check_registry(REGISTRY, cfg)
+    cfg["figures"]["fig4_beta0"] = [165, 130, 140.0, 115]  # any order, others beside
+    check_registry(REGISTRY, cfg)
+
+
 def test_max_steps_boundary_is_what_the_store_holds():
     """The schema's bound is the library's (the int16 steps), and both ends are accepted."""
     import numpy as np

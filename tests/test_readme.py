@@ -221,22 +221,28 @@ def test_each_readme_command_runs_as_written(cmd, repo, tmp_path):
 
 
 def test_the_names_a_study_of_its_own_keeps_are_the_registrys():
-    """The README names the configurations and return maps a study of one's own must keep:
-    exactly those the claims registry reads (a claim added or moved changes them)."""
+    """The README names the configurations, return maps and Fig. 4 knee angles a study of
+    one's own must keep: exactly those the claims registry reads (a claim added or moved
+    changes them)."""
     import yaml
 
     from paper_checks.claims import names_read
 
     registry = yaml.safe_load((ROOT / "paper_checks" / "claims.yaml").read_text())
-    configurations, returnmaps = set(), set()
+    configurations, returnmaps, fig4 = set(), set(), set()
     for e in registry.values():
         names, maps = names_read(e)
         configurations |= set(names)
         returnmaps |= set(maps)
+        if e["kind"] == "force_ordering":
+            fig4 |= {float(b) for b in e["beta0"]}
     text = " ".join(README.split("Such a study keeps what the")[1].split(";")[0].split())
     said = text.split("the configurations")[1].split("the return maps")
+    maps, angles = said[1].split("the knee angles of Fig. 4's forces")
     assert set(re.findall(r"`([^`]+)`", said[0])) == configurations
-    assert set(re.findall(r"`([^`]+)`", said[1])) == returnmaps
+    assert set(re.findall(r"`([^`]+)`", maps)) == returnmaps
+    angles = angles.split(" deg")[0]
+    assert {float(b) for b in re.findall(r"\d+(?:\.\d+)?", angles)} == fig4
 
 
 #: words of a line that cites docs/methods.md, and the section whose topic they name

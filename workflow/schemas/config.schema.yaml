@@ -271,7 +271,7 @@ properties:
     additionalProperties: false
     required: [fig4_beta0, fig6_speeds]
     properties:
-      fig4_beta0: {description: "knee angles [deg] of Fig. 4's force curves", type: array,
+      fig4_beta0: {description: "knee angles [deg] of Fig. 4's force curves (and of the forces a claim reads: the registry's force_ordering claims need theirs among them)", type: array,
                    minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/beta0"}}
       fig6_speeds: {description: "speeds [m/s] of Fig. 6's maps, one column each (a speed not swept is marked so)",
                     type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/speed"}}
