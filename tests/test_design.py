@@ -160,3 +160,24 @@ def test_snakemake_design_gives_the_study_values_at_its_knee_angles(tmp_path):
             assert (r["range_low"], r["range_high"]) == (lo, hi)
         else:
             assert math.isnan(r["range_low"]) and math.isnan(r["range_high"])
+
+
+def test_a_map_with_no_step_of_beta0_between_the_paper_angles_says_so():
+    """A design map whose knee angles (here 110, 140, 170 deg) hold fewer than two between
+    the paper's 115 and 165 deg has no step of beta0 there: its Q6 line says so, rather
+    than "of 0 steps of beta0, 0 lose, 0 keep, 0 gain"."""
+    rows = [
+        {"leg": leg, "beta0": b, "stable_cells": 3, "v_highest": 9.0, "v_lowest": 5.0,
+         "range_low": 5.0, "range_high": 9.0, "v_swept_min": 5.0, "v_swept_max": 9.0}
+        for leg, bs in (("j", (110.0, 140.0, 170.0)), ("c", (110.0, 170.0)))
+        for b in bs
+    ]  # fmt: skip
+    text = design_section(rows, [115.0, 165.0], 7.0, 42.86)
+    assert "0 steps" not in text
+    assert "- j: 1 of the map's knee angles lies in this interval (140 deg): no step" in text
+    assert "- c: 0 of the map's knee angles lie in this interval: no step of beta0" in text
+    # two or more inside: compared as before
+    rows.append({**rows[0], "beta0": 150.0})
+    rows.sort(key=lambda r: (r["leg"], r["beta0"]))
+    text = design_section(rows, [115.0, 165.0], 7.0, 42.86)
+    assert "- j, stable cells at 7 m/s: of 1 steps of beta0, 0 lose, 1 keep, 0 gain" in text

@@ -175,6 +175,15 @@ def design_section(rows, paper_beta0s, v0: float, k_tilde: float) -> str:
         f"Q6 (a smaller beta0 gives a larger stable region) between {lo:g} and {hi:g} deg:",
     ]
     for leg, rs in _by_leg(rows).items():
+        inside = [r["beta0"] for r in rs if lo <= r["beta0"] <= hi]
+        if len(inside) < 2:
+            at = f" ({', '.join(f'{b:g}' for b in inside)} deg)" if inside else ""
+            lines.append(
+                f"- {leg}: {len(inside)} of the map's knee angles "
+                f"{'lies' if len(inside) == 1 else 'lie'} in this interval{at}: "
+                "no step of beta0 to compare."
+            )
+            continue
         for key, what in (
             ("stable_cells", f"stable cells at {v0:g} m/s"),
             ("v_highest", "highest stable speed"),
