@@ -578,6 +578,7 @@ def test_fixed_point_details_of_two_curves_without_one_and_of_a_map_nowhere_defi
 CONFIG = {
     "configurations": {"a": {}, "b": {}},
     "returnmaps": {"m": {"_x": 1, "k_tilde": 40}, "n": {}},
+    "figures": {"fig4_beta0": [115]},
 }
 
 
