@@ -1,7 +1,7 @@
 """Claim measurement: each registry ``kind`` is a function of a data provider.
 
 A provider answers ``stable(config, v0, rows=None)`` (boolean k_tilde x alpha0
-map, or only the given k_tilde rows), ``speeds(config)``, ``k_tilde()``,
+map, or only the given k_tilde rows), ``speeds(config)``, ``k_tilde()``, ``alpha0()``,
 ``d_alpha()``, ``returnmap(name)`` and ``forces()``. :class:`ResultsProvider`
 reads only ``results/``; the readings use a provider that recomputes.
 """
@@ -45,6 +45,21 @@ def _names(v):
     return isinstance(v, list) and len(v) >= 1 and all(isinstance(x, str) for x in v)
 
 
+#: the keys of a grid (config ``grid``, springlegs.simulate.Grid)
+GRID_KEYS = ("k_min", "k_max", "n_k", "alpha_min", "alpha_max", "n_alpha")
+
+
+def _grid(v):
+    return (
+        isinstance(v, dict)
+        and set(v) == set(GRID_KEYS)
+        and all(map(_number, v.values()))
+        and all(isinstance(v[n], int) and v[n] >= 2 for n in ("n_k", "n_alpha"))
+        and v["k_min"] < v["k_max"]
+        and v["alpha_min"] < v["alpha_max"]
+    )
+
+
 #: key -> (test of its value, what the value must be)
 KEY_TYPES = {
     "claim": (lambda v: isinstance(v, str) and v.strip() != "", "a text"),
@@ -66,6 +81,7 @@ KEY_TYPES = {
     "returnmap": (lambda v: isinstance(v, str), "a return map name"),
     "explorations": (_names, "a list of return map names"),
     "by": (lambda v: v in ("beta0", "v0", "alpha0"), "one of beta0, v0, alpha0"),
+    "grid": (_grid, f"a grid ({', '.join(GRID_KEYS)}; n_k, n_alpha integers >= 2)"),
 }
 
 
@@ -555,9 +571,9 @@ KINDS = {
     "speed_range": Kind(m_speed_range, True, ("k_tilde",), ("paper_sweep",)),
     "highest_speed": Kind(m_highest_speed, True),
     "lowest_speed": Kind(m_lowest_speed, True),
-    "alpha_widths": Kind(m_alpha_widths, True, ("v0",)),
-    "stable_cells": Kind(m_stable_cells, True, ("v0",)),
-    "minimum_k_tilde": Kind(m_minimum_k_tilde, True, ("v0",)),
+    "alpha_widths": Kind(m_alpha_widths, True, ("v0", "grid")),
+    "stable_cells": Kind(m_stable_cells, True, ("v0", "grid")),
+    "minimum_k_tilde": Kind(m_minimum_k_tilde, True, ("v0", "grid")),
     "force_ordering": Kind(
         q_force_ordering, False, ("beta0", "compression_split", "compression_max")
     ),
@@ -577,10 +593,36 @@ QUANTITATIVE = tuple(k for k, v in KINDS.items() if v.quantitative)
 QUALITATIVE = tuple(k for k, v in KINDS.items() if not v.quantitative)
 
 
-def measure(p, cid: str, e: dict) -> dict:
-    """Measured value(s) of one claim: {"measured": ..., "details": ...} or not evaluated."""
+def _grid_text(k_tilde, alpha0) -> str:
+    return (
+        f"{len(k_tilde)} k~ rows {k_tilde[0]:g}–{k_tilde[-1]:g} x {len(alpha0)} alpha0 "
+        f"columns {alpha0[0]:g}–{alpha0[-1]:g} deg"
+    )
+
+
+def _need_grid(p, grid: dict) -> None:
+    """A value counted in grid cells or spacings (the kinds whose entries carry ``grid``)
+    is judged on the grid its published value was read on, never across grids."""
+    k = np.linspace(grid["k_min"], grid["k_max"], grid["n_k"])
+    a = np.linspace(grid["alpha_min"], grid["alpha_max"], grid["n_alpha"])
+    pk, pa = np.asarray(p.k_tilde(), dtype=float), np.asarray(p.alpha0(), dtype=float)
+    if pk.shape == k.shape and pa.shape == a.shape and np.allclose(pk, k) and np.allclose(pa, a):
+        return
+    raise NotEvaluated(
+        f"counted on this run's grid ({_grid_text(pk, pa)}), not on the one its published "
+        f"value was read on ({_grid_text(k, a)})"
+    )
+
+
+def measure(p, cid: str, e: dict, grid_free: bool = False) -> dict:
+    """Measured value(s) of one claim: {"measured": ..., "details": ...} or not evaluated.
+
+    A claim counted on a grid (its entry's ``grid``) is measured only on that grid, unless
+    ``grid_free``: the caller compares it in grid-free units (the readings study)."""
     kind = KINDS[e["kind"]]
     try:
+        if "grid" in e and not grid_free:
+            _need_grid(p, e["grid"])
         if kind.quantitative:
             vals, dets = {}, {}
             for name in e["published"]:

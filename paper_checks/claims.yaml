@@ -56,6 +56,9 @@ C6:
   where: "§3.3, Fig. 5b"
   kind: alpha_widths
   v0: 29
+  # the grid the published values were read on (64 x 64, read from the published values:
+  # docs/methods.md §3); C6-C10 are judged on it alone, never across grids
+  grid: &paper_grid {k_min: 0, k_max: 50, n_k: 64, alpha_min: 30, alpha_max: 90, n_alpha: 64}
   published: {jcurve-115: [11.43, 7.62], slip: [3.8, 3.8], constant-115: [0, 0]}
   units: deg
   rounding: {jcurve-115: 0.005, slip: 0.05, constant-115: 0.005}
@@ -65,6 +68,7 @@ C7:
   where: "§3.3, Fig. 5b"
   kind: alpha_widths
   v0: 40
+  grid: *paper_grid
   published: {jcurve-115: [9.52, 7.62], jcurve-165: [0.95, 0.95]}
   units: deg
   rounding: 0.005
@@ -74,6 +78,7 @@ C8:
   where: "§3.3, Fig. 5c, Fig. 6"
   kind: stable_cells
   v0: 29
+  grid: *paper_grid
   published: {jcurve-115: 247, slip: 16, constant-115: 0}
   units: cells
   rounding: 0
@@ -83,6 +88,7 @@ C9:
   where: "§3.3, Fig. 5c, Fig. 6"
   kind: stable_cells
   v0: 36
+  grid: *paper_grid
   published: {jcurve-115: 205, jcurve-165: 10}
   units: cells
   rounding: 0
@@ -92,6 +98,7 @@ C10:
   where: "§4 (Running at High Speed)"
   kind: minimum_k_tilde
   v0: 29
+  grid: *paper_grid
   published: {jcurve-115: 18.25, slip: 44.44, constant-115: null}
   units: "1"
   rounding: 0.005

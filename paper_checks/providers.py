@@ -34,6 +34,7 @@ class ResultsProvider:
         self._forces = Path(forces)
         first = self.ds[next(iter(self.ds))]
         self._k = first.k_tilde.values
+        self._a = first.alpha0.values
         self._da = metrics.d_alpha(first)
         self._stable = {n: metrics.stable_mask(d).values for n, d in self.ds.items()}
         self._v = {n: [float(v) for v in d.v0.values] for n, d in self.ds.items()}
@@ -43,6 +44,9 @@ class ResultsProvider:
 
     def k_tilde(self):
         return self._k
+
+    def alpha0(self):
+        return self._a
 
     def d_alpha(self):
         return self._da
@@ -170,6 +174,9 @@ class ComputeProvider:
 
     def k_tilde(self):
         return self._k
+
+    def alpha0(self):
+        return self._a
 
     def d_alpha(self):
         return metrics.spacing(self._a)

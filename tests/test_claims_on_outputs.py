@@ -43,6 +43,9 @@ class Perturbed:
     def k_tilde(self):
         return self.real.k_tilde()
 
+    def alpha0(self):
+        return self.real.alpha0()
+
     def d_alpha(self):
         return self.real.d_alpha()
 
@@ -145,6 +148,9 @@ def jcurve_scaled_below(split, factor):
     return edit
 
 
+#: the smoke study's grid: the claims counted on a grid are moved to it as to its speeds
+SMOKE_GRID = load_yaml(ROOT / "config" / "smoke.yaml")["grid"]
+
 # cid -> (the entry's fields moved to the smoke study's coordinates, the perturbation)
 SMOKE = {
     "C1": ({"k_tilde": 28.5714, "paper_sweep": [5, 9]}, {("jcurve-115", 9.0): lose_row(4)}),
@@ -152,11 +158,11 @@ SMOKE = {
     "C3": ({"k_tilde": 42.8571, "paper_sweep": [5, 9]}, {("constant-115", 5.0): lose_row(6)}),
     "C4": ({}, {("jcurve-165", 9.0): lose_all}),
     "C5": ({}, {("jcurve-115", 7.0): lose_all}),
-    "C6": ({"v0": 9}, {("constant-115", 9.0): lose_last_column}),
-    "C7": ({"v0": 9}, {("jcurve-165", 9.0): lose_last_column}),
-    "C8": ({"v0": 9}, {("slip", 9.0): lose_cells(1)}),
-    "C9": ({"v0": 7}, {("jcurve-165", 7.0): lose_cells(1)}),
-    "C10": ({"v0": 9}, {("slip", 9.0): lose_lowest_row}),
+    "C6": ({"v0": 9, "grid": SMOKE_GRID}, {("constant-115", 9.0): lose_last_column}),
+    "C7": ({"v0": 9, "grid": SMOKE_GRID}, {("jcurve-165", 9.0): lose_last_column}),
+    "C8": ({"v0": 9, "grid": SMOKE_GRID}, {("slip", 9.0): lose_cells(1)}),
+    "C9": ({"v0": 7, "grid": SMOKE_GRID}, {("jcurve-165", 7.0): lose_cells(1)}),
+    "C10": ({"v0": 9, "grid": SMOKE_GRID}, {("slip", 9.0): lose_lowest_row}),
     "Q1": ({"beta0": [115]}, {"forces": jcurve_scaled_below(0.1, 5.0)}),
     "Q2": ({"speeds": [5, 9]}, {("slip", 9.0): lose_cells(3)}),
     "Q3": (
@@ -215,3 +221,20 @@ def test_each_claim_holds_on_real_outputs_and_a_realistic_perturbation_flips_it(
     after = evaluate({cid: e}, perturbed(real, edits), [])[cid]
     assert after["verdict"] == "not reproduced", (m["measured"], after["measured"])
     assert after["finding"]
+
+
+def test_a_claim_counted_on_the_paper_grid_is_not_judged_on_another(real):
+    """C6-C10 count cells or spacings of the grid their published values were read on: on
+    the smoke study's 8 x 8 grid they are not evaluated, naming both grids (C8 compared
+    8 x 8 counts with the paper's 247 cells and said "not reproduced"); moved to the smoke
+    grid they are measured (above), and so are they in grid-free units (the readings)."""
+    for cid in ("C6", "C7", "C8", "C9", "C10"):
+        e = {**REGISTRY[cid], "v0": SMOKE[cid][0]["v0"]}
+        c = evaluate({cid: e}, real, [])[cid]
+        assert c["verdict"] == "not evaluated", (cid, c["measured"])
+        assert c["why"] == (
+            "counted on this run's grid (8 k~ rows 0–50 x 8 alpha0 columns 30–90 deg), not "
+            "on the one its published value was read on (64 k~ rows 0–50 x 64 alpha0 "
+            "columns 30–90 deg)"
+        )
+        assert "not_evaluated" not in measure(real, cid, e, grid_free=True)

@@ -154,15 +154,18 @@ def measure_reading(
     for cid, e in ctx.registry.items():
         if e["kind"] in QUANTITATIVE:
             pr = probes(e, base, ctx.start[cid], allowed)
-            m = measure(base.with_speeds(pr), cid, e)
+            # compared in grid-free units: measured on this reading's grid, and the
+            # published value converted on the grid it was read on (its entry's)
+            m = measure(base.with_speeds(pr), cid, e, grid_free=True)
+            pub_area = metrics_area(Grid(**e["grid"])) if "grid" in e else area0
             rec = {}
             for cfg, pub in e["published"].items():
                 meas = None if m["measured"] is None else m["measured"][cfg]
                 rounding = rounding_of(e, cfg)
                 tol = (ctx.tolerances.get(cid) or {}).get(cfg, rounding)
                 gf = grid_free(e["kind"], meas, area)
-                pub_gf = grid_free(e["kind"], pub, area0)
-                scale = area0 if e["kind"] == "stable_cells" else 1.0
+                pub_gf = grid_free(e["kind"], pub, pub_area)
+                scale = pub_area if e["kind"] == "stable_cells" else 1.0
                 det = m["details"].get(cfg, {})
                 judged = "not_evaluated" not in m and not censored(
                     meas, pub, det, tol, e.get("units", "")
