@@ -367,6 +367,31 @@ def test_todays_reading_measures_what_the_study_computes():
             assert c["verdict"].startswith(want[:7])
 
 
+def test_a_count_on_another_grid_is_judged_only_in_grid_free_units():
+    """C8 counts cells of the paper's 64 x 64 grid. A study on a 6 x 6 grid: today's
+    reading (its own grid) does not evaluate it, as the report does not; a refined
+    reading (11 x 11) compares the stable area with the published count times the
+    paper's cell area, not the study's (16 x 0.756, not 16 x 120 deg x k~)."""
+    s = section()
+    cfg = copy.deepcopy(BASE)
+    cfg["grid"].update(n_k=6, n_alpha=6)
+    params = {"slip": sweep_params(cfg, "slip")}
+    reg = {"C8": {**REGISTRY["C8"], "published": {"slip": REGISTRY["C8"]["published"]["slip"]}}}
+    ctx = M.Context(reg, params, [29.0], cfg["grid"], {}, {})
+    knobs = M.as_provider_knobs(s, s["today"])
+    today = M.measure_reading(ctx, "today", s["today"], knobs, 6, {})["claims"]["C8"]["slip"]
+    assert today["verdict"] == "not evaluated" and today["measured"] is None
+    fine = M.measure_reading(ctx, "grid=11", s["today"], knobs, 11, {})["claims"]["C8"]["slip"]
+    g = sl.Grid(**{**cfg["grid"], "n_k": 11, "n_alpha": 11})
+    steps, _f = cells_at_speed("slip", None, 29.0, g.k_tilde, g.alpha0)
+    n = int((steps == 50).sum())
+    assert fine["measured"] == n and fine["gridfree"] == pytest.approx(n * M.metrics_area(g))
+    paper = M.metrics_area(sl.Grid(**REGISTRY["C8"]["grid"]))
+    assert paper == pytest.approx((50 / 63) * (60 / 63))
+    assert fine["published_gridfree"] == pytest.approx(REGISTRY["C8"]["published"]["slip"] * paper)
+    assert fine["verdict"] != "not evaluated"
+
+
 # ----------------------------------------------------------------- the summary
 def _reading(name, design, knobs, c1, c2):
     def rec(v, pub):

@@ -145,6 +145,7 @@ def measure_reading(
     grid = Grid(**ctx.grid) if n is None else Grid(**{**ctx.grid, "n_k": n, "n_alpha": n})
     area0 = metrics_area(Grid(**ctx.grid))
     area = metrics_area(grid)
+    refined = (grid.n_k, grid.n_alpha) != (ctx.grid["n_k"], ctx.grid["n_alpha"])
     base = ComputeProvider(
         ctx.params, provider_knobs, grid.k_tilde, grid.alpha0, {}, cache, ctx.stores
     )
@@ -154,9 +155,10 @@ def measure_reading(
     for cid, e in ctx.registry.items():
         if e["kind"] in QUANTITATIVE:
             pr = probes(e, base, ctx.start[cid], allowed)
-            # compared in grid-free units: measured on this reading's grid, and the
-            # published value converted on the grid it was read on (its entry's)
-            m = measure(base.with_speeds(pr), cid, e, grid_free=True)
+            # on the study's own grid a reading judges as the report does (a claim counted
+            # on a grid is not evaluated on another than its published value's); a refined
+            # grid compares in grid-free units, the published value converted on its own
+            m = measure(base.with_speeds(pr), cid, e, grid_free=refined)
             pub_area = metrics_area(Grid(**e["grid"])) if "grid" in e else area0
             rec = {}
             for cfg, pub in e["published"].items():
