@@ -49,15 +49,15 @@ def test_bad_design_legs_name_the_key(legs, message):
 def test_a_design_k_tilde_that_is_no_grid_node_is_refused_not_snapped():
     """design.k_tilde names a row of the study's grid; 40 lies between nodes 50 and 51 of
     the 64-point grid (39.68, 40.48) and was measured at the nearest before."""
-    from springlegs.pipeline.config import check_design_k_tilde
+    from springlegs.pipeline.config import check_design
 
     cfg = copy.deepcopy(BASE)
     cfg["design"]["k_tilde"] = 40
     validate(cfg, root=ROOT)  # the study runs: only the design map reads it
     with pytest.raises(ConfigError, match="config key design.k_tilde: k_tilde = 40 is no node"):
-        check_design_k_tilde(cfg)
+        check_design(cfg)
     cfg["design"]["k_tilde"] = 41.2698  # node 52 to four decimals
-    check_design_k_tilde(cfg)
+    check_design(cfg)
 
 
 def test_snakemake_refuses_the_design_map_at_a_k_tilde_off_the_grid_in_one_line(tmp_path):
@@ -70,6 +70,25 @@ def test_snakemake_refuses_the_design_map_at_a_k_tilde_off_the_grid_in_one_line(
     out = r.stdout + r.stderr
     assert r.returncode != 0 and "Traceback" not in out
     assert out.count("invalid configuration: config key design.k_tilde: k_tilde = 41.2698") == 1
+
+
+def test_snakemake_refuses_the_design_map_at_a_speed_not_swept_in_one_line(tmp_path):
+    """design.v0 is where the map counts stable cells: a speed the study does not sweep is
+    refused before any job (it failed in design_table, after every design sweep)."""
+    cfg = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())
+    cfg["design"]["v0"] = 8  # the smoke study sweeps 5, 7, 9 m/s
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    assert snakemake(tmp_path, path, "-n", "-q").returncode == 0  # the study runs
+    r = snakemake(tmp_path, path, "-n", "-q", "--", "design", check=False)
+    out = r.stdout + r.stderr
+    assert r.returncode != 0 and "Traceback" not in out
+    assert (
+        out.count(
+            "invalid configuration: config key design.v0: 8 m/s is not one of the swept speeds"
+        )
+        == 1
+    )
 
 
 def test_the_section_says_where_a_smaller_beta0_is_not_better():

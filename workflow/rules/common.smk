@@ -219,10 +219,10 @@ READING_PATHS = {
 
 
 def design_targets(wildcards):
-    """The design map's outputs; its k~ is checked against the study's grid only when the
-    map is asked for (a study's grid edit never fails on it)."""
+    """The design map's outputs; its k~ and v0 are checked against the study's grid and
+    speeds only when the map is asked for (a study's edit of those never fails on it)."""
     try:
-        study.check_design_k_tilde(config)
+        study.check_design(config)
     except ValueError as err:
         sys.exit(f"invalid configuration: {err}")  # one line, as every config error
     return [PATHS["design_csv"], PATHS["design_md"], PATHS["figure"].format(fig="design")]

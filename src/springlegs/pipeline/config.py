@@ -262,14 +262,20 @@ def study_of(config: dict) -> dict:
     return out
 
 
-def check_design_k_tilde(config: dict) -> None:
+def check_design(config: dict) -> None:
     """``design.k_tilde`` is a node of the study's k~ grid (the speed range is measured on
-    that row, never the nearest); ConfigError naming the key otherwise. Checked when the
-    design map is asked for, so that a study's grid edit never fails on it."""
+    that row, never the nearest) and ``design.v0`` [m/s] one of its speeds (the stable
+    cells are counted there); ConfigError naming the key otherwise. Checked when the
+    design map is asked for, so that a study's grid or speeds edit never fails on it."""
     try:
         grid_row(Grid(**config["grid"]).k_tilde, config["design"]["k_tilde"])
     except ValueError as e:
         raise ConfigError(f"config key design.k_tilde: {e} of config key grid") from None
+    v0 = config["design"]["v0"]
+    if float(v0) not in speeds(config):
+        raise ConfigError(
+            f"config key design.v0: {v0:g} m/s is not one of the swept speeds (config key speeds)"
+        )
 
 
 def check_own_directory(config: dict, repo, workdir) -> None:
