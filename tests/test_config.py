@@ -135,6 +135,8 @@ def test_batches_take_every_configuration_once_in_order(k):
         (lambda r: r["Q7"].update({"returnmap": "fig99"}), "fig99"),
         (lambda r: r["C1"].update({"kind": "vibes"}), "vibes"),
         (lambda r: r["C8"].pop("published"), "published"),
+        (lambda r: r["C8"].pop("grid"), "C8: kind stable_cells needs key 'grid'"),
+        (lambda r: r["C6"].update({"grid": {"n_k": 64}}), r"C6\.grid: expected a grid"),
     ],
 )
 def test_bad_registry_names_the_entry(mutate, match):
