@@ -5,8 +5,8 @@ configurations:
   constant-165: {model: constant, beta0: 165}
   jcurve-115:   {model: jcurve, beta0: 115}
   jcurve-165:   {model: jcurve, beta0: 165}
-speeds: {start: 5, stop: 9, step: 2}
-speeds_per_job: 2
+speeds: {start: 5, stop: 10, step: 1}
+speeds_per_job: 3
 configurations_per_job: 1
 grid: {k_min: 0, k_max: 50, n_k: 8, alpha_min: 30, alpha_max: 90, n_alpha: 8}
 max_steps: 10

@@ -281,12 +281,33 @@ def _per_speed(p, name, v0) -> dict:
     }
 
 
+def _spans(values) -> str:
+    """Sorted whole numbers as runs: "5, 8–10"."""
+    runs = []
+    for v in values:
+        if runs and v == runs[-1][1] + 1:
+            runs[-1][1] = v
+        else:
+            runs.append([v, v])
+    return ", ".join(f"{a:g}" if a == b else f"{a:g}–{b:g}" for a, b in runs)
+
+
 def _speeds_in(p, names, lo, hi) -> list[float]:
-    common = sorted(set.intersection(*(set(p.speeds(n)) for n in names)))
-    sel = [v for v in common if lo <= v <= hi]
-    if not sel:
-        raise NotEvaluated(f"no common sweep speed in [{lo}, {hi}] m/s")
-    return sel
+    """Every whole speed [m/s] from ``lo`` to ``hi``, the paper's sweep being whole m/s: a
+    claim over an interval is judged at each, so a study that sweeps only some of them
+    (or one configuration's sweep that lacks some) has it not evaluated."""
+    want = [float(v) for v in range(math.ceil(lo), math.floor(hi) + 1)]
+    if not want:
+        raise NotEvaluated(f"no whole speed in [{lo:g}, {hi:g}] m/s")
+    for n in names:
+        have = set(p.speeds(n))
+        missing = [v for v in want if v not in have]
+        if missing:
+            raise NotEvaluated(
+                f"{n} has no sweep at {_spans(missing)} m/s, of the whole speeds "
+                f"{lo:g}–{hi:g} m/s the claim is over"
+            )
+    return want
 
 
 # --------------------------------------------------------------------------- quantitative

@@ -662,7 +662,32 @@ def test_a_speed_interval_of_one_speed_is_a_pair_and_one_with_no_sweep_speed_is_
     e = entry("smallest_region", speeds=[3, 3], configurations=["a", "b"])
     check_registry({"Q2": e}, CONFIG)  # [3, 3]: the speed 3 m/s alone
     r = measure(two({"a": [1] * 3, "b": [2] * 3}), "Q2", e | {"speeds": [7, 9]})
-    assert r["not_evaluated"] == "no common sweep speed in [7, 9] m/s"
+    assert r["not_evaluated"] == (
+        "a has no sweep at 7–9 m/s, of the whole speeds 7–9 m/s the claim is over"
+    )
+
+
+def test_a_claim_over_speeds_is_judged_at_every_whole_speed_of_them_or_not_at_all():
+    """Q2-Q5 hold "at every whole speed" of their interval (the paper swept whole m/s): a
+    study that sweeps only some of them has the claim not evaluated, naming the speeds it
+    lacks, rather than judged on those it has (a sweep of 5, 7, 9 m/s was a verdict on
+    Q2's 5-10 m/s)."""
+    p = FakeProvider(
+        {
+            "a": {v: cells(1) for v in (5.0, 7.0, 9.0, 10.0)},
+            "b": {v: cells(2) for v in (5.0, 6.0, 7.0, 8.0, 9.0, 10.0)},
+        }
+    )
+    e = {"kind": "smallest_region", "speeds": [5, 10], "configurations": ["a", "b"]}
+    r = measure(p, "Q2", e)
+    assert r["not_evaluated"] == (
+        "a has no sweep at 6, 8 m/s, of the whole speeds 5–10 m/s the claim is over"
+    )
+    p.maps["a"] |= {6.0: cells(1), 8.0: cells(1)}
+    assert measure(p, "Q2", e)["measured"] is True
+    assert measure(p, "Q2", e | {"speeds": [5.5, 5.9]})["not_evaluated"] == (
+        "no whole speed in [5.5, 5.9] m/s"
+    )
 
 
 def test_an_empty_registry_or_one_not_a_mapping_is_refused():

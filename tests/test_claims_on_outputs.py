@@ -1,7 +1,7 @@
 """Every claim can fail on real outputs (issue 24 §2).
 
 Each of the 19 claims of the registry is measured on the smoke study's stores, return maps
-and force table, at coordinates the smoke study has (its speeds 5-9 m/s, its 8-point k~
+and force table, at coordinates the smoke study has (its speeds 5-10 m/s, its 8-point k~
 grid, configurations whose smoke maps differ). Against its own measured value it holds;
 a named, realistic perturbation of those outputs (a stable cell lost, a fixed point
 raised, ...) then flips its verdict. No map here is made up: each perturbation edits a
@@ -156,7 +156,7 @@ SMOKE = {
     "C1": ({"k_tilde": 28.5714, "paper_sweep": [5, 9]}, {("jcurve-115", 9.0): lose_row(4)}),
     "C2": ({"k_tilde": 42.8571, "paper_sweep": [5, 9]}, {("slip", 9.0): lose_row(6)}),
     "C3": ({"k_tilde": 42.8571, "paper_sweep": [5, 9]}, {("constant-115", 5.0): lose_row(6)}),
-    "C4": ({}, {("jcurve-165", 9.0): lose_all}),
+    "C4": ({}, {("jcurve-165", 10.0): lose_all}),
     "C5": ({}, {("jcurve-115", 7.0): lose_all}),
     "C6": ({"v0": 9, "grid": SMOKE_GRID}, {("constant-115", 9.0): lose_last_column}),
     "C7": ({"v0": 9, "grid": SMOKE_GRID}, {("jcurve-165", 9.0): lose_last_column}),
@@ -170,7 +170,7 @@ SMOKE = {
         {("constant-165", 9.0): lose_cells(2)},
     ),
     "Q4": (
-        {"speeds": [5, 9], "configurations": ["constant-115", "constant-165"]},
+        {"speeds": [7, 10], "configurations": ["constant-115", "constant-165"]},
         {("constant-115", 9.0): lose_lowest_row},
     ),
     "Q5": (

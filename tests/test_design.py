@@ -76,7 +76,7 @@ def test_snakemake_refuses_the_design_map_at_a_speed_not_swept_in_one_line(tmp_p
     """design.v0 is where the map counts stable cells: a speed the study does not sweep is
     refused before any job (it failed in design_table, after every design sweep)."""
     cfg = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())
-    cfg["design"]["v0"] = 8  # the smoke study sweeps 5, 7, 9 m/s
+    cfg["design"]["v0"] = 11  # the smoke study sweeps 5-10 m/s
     path = tmp_path / "c.yaml"
     path.write_text(yaml.safe_dump(cfg, sort_keys=False))
     assert snakemake(tmp_path, path, "-n", "-q").returncode == 0  # the study runs
@@ -85,7 +85,7 @@ def test_snakemake_refuses_the_design_map_at_a_speed_not_swept_in_one_line(tmp_p
     assert r.returncode != 0 and "Traceback" not in out
     assert (
         out.count(
-            "invalid configuration: config key design.v0: 8 m/s is not one of the swept speeds"
+            "invalid configuration: config key design.v0: 11 m/s is not one of the swept speeds"
         )
         == 1
     )

@@ -77,7 +77,7 @@ def test_merged_store_matches_library(smoke_run, smoke_workflow):
     import springlegs as sl
 
     ds = read_store(smoke_run / "results" / "sweeps" / "jcurve-115.zarr")
-    assert list(ds.v0.values) == [5.0, 7.0, 9.0]
+    assert list(ds.v0.values) == [5.0, 6.0, 7.0, 8.0, 9.0, 10.0]
     from springlegs.pipeline.config import sweep_params
     from springlegs.store import config_hash
 

@@ -486,10 +486,11 @@ def test_snakemake_readings_on_the_smoke_study(smoke_workflow, tmp_path):
         else:
             assert c["all"]["measured"] == checks[cid]["measured"], cid
             assert c["all"]["verdict"] == checks[cid]["verdict"], cid
-    # the smoke study evaluates 7 of 19 (C5, Q1, Q2, Q4, Q7-Q9): its 8-point grid has no
-    # node at C1-C3's k~, C4 is censored by its 9 m/s top, the rest need speeds it does not
-    # sweep (tests/test_claims_on_outputs.py measures all 19 at the smoke study's coordinates)
-    assert evaluated == 7
+    # the smoke study evaluates 6 of 19 (C5, Q1, Q2, Q7-Q9): its 8-point grid has no node
+    # at C1-C3's k~ and is not C6-C10's, C4 is censored by its 10 m/s top, the rest need
+    # speeds it does not sweep (Q4: every whole speed of 7-40 m/s; it sweeps 5-10)
+    # (tests/test_claims_on_outputs.py measures all 19 at the smoke study's coordinates)
+    assert evaluated == 6
     sec = D.check_readings(w.study)
     n_oat = 1 + sum(len(D.knob_values(sec, k)) - 1 for k in D.KNOBS)
     summary = json.loads((res / "readings/summary.json").read_text())
