@@ -11,11 +11,13 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
 from springlegs import metrics
+from springlegs.errors import ParameterError
+from springlegs.simulate import Grid
 
 
 class RegistryError(ValueError):
@@ -45,19 +47,19 @@ def _names(v):
     return isinstance(v, list) and len(v) >= 1 and all(isinstance(x, str) for x in v)
 
 
-#: the keys of a grid (config ``grid``, springlegs.simulate.Grid)
-GRID_KEYS = ("k_min", "k_max", "n_k", "alpha_min", "alpha_max", "n_alpha")
+#: the keys of a grid (config ``grid``): the fields of springlegs.simulate.Grid
+GRID_KEYS = tuple(f.name for f in fields(Grid))
 
 
 def _grid(v):
-    return (
-        isinstance(v, dict)
-        and set(v) == set(GRID_KEYS)
-        and all(map(_number, v.values()))
-        and all(isinstance(v[n], int) and v[n] >= 2 for n in ("n_k", "n_alpha"))
-        and v["k_min"] < v["k_max"]
-        and v["alpha_min"] < v["alpha_max"]
-    )
+    """A grid as config ``grid`` gives it: every key of :class:`Grid`, values it accepts."""
+    if not (isinstance(v, dict) and set(v) == set(GRID_KEYS) and all(map(_number, v.values()))):
+        return False
+    try:
+        Grid(**v)
+    except ParameterError:
+        return False
+    return True
 
 
 #: key -> (test of its value, what the value must be)
@@ -81,7 +83,7 @@ KEY_TYPES = {
     "returnmap": (lambda v: isinstance(v, str), "a return map name"),
     "explorations": (_names, "a list of return map names"),
     "by": (lambda v: v in ("beta0", "v0", "alpha0"), "one of beta0, v0, alpha0"),
-    "grid": (_grid, f"a grid ({', '.join(GRID_KEYS)}; n_k, n_alpha integers >= 2)"),
+    "grid": (_grid, f"a grid ({', '.join(GRID_KEYS)}, as config key grid)"),
 }
 
 
@@ -624,8 +626,8 @@ def _grid_text(k_tilde, alpha0) -> str:
 def _need_grid(p, grid: dict) -> None:
     """A value counted in grid cells or spacings (the kinds whose entries carry ``grid``)
     is judged on the grid its published value was read on, never across grids."""
-    k = np.linspace(grid["k_min"], grid["k_max"], grid["n_k"])
-    a = np.linspace(grid["alpha_min"], grid["alpha_max"], grid["n_alpha"])
+    g = Grid(**grid)
+    k, a = g.k_tilde, g.alpha0
     pk, pa = np.asarray(p.k_tilde(), dtype=float), np.asarray(p.alpha0(), dtype=float)
     if pk.shape == k.shape and pa.shape == a.shape and np.allclose(pk, k) and np.allclose(pa, a):
         return
