@@ -60,35 +60,28 @@ def test_a_design_k_tilde_that_is_no_grid_node_is_refused_not_snapped():
     check_design(cfg)
 
 
-def test_snakemake_refuses_the_design_map_at_a_k_tilde_off_the_grid_in_one_line(tmp_path):
+@pytest.mark.parametrize(
+    "key, value, message",
+    [
+        # no node of the smoke study's 8-point grid
+        ("k_tilde", 41.2698, "config key design.k_tilde: k_tilde = 41.2698"),
+        # the smoke study sweeps 5-10 m/s; design.v0 is where the map counts stable cells
+        # (it failed in design_table, after every design sweep)
+        ("v0", 11, "config key design.v0: 11 m/s is not one of the swept speeds"),
+    ],
+)
+def test_snakemake_refuses_the_design_map_off_the_study_in_one_line(tmp_path, key, value, message):
+    """A design map at a k~ that is no grid node, or at a speed the study does not sweep, is
+    refused before any job in one line; the study itself runs."""
     cfg = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())
-    cfg["design"]["k_tilde"] = 41.2698  # no node of the smoke study's 8-point grid
+    cfg["design"][key] = value
     path = tmp_path / "c.yaml"
     path.write_text(yaml.safe_dump(cfg, sort_keys=False))
     assert snakemake(tmp_path, path, "-n", "-q").returncode == 0  # the study runs
     r = snakemake(tmp_path, path, "-n", "-q", "--", "design", check=False)
     out = r.stdout + r.stderr
     assert r.returncode != 0 and "Traceback" not in out
-    assert out.count("invalid configuration: config key design.k_tilde: k_tilde = 41.2698") == 1
-
-
-def test_snakemake_refuses_the_design_map_at_a_speed_not_swept_in_one_line(tmp_path):
-    """design.v0 is where the map counts stable cells: a speed the study does not sweep is
-    refused before any job (it failed in design_table, after every design sweep)."""
-    cfg = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())
-    cfg["design"]["v0"] = 11  # the smoke study sweeps 5-10 m/s
-    path = tmp_path / "c.yaml"
-    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
-    assert snakemake(tmp_path, path, "-n", "-q").returncode == 0  # the study runs
-    r = snakemake(tmp_path, path, "-n", "-q", "--", "design", check=False)
-    out = r.stdout + r.stderr
-    assert r.returncode != 0 and "Traceback" not in out
-    assert (
-        out.count(
-            "invalid configuration: config key design.v0: 11 m/s is not one of the swept speeds"
-        )
-        == 1
-    )
+    assert out.count(f"invalid configuration: {message}") == 1
 
 
 def test_the_section_says_where_a_smaller_beta0_is_not_better():
