@@ -283,15 +283,17 @@ def _per_speed(p, name, v0) -> dict:
     }
 
 
-def _spans(values) -> str:
-    """Sorted whole numbers as runs: "5, 8–10"."""
+def spans(values, units: str = "", most: int = 6) -> str:
+    """Sorted whole numbers as runs, "5, 8–10 m/s"; beyond ``most`` runs, the first ``most``
+    and how many numbers there are in all."""
     runs = []
     for v in values:
         if runs and v == runs[-1][1] + 1:
             runs[-1][1] = v
         else:
             runs.append([v, v])
-    return ", ".join(f"{a:g}" if a == b else f"{a:g}–{b:g}" for a, b in runs)
+    text = ", ".join(f"{a:g}" if a == b else f"{a:g}–{b:g}" for a, b in runs[:most]) + units
+    return text if len(runs) <= most else f"{text}, … ({len(values)} in all)"
 
 
 def _speeds_in(p, names, lo, hi) -> list[float]:
@@ -306,18 +308,44 @@ def _speeds_in(p, names, lo, hi) -> list[float]:
         missing = [v for v in want if v not in have]
         if missing:
             raise NotEvaluated(
-                f"{n} has no sweep at {_spans(missing)} m/s, of the whole speeds "
+                f"{n} has no sweep at {spans(missing, ' m/s')}, of the whole speeds "
                 f"{lo:g}–{hi:g} m/s the claim is over"
             )
     return want
 
 
 # --------------------------------------------------------------------------- quantitative
+def _whole_speeds(p, name) -> list[float]:
+    """The whole speeds [m/s] swept for ``name``, sorted: the paper swept whole m/s, and its
+    speed claims (C1–C5) are read on those alone."""
+    v = p.speeds(name)
+    if not v:
+        raise NotEvaluated(f"{name}: no speeds to evaluate")
+    whole = sorted(float(x) for x in v if float(x).is_integer())
+    if not whole:
+        raise NotEvaluated(f"{name}: no whole speed swept (the paper's speeds are whole m/s)")
+    return whole
+
+
+def _unswept(read, lo, hi) -> list[float]:
+    """The whole speeds [m/s] from ``lo`` to ``hi`` not in ``read``: where a stable speed
+    the sweep does not see may lie (the ``unswept_below`` / ``unswept_above`` details)."""
+    have = set(read)
+    return [float(x) for x in range(math.ceil(lo), math.floor(hi) + 1) if float(x) not in have]
+
+
+def _open_ends(det: dict, below: list, above: list) -> dict:
+    """``det`` with the unswept speeds that could hold a lower / upper end (none: no key)."""
+    if below:
+        det["unswept_below"] = below
+    if above:
+        det["unswept_above"] = above
+    return det
+
+
 def m_speed_range(p, e, name):
     j = _row(p, e["k_tilde"])
-    v = np.array(p.speeds(name))
-    if v.size == 0:
-        raise NotEvaluated(f"{name}: no speeds to evaluate")
+    v = np.array(_whole_speeds(p, name))
     st = np.stack([p.stable(name, x, rows=[j])[0] for x in v])  # (v0, alpha0)
     lo, hi, contiguous, n = metrics.speed_range(st, v)
     val = None if n == 0 else [lo, hi]
@@ -327,6 +355,7 @@ def m_speed_range(p, e, name):
         "contiguous": contiguous,
         "speeds_swept": [float(v[0]), float(v[-1])],
     }
+    a, b = float(v[0]), float(v[-1])
     if "paper_sweep" in e:
         # the published range was measured on the paper's sweep: compare on the same speeds
         a, b = e["paper_sweep"]
@@ -342,28 +371,33 @@ def m_speed_range(p, e, name):
                 f"over this run's whole sweep ({v[0]:g}-{v[-1]:g} m/s) the range is "
                 f"{full[0]:g}-{full[1]:g} m/s"
             )
-    return val, det
+    gaps = _unswept(v, a, b)
+    if val is None:
+        return val, _open_ends(det, gaps, gaps)
+    return val, _open_ends(det, [g for g in gaps if g < val[0]], [g for g in gaps if g > val[1]])
 
 
 def _stable_speeds(p, name):
-    v = p.speeds(name)
-    if not v:
-        raise NotEvaluated(f"{name}: no speeds to evaluate")
+    v = _whole_speeds(p, name)
     return [x for x in v if p.stable(name, x).any()], v
 
 
 def m_highest_speed(p, e, name):
     s, v = _stable_speeds(p, name)
+    gaps = _unswept(v, v[0], v[-1])
     if not s:
-        return None, {}
-    return s[-1], {"top_of_sweep": s[-1] == v[-1], "speeds_swept": [v[0], v[-1]]}
+        return None, _open_ends({"speeds_swept": [v[0], v[-1]]}, [], gaps)
+    det = {"top_of_sweep": s[-1] == v[-1], "speeds_swept": [v[0], v[-1]]}
+    return s[-1], _open_ends(det, [], [g for g in gaps if g > s[-1]])
 
 
 def m_lowest_speed(p, e, name):
     s, v = _stable_speeds(p, name)
+    gaps = _unswept(v, v[0], v[-1])
     if not s:
-        return None, {}
-    return s[0], {"bottom_of_sweep": s[0] == v[0], "speeds_swept": [v[0], v[-1]]}
+        return None, _open_ends({"speeds_swept": [v[0], v[-1]]}, gaps, [])
+    det = {"bottom_of_sweep": s[0] == v[0], "speeds_swept": [v[0], v[-1]]}
+    return s[0], _open_ends(det, [g for g in gaps if g < s[0]], [])
 
 
 def m_alpha_widths(p, e, name):

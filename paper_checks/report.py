@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .claims import QUANTITATIVE, difference, measure
+from .claims import QUANTITATIVE, difference, measure, spans
 from .values import fmt, fmt_printed
 
 VERDICT_ORDER = ["reproduced", "reproduced within tolerance", "not reproduced", "not evaluated"]
@@ -61,7 +61,8 @@ def evaluate(registry: dict, provider, reading_docs: list[dict]):
                 rounding = rounding_of(e, name)
                 tol[name] = rounding + s
                 verdicts[name] = verdict(meas, pub, rounding, tol[name])
-                why = censored(meas, pub, m["details"].get(name, {}), tol[name], rec["units"])
+                det = m["details"].get(name, {})
+                why = censored(meas, pub, det, rounding, tol[name], rec["units"])
                 if why:
                     verdicts[name] = "not evaluated"
                     rec.setdefault("censored", {})[name] = why
@@ -87,13 +88,17 @@ def evaluate(registry: dict, provider, reading_docs: list[dict]):
     return checks
 
 
-def censored(measured, published, det: dict, tol: float, units: str) -> str | None:
-    """Why a value the sweep's range censors cannot be judged, or None.
+def censored(measured, published, det: dict, rounding: float, tol: float, units: str):
+    """Why a speed value the sweep censors or leaves open cannot be judged, or None.
 
     A highest stable speed at the top of the sweep is only a lower bound (the leg may run
     faster), a lowest at its bottom an upper bound. It decides against a published value
     on the bound's far side; one within the tolerance of the bound is judged as a value
-    (both censored by the same sweep, as C4's 92 m/s); one beyond it cannot be told."""
+    (both censored by the same sweep, as C4's 92 m/s); one beyond it cannot be told. No
+    stable speed at all cannot be told from a published speed outside the sweep.
+    Whole speeds the sweep skips where an end may lie instead (the details'
+    ``unswept_below`` / ``unswept_above``) leave the value open: it is judged only if every
+    value they allow has the same verdict."""
     u = f" {units}" if units else ""
     if det.get("top_of_sweep") and published is not None and published > measured + tol:
         return (
@@ -105,7 +110,49 @@ def censored(measured, published, det: dict, tol: float, units: str) -> str | No
             f"stable at the sweep's bottom, {measured:g}{u}: the lowest stable speed is at most "
             f"that, and the published {published:g}{u} lies below the sweep (censored)"
         )
-    return None
+    below, above = det.get("unswept_below", []), det.get("unswept_above", [])
+    # a range's value is a list; with none, its details name the speeds open below and above
+    ranged = isinstance(published, list) or isinstance(measured, list) or (below and above)
+    if measured is None and published is not None and not ranged and "speeds_swept" in det:
+        a, b = det["speeds_swept"]
+        if published < a - tol or published > b + tol:
+            return (
+                f"no stable speed at {a:g}–{b:g}{u}, and the published {published:g}{u} lies "
+                "outside the sweep (censored)"
+            )
+    if not below and not above:
+        return None
+    if not ranged:
+        values = [measured, *below, *above]
+        what = "highest stable speed" if above else "lowest stable speed"
+    elif measured is None:
+        values = [None, *([x, y] for x in below for y in above if x <= y)]
+        what = "range"
+    else:
+        values = [[x, y] for x in [measured[0], *below] for y in [measured[1], *above]]
+        what = "range's ends"
+    if len({verdict(v, published, rounding, tol) for v in values}) == 1:
+        return None
+    swept = "none is stable as swept" if measured is None else f"{_speeds(measured, u)} as swept"
+    return (
+        f"not swept: {spans(sorted({*below, *above}), u)}, where the {what} may lie "
+        f"({swept}); the published {_speeds(published, u)} is reproduced by some of them "
+        "and not by others"
+    )
+
+
+def _speeds(v, u: str) -> str:
+    """A speed value as the report's texts show it: "5–76 m/s" for a range, "none"."""
+    if v is None:
+        return "none"
+    return f"{v[0]:g}–{v[1]:g}{u}" if isinstance(v, list) else f"{v:g}{u}"
+
+
+def _detail(key, value, units: str) -> str:
+    """One detail of a measured value as the report prints it (skipped speeds as runs)."""
+    if key in ("unswept_below", "unswept_above"):
+        return f"{key} {spans(value, f' {units}' if units else '')}"
+    return f"{key} {fmt(value)}"
 
 
 def rounding_of(c, name) -> float:
@@ -257,7 +304,7 @@ def _section(cid, c) -> list[str]:
     if isinstance(c["published"], dict):
         for n in c["published"]:
             det = c["details"].get(n, {})
-            extra = f" ({', '.join(f'{k} {fmt(v)}' for k, v in det.items())})" if det else ""
+            extra = f" ({', '.join(_detail(k, v, u) for k, v in det.items())})" if det else ""
             out.append(f"- Measured, {n}: {fmt(c['measured'][n], u)}{extra}")
         for n in c["published"]:
             out.append(

@@ -96,8 +96,8 @@ def test_speed_range_of_a_configuration_without_speeds_is_not_evaluated():
         ("highest_speed", {2.0, 3.0}, 3.0, {"top_of_sweep": False, "speeds_swept": [1.0, 6.0]}),
         ("lowest_speed", {1.0, 3.0}, 1.0, {"bottom_of_sweep": True, "speeds_swept": [1.0, 6.0]}),
         ("lowest_speed", {3.0, 4.0}, 3.0, {"bottom_of_sweep": False, "speeds_swept": [1.0, 6.0]}),
-        ("highest_speed", set(), None, {}),
-        ("lowest_speed", set(), None, {}),
+        ("highest_speed", set(), None, {"speeds_swept": [1.0, 6.0]}),
+        ("lowest_speed", set(), None, {"speeds_swept": [1.0, 6.0]}),
     ],
 )
 def test_highest_and_lowest_speed_details(kind, speeds, value, details):
@@ -706,3 +706,95 @@ def test_claim_texts_write_numbers_with_g_and_a_return_maps_keys():
     e["claim"] = "at {map.k_tilde}: {by} and {rounding}; the speeds {speeds}"
     e["speeds"], e["rounding"] = [5.0, 40.5], 2.0
     assert claim_text(e, CONFIG) == "at 40: v0 and 2; the speeds 5–40.5"
+
+
+def test_speed_claims_are_read_on_whole_speeds_alone():
+    # stable at 1, 1.5 and 2.5 m/s: the whole speeds are 1 and 2, stable at 1
+    p = FakeProvider({"a": {1.0: cells(3), 1.5: cells(3), 2.0: cells(0), 2.5: cells(3)}})
+    r = measure(p, "C4", {"kind": "highest_speed", "published": {"a": 1.0}})
+    assert r == {
+        "measured": {"a": 1.0},
+        "details": {"a": {"top_of_sweep": False, "speeds_swept": [1.0, 2.0]}},
+    }
+    r = measure(
+        FakeProvider({"a": {1.5: cells(3)}}),
+        "C5",
+        {"kind": "lowest_speed", "published": {"a": 1.0}},
+    )
+    assert r["not_evaluated"] == "a: no whole speed swept (the paper's speeds are whole m/s)"
+
+
+def test_the_details_name_the_skipped_speeds_where_an_end_may_lie():
+    # swept 1, 2, 4, 6 m/s (3 and 5 skipped); stable at 2 and 4
+    p = FakeProvider({"a": {v: cells(3 if v in (2.0, 4.0) else 0) for v in (1.0, 2.0, 4.0, 6.0)}})
+    hi = measure(p, "C4", {"kind": "highest_speed", "published": {"a": 1.0}})["details"]["a"]
+    lo = measure(p, "C5", {"kind": "lowest_speed", "published": {"a": 1.0}})["details"]["a"]
+    assert hi == {"top_of_sweep": False, "speeds_swept": [1.0, 6.0], "unswept_above": [5.0]}
+    assert lo == {"bottom_of_sweep": False, "speeds_swept": [1.0, 6.0]}  # 3 is above 2
+    r = speed_range(p, paper_sweep=[1, 6])["details"]["a"]
+    assert r["unswept_above"] == [5.0] and "unswept_below" not in r
+    # nothing stable: every skipped speed is open, the paper's sweep's ones included
+    p = FakeProvider({"a": {v: cells(0) for v in (2.0, 4.0)}})
+    r = speed_range(p, paper_sweep=[1, 6])
+    assert r["measured"] == {"a": None}
+    assert (
+        r["details"]["a"]["unswept_below"]
+        == r["details"]["a"]["unswept_above"]
+        == [
+            1.0,
+            3.0,
+            5.0,
+            6.0,
+        ]
+    )
+
+
+def test_a_value_the_sweep_leaves_open_is_judged_only_if_every_open_value_agrees():
+    from paper_checks.report import censored
+
+    # stable up to 3 m/s as swept, 4 and 5 skipped, 6 unstable: 3, 4 or 5
+    det = {"top_of_sweep": False, "speeds_swept": [1.0, 6.0], "unswept_above": [4.0, 5.0]}
+    assert censored(3.0, 4.0, det, 0, 0, "m/s") == (
+        "not swept: 4–5 m/s, where the highest stable speed may lie (3 m/s as swept); the "
+        "published 4 m/s is reproduced by some of them and not by others"
+    )
+    assert censored(3.0, 6.0, det, 0, 0, "m/s") is None  # 6 is swept: not reproduced
+    assert censored(3.0, 2.0, det, 0, 0, "m/s") is None  # every open value is above 2
+    # a tolerance of 1 m/s: 3 and 4 are within it of 4, 5 is reproduced: still open
+    assert censored(3.0, 5.0, det, 0, 1, "m/s") is not None
+    assert censored(3.0, 8.0, det, 0, 1, "m/s") is None
+    # a range: its low end 2 or 1, its high end 4 or 5
+    det = {"unswept_below": [1.0], "unswept_above": [5.0]}
+    assert censored([2.0, 4.0], [1.0, 4.0], det, 0, 0, "m/s") == (
+        "not swept: 1, 5 m/s, where the range's ends may lie (2–4 m/s as swept); the "
+        "published 1–4 m/s is reproduced by some of them and not by others"
+    )
+    assert censored([2.0, 4.0], [3.0, 4.0], det, 0, 0, "m/s") is None  # never 3
+    # no range as swept, 1 and 5 skipped: none, 1-1, 1-5 or 5-5
+    det = {"unswept_below": [1.0, 5.0], "unswept_above": [1.0, 5.0]}
+    assert censored(None, [1.0, 5.0], det, 0, 0, "m/s") is not None
+    assert censored(None, None, det, 0, 0, "m/s").startswith(
+        "not swept: 1, 5 m/s, where the range may lie (none is stable as swept); the "
+        "published none is"
+    )
+    assert censored(None, [2.0, 5.0], det, 0, 0, "m/s") is None  # 2 is swept
+    # nothing stable where swept (3-6 m/s)
+    det = {"speeds_swept": [3.0, 6.0]}
+    assert censored(None, 2.0, det, 0, 0, "m/s") == (
+        "no stable speed at 3–6 m/s, and the published 2 m/s lies outside the sweep (censored)"
+    )
+    assert censored(None, 4.0, det, 0, 0, "m/s") is None  # 4 is swept: not reproduced
+    det["unswept_above"] = [5.0]
+    assert censored(None, 5.0, det, 0, 0, "m/s") == (
+        "not swept: 5 m/s, where the highest stable speed may lie (none is stable as "
+        "swept); the published 5 m/s is reproduced by some of them and not by others"
+    )
+    assert censored(None, None, det, 0, 0, "m/s") is not None  # or 5 is stable
+
+
+def test_skipped_speeds_are_named_as_runs_the_first_six_of_them():
+    from paper_checks.claims import spans
+
+    assert spans([5.0, 8.0, 9.0, 10.0], " m/s") == "5, 8–10 m/s"
+    odd = [float(v) for v in range(1, 16, 2)]
+    assert spans(odd, " m/s") == "1, 3, 5, 7, 9, 11 m/s, … (8 in all)"

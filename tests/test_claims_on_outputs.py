@@ -31,14 +31,17 @@ class Perturbed:
     """A provider over real outputs with some of them edited: ``stable`` maps per
     (configuration, v0), return maps, the force table."""
 
-    def __init__(self, real, stable=None, returnmap=None, forces=None):
+    def __init__(self, real, stable=None, returnmap=None, forces=None, unswept=()):
         self.real = real
         self._stable = stable or {}
         self._rm = returnmap or {}
         self._forces = forces
+        self._unswept = {float(v) for v in unswept}
 
     def speeds(self, name):
-        return self.real.speeds(name)
+        """The real sweep's speeds less ``unswept``: a study that sweeps fewer speeds has
+        the same cells at the others (each cell is its own simulation)."""
+        return [v for v in self.real.speeds(name) if v not in self._unswept]
 
     def k_tilde(self):
         return self.real.k_tilde()
@@ -238,3 +241,79 @@ def test_a_claim_counted_on_the_paper_grid_is_not_judged_on_another(real):
             "columns 30–90 deg)"
         )
         assert "not_evaluated" not in measure(real, cid, e, grid_free=True)
+
+
+SPEED_CLAIMS = ("C1", "C2", "C3", "C4", "C5")
+
+
+def _ends(cid, e, value):
+    """The whole speeds [m/s] where a measured speed value's ends lie, low end first."""
+    if value is None:
+        return []
+    return list(value) if e["kind"] == "speed_range" else [value]
+
+
+@pytest.mark.parametrize("cid", SPEED_CLAIMS)
+def test_a_speed_claim_is_not_judged_where_the_sweep_skips_the_speed_of_its_end(real, cid):
+    """C1-C5 are whole m/s read on whole speeds: a study that does not sweep the speed where
+    an end lies measures the next one swept instead. That value was judged against the
+    published one ("not reproduced", a verdict about the study's step, not about the leg);
+    now the claim is not evaluated, naming the speeds it skips, unless every speed they
+    leave possible has the same verdict. An end at the sweep's top or bottom is censored
+    (as before; a range has the paper's sweep, whose skipped speeds are open). On the smoke
+    outputs both of C4's legs are stable at the top, 10 m/s, so C4 is read with its
+    perturbation (jcurve-165 falls at 10 m/s): its end is then 9 m/s."""
+    stable = {k: v for k, v in SMOKE[cid][1].items() if isinstance(k, tuple)}
+    base = Perturbed(real, stable if cid == "C4" else None)
+    e = {**REGISTRY[cid], **SMOKE[cid][0]}
+    m = measure(base, cid, e)
+    e["published"], e["rounding"] = m["measured"], 0
+    interior = 0
+    for name, value in m["measured"].items():
+        swept = base.speeds(name)
+        for end in _ends(cid, e, value):
+            fewer = Perturbed(real, base._stable, unswept=[end])
+            after = evaluate({cid: e}, fewer, [])[cid]
+            assert after["verdict"] == "not evaluated", (name, end, after["measured"])
+            if e["kind"] != "speed_range" and end in (swept[0], swept[-1]):
+                assert "(censored)" in after["censored"][name]
+                continue
+            interior += 1
+            assert after["measured"][name] != value  # the old rule's "not reproduced"
+            assert f"not swept: {end:g} m/s, where the " in after["censored"][name]
+            assert after["censored"][name].endswith(
+                "is reproduced by some of them and not by others"
+            )
+    assert interior, "no end of the claim inside the sweep"
+
+
+@pytest.mark.parametrize("cid", SPEED_CLAIMS)
+def test_a_speed_claim_still_fails_on_a_sweep_that_skips_speeds_it_does_not_depend_on(real, cid):
+    """The same claims on a sweep without a speed none of their ends depends on (inside a
+    range or beyond the paper's sweep, below a highest or above a lowest speed): judged as
+    on the whole sweep, and the realistic perturbation of each still flips it (C5's: the
+    lowest speed moves to one the sweep skips, and every speed left open is as far from the
+    published one, so the verdict is decided all the same)."""
+    fields, edits = SMOKE[cid]
+    e = {**REGISTRY[cid], **fields}
+    m = measure(real, cid, e)
+    e["published"], e["rounding"] = m["measured"], 0
+    edited = {k[1] for k in edits if isinstance(k, tuple)}
+    spare = []
+    for name, value in m["measured"].items():
+        ends = _ends(cid, e, value)
+        swept = real.speeds(name)
+        if e["kind"] == "speed_range":
+            a, b = e["paper_sweep"]
+            spare += [v for v in swept if ends[0] < v < ends[1] or not a <= v <= b]
+        elif e["kind"] == "highest_speed":
+            spare += [v for v in swept if v < ends[0]]
+        else:
+            spare += [v for v in swept if v > ends[0]]
+    spare = sorted(set(spare) - edited)
+    assert spare, f"{cid}: no speed to leave out"
+    fewer = Perturbed(real, unswept=spare[:1])
+    assert evaluate({cid: e}, fewer, [])[cid]["verdict"] == "reproduced"
+    stable = {k: v for k, v in edits.items() if isinstance(k, tuple)}
+    after = evaluate({cid: e}, Perturbed(real, stable, unswept=spare[:1]), [])[cid]
+    assert after["verdict"] == "not reproduced", after

@@ -170,7 +170,7 @@ def measure_reading(
                 scale = pub_area if e["kind"] == "stable_cells" else 1.0
                 det = m["details"].get(cfg, {})
                 judged = "not_evaluated" not in m and not censored(
-                    meas, pub, det, tol, e.get("units", "")
+                    meas, pub, det, rounding, tol, e.get("units", "")
                 )
                 rec[cfg] = {
                     "measured": meas,
