@@ -41,15 +41,26 @@ def _jobs_per_rule(bench: Path) -> dict[str, int]:
     return jobs
 
 
-def test_walltime_table_has_a_row_per_timed_rule(smoke_run):
+def _table(md: Path) -> dict[str, int]:
+    rows = md.read_text().splitlines()[4:]
+    return {r.split(" | ")[0].strip("| "): int(r.split(" | ")[1]) for r in rows}
+
+
+def test_walltime_table_has_a_row_per_timed_rule(smoke_run, tmp_path):
     """Each timed rule's jobs are summed under its own name, the one-job rules' too (a
-    file directly under benchmarks/rules/ was once counted under a rule called "rules")."""
+    file directly under benchmarks/rules/ was once counted under a rule called "rules").
+    The run's table has the default run's rules; the same function on every benchmark file
+    present (those of the readings too, when their tests ran first) has a row for each."""
+    from paper_checks.run import walltime_report
+
     res = smoke_run / "results"
     jobs = _jobs_per_rule(res / "benchmarks" / "rules")
-    rows = (res / "report" / "walltime.md").read_text().splitlines()[4:]
-    table = {r.split(" | ")[0].strip("| "): int(r.split(" | ")[1]) for r in rows}
-    assert "compute_returnmaps" in jobs and "sweep_chunk" in jobs
-    assert table == jobs
+    table = _table(res / "report" / "walltime.md")
+    assert "compute_returnmaps" in table and "sweep_chunk" in table
+    assert table == {r: jobs[r] for r in table}
+    files = sorted(str(f) for f in (res / "benchmarks" / "rules").rglob("*.tsv"))
+    walltime_report(files, tmp_path / "walltime.md", tmp_path / "walltime.html")
+    assert _table(tmp_path / "walltime.md") == jobs
 
 
 def test_slurm_resources_has_a_line_per_timed_rule(smoke_run, tmp_path):
