@@ -436,6 +436,86 @@ def test_summary_counts_sensitivity_and_findings():
     assert s["claims"]["C8"]["closest"]["values"]["a"]["measured"] == 10.5
 
 
+def test_a_claim_no_reading_evaluates_is_reported_as_such_not_by_a_closest_value(
+    tmp_path, monkeypatch
+):
+    """A study of its own to 20 m/s in steps of 5 on a 6 x 6 grid: C4's legs are stable at
+    its top (censored against 92 and 40 m/s) and C8 is counted at 29 m/s, which it does not
+    sweep, under every reading. The summary said "no reading reproduces it; closest: g=9.8"
+    (the first name among readings that judged nothing) and the resolution table "none"
+    for C8's count; now each names why, and C4's values are marked as not judged."""
+    from paper_checks.readings.render import report_md
+
+    s = section()
+    cfg = copy.deepcopy(BASE)
+    cfg["grid"].update(n_k=6, n_alpha=6)
+    names = ["jcurve-115", "jcurve-165"]
+    params = {n: sweep_params(cfg, n) for n in names}
+    reg = {"C4": REGISTRY["C4"], "C8": {**REGISTRY["C8"], "published": {"jcurve-115": 247}}}
+    speeds = [5.0, 10.0, 15.0, 20.0]
+    g = sl.Grid(**cfg["grid"])
+    per_speed = {}  # the study's own per-speed counts, where the walks start
+    for n in names:
+        steps, _f = cells_at_speeds("jcurve", params[n]["beta0"], speeds, g.k_tilde, g.alpha0)
+        per_speed[n] = tmp_path / f"{n}.csv"
+        counts = [int((st == 50).sum()) for st in steps]
+        rows = [f"{v:g},{c}" for v, c in zip(speeds, counts, strict=True)]
+        per_speed[n].write_text("\n".join(["v0,stable_cells", *rows]) + "\n")
+    ctx = M.Context(reg, params, speeds, cfg["grid"], per_speed, {})
+    docs = []
+    for name, r in (
+        ("today", s["today"]),
+        ("g=9.8", {**s["today"], "g": 9.8}),
+        ("grid=11", {**s["today"], "grid": 11}),
+    ):
+        n = None if r["grid"] == s["today"]["grid"] else int(r["grid"])
+        doc = M.measure_reading(ctx, name, r, M.as_provider_knobs(s, r), n, {})
+        docs.append({**doc, "design": "one-at-a-time"})
+    for d in docs:
+        assert {x["verdict"] for c in d["claims"].values() for x in c.values()} == {"not evaluated"}
+    c4 = docs[0]["claims"]["C4"]
+    assert c4["jcurve-115"]["measured"] == 20.0  # stable at the sweep's top
+    assert c4["jcurve-115"]["why"].startswith("stable at the sweep's top, 20 m/s")
+    summary = S.summarize(docs, reg)
+    assert summary["claims"]["C4"]["not_evaluated"] == (
+        f"jcurve-115: {c4['jcurve-115']['why']}; jcurve-165: {c4['jcurve-165']['why']}"
+    )
+    assert "closest" not in summary["claims"]["C4"]
+    why8 = summary["claims"]["C8"]["not_evaluated"]
+    assert why8.startswith("counted on this run's grid (6 k~ rows")
+    assert summary["all_quantitative"]["not_evaluated"] == ["C4", "C8"]
+    assert summary["all_quantitative"]["missing"] == []
+    res = S.resolution(docs, reg)
+    assert res["C4"]["jcurve-115"]["values"] == {"64": 20.0, "11": 20.0}
+    assert res["C4"]["jcurve-115"]["judged"] == {"64": False, "11": False}
+    assert res["C8"]["jcurve-115"]["values"] == {"64": None, "11": None}
+    md = report_md(summary, res, {**s, "chunks": 0}, reg, [])
+    assert (
+        f"| C8 | not evaluated | 0 of 3 | nothing | not evaluated under any reading: {why8} |" in md
+    )
+    assert "reproduces 0 of them (not evaluated: C4, C8)." in md
+    assert "| C4 | jcurve-115 | m/s | 20 † | 20 † | 92 |" in md
+    assert "| C8 | jcurve-115 | deg x k~ (area) | not evaluated | not evaluated |" in md
+    assert "† not judged: the study's speeds leave the value open or censor it" in md
+    # the resolution figure: C8's panels say so, C4's values are hollow, the key says why
+    import json
+
+    from springlegs.pipeline import figures
+
+    drawn = {}
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.setdefault("fig", fig))
+    (tmp_path / "s.json").write_text(json.dumps({"resolution": res}))
+    figures.plot_resolution(str(tmp_path / "s.json"), "r.pdf")
+    axes = {ax.get_title(): ax for ax in drawn["fig"].axes if ax.get_title()}
+    note = "not evaluated at any grid\n(the replication report says why)"
+    assert [t.get_text() for t in axes["C8 jcurve-115"].texts] == [note]
+    assert len(axes["C4 jcurve-115"].texts) == 0
+    hollow = [ln for ln in axes["C4 jcurve-115"].lines if ln.get_markerfacecolor() == "white"]
+    assert [list(ln.get_xdata()) for ln in hollow] == [[0, 1]]
+    (key,) = drawn["fig"].legends
+    assert key.get_texts()[-1].get_text() == "not judged (the speeds leave it open or censor it)"
+
+
 def test_verdict_is_the_reports_rule():
     assert verdict(5.0, 5.0, 0.0, 0.0) == "reproduced"
     assert verdict(5.004, 5.0, 0.005, 0.5) == "reproduced"

@@ -169,9 +169,10 @@ def measure_reading(
                 pub_gf = grid_free(e["kind"], pub, pub_area)
                 scale = pub_area if e["kind"] == "stable_cells" else 1.0
                 det = m["details"].get(cfg, {})
-                judged = "not_evaluated" not in m and not censored(
+                why = m.get("not_evaluated") or censored(
                     meas, pub, det, rounding, tol, e.get("units", "")
                 )
+                judged = not why
                 rec[cfg] = {
                     "measured": meas,
                     "gridfree": gf,
@@ -182,6 +183,8 @@ def measure_reading(
                     "distance": difference(gf, pub_gf) if judged else None,
                     "probed_speeds": pr[cfg],
                 }
+                if why:
+                    rec[cfg]["why"] = why
             claims[cid] = rec
         elif e["kind"] in QUALITATIVE_KINDS:
             if "v0" in e:  # only speeds the study sweeps, as for the quantitative claims
@@ -201,17 +204,18 @@ def measure_reading(
 def _yes_no(m: dict, e: dict) -> dict:
     """A qualitative claim's record under a reading (its value is yes / no)."""
     ok = m["measured"] == e["published"]
-    return {
-        "all": {
-            "measured": m["measured"],
-            "gridfree": m["measured"],
-            "published_gridfree": e["published"],
-            "verdict": "not evaluated"
-            if "not_evaluated" in m
-            else ("reproduced" if ok else "not reproduced"),
-            "distance": 0.0 if ok else 1.0,
-        }
+    rec = {
+        "measured": m["measured"],
+        "gridfree": m["measured"],
+        "published_gridfree": e["published"],
+        "verdict": "not evaluated"
+        if "not_evaluated" in m
+        else ("reproduced" if ok else "not reproduced"),
+        "distance": 0.0 if ok else 1.0,
     }
+    if "not_evaluated" in m:
+        rec.update(distance=None, why=m["not_evaluated"])
+    return {"all": rec}
 
 
 def metrics_area(grid: Grid) -> float:

@@ -53,6 +53,8 @@ def report_md(summary: dict, res: dict, section: dict, registry: dict, knobs_mov
         u = registry[cid].get("units", "")
         if _reproduced(c["today"]):
             f = ""
+        elif "not_evaluated" in c:
+            f = f"not evaluated under any reading: {c['not_evaluated']}"
         elif c.get("reproduced_by"):
             by = c["reproduced_by"]
             shown = "; ".join(by[:3]) + (f"; and {len(by) - 3} more" if len(by) > 3 else "")
@@ -77,8 +79,16 @@ def report_md(summary: dict, res: dict, section: dict, registry: dict, knobs_mov
             f"One reading reproduces all {aq['of']} quantitative claims: {aq['closest']}."
             if aq["any_reading"]
             else f"No single reading reproduces all {aq['of']} quantitative claims. The "
-            f"closest, {aq['closest']}, reproduces {aq['reproduced']} of them "
-            f"(not: {', '.join(aq['missing'])})."
+            f"closest, {aq['closest']}, reproduces {aq['reproduced']} of them ("
+            + "; ".join(
+                f"{what}: {', '.join(cs)}"
+                for what, cs in (
+                    ("not reproduced", aq["missing"]),
+                    ("not evaluated", aq.get("not_evaluated", [])),
+                )
+                if cs
+            )
+            + ")."
         ),
         "",
         "## Resolution",
@@ -91,11 +101,25 @@ def report_md(summary: dict, res: dict, section: dict, registry: dict, knobs_mov
         "| claim | configuration | units | " + " | ".join(f"{n}²" for n in ns) + " | published |"
     )
     L.append("|---|---|---|" + "---|" * (len(ns) + 1))
+    open_ = False
     for cid, c in res.items():
         for name, x in c.items():
-            vals = " | ".join(fmt(x["values"].get(n), x["units"]) for n in ns)
+            cells = []
+            for n in ns:
+                v, judged = x["values"].get(n), x.get("judged", {}).get(n, True)
+                if judged:
+                    cells.append(fmt(v, x["units"]))
+                else:
+                    cells.append("not evaluated" if v is None else f"{fmt(v, x['units'])} †")
+                    open_ = open_ or v is not None
             pub = fmt(x["published"], x["units"])
-            L.append(f"| {cid} | {name} | {x['units']} | {vals} | {pub} |")
+            L.append(f"| {cid} | {name} | {x['units']} | {' | '.join(cells)} | {pub} |")
+    if open_:
+        L += [
+            "",
+            "† not judged: the study's speeds leave the value open or censor it (each claim's "
+            "reason in the replication report)",
+        ]
     L.append("")
     return "\n".join(L)
 

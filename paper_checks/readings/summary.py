@@ -83,11 +83,18 @@ def summarize(readings: list[dict], registry: dict) -> dict:
         if not _reproduced(rec["today"]):
             by = [r["name"] for r, v in verdicts if _reproduced(v)]
             rec["reproduced_by"] = by
-            if not by and len({_values_key(r["claims"][cid]) for r in readings}) == 1:
+            judged = [r for r, v in verdicts if v != "not evaluated"]
+            if not by and not judged:
+                rec["not_evaluated"] = why_not_evaluated(today["claims"][cid])
+            elif (
+                not by
+                and len(judged) == len(readings)
+                and len({_values_key(r["claims"][cid]) for r in readings}) == 1
+            ):
                 rec["closest"] = _closest("every reading alike", today["claims"][cid])
             elif not by:
                 best = min(
-                    readings,
+                    judged,
                     key=lambda r: (
                         sum(
                             x["distance"] if x["distance"] is not None else math.inf
@@ -120,10 +127,22 @@ def summarize(readings: list[dict], registry: dict) -> dict:
             "reproduced": score(best),
             "of": len(quantitative),
             "missing": [
-                c for c in quantitative if not _reproduced(claim_verdict(best["claims"][c]))
+                c for c in quantitative if claim_verdict(best["claims"][c]) == "not reproduced"
+            ],
+            "not_evaluated": [
+                c for c in quantitative if claim_verdict(best["claims"][c]) == "not evaluated"
             ],
         },
     }
+
+
+def why_not_evaluated(c: dict) -> str:
+    """Why a claim is not evaluated under one reading: the reason once if every
+    configuration has the same, else each configuration's."""
+    whys = {n: x["why"] for n, x in c.items() if "why" in x}
+    if len(set(whys.values())) == 1 and len(whys) == len(c):
+        return next(iter(whys.values()))
+    return "; ".join(f"{n}: {w}" for n, w in whys.items())
 
 
 def _closest(reading: str, c: dict) -> dict:
@@ -176,12 +195,15 @@ def resolution(readings: list[dict], registry: dict) -> dict:
         c = today["claims"].get(cid)
         if c is None or registry[cid]["kind"] not in QUANTITATIVE:
             continue
-        out[cid] = {
-            name: {
-                "values": {str(n): by_n[n]["claims"][cid][name]["gridfree"] for n in sorted(by_n)},
+        out[cid] = {}
+        for name, x in c.items():
+            at = {str(n): by_n[n]["claims"][cid][name] for n in sorted(by_n)}
+            out[cid][name] = {
+                "values": {n: y["gridfree"] for n, y in at.items()},
                 "published": x["published_gridfree"],
                 "units": GRIDFREE_UNITS[registry[cid]["kind"]],
             }
-            for name, x in c.items()
-        }
+            unjudged = {n: False for n, y in at.items() if y["verdict"] == "not evaluated"}
+            if unjudged:  # on which grids the value is not judged (none: no key)
+                out[cid][name]["judged"] = unjudged
     return out

@@ -433,7 +433,8 @@ def plot_readings(matrix_csv: str, out: str) -> None:
 
 def plot_resolution(summary_json: str, out: str) -> None:
     """Each quantitative claim (grid-free units) against the grid resolution at today's
-    reading; dashed: the published value."""
+    reading; dashed: the published value; hollow: a value not judged (the summary's
+    ``judged``: the study's speeds leave it open or censor it)."""
     res = json.loads(Path(summary_json).read_text())["resolution"]
     order = sorted(res, key=lambda cid: (cid[0], int(cid[1:])))  # C1 ... C10, as the registry
     panels = [(cid, name, x) for cid in order for name, x in res[cid].items()]
@@ -442,10 +443,14 @@ def plot_resolution(summary_json: str, out: str) -> None:
     fig, axes = plt.subplots(
         nrow, ncol, figsize=(10, 2.2 * nrow), squeeze=False, layout="constrained"
     )
+    any_open = False
     for ax, (cid, name, x) in zip(axes.flat, panels, strict=False):
         ns = sorted(x["values"], key=int)
         n = list(range(len(ns)))  # evenly spaced: each grid refines the one before
         vals = [x["values"][k] for k in ns]
+        open_ = [j for j, k in enumerate(ns) if not x.get("judged", {}).get(k, True)]
+        unmeasured = len(open_) == len(ns) and all(v is None for v in vals)
+        any_open = any_open or (bool(open_) and not unmeasured)
         width = max(
             (
                 (len(v) if isinstance(v, list) else 1)
@@ -454,7 +459,17 @@ def plot_resolution(summary_json: str, out: str) -> None:
             ),
             default=0,
         )
-        if width == 0:
+        if unmeasured:
+            ax.text(
+                0.5,
+                0.5,
+                "not evaluated at any grid\n(the replication report says why)",
+                ha="center",
+                va="center",
+                transform=ax.transAxes,
+                fontsize=7,
+            )
+        elif width == 0:
             ax.text(
                 0.5,
                 0.5,
@@ -471,7 +486,14 @@ def plot_resolution(summary_json: str, out: str) -> None:
                     return np.nan
                 return float(v[i] if isinstance(v, list) else v)
 
-            ax.plot(n, [pick(v) for v in vals], "o-", color=f"C{i}", ms=3)
+            ys = [pick(v) for v in vals]
+            if not open_:
+                ax.plot(n, ys, "o-", color=f"C{i}", ms=3)
+            else:
+                shut = [j for j in n if j not in open_]
+                ax.plot(n, ys, "-", color=f"C{i}")
+                ax.plot(shut, [ys[j] for j in shut], "o", color=f"C{i}", ms=3)
+                ax.plot(open_, [ys[j] for j in open_], "o", color=f"C{i}", ms=3, mfc="white")
             if x["published"] is not None:
                 ax.axhline(pick(x["published"]), color=f"C{i}", ls="--", lw=0.8)
         ax.set_xticks(n, [f"{k}²" for k in ns])
@@ -490,6 +512,19 @@ def plot_resolution(summary_json: str, out: str) -> None:
         Line2D([], [], color="C0", lw=3, label=r"a claim's first number (lower speed, $\alpha_1$)"),
         Line2D([], [], color="C1", lw=3, label=r"its second (upper speed, $\alpha_2$)"),
     ]
+    if any_open:
+        key.append(
+            Line2D(
+                [],
+                [],
+                color="0.3",
+                marker="o",
+                ms=3,
+                mfc="white",
+                ls="none",
+                label="not judged (the speeds leave it open or censor it)",
+            )
+        )
     fig.legend(handles=key, loc="outside lower center", ncol=4, frameon=False, fontsize=7)
     _save(fig, out)
 
