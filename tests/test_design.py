@@ -104,7 +104,8 @@ def test_the_section_says_where_a_smaller_beta0_is_not_better():
             (170.0, 0, math.nan, math.nan),
         ]
     ]
-    text = design_section(rows, [115.0, 165.0], 29.0, 41.27)
+    every = [float(v) for v in range(1, 42)]
+    text = design_section(rows, [115.0, 165.0], 29.0, 41.27, every)
     # the table has a caption, and a speed at either end of the sweep is marked censored
     assert "Table: per spring, the knee angle of the highest stable speed" in text
     assert "| j | 140 | 3 | ≥ 41 | 7 | 3 to ≥ 41 |" in text
@@ -117,6 +118,17 @@ def test_the_section_says_where_a_smaller_beta0_is_not_better():
     ) in text
     assert "170 deg: top speed none m/s, 0 cells at 29 m/s" in text
     assert "(41 m/s) for j at 140 deg; there the map is flat" in text
+    assert "- Speeds:" not in text  # every whole speed of 1-41 m/s
+    # a sweep in steps of 5 m/s: a speed that "keeps" may have moved within a step
+    coarse = design_section(rows, [115.0, 165.0], 29.0, 41.27, every[::5])
+    assert (
+        "- Speeds: swept at 1–41 m/s in steps of 5, not at every whole speed between: a "
+        "highest stable speed that keeps may move within a step"
+    ) in coarse
+    uneven = design_section(rows, [115.0, 165.0], 29.0, 41.27, [1.0, 2.0, 40.0, 41.0])
+    assert "- Speeds: swept at 4 speeds from 1 to 41 m/s, not at every" in uneven
+    halves = design_section(rows, [115.0, 165.0], 29.0, 41.27, [1 + v / 2 for v in range(81)])
+    assert "- Speeds:" not in halves  # finer than the paper's whole m/s
 
 
 def test_the_paper_knee_angles_are_those_the_claims_read():
@@ -136,10 +148,12 @@ def test_the_paper_knee_angles_are_those_the_claims_read():
          "range_low": 5.0, "range_high": 9.0, "v_swept_min": 5.0, "v_swept_max": 9.0}
         for b in (115.0, 140.0)
     ]  # fmt: skip
-    text = design_section(rows, [], 7.0, 42.86)
+    text = design_section(rows, [], 7.0, 42.86, [5.0, 6.0, 7.0, 8.0, 9.0])
     assert "| j | 115 | ≤ 5 | ≥ 9 | 3 | ≤ 5 to ≥ 9 |" in text
     assert "paper" not in text and "Q6" not in text
-    assert "The paper sampled beta0 = 115, 165 deg." in design_section(rows, [115, 165], 7, 43)
+    assert "The paper sampled beta0 = 115, 165 deg." in design_section(
+        rows, [115, 165], 7, 43, [5, 6, 7, 8, 9]
+    )
 
 
 def test_snakemake_design_gives_the_study_values_at_its_knee_angles(tmp_path):
@@ -184,12 +198,12 @@ def test_a_map_with_no_step_of_beta0_between_the_paper_angles_says_so():
         for leg, bs in (("j", (110.0, 140.0, 170.0)), ("c", (110.0, 170.0)))
         for b in bs
     ]  # fmt: skip
-    text = design_section(rows, [115.0, 165.0], 7.0, 42.86)
+    text = design_section(rows, [115.0, 165.0], 7.0, 42.86, [5, 6, 7, 8, 9])
     assert "0 steps" not in text
     assert "- j: 1 of the map's knee angles lies in this interval (140 deg): no step" in text
     assert "- c: 0 of the map's knee angles lie in this interval: no step of beta0" in text
     # two or more inside: compared as before
     rows.append({**rows[0], "beta0": 150.0})
     rows.sort(key=lambda r: (r["leg"], r["beta0"]))
-    text = design_section(rows, [115.0, 165.0], 7.0, 42.86)
+    text = design_section(rows, [115.0, 165.0], 7.0, 42.86, [5, 6, 7, 8, 9])
     assert "- j, stable cells at 7 m/s: of 1 steps of beta0, 0 lose, 1 keep, 0 gain" in text

@@ -127,10 +127,23 @@ def _swept(rows) -> str:
     return f"{rows[0]['v_swept_min']:g}–{rows[0]['v_swept_max']:g} m/s"
 
 
-def design_section(rows, paper_beta0s, v0: float, k_tilde: float) -> str:
+def _coarse(speeds) -> str | None:
+    """The swept speeds [m/s] as a phrase when they skip a whole speed between their ends
+    (a speed then moves by a step, or not at all), else None."""
+    v = sorted(float(x) for x in speeds)
+    if {float(x) for x in range(math.ceil(v[0]), math.floor(v[-1]) + 1)} <= set(v):
+        return None
+    steps = {round(b - a, 9) for a, b in zip(v[:-1], v[1:], strict=True)}
+    if len(steps) == 1:
+        return f"{v[0]:g}–{v[-1]:g} m/s in steps of {steps.pop():g}"
+    return f"{len(v)} speeds from {v[0]:g} to {v[-1]:g} m/s"
+
+
+def design_section(rows, paper_beta0s, v0: float, k_tilde: float, speeds) -> str:
     """The report's design section (markdown): what the map shows, computed from ``rows``;
     what it says about Q6 between the paper's knee angles ``paper_beta0s`` [deg], where
-    the study has two (a study with no claims has none)."""
+    the study has two (a study with no claims has none). ``speeds``: the swept speeds
+    [m/s]."""
     paper = sorted(paper_beta0s)
     sampled = (
         " The paper sampled beta0 = " + ", ".join(f"{b:g}" for b in paper) + " deg."
@@ -199,6 +212,13 @@ def design_section(rows, paper_beta0s, v0: float, k_tilde: float) -> str:
                     f"{_fmt(first[2])} to {_fmt(first[3])})"
                 )
             lines.append(text + ".")
+    coarse = _coarse(speeds)
+    if coarse:
+        lines.append(
+            f"- Speeds: swept at {coarse}, not at every whole speed between: a highest "
+            "stable speed that keeps may move within a step, and one that moves by less than "
+            "a step does not show."
+        )
     for key, where, what in (
         ("v_highest", "v_swept_max", "highest stable speed is the top"),
         ("v_lowest", "v_swept_min", "lowest stable speed is the bottom"),
@@ -229,4 +249,5 @@ def design_section(rows, paper_beta0s, v0: float, k_tilde: float) -> str:
 def write_design(points, per_speed, per_k, k_tilde, v0, paper_beta0s, out_csv, out_md) -> None:
     """The design table and its report section."""
     rows = design_table(points, per_speed, per_k, k_tilde, v0, out_csv)
-    Path(out_md).write_text(design_section(rows, paper_beta0s, v0, k_tilde))
+    speeds = [r["v0"] for r in metrics.read_csv(per_speed[0])]
+    Path(out_md).write_text(design_section(rows, paper_beta0s, v0, k_tilde, speeds))
