@@ -9,7 +9,7 @@ speeds: {start: 5, stop: 10, step: 1}
 speeds_per_job: 3
 configurations_per_job: 1
 grid: {k_min: 0, k_max: 50, n_k: 8, alpha_min: 30, alpha_max: 90, n_alpha: 8}
-max_steps: 10
+max_steps: 50                # the paper's (§2.3): the claims on stable cells are judged on it alone
 y0: 1.0
 max_compression: 0.3
 integrator: {rtol: 1.0e-10, atol: 1.0e-12}
@@ -30,7 +30,7 @@ readings:
     rk4-1ms: {method: rk4, dt: 1.0e-3}
   g: [9.81, 9.8]
   grid: [8, 12]
-  factorial_exclude: [grid]
+  factorial_exclude: []          # the 12-point grid is cheap: in the factorial too
   chunks: 2
   noise: {integrator: {dop853-rtol1e-9: {method: dop853, rtol: 1.0e-9, atol: 1.0e-10}}}
 figures: {fig4_beta0: [115, 140, 165], fig6_speeds: [5, 7, 9]}

@@ -1,8 +1,9 @@
 """Claim measurement: each registry ``kind`` is a function of a data provider.
 
 A provider answers ``stable(config, v0, rows=None)`` (boolean k_tilde x alpha0
-map, or only the given k_tilde rows), ``speeds(config)``, ``k_tilde()``, ``alpha0()``,
-``d_alpha()``, ``returnmap(name)`` and ``forces()``. :class:`ResultsProvider`
+map, or only the given k_tilde rows), ``speeds(config)``, ``protocol(config)`` (its
+``max_steps`` and ``y0``), ``k_tilde()``, ``alpha0()``, ``d_alpha()``, ``returnmap(name)``
+and ``forces()``. :class:`ResultsProvider`
 reads only ``results/``; the readings use a provider that recomputes.
 """
 
@@ -62,6 +63,24 @@ def _grid(v):
     return True
 
 
+#: the keys of a protocol: what a stable cell is (steps survived, §2.3) and where a run
+#: starts (the first apex height [m])
+PROTOCOL_KEYS = ("max_steps", "y0")
+
+
+def _protocol(v):
+    """A protocol as the config gives it: ``max_steps`` (a whole number >= 1), ``y0`` [m] > 0."""
+    return (
+        isinstance(v, dict)
+        and set(v) == set(PROTOCOL_KEYS)
+        and isinstance(v["max_steps"], int)
+        and not isinstance(v["max_steps"], bool)
+        and v["max_steps"] >= 1
+        and _number(v["y0"])
+        and v["y0"] > 0
+    )
+
+
 #: key -> (test of its value, what the value must be)
 KEY_TYPES = {
     "claim": (lambda v: isinstance(v, str) and v.strip() != "", "a text"),
@@ -84,6 +103,7 @@ KEY_TYPES = {
     "explorations": (_names, "a list of return map names"),
     "by": (lambda v: v in ("beta0", "v0", "alpha0"), "one of beta0, v0, alpha0"),
     "grid": (_grid, f"a grid ({', '.join(GRID_KEYS)}, as config key grid)"),
+    "protocol": (_protocol, "max_steps (a whole number >= 1) and y0 [m] > 0, as the config's"),
 }
 
 
@@ -622,15 +642,16 @@ def q_returnmap_alpha0_order(p, e):
     return exist and fp_falls and not_lower == 0, det
 
 
-_COMPARE = ("speeds", "configurations")
-#: every kind of claim, its measuring function and its keys (the registry's closed schema)
+_COMPARE = ("speeds", "configurations", "protocol")
+#: every kind of claim, its measuring function and its keys (the registry's closed schema);
+#: a kind that reads stable cells requires the protocol they were counted under
 KINDS = {
-    "speed_range": Kind(m_speed_range, True, ("k_tilde",), ("paper_sweep",)),
-    "highest_speed": Kind(m_highest_speed, True),
-    "lowest_speed": Kind(m_lowest_speed, True),
-    "alpha_widths": Kind(m_alpha_widths, True, ("v0", "grid")),
-    "stable_cells": Kind(m_stable_cells, True, ("v0", "grid")),
-    "minimum_k_tilde": Kind(m_minimum_k_tilde, True, ("v0", "grid")),
+    "speed_range": Kind(m_speed_range, True, ("k_tilde", "protocol"), ("paper_sweep",)),
+    "highest_speed": Kind(m_highest_speed, True, ("protocol",)),
+    "lowest_speed": Kind(m_lowest_speed, True, ("protocol",)),
+    "alpha_widths": Kind(m_alpha_widths, True, ("v0", "grid", "protocol")),
+    "stable_cells": Kind(m_stable_cells, True, ("v0", "grid", "protocol")),
+    "minimum_k_tilde": Kind(m_minimum_k_tilde, True, ("v0", "grid", "protocol")),
     "force_ordering": Kind(
         q_force_ordering, False, ("beta0", "compression_split", "compression_max")
     ),
@@ -639,7 +660,7 @@ KINDS = {
     "lowest_k_min": Kind(q_lowest_k_min, False, _COMPARE),
     "widest_alpha": Kind(q_widest_alpha, False, _COMPARE),
     "smaller_beta0_larger_region": Kind(
-        q_smaller_beta0_larger_region, False, ("v0", "configurations")
+        q_smaller_beta0_larger_region, False, ("v0", "configurations", "protocol")
     ),
     "returnmap_fixed_points": Kind(
         q_returnmap_fixed_points, False, ("returnmap", "by"), ("explorations",)
@@ -671,15 +692,36 @@ def _need_grid(p, grid: dict) -> None:
     )
 
 
+def _protocol_text(pr: dict) -> str:
+    return f"{pr['max_steps']} steps survived from a {pr['y0']:g} m apex"
+
+
+def _need_protocol(p, e: dict) -> None:
+    """A claim on stable cells is judged only on cells counted under the protocol of its
+    published value (the entry's ``protocol``): another number of steps, or another first
+    apex, is another experiment."""
+    want = {"max_steps": int(e["protocol"]["max_steps"]), "y0": float(e["protocol"]["y0"])}
+    for name in names_read(e)[0]:
+        have = p.protocol(name)
+        if {"max_steps": int(have["max_steps"]), "y0": float(have["y0"])} != want:
+            raise NotEvaluated(
+                f"{name}: a stable cell here is {_protocol_text(have)}, not the "
+                f"{_protocol_text(want)} its published value was counted with"
+            )
+
+
 def measure(p, cid: str, e: dict, grid_free: bool = False) -> dict:
     """Measured value(s) of one claim: {"measured": ..., "details": ...} or not evaluated.
 
     A claim counted on a grid (its entry's ``grid``) is measured only on that grid, unless
-    ``grid_free``: the caller compares it in grid-free units (the readings study)."""
+    ``grid_free``: the caller compares it in grid-free units (the readings study). A claim
+    on stable cells (its entry's ``protocol``) is measured only on cells of that protocol."""
     kind = KINDS[e["kind"]]
     try:
         if "grid" in e and not grid_free:
             _need_grid(p, e["grid"])
+        if "protocol" in e:
+            _need_protocol(p, e)
         if kind.quantitative:
             vals, dets = {}, {}
             for name in e["published"]:

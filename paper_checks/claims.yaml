@@ -4,11 +4,17 @@
 # (kind; the keys each kind takes are paper_checks.claims.KINDS, and no other key is
 # allowed), the published value per configuration, the rounding of the printed
 # number, and the reason for the tolerance. The tolerance used is rounding + the largest change of the measured
-# value across the config's `readings.noise` (a measured sensitivity).
+# value across the config's `readings.noise` (a measured sensitivity). The coordinates a
+# published value was read at go with it: the protocol of a stable cell (every claim on
+# stable cells) and the grid (the claims counted in its cells); a study at others has the
+# claim not evaluated.
 C1:
   claim: "speed range at k~10% = {k_tilde}, jcurve beta0 = 115 deg"
   where: "§3.3, Fig. 5a"
   kind: speed_range
+  # what a stable cell is in the paper (§2.3): 50 apex-to-apex steps survived, the
+  # first from a 1 m apex; every claim on stable cells is judged on that alone
+  protocol: &paper_protocol {max_steps: 50, y0: 1.0}
   k_tilde: 41.2698
   published: {jcurve-115: [5, 76]}
   paper_sweep: [5, 92]  # §2.4: the paper swept 5 to 92 m/s
@@ -19,6 +25,7 @@ C2:
   claim: "speed range at k~10% = {k_tilde}, SLIP"
   where: "§3.3, Fig. 5a"
   kind: speed_range
+  protocol: *paper_protocol
   k_tilde: 41.2698
   published: {slip: [5, 27]}
   paper_sweep: [5, 92]  # §2.4: the paper swept 5 to 92 m/s
@@ -29,6 +36,7 @@ C3:
   claim: "speed range at k~10% = {k_tilde}, constant knee spring beta0 = 115 deg"
   where: "§3.3, Fig. 5a"
   kind: speed_range
+  protocol: *paper_protocol
   k_tilde: 41.2698
   published: {constant-115: [5, 19]}
   paper_sweep: [5, 92]  # §2.4: the paper swept 5 to 92 m/s
@@ -39,6 +47,7 @@ C4:
   claim: "highest stable speed of the jcurve leg, beta0 = 115 / 165 deg"
   where: "§2.4"
   kind: highest_speed
+  protocol: *paper_protocol
   published: {jcurve-115: 92, jcurve-165: 40}
   units: m/s
   rounding: 0
@@ -47,6 +56,7 @@ C5:
   claim: "lowest stable speed of the jcurve leg, beta0 = 115 deg"
   where: "§2.4"
   kind: lowest_speed
+  protocol: *paper_protocol
   published: {jcurve-115: 5}
   units: m/s
   rounding: 0
@@ -55,6 +65,7 @@ C6:
   claim: "alpha1, alpha2 at {v0} m/s (jcurve 115, SLIP, constant 115)"
   where: "§3.3, Fig. 5b"
   kind: alpha_widths
+  protocol: *paper_protocol
   v0: 29
   # the grid the published values were read on (64 x 64, read from the published values:
   # docs/methods.md §3); C6-C10 are judged on it alone, never across grids
@@ -67,6 +78,7 @@ C7:
   claim: "alpha1, alpha2 at {v0} m/s (jcurve 115, jcurve 165)"
   where: "§3.3, Fig. 5b"
   kind: alpha_widths
+  protocol: *paper_protocol
   v0: 40
   grid: *paper_grid
   published: {jcurve-115: [9.52, 7.62], jcurve-165: [0.95, 0.95]}
@@ -77,6 +89,7 @@ C8:
   claim: "stable cells at {v0} m/s (jcurve 115, SLIP, constant 115)"
   where: "§3.3, Fig. 5c, Fig. 6"
   kind: stable_cells
+  protocol: *paper_protocol
   v0: 29
   grid: *paper_grid
   published: {jcurve-115: 247, slip: 16, constant-115: 0}
@@ -87,6 +100,7 @@ C9:
   claim: "stable cells at {v0} m/s (jcurve 115, jcurve 165)"
   where: "§3.3, Fig. 5c, Fig. 6"
   kind: stable_cells
+  protocol: *paper_protocol
   v0: 36
   grid: *paper_grid
   published: {jcurve-115: 205, jcurve-165: 10}
@@ -97,6 +111,7 @@ C10:
   claim: "minimum k~10% at {v0} m/s (jcurve 115, SLIP, constant 115: none)"
   where: "§4 (Running at High Speed)"
   kind: minimum_k_tilde
+  protocol: *paper_protocol
   v0: 29
   grid: *paper_grid
   published: {jcurve-115: 18.25, slip: 44.44, constant-115: null}
@@ -117,6 +132,7 @@ Q2:
   claim: "at {speeds} m/s jcurve 115 has the smallest stable region of the three models ({configurations})"
   where: "§3.3, Fig. 5c"
   kind: smallest_region
+  protocol: *paper_protocol
   speeds: [5, 10]
   configurations: [jcurve-115, slip, constant-115]
   published: true
@@ -126,6 +142,7 @@ Q3:
   claim: "at {speeds} m/s (the paper: from the lower bound up) jcurve 115 has the largest stable region ({configurations})"
   where: "§3.3, Fig. 5c"
   kind: largest_region
+  protocol: *paper_protocol
   speeds: [17, 92]
   configurations: [jcurve-115, slip, constant-115]
   published: true
@@ -135,6 +152,7 @@ Q4:
   claim: "at every speed in {speeds} m/s the jcurve minimum k~ is below the other two models' ({configurations})"
   where: "§3.3"
   kind: lowest_k_min
+  protocol: *paper_protocol
   speeds: [7, 40]
   configurations: [jcurve-115, slip, constant-115]
   published: true
@@ -144,6 +162,7 @@ Q5:
   claim: "at {speeds} m/s jcurve 115 has the widest alpha1 and alpha2 ({configurations})"
   where: "§3.3, Fig. 5b"
   kind: widest_alpha
+  protocol: *paper_protocol
   speeds: [25, 40]
   configurations: [jcurve-115, slip, constant-115]
   published: true
@@ -153,6 +172,7 @@ Q6:
   claim: "at high speed a smaller beta0 gives a larger stable region ({configurations} at {v0} m/s; the published counts are C9's)"
   where: "§3.3"
   kind: smaller_beta0_larger_region
+  protocol: *paper_protocol
   v0: 36
   configurations: [jcurve-115, jcurve-165]
   published: true

@@ -42,6 +42,11 @@ class ResultsProvider:
     def speeds(self, name):
         return self._v[name]
 
+    def protocol(self, name):
+        """What a stable cell of ``name``'s store is: ``max_steps`` survived from ``y0`` [m]."""
+        a = self.ds[name].attrs
+        return {"max_steps": int(a["max_steps"]), "y0": float(a["y0"])}
+
     def k_tilde(self):
         return self._k
 
@@ -171,6 +176,12 @@ class ComputeProvider:
 
     def speeds(self, name):
         return sorted(self._speeds.get(name, []))
+
+    def protocol(self, name):
+        """What a stable cell of ``name`` is: ``max_steps`` survived from ``y0`` [m] (the
+        study's: no reading moves them)."""
+        p = self.params[name]
+        return {"max_steps": int(p["max_steps"]), "y0": float(p["y0"])}
 
     def k_tilde(self):
         return self._k

@@ -582,8 +582,16 @@ CONFIG = {
 }
 
 
+#: the protocol of the test providers' stable cells (any: FakeProvider answers with it)
+PROTOCOL = {"max_steps": 50, "y0": 1.0}
+
+
 def entry(kind, **fields):
+    from paper_checks.claims import KINDS
+
     base = {"claim": "c", "where": "§0", "kind": kind, "rounding": 0, "reason": "r"}
+    if kind in KINDS and "protocol" in KINDS[kind].required:
+        base["protocol"] = PROTOCOL
     return base | {"published": True} | fields
 
 
@@ -625,7 +633,34 @@ def entry(kind, **fields):
         (
             entry("smallest_region", speeds=[1, 2], configurations=["a", "b"], x=1, y=2),
             "claims registry Q2: unknown key(s) 'x', 'y' for kind smallest_region; allowed: "
-            "claim, configurations, kind, published, reason, rounding, speeds, units, where",
+            "claim, configurations, kind, protocol, published, reason, rounding, speeds, units, "
+            "where",
+        ),
+        (
+            {
+                k: v
+                for k, v in entry(
+                    "smallest_region", speeds=[1, 2], configurations=["a", "b"]
+                ).items()
+                if k != "protocol"
+            },
+            "claims registry Q2: kind smallest_region needs key 'protocol'",
+        ),
+        (
+            entry(
+                "smallest_region",
+                speeds=[1, 2],
+                configurations=["a", "b"],
+                protocol={"max_steps": 50.5, "y0": 1.0},
+            ),
+            "claims registry Q2.protocol: expected max_steps (a whole number >= 1) and y0 [m] > "
+            "0, as the config's, got {'max_steps': 50.5, 'y0': 1.0}",
+        ),
+        (
+            entry(
+                "smallest_region", speeds=[1, 2], configurations=["a", "b"], protocol={"y0": 1.0}
+            ),
+            "claims registry Q2.protocol: expected max_steps",
         ),
         (
             entry("returnmap_fixed_points", returnmap="m", by="v0", explorations=["n", "zz"]),
@@ -798,3 +833,32 @@ def test_skipped_speeds_are_named_as_runs_the_first_six_of_them():
     assert spans([5.0, 8.0, 9.0, 10.0], " m/s") == "5, 8–10 m/s"
     odd = [float(v) for v in range(1, 16, 2)]
     assert spans(odd, " m/s") == "1, 3, 5, 7, 9, 11 m/s, … (8 in all)"
+
+
+def test_a_claim_on_stable_cells_is_not_evaluated_under_another_protocol():
+    # 3 stable cells at 3 m/s; the registry's protocol is the paper's, 50 steps from 1 m
+    e = {"kind": "stable_cells", "v0": 3, "published": {"a": 3}, "protocol": PROTOCOL}
+    assert measure(FakeProvider({"a": {3.0: cells(3)}}), "C8", e)["measured"] == {"a": 3}
+    for other, text in (
+        ({"max_steps": 20, "y0": 1.0}, "20 steps survived from a 1 m apex"),
+        ({"max_steps": 50, "y0": 1.2}, "50 steps survived from a 1.2 m apex"),
+    ):
+        p = FakeProvider({"a": {3.0: cells(3)}}, protocol=other)
+        assert measure(p, "C8", e)["not_evaluated"] == (
+            f"a: a stable cell here is {text}, not the 50 steps survived from a 1 m apex "
+            "its published value was counted with"
+        )
+    # a comparison of configurations names the first one counted otherwise
+    q = {
+        "kind": "smallest_region",
+        "speeds": [3, 3],
+        "configurations": ["a", "b"],
+        "published": True,
+    }
+    p = FakeProvider(
+        {"a": {3.0: cells(1)}, "b": {3.0: cells(2)}}, protocol={"max_steps": 9, "y0": 1.0}
+    )
+    assert measure(p, "Q2", q | {"protocol": PROTOCOL})["not_evaluated"].startswith(
+        "a: a stable cell here is 9 steps"
+    )
+    assert measure(p, "Q2", q)["measured"] is True  # an entry without a protocol: any

@@ -21,13 +21,17 @@ K_TILDE = np.linspace(0.0, 50.0, N)
 class FakeProvider:
     """The provider interface of paper_checks.claims over hand-made stable maps."""
 
-    def __init__(self, maps, returnmaps=None, forces=None):
+    def __init__(self, maps, returnmaps=None, forces=None, protocol=None):
         self.maps = maps  # name -> {v0: bool (N, N)}
         self._rm = returnmaps or {}
         self._forces = forces
+        self._protocol = protocol or {"max_steps": 50, "y0": 1.0}  # the paper's
 
     def speeds(self, name):
         return sorted(self.maps[name])
+
+    def protocol(self, name):
+        return self._protocol
 
     def k_tilde(self):
         return K_TILDE

@@ -38,6 +38,9 @@ class Perturbed:
         self._forces = forces
         self._unswept = {float(v) for v in unswept}
 
+    def protocol(self, name):
+        return self.real.protocol(name)
+
     def speeds(self, name):
         """The real sweep's speeds less ``unswept``: a study that sweeps fewer speeds has
         the same cells at the others (each cell is its own simulation)."""
@@ -167,7 +170,7 @@ SMOKE = {
     "C9": ({"v0": 7, "grid": SMOKE_GRID}, {("jcurve-165", 7.0): lose_cells(1)}),
     "C10": ({"v0": 9, "grid": SMOKE_GRID}, {("slip", 9.0): lose_lowest_row}),
     "Q1": ({"beta0": [115]}, {"forces": jcurve_scaled_below(0.1, 5.0)}),
-    "Q2": ({"speeds": [5, 9]}, {("slip", 9.0): lose_cells(3)}),
+    "Q2": ({"speeds": [5, 9]}, {("jcurve-115", 7.0): lose_cells(1)}),
     "Q3": (
         {"speeds": [5, 9], "configurations": ["constant-165", "slip"]},
         {("constant-165", 9.0): lose_cells(2)},
@@ -317,3 +320,55 @@ def test_a_speed_claim_still_fails_on_a_sweep_that_skips_speeds_it_does_not_depe
     stable = {k: v for k, v in edits.items() if isinstance(k, tuple)}
     after = evaluate({cid: e}, Perturbed(real, stable, unswept=spare[:1]), [])[cid]
     assert after["verdict"] == "not reproduced", after
+
+
+class FewerSteps(Perturbed):
+    """The smoke outputs as a study counting ``n`` steps (max_steps = n) would have them:
+    a cell is stable when it survived ``n`` steps, the real stores' steps-to-fall >= n
+    (the first n steps of a run are the same whatever it counts up to)."""
+
+    def __init__(self, real, n):
+        super().__init__(real)
+        self.n = n
+
+    def protocol(self, name):
+        return {**self.real.protocol(name), "max_steps": self.n}
+
+    def stable(self, name, v0, rows=None):
+        ds = self.real.ds[name]
+        st = ds.steps.sel(v0=float(v0)).values >= self.n
+        return st if rows is None else st[list(rows)]
+
+
+PROTOCOL_CLAIMS = [c for c in SMOKE if "protocol" in REGISTRY[c]]
+
+
+def test_a_claim_on_stable_cells_is_judged_only_under_the_papers_protocol(real):
+    """Stable means 50 steps survived from a 1 m apex (§2.3). The smoke study counted to 10
+    steps until now: judged against values counted to 50 (here the smoke's own at 50, moved
+    to its coordinates), its claims on stable cells gave other verdicts; now each is not
+    evaluated, naming both protocols. Q1 and Q7-Q9 read no stable cell and are judged."""
+    assert real.protocol("slip") == {"max_steps": 50, "y0": 1.0} == REGISTRY["C1"]["protocol"]
+    ten = FewerSteps(real, 10)
+    changed = []
+    for cid in PROTOCOL_CLAIMS:
+        e = {**REGISTRY[cid], **SMOKE[cid][0]}
+        m = measure(real, cid, e)
+        if "not_evaluated" in m:
+            continue
+        e["published"], e["rounding"] = m["measured"], 0
+        assert evaluate({cid: e}, real, [])[cid]["verdict"] == "reproduced"
+        c = evaluate({cid: e}, ten, [])[cid]
+        assert c["verdict"] == "not evaluated", cid
+        name = c["why"].split(":")[0]
+        assert c["why"] == (
+            f"{name}: a stable cell here is 10 steps survived from a 1 m apex, not the 50 "
+            "steps survived from a 1 m apex its published value was counted with"
+        )
+        old = evaluate({cid: {k: v for k, v in e.items() if k != "protocol"}}, ten, [])[cid]
+        if old["verdict"] != "reproduced":
+            changed.append(cid)
+    assert changed, "no claim judged otherwise on 10 steps"
+    for cid in ("Q1", "Q7", "Q9"):
+        e = {**REGISTRY[cid], **SMOKE[cid][0]}
+        assert "protocol" not in e and "not_evaluated" not in measure(ten, cid, e)

@@ -97,13 +97,14 @@ def test_merged_store_matches_library(smoke_run, smoke_workflow):
     assert ds.attrs["git_commit"]
     for key in ("springlegs_version", "numba_version", "numpy_version", "zarr_version"):
         assert key in ds.attrs
+    study = smoke_workflow.study
     steps, fall = sl.grid_at_speed(
         "jcurve",
         115.0,
         7.0,
-        sl.Grid(0, 50, 8, 30, 90, 8),
-        max_steps=10,
-        integrator=sl.Integrator(1e-10, 1e-12),
+        sl.Grid(**study["grid"]),
+        max_steps=study["max_steps"],
+        integrator=sl.Integrator(**study["integrator"]),
     )
     np.testing.assert_array_equal(ds.steps.sel(v0=7.0).values, steps)
     np.testing.assert_array_equal(ds.fall.sel(v0=7.0).values, fall)
