@@ -144,12 +144,39 @@ def beta0s_read(registry: dict, configurations: dict) -> list[float]:
     )
 
 
+#: a configuration name that names one of the paper's legs: its model and knee angle [deg]
+PAPER_LEG = re.compile(r"^(slip|constant|jcurve)(?:-([0-9]+(?:\.[0-9]+)?))?$")
+
+
+def paper_leg_mismatch(name: str, c: dict) -> str | None:
+    """How configuration ``c`` differs from the paper's leg its ``name`` says ("jcurve-115":
+    the jcurve model at beta0 = 115 deg, "slip": SLIP), or None (also for a name that
+    names no paper leg)."""
+    m = PAPER_LEG.match(name)
+    if m is None:
+        return None
+    model, beta0 = m.group(1), m.group(2)
+    same = c.get("model") == model and "spring" not in c
+    if beta0 is None:
+        same = same and "beta0" not in c
+    else:
+        same = same and "beta0" in c and float(c["beta0"]) == float(beta0)
+    if same:
+        return None
+    have = c.get("model", "?") + (f" at beta0 = {c['beta0']:g} deg" if "beta0" in c else "")
+    if "spring" in c:
+        have += " with a spring as data"
+    want = model + ("" if beta0 is None else f" at beta0 = {float(beta0):g} deg")
+    return f"configuration {name!r} is {have}, not the paper's leg its name says ({want})"
+
+
 def check_entry(
-    cid: str, e: dict, configurations: set[str], returnmaps: set[str], fig4_beta0: set[float]
+    cid: str, e: dict, configurations: dict, returnmaps: set[str], fig4_beta0: set[float]
 ) -> None:
     """Raise RegistryError unless entry ``cid`` is well formed (the closed schema of its
-    kind, :data:`KINDS`) and refers to configured things: its configurations, its return
-    maps and, for Fig. 4's forces, knee angles [deg] of ``fig4_beta0`` (config
+    kind, :data:`KINDS`) and refers to configured things: its configurations (name ->
+    configuration; a name of one of the paper's legs is that leg, :data:`PAPER_LEG`), its
+    return maps and, for Fig. 4's forces, knee angles [deg] of ``fig4_beta0`` (config
     ``figures.fig4_beta0``, the angles the forces table holds)."""
     if not isinstance(cid, str) or not CLAIM_ID.match(cid):
         raise RegistryError(
@@ -195,6 +222,12 @@ def check_entry(
                 f"claims registry {cid}: configuration {n!r} does not exist; "
                 f"configured: {', '.join(sorted(configurations))}{_KEEP}"
             )
+        other = paper_leg_mismatch(n, configurations[n])
+        if other:
+            raise RegistryError(
+                f"claims registry {cid}: {other} (a study of your own adds its legs under "
+                "names of their own)"
+            )
     if kind.quantitative and not isinstance(e["published"], dict):
         raise RegistryError(f"claims registry {cid}.published: expected configuration -> value")
     if not kind.quantitative and not isinstance(e["published"], bool):
@@ -216,7 +249,7 @@ def check_registry(registry, config: dict) -> None:
         check_entry(
             cid,
             entry,
-            set(config["configurations"]),
+            config["configurations"],
             set(config["returnmaps"]),
             {float(b) for b in config["figures"]["fig4_beta0"]},
         )

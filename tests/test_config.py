@@ -162,6 +162,41 @@ def test_a_study_without_the_knee_angles_of_fig4s_claim_is_refused_naming_it():
     check_registry(REGISTRY, cfg)
 
 
+@pytest.mark.parametrize(
+    "name, leg, message",
+    [
+        ("jcurve-115", {"model": "jcurve", "beta0": 140}, "is jcurve at beta0 = 140 deg"),
+        ("slip", {"model": "constant", "beta0": 115}, "is constant at beta0 = 115 deg"),
+        (
+            "constant-115",
+            {"model": "segmented", "beta0": 115, "spring": {"kind": "pchip", "points": "x"}},
+            "is segmented at beta0 = 115 deg with a spring as data",
+        ),
+    ],
+)
+def test_a_paper_leg_the_claims_read_must_be_the_leg_its_name_says(name, leg, message):
+    """The claims read the paper's legs by name: a study that keeps the name and changes
+    the leg (jcurve-115 at 140 deg) had its claims judged on another leg as the paper's.
+    It is refused before any job, naming the configuration and the leg its name says."""
+    cfg = copy.deepcopy(BASE)
+    cfg["configurations"][name] = leg
+    with pytest.raises(RegistryError) as ex:
+        check_registry(REGISTRY, cfg)
+    assert f"configuration {name!r} {message}, not the paper's leg its name says (" in str(ex.value)
+    assert str(ex.value).endswith("(a study of your own adds its legs under names of their own)")
+    # the same leg under a name of its own beside the paper's is a study's own
+    cfg = copy.deepcopy(BASE)
+    cfg["configurations"]["my-" + name] = leg
+    check_registry(REGISTRY, cfg)
+    # a max_compression of its own is a reading of the leg, not another leg
+    cfg["configurations"]["jcurve-115"] = {
+        "model": "jcurve",
+        "beta0": 115.0,
+        "max_compression": 0.31,
+    }
+    check_registry(REGISTRY, cfg)
+
+
 def test_max_steps_boundary_is_what_the_store_holds():
     """The schema's bound is the library's (the int16 steps), and both ends are accepted."""
     import numpy as np
