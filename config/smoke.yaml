@@ -14,11 +14,13 @@ y0: 1.0
 max_compression: 0.3
 integrator: {rtol: 1.0e-10, atol: 1.0e-12}
 returnmaps:
-  fig7a: {model: jcurve, beta0: [115, 140], k_tilde: 18.75, alpha0: [50], energy: 34424.8}
-  fig7b: {model: jcurve, beta0: [115], k_tilde: 23.8, alpha0: [47], v0: [29]}
+  # the paper's maps (Q7-Q9 are judged on them alone: claims.yaml's spec), on 40 apex
+  # heights each; Fig. 8 has "several alpha0", here two
+  fig7a: {model: jcurve, beta0: [115, 140, 165], k_tilde: 18.75, alpha0: [50], energy: 34424.8}
+  fig7b: {model: jcurve, beta0: [115], k_tilde: 23.8, alpha0: [47], v0: [25, 27, 29, 31]}
   fig8:  {model: jcurve, beta0: [115], k_tilde: 40, alpha0: [50, 52], v0: [29]}
-  fig7b-bound-0.35: {model: jcurve, beta0: [115], k_tilde: 23.8, alpha0: [47], v0: [29],
-                     max_compression: 0.35}
+  fig7b-bound-0.35: {model: jcurve, beta0: [115], k_tilde: 23.8, alpha0: [47],
+                     v0: [25, 27, 29, 31], max_compression: 0.35}
 returnmap_points: 40
 returnmap_span: 1.0
 design: {beta0: {start: 115, stop: 165, step: 25}, legs: [jcurve], k_tilde: 42.8571, v0: 7}

@@ -81,6 +81,18 @@ def _protocol(v):
     )
 
 
+def _spec(v):
+    """A return map's coordinates as config ``returnmaps`` gives them: its ``model`` and
+    numbers or lists of numbers (beta0, k_tilde, alpha0, energy or v0)."""
+    if not (isinstance(v, dict) and isinstance(v.get("model"), str)):
+        return False
+    return all(
+        _number(x) or (isinstance(x, list) and x and all(map(_number, x)))
+        for k, x in v.items()
+        if k != "model"
+    )
+
+
 #: key -> (test of its value, what the value must be)
 KEY_TYPES = {
     "claim": (lambda v: isinstance(v, str) and v.strip() != "", "a text"),
@@ -104,6 +116,7 @@ KEY_TYPES = {
     "by": (lambda v: v in ("beta0", "v0", "alpha0"), "one of beta0, v0, alpha0"),
     "grid": (_grid, f"a grid ({', '.join(GRID_KEYS)}, as config key grid)"),
     "protocol": (_protocol, "max_steps (a whole number >= 1) and y0 [m] > 0, as the config's"),
+    "spec": (_spec, "a return map's model and coordinates, as config key returnmaps gives them"),
 }
 
 
@@ -296,8 +309,9 @@ class _MapFields:
 def claim_text(e: dict, config: dict) -> str:
     """An entry's claim as the report prints it: its ``claim`` template with ``{KEY}``
     filled from the entry (``{v0}``, ``{k_tilde}``, ``{configurations}``...) and
-    ``{map.KEY}`` from the configured return map the entry names, so that no number the
-    registry or the config holds is typed twice."""
+    ``{map.KEY}`` from the configured return map the entry names (what the study
+    computes; its entry's ``spec`` is what the paper gives, :func:`_need_spec`), so that no
+    number the registry or the config holds is typed twice."""
     rm = config["returnmaps"].get(e.get("returnmap")) if "returnmap" in e else None
     return e["claim"].format_map(_Fields(e, rm))
 
@@ -696,9 +710,9 @@ KINDS = {
         q_smaller_beta0_larger_region, False, ("v0", "configurations", "protocol")
     ),
     "returnmap_fixed_points": Kind(
-        q_returnmap_fixed_points, False, ("returnmap", "by"), ("explorations",)
+        q_returnmap_fixed_points, False, ("returnmap", "by", "spec"), ("explorations",)
     ),
-    "returnmap_alpha0_order": Kind(q_returnmap_alpha0_order, False, ("returnmap",)),
+    "returnmap_alpha0_order": Kind(q_returnmap_alpha0_order, False, ("returnmap", "spec")),
 }
 QUANTITATIVE = tuple(k for k, v in KINDS.items() if v.quantitative)
 QUALITATIVE = tuple(k for k, v in KINDS.items() if not v.quantitative)
@@ -743,6 +757,38 @@ def _need_protocol(p, e: dict) -> None:
             )
 
 
+def _as_floats(v):
+    return [float(x) for x in v] if isinstance(v, list) else float(v)
+
+
+def _need_spec(p, e: dict) -> None:
+    """A claim on a return map is judged only on the map its published value was read on
+    (the entry's ``spec``: the model and coordinates the paper gives for its figure). The
+    curves' own dimension (the claim's ``by``; alpha0 for Fig. 8) must hold the values the
+    paper names and may hold more; every other coordinate is the paper's."""
+    have = p.returnmap(e["returnmap"])["spec"]
+    along = e.get("by", "alpha0")
+    off = []
+    for key, want in e["spec"].items():
+        got = have.get(key)
+        if got is None:
+            off.append(f"no {key} (the paper's {_text(want)})")
+        elif key == "model":
+            if got != want:
+                off.append(f"model {got} (the paper's {want})")
+        elif key == along:
+            lacks = sorted(set(_as_floats(want)) - set(_as_floats(got)))
+            if lacks:
+                off.append(f"{key} {_text(got)}, without the paper's {_text(lacks)}")
+        elif _as_floats(got) != _as_floats(want):
+            off.append(f"{key} {_text(got)} (the paper's {_text(want)})")
+    if off:
+        raise NotEvaluated(
+            f"{e['returnmap']} is computed at other coordinates than the paper's figure: "
+            + "; ".join(off)
+        )
+
+
 def measure(p, cid: str, e: dict, grid_free: bool = False) -> dict:
     """Measured value(s) of one claim: {"measured": ..., "details": ...} or not evaluated.
 
@@ -755,6 +801,8 @@ def measure(p, cid: str, e: dict, grid_free: bool = False) -> dict:
             _need_grid(p, e["grid"])
         if "protocol" in e:
             _need_protocol(p, e)
+        if "spec" in e:
+            _need_spec(p, e)
         if kind.quantitative:
             vals, dets = {}, {}
             for name in e["published"]:

@@ -6,8 +6,8 @@
 # number, and the reason for the tolerance. The tolerance used is rounding + the largest change of the measured
 # value across the config's `readings.noise` (a measured sensitivity). The coordinates a
 # published value was read at go with it: the protocol of a stable cell (every claim on
-# stable cells) and the grid (the claims counted in its cells); a study at others has the
-# claim not evaluated.
+# stable cells), the grid (the claims counted in its cells) and the return map's spec (the
+# claims on Fig. 7 and 8); a study at others has the claim not evaluated.
 C1:
   claim: "speed range at k~10% = {k_tilde}, jcurve beta0 = 115 deg"
   where: "§3.3, Fig. 5a"
@@ -183,6 +183,10 @@ Q7:
   where: "§3.4, Fig. 7a"
   kind: returnmap_fixed_points
   returnmap: fig7a
+  # the map its published value was read on, as far as the paper gives it (config
+  # returnmaps computes it): the curves' dimension (by; alpha0 for Fig. 8) holds the
+  # values named here and may hold more, every other coordinate is this
+  spec: {model: jcurve, beta0: [115, 140, 165], k_tilde: 18.75, alpha0: [50], energy: 34424.8}
   by: beta0
   published: true
   rounding: 0
@@ -192,6 +196,7 @@ Q8:
   where: "§3.4, Fig. 7b"
   kind: returnmap_fixed_points
   returnmap: fig7b
+  spec: {model: jcurve, beta0: [115], k_tilde: 23.8, alpha0: [47], v0: [29, 31]}  # 29, 31 named
   by: v0
   explorations: [fig7b-bound-0.35]
   published: true
@@ -202,6 +207,7 @@ Q9:
   where: "§4, Fig. 8"
   kind: returnmap_alpha0_order
   returnmap: fig8
+  spec: {model: jcurve, beta0: [115], k_tilde: 40, v0: [29]}  # "several alpha0"
   published: true
   rounding: 0
   reason: "a yes/no statement on fixed points located to 1e-12 m"

@@ -592,6 +592,8 @@ def entry(kind, **fields):
     base = {"claim": "c", "where": "§0", "kind": kind, "rounding": 0, "reason": "r"}
     if kind in KINDS and "protocol" in KINDS[kind].required:
         base["protocol"] = PROTOCOL
+    if kind in KINDS and "spec" in KINDS[kind].required:
+        base["spec"] = {"model": "jcurve", "beta0": [115], "k_tilde": 40}
     return base | {"published": True} | fields
 
 
@@ -862,3 +864,27 @@ def test_a_claim_on_stable_cells_is_not_evaluated_under_another_protocol():
         "a: a stable cell here is 9 steps"
     )
     assert measure(p, "Q2", q)["measured"] is True  # an entry without a protocol: any
+
+
+def test_a_return_map_claim_is_judged_only_on_the_map_of_the_papers_figure():
+    # a map of two curves, alpha0 44 and 46, at k~ = 40 (Fig. 8's dimension is alpha0)
+    p = fig8(
+        (44.0, [1.0, 1.1, 1.2], [1.5, 1.4, 1.3], [fp(1.3)], {}),
+        (46.0, [1.05, 1.15, 1.25], [1.35, 1.25, 1.15], [fp(1.2)], {}),
+    )
+    p._rm["m"]["spec"] = {"model": "jcurve", "beta0": [115], "k_tilde": 40, "alpha0": [44, 46]}
+    paper = {"model": "jcurve", "beta0": [115], "k_tilde": 40.0}
+
+    def why(**spec):
+        return measure(p, "Q9", Q9 | {"published": True, "spec": paper | spec}).get("not_evaluated")
+
+    head = "m is computed at other coordinates than the paper's figure: "
+    assert why(alpha0=[44, 46, 48]) == head + "alpha0 44/46, without the paper's 48"
+    assert why(v0=[29]) == head + "no v0 (the paper's 29)"
+    assert (
+        why(k_tilde=30, model="slip")
+        == head + "model jcurve (the paper's slip); k_tilde 40 (the paper's 30)"
+    )
+    assert why(beta0=[115, 140]) == head + "beta0 115 (the paper's 115/140)"  # not its dimension
+    assert why() is None and why(alpha0=[46]) is None  # more curves than the paper names
+    assert measure(p, "Q9", Q9 | {"published": True, "spec": paper})["measured"] is True

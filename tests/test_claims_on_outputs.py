@@ -121,11 +121,16 @@ def raise_fixed_point(alpha_or_beta, key, dy):
     return edit
 
 
-def add_fixed_point(rm):
-    c = rm["curves"][0]
-    assert not c["fixed_points"]
-    i = next(i for i, v in enumerate(c["y_next"]) if v is not None)
-    c["fixed_points"] = [{"y": c["y"][i], "slope": 0.5, "stable": True, "stable_paper": True}]
+def add_fixed_points(rm):
+    """Each Fig. 7b curve without a fixed point gains a stable one where it is defined, the
+    lower the speed the higher (the map the paper reports)."""
+    curves = sorted(rm["curves"], key=lambda c: c["v0"])
+    assert any(not c["fixed_points"] for c in curves)
+    for rank, c in enumerate(curves):
+        if not c["fixed_points"]:
+            i = next(i for i, v in enumerate(c["y_next"]) if v is not None)
+            y = c["y"][i] + 1e-3 * (len(curves) - rank)
+            c["fixed_points"] = [{"y": y, "slope": 0.5, "stable": True, "stable_paper": True}]
     return rm
 
 
@@ -188,7 +193,7 @@ SMOKE = {
         {("constant-115", 9.0): lose_cells(2)},
     ),
     "Q7": ({}, {"fig7a": raise_fixed_point(140.0, "beta0", 0.1)}),
-    "Q8": ({}, {"fig7b": add_fixed_point}),
+    "Q8": ({}, {"fig7b": add_fixed_points}),
     "Q9": ({}, {"fig8": raise_map(52.0, 0.5)}),
 }
 
@@ -372,3 +377,50 @@ def test_a_claim_on_stable_cells_is_judged_only_under_the_papers_protocol(real):
     for cid in ("Q1", "Q7", "Q9"):
         e = {**REGISTRY[cid], **SMOKE[cid][0]}
         assert "protocol" not in e and "not_evaluated" not in measure(ten, cid, e)
+
+
+def fewer_curves(key, keep):
+    """The map a study computing only the curves of ``key`` in ``keep`` would write (each
+    curve is its own computation): the real map's other curves dropped, its spec so."""
+
+    def edit(rm):
+        rm["curves"] = [c for c in rm["curves"] if c[key] in keep]
+        rm["spec"][key] = list(keep)
+        return rm
+
+    return edit
+
+
+@pytest.mark.parametrize(
+    "cid, edit, differs",
+    [
+        (
+            "Q7",
+            {"fig7a": fewer_curves("beta0", [115.0, 140.0])},
+            "beta0 115/140, without the paper's 165",
+        ),
+        ("Q8", {"fig7b": fewer_curves("v0", [29.0])}, "v0 29, without the paper's 31"),
+        ("Q9", {"fig8": fewer_curves("alpha0", [50.0, 52.0])}, None),
+    ],
+)
+def test_a_return_map_claim_is_not_judged_on_a_map_without_the_papers_curves(
+    real, cid, edit, differs
+):
+    """Q7-Q9 are about the maps of the paper's figures. The smoke study computed fig7a at
+    two knee angles of the paper's three and fig7b at 29 m/s alone (the paper names 29 and
+    31), and its Q7 and Q8 were judged on those; the same maps, cut out of the real ones,
+    are now not evaluated, naming what they lack. Fig. 8 has "several alpha0": two are
+    enough, and Q9 is judged on them."""
+    e = {**REGISTRY[cid], **SMOKE[cid][0]}
+    m = measure(real, cid, e)
+    assert "not_evaluated" not in m
+    fewer = Perturbed(real, returnmap=edit)
+    after = measure(fewer, cid, e)
+    if differs is None:
+        assert "not_evaluated" not in after
+        return
+    assert after["not_evaluated"] == (
+        f"{e['returnmap']} is computed at other coordinates than the paper's figure: {differs}"
+    )
+    old = measure(fewer, cid, {k: v for k, v in e.items() if k != "spec"})
+    assert "not_evaluated" not in old  # what the old rule judged

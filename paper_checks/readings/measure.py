@@ -92,7 +92,8 @@ class CurveProvider:
                 max_compression=mc,
                 **self._leg_kw(),
             )
-            self.cache[key] = {"name": name, "curves": curves}
+            spec = self.study["returnmaps"][name]
+            self.cache[key] = {"name": name, "spec": spec, "curves": curves}
         return self.cache[key]
 
 
