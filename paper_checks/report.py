@@ -133,19 +133,16 @@ def censored(measured, published, det: dict, rounding: float, tol: float, units:
         what = "range's ends"
     if len({verdict(v, published, rounding, tol) for v in values}) == 1:
         return None
-    swept = "none is stable as swept" if measured is None else f"{_speeds(measured, u)} as swept"
+
+    def shown(v):
+        return "none" if v is None else fmt_printed(v, units) + u
+
+    swept = "none is stable as swept" if measured is None else f"{shown(measured)} as swept"
     return (
         f"not swept: {spans(sorted({*below, *above}), u)}, where the {what} may lie "
-        f"({swept}); the published {_speeds(published, u)} is reproduced by some of them "
+        f"({swept}); the published {shown(published)} is reproduced by some of them "
         "and not by others"
     )
-
-
-def _speeds(v, u: str) -> str:
-    """A speed value as the report's texts show it: "5–76 m/s" for a range, "none"."""
-    if v is None:
-        return "none"
-    return f"{v[0]:g}–{v[1]:g}{u}" if isinstance(v, list) else f"{v:g}{u}"
 
 
 def _detail(key, value, units: str) -> str:
