@@ -487,7 +487,7 @@ def test_a_claim_no_reading_evaluates_is_reported_as_such_not_by_a_closest_value
     assert summary["all_quantitative"]["missing"] == []
     res = S.resolution(docs, reg)
     assert res["C4"]["jcurve-115"]["values"] == {"64": 20.0, "11": 20.0}
-    assert res["C4"]["jcurve-115"]["judged"] == {"64": False, "11": False}
+    assert res["C4"]["jcurve-115"]["not_judged"] == ["11", "64"]  # in grid order
     assert res["C8"]["jcurve-115"]["values"] == {"64": None, "11": None}
     md = report_md(summary, res, {**s, "chunks": 0}, reg, [])
     assert (

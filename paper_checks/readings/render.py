@@ -106,8 +106,8 @@ def report_md(summary: dict, res: dict, section: dict, registry: dict, knobs_mov
         for name, x in c.items():
             cells = []
             for n in ns:
-                v, judged = x["values"].get(n), x.get("judged", {}).get(n, True)
-                if judged:
+                v = x["values"].get(n)
+                if n not in x.get("not_judged", []):
                     cells.append(fmt(v, x["units"]))
                 else:
                     cells.append("not evaluated" if v is None else f"{fmt(v, x['units'])} †")

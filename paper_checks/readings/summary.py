@@ -203,7 +203,7 @@ def resolution(readings: list[dict], registry: dict) -> dict:
                 "published": x["published_gridfree"],
                 "units": GRIDFREE_UNITS[registry[cid]["kind"]],
             }
-            unjudged = {n: False for n, y in at.items() if y["verdict"] == "not evaluated"}
-            if unjudged:  # on which grids the value is not judged (none: no key)
-                out[cid][name]["judged"] = unjudged
+            unjudged = [n for n, y in at.items() if y["verdict"] == "not evaluated"]
+            if unjudged:  # the grids on which the value is not judged (none: no key)
+                out[cid][name]["not_judged"] = unjudged
     return out

@@ -434,7 +434,7 @@ def plot_readings(matrix_csv: str, out: str) -> None:
 def plot_resolution(summary_json: str, out: str) -> None:
     """Each quantitative claim (grid-free units) against the grid resolution at today's
     reading; dashed: the published value; hollow: a value not judged (the summary's
-    ``judged``: the study's speeds leave it open or censor it)."""
+    ``not_judged``: the study's speeds leave it open or censor it)."""
     res = json.loads(Path(summary_json).read_text())["resolution"]
     order = sorted(res, key=lambda cid: (cid[0], int(cid[1:])))  # C1 ... C10, as the registry
     panels = [(cid, name, x) for cid in order for name, x in res[cid].items()]
@@ -448,7 +448,7 @@ def plot_resolution(summary_json: str, out: str) -> None:
         ns = sorted(x["values"], key=int)
         n = list(range(len(ns)))  # evenly spaced: each grid refines the one before
         vals = [x["values"][k] for k in ns]
-        open_ = [j for j, k in enumerate(ns) if not x.get("judged", {}).get(k, True)]
+        open_ = [j for j, k in enumerate(ns) if k in x.get("not_judged", [])]
         unmeasured = len(open_) == len(ns) and all(v is None for v in vals)
         any_open = any_open or (bool(open_) and not unmeasured)
         width = max(
