@@ -363,16 +363,22 @@ def spans(values, units: str = "", most: int = 6) -> str:
     return text if len(runs) <= most else f"{text}, … ({len(values)} in all)"
 
 
+def _unswept(read, lo, hi) -> list[float]:
+    """The whole speeds [m/s] from ``lo`` to ``hi`` not in ``read``: where a stable speed
+    the sweep does not see may lie (the ``unswept_below`` / ``unswept_above`` details)."""
+    have = set(read)
+    return [float(x) for x in range(math.ceil(lo), math.floor(hi) + 1) if float(x) not in have]
+
+
 def _speeds_in(p, names, lo, hi) -> list[float]:
     """Every whole speed [m/s] from ``lo`` to ``hi``, the paper's sweep being whole m/s: a
     claim over an interval is judged at each, so a study that sweeps only some of them
     (or one configuration's sweep that lacks some) has it not evaluated."""
-    want = [float(v) for v in range(math.ceil(lo), math.floor(hi) + 1)]
+    want = _unswept([], lo, hi)
     if not want:
         raise NotEvaluated(f"no whole speed in [{lo:g}, {hi:g}] m/s")
     for n in names:
-        have = set(p.speeds(n))
-        missing = [v for v in want if v not in have]
+        missing = _unswept(p.speeds(n), lo, hi)
         if missing:
             raise NotEvaluated(
                 f"{n} has no sweep at {spans(missing, ' m/s')}, of the whole speeds "
@@ -392,13 +398,6 @@ def _whole_speeds(p, name) -> list[float]:
     if not whole:
         raise NotEvaluated(f"{name}: no whole speed swept (the paper's speeds are whole m/s)")
     return whole
-
-
-def _unswept(read, lo, hi) -> list[float]:
-    """The whole speeds [m/s] from ``lo`` to ``hi`` not in ``read``: where a stable speed
-    the sweep does not see may lie (the ``unswept_below`` / ``unswept_above`` details)."""
-    have = set(read)
-    return [float(x) for x in range(math.ceil(lo), math.floor(hi) + 1) if float(x) not in have]
 
 
 def _open_ends(det: dict, below: list, above: list) -> dict:
@@ -749,8 +748,8 @@ def _need_protocol(p, e: dict) -> None:
     apex, is another experiment."""
     want = {"max_steps": int(e["protocol"]["max_steps"]), "y0": float(e["protocol"]["y0"])}
     for name in names_read(e)[0]:
-        have = p.protocol(name)
-        if {"max_steps": int(have["max_steps"]), "y0": float(have["y0"])} != want:
+        have = p.protocol(name)  # as the providers give it: an int and a float
+        if have != want:
             raise NotEvaluated(
                 f"{name}: a stable cell here is {_protocol_text(have)}, not the "
                 f"{_protocol_text(want)} its published value was counted with"
