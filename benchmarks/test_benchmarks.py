@@ -179,7 +179,7 @@ def _design_map():
 
 def test_design_map_in_process(benchmark):
     """The default config's design map (issue 13 §2: 16 knee angles x 2 knee springs, the
-    study's 92 speeds and 64x64 grid; the points the study already has included), in this
+    study's speeds and 64x64 grid; the points the study already has included), in this
     process (JIT excluded). Target: under 90 s on 2 cores."""
     if benchmark.disabled:  # quick mode (CI): .ci/run runs the design map through snakemake
         pytest.skip("quick mode: CI runs the design map as `snakemake -j2 design` instead")

@@ -8,8 +8,10 @@ configurations:            # one steps-to-fall sweep each: name -> leg
   jcurve-115:   {model: jcurve, beta0: 115}
   jcurve-165:   {model: jcurve, beta0: 165}
 
-speeds: {start: 1, stop: 92, step: 1}   # v0 [m/s], whole m/s, stop included
-speeds_per_job: 46                      # speeds one sweep job computes (interleaved; a design point: all)
+# v0 [m/s], whole m/s, stop included: below the paper's lowest stable speed (5 m/s) and
+# above its highest (92 m/s), so that both are results the sweep can refute (C4, C5)
+speeds: {start: 1, stop: 100, step: 1}
+speeds_per_job: 50                      # speeds one sweep job computes (interleaved; a design point: all)
 configurations_per_job: 1               # configurations one sweep job computes (profiles/slurm: 5)
 
 grid:                                   # spec §3: 64 x 64

@@ -51,7 +51,10 @@ C4:
   published: {jcurve-115: 92, jcurve-165: 40}
   units: m/s
   rounding: 0
-  reason: "whole m/s; 92 m/s is also the top of the paper's sweep (a censored maximum)"
+  # §2.4: 92 and 40 m/s are the highest speeds of stable running the paper found, and it
+  # chose its sweeps (5-92, 5-40 m/s) by them; a study stopping at 92 m/s cannot confirm
+  # the 92 (the leg may run faster), so the paper's study sweeps above it
+  reason: "whole m/s; a highest stable speed at the top of a sweep is only a lower bound, so 92 m/s is judged only on a sweep above it"
 C5:
   claim: "lowest stable speed of the jcurve leg, beta0 = 115 deg"
   where: "§2.4"
@@ -60,7 +63,8 @@ C5:
   published: {jcurve-115: 5}
   units: m/s
   rounding: 0
-  reason: "whole m/s"
+  # §2.4: "5 m/s is the minimum speed of stable running"; the paper's study sweeps below it
+  reason: "whole m/s; a lowest stable speed at the bottom of a sweep is only an upper bound, so 5 m/s is judged only on a sweep below it"
 C6:
   claim: "alpha1, alpha2 at {v0} m/s (jcurve 115, SLIP, constant 115)"
   where: "§3.3, Fig. 5b"

@@ -88,28 +88,37 @@ def evaluate(registry: dict, provider, reading_docs: list[dict]):
     return checks
 
 
+#: the slowest whole speed a sweep can hold [m/s]: nothing runs at v0 = 0, so a lowest stable
+#: speed of 1 m/s has no whole speed below it
+SLOWEST_WHOLE_SPEED = 1.0
+
+
+def _beyond_sweep(measured: float, published, tol: float, det: dict) -> list[float]:
+    """The whole speeds [m/s] past a highest stable speed at the sweep's top (a lowest at its
+    bottom) that could be the leg's: above the top without end, listed only as far as the
+    published value and its tolerance (every speed further is as far from it), or below the
+    bottom down to :data:`SLOWEST_WHOLE_SPEED`."""
+    if det.get("top_of_sweep"):
+        last = max(measured, math.floor(published + tol) if published is not None else measured)
+        return [float(x) for x in range(int(measured) + 1, int(last) + 2)]
+    if det.get("bottom_of_sweep"):
+        return [float(x) for x in range(math.ceil(SLOWEST_WHOLE_SPEED), math.ceil(measured))]
+    return []
+
+
 def censored(measured, published, det: dict, rounding: float, tol: float, units: str):
     """Why a speed value the sweep censors or leaves open cannot be judged, or None.
 
+    A value is judged only if every value the sweep leaves possible gives the same verdict.
     A highest stable speed at the top of the sweep is only a lower bound (the leg may run
-    faster), a lowest at its bottom an upper bound. It decides against a published value
-    on the bound's far side; one within the tolerance of the bound is judged as a value
-    (both censored by the same sweep, as C4's 92 m/s); one beyond it cannot be told. No
-    stable speed at all cannot be told from a published speed outside the sweep.
-    Whole speeds the sweep skips where an end may lie instead (the details'
-    ``unswept_below`` / ``unswept_above``) leave the value open: it is judged only if every
-    value they allow has the same verdict."""
+    faster: every whole speed above is possible), a lowest at its bottom an upper bound (down
+    to 1 m/s). So it decides against a published value on the bound's near side, and no
+    other: the paper's 92 m/s (C4) and 5 m/s (C5) are the highest and lowest speeds of
+    stable running it found (§2.4), which a sweep that stops there cannot confirm. No stable
+    speed at all cannot be told from a published speed outside the sweep. Whole speeds the
+    sweep skips where an end may lie instead (the details' ``unswept_below`` /
+    ``unswept_above``) leave the value open in the same way."""
     u = f" {units}" if units else ""
-    if det.get("top_of_sweep") and published is not None and published > measured + tol:
-        return (
-            f"stable at the sweep's top, {measured:g}{u}: the highest stable speed is at least "
-            f"that, and the published {published:g}{u} lies beyond the sweep (censored)"
-        )
-    if det.get("bottom_of_sweep") and published is not None and published < measured - tol:
-        return (
-            f"stable at the sweep's bottom, {measured:g}{u}: the lowest stable speed is at most "
-            f"that, and the published {published:g}{u} lies below the sweep (censored)"
-        )
     below, above = det.get("unswept_below", []), det.get("unswept_above", [])
     # a range's value is a list; with none, its details name the speeds open below and above
     ranged = isinstance(published, list) or isinstance(measured, list) or (below and above)
@@ -120,11 +129,12 @@ def censored(measured, published, det: dict, rounding: float, tol: float, units:
                 f"no stable speed at {a:g}–{b:g}{u}, and the published {published:g}{u} lies "
                 "outside the sweep (censored)"
             )
-    if not below and not above:
+    beyond = [] if ranged or measured is None else _beyond_sweep(measured, published, tol, det)
+    if not below and not above and not beyond:
         return None
     if not ranged:
-        values = [measured, *below, *above]
-        what = "highest stable speed" if above else "lowest stable speed"
+        values = [measured, *below, *above, *beyond]
+        what = "highest stable speed" if above or det.get("top_of_sweep") else "lowest stable speed"
     elif measured is None:
         values = [None, *([x, y] for x in below for y in above if x <= y)]
         what = "range"
@@ -133,6 +143,19 @@ def censored(measured, published, det: dict, rounding: float, tol: float, units:
         what = "range's ends"
     if len({verdict(v, published, rounding, tol) for v in values}) == 1:
         return None
+    if beyond:
+        top = bool(det.get("top_of_sweep"))
+        edge, bound = ("top", "at least") if top else ("bottom", "at most")
+        where = (
+            ("lies beyond the sweep" if top else "lies below the sweep")
+            if abs(published - measured) > tol
+            else f"holds only if the leg is unstable {'above' if top else 'below'} it, "
+            "which the sweep does not reach"
+        )
+        return (
+            f"stable at the sweep's {edge}, {measured:g}{u}: the {what} is {bound} that, and "
+            f"the published {published:g}{u} {where} (censored)"
+        )
 
     def shown(v):
         return "none" if v is None else fmt_printed(v, units) + u

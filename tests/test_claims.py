@@ -387,21 +387,26 @@ def test_fig8_with_one_curve_is_not_evaluated():
 
 
 @pytest.mark.parametrize(
-    "kind, published, verdict",
+    "kind, speeds, published, verdict",
     [
-        ("highest_speed", 92.0, "not evaluated"),  # beyond the sweep's top (6 m/s)
-        ("highest_speed", 6.0, "reproduced"),  # censored alike (as C4's 92 m/s)
-        ("highest_speed", 4.0, "not reproduced"),  # at least 6 > 4: decided
-        ("lowest_speed", 0.5, "not evaluated"),  # below the sweep's bottom (1 m/s)
-        ("lowest_speed", 1.0, "reproduced"),
-        ("lowest_speed", 3.0, "not reproduced"),
+        ("highest_speed", SPEEDS, 92.0, "not evaluated"),  # beyond the sweep's top (6 m/s)
+        ("highest_speed", SPEEDS, 6.0, "not evaluated"),  # 6 or any speed above it
+        ("highest_speed", SPEEDS, 4.0, "not reproduced"),  # at least 6 > 4: decided
+        ("lowest_speed", SPEEDS[1:], 1.0, "not evaluated"),  # below the sweep's bottom (2 m/s)
+        ("lowest_speed", SPEEDS[1:], 2.0, "not evaluated"),  # 2 or 1
+        ("lowest_speed", SPEEDS[1:], 3.0, "not reproduced"),  # at most 2 < 3: decided
+        ("lowest_speed", SPEEDS, 1.0, "reproduced"),  # no whole speed below 1 m/s
+        ("lowest_speed", SPEEDS, 0.5, "not reproduced"),
     ],
 )
-def test_a_value_censored_by_the_sweep_is_not_judged_as_a_value(kind, published, verdict):
+def test_a_value_censored_by_the_sweep_is_not_judged_as_a_value(kind, speeds, published, verdict):
     """Issue 24: a study sweeping 5-9 m/s measured C4 as 9 m/s, the top of its sweep, and
     called it not reproduced against 92. Stable at every speed swept, the leg's highest
-    stable speed is only known to be at least the top (its lowest at most the bottom)."""
-    p = FakeProvider(over_speeds(lambda v: True))
+    stable speed is only known to be at least the top (its lowest at most the bottom), so
+    it is judged only against a published value it decides: a published value equal to the
+    top is not confirmed by it (the paper's 92 m/s is the highest speed it found stable,
+    §2.4, not the top of a sweep: a sweep that stops at 92 cannot tell it from 93)."""
+    p = FakeProvider({"a": {v: cells(3) for v in speeds}})
     c = evaluate({"X": entry(kind, {"units": "m/s"}, published)}, p, [])["X"]
     assert c["verdict"] == verdict
     if verdict == "not evaluated":
@@ -409,6 +414,9 @@ def test_a_value_censored_by_the_sweep_is_not_judged_as_a_value(kind, published,
         assert "censored" in c["why"] and word in c["why"]
         md = "\n".join(_section("X", c))
         assert "Not judged, a:" in md and "Measured, a:" in md
+    if published in (6.0, 2.0):
+        side = "above" if kind == "highest_speed" else "below"
+        assert f"holds only if the leg is unstable {side} it, which the sweep" in c["why"]
 
 
 def test_findings_say_how_far_off_and_which_reading_explains_it():

@@ -167,7 +167,7 @@ SMOKE = {
     "C1": ({"k_tilde": 28.5714, "paper_sweep": [5, 9]}, {("jcurve-115", 9.0): lose_row(4)}),
     "C2": ({"k_tilde": 42.8571, "paper_sweep": [5, 9]}, {("slip", 9.0): lose_row(6)}),
     "C3": ({"k_tilde": 42.8571, "paper_sweep": [5, 9]}, {("constant-115", 5.0): lose_row(6)}),
-    "C4": ({}, {("jcurve-165", 10.0): lose_all}),
+    "C4": ({}, {("jcurve-165", 9.0): lose_all}),
     "C5": ({}, {("jcurve-115", 7.0): lose_all}),
     "C6": ({"v0": 9, "grid": SMOKE_GRID}, {("constant-115", 9.0): lose_last_column}),
     "C7": ({"v0": 9, "grid": SMOKE_GRID}, {("jcurve-165", 9.0): lose_last_column}),
@@ -198,6 +198,13 @@ SMOKE = {
 }
 
 
+#: cid -> the real outputs a claim is read on, where the smoke study's are censored for it:
+#: every smoke leg is stable at its top speed, 10 m/s, where a highest stable speed is only a
+#: lower bound (C4 is not evaluated there: see test_a_speed_claim_is_not_judged_where_...),
+#: so C4 is read where both its legs fall at 10 m/s
+SMOKE_BASE = {"C4": {("jcurve-115", 10.0): lose_all, ("jcurve-165", 10.0): lose_all}}
+
+
 @pytest.fixture(scope="module")
 def real(smoke_workflow):
     res = smoke_workflow.workdir / "results"
@@ -221,15 +228,17 @@ def test_every_claim_has_a_perturbation():
 @pytest.mark.parametrize("cid", sorted(SMOKE, key=lambda c: (c[0], int(c[1:]))))
 def test_each_claim_holds_on_real_outputs_and_a_realistic_perturbation_flips_it(real, cid):
     fields, edits = SMOKE[cid]
+    base_edits = SMOKE_BASE.get(cid, {})
+    base = perturbed(real, base_edits)
     e = {**REGISTRY[cid], **fields}
-    m = measure(real, cid, e)
+    m = measure(base, cid, e)
     assert "not_evaluated" not in m, m.get("not_evaluated")
     # the claim as the smoke study measures it: published = measured
     e["published"] = m["measured"]
     if isinstance(e["published"], dict):
         e["rounding"] = 0
-    assert evaluate({cid: e}, real, [])[cid]["verdict"] == "reproduced"
-    after = evaluate({cid: e}, perturbed(real, edits), [])[cid]
+    assert evaluate({cid: e}, base, [])[cid]["verdict"] == "reproduced"
+    after = evaluate({cid: e}, perturbed(real, {**base_edits, **edits}), [])[cid]
     assert after["verdict"] == "not reproduced", (m["measured"], after["measured"])
     assert after["finding"]
 
@@ -268,11 +277,9 @@ def test_a_speed_claim_is_not_judged_where_the_sweep_skips_the_speed_of_its_end(
     published one ("not reproduced", a verdict about the study's step, not about the leg);
     now the claim is not evaluated, naming the speeds it skips, unless every speed they
     leave possible has the same verdict. An end at the sweep's top or bottom is censored
-    (as before; a range has the paper's sweep, whose skipped speeds are open). On the smoke
-    outputs both of C4's legs are stable at the top, 10 m/s, so C4 is read with its
-    perturbation (jcurve-165 falls at 10 m/s): its end is then 9 m/s."""
-    stable = {k: v for k, v in SMOKE[cid][1].items() if isinstance(k, tuple)}
-    base = Perturbed(real, stable if cid == "C4" else None)
+    (as before; a range has the paper's sweep, whose skipped speeds are open). C4 is read
+    where both its legs fall at the smoke's top, 10 m/s (SMOKE_BASE): its ends are 9 m/s."""
+    base = Perturbed(real, SMOKE_BASE.get(cid))
     e = {**REGISTRY[cid], **SMOKE[cid][0]}
     m = measure(base, cid, e)
     e["published"], e["rounding"] = m["measured"], 0
@@ -295,6 +302,29 @@ def test_a_speed_claim_is_not_judged_where_the_sweep_skips_the_speed_of_its_end(
     assert interior, "no end of the claim inside the sweep"
 
 
+def test_a_highest_stable_speed_at_the_sweeps_top_is_not_judged_equal_to_a_published_one(real):
+    """The paper's 92 m/s is the highest speed it found the J leg stable at (§2.4), not the
+    top of a sweep, and a sweep that stops where the leg is still stable cannot confirm it:
+    the leg may run faster. Every smoke leg is stable at its top speed, 10 m/s; C4
+    published as 10 m/s was judged reproduced there ("censored alike"), and is now not
+    evaluated. Where the legs fall at 10 m/s (SMOKE_BASE) a published 9 m/s is decided."""
+    e = {**REGISTRY["C4"], "published": {"jcurve-115": 10.0, "jcurve-165": 10.0}}
+    c = evaluate({"C4": e}, real, [])["C4"]
+    assert c["measured"] == {"jcurve-115": 10.0, "jcurve-165": 10.0}
+    assert c["verdict"] == "not evaluated"
+    for name in e["published"]:
+        assert c["censored"][name] == (
+            "stable at the sweep's top, 10 m/s: the highest stable speed is at least that, "
+            "and the published 10 m/s holds only if the leg is unstable above it, which the "
+            "sweep does not reach (censored)"
+        )
+    e["published"] = {"jcurve-115": 9.0, "jcurve-165": 9.0}
+    assert evaluate({"C4": e}, real, [])["C4"]["verdict"] == "not reproduced"  # at least 10
+    assert evaluate({"C4": e}, Perturbed(real, SMOKE_BASE["C4"]), [])["C4"]["verdict"] == (
+        "reproduced"
+    )
+
+
 @pytest.mark.parametrize("cid", SPEED_CLAIMS)
 def test_a_speed_claim_still_fails_on_a_sweep_that_skips_speeds_it_does_not_depend_on(real, cid):
     """The same claims on a sweep without a speed none of their ends depends on (inside a
@@ -303,8 +333,9 @@ def test_a_speed_claim_still_fails_on_a_sweep_that_skips_speeds_it_does_not_depe
     lowest speed moves to one the sweep skips, and every speed left open is as far from the
     published one, so the verdict is decided all the same)."""
     fields, edits = SMOKE[cid]
+    base_edits = SMOKE_BASE.get(cid, {})
     e = {**REGISTRY[cid], **fields}
-    m = measure(real, cid, e)
+    m = measure(Perturbed(real, base_edits), cid, e)
     e["published"], e["rounding"] = m["measured"], 0
     edited = {k[1] for k in edits if isinstance(k, tuple)}
     spare = []
@@ -320,20 +351,22 @@ def test_a_speed_claim_still_fails_on_a_sweep_that_skips_speeds_it_does_not_depe
             spare += [v for v in swept if v > ends[0]]
     spare = sorted(set(spare) - edited)
     assert spare, f"{cid}: no speed to leave out"
-    fewer = Perturbed(real, unswept=spare[:1])
+    fewer = Perturbed(real, base_edits, unswept=spare[:1])
     assert evaluate({cid: e}, fewer, [])[cid]["verdict"] == "reproduced"
     stable = {k: v for k, v in edits.items() if isinstance(k, tuple)}
-    after = evaluate({cid: e}, Perturbed(real, stable, unswept=spare[:1]), [])[cid]
+    after = Perturbed(real, {**base_edits, **stable}, unswept=spare[:1])
+    after = evaluate({cid: e}, after, [])[cid]
     assert after["verdict"] == "not reproduced", after
 
 
 class FewerSteps(Perturbed):
     """The smoke outputs as a study counting ``n`` steps (max_steps = n) would have them:
     a cell is stable when it survived ``n`` steps, the real stores' steps-to-fall >= n
-    (the first n steps of a run are the same whatever it counts up to)."""
+    (the first n steps of a run are the same whatever it counts up to), then ``stable``'s
+    edits as in :class:`Perturbed`."""
 
-    def __init__(self, real, n):
-        super().__init__(real)
+    def __init__(self, real, n, stable=None):
+        super().__init__(real, stable)
         self.n = n
 
     def protocol(self, name):
@@ -342,6 +375,8 @@ class FewerSteps(Perturbed):
     def stable(self, name, v0, rows=None):
         ds = self.real.ds[name]
         st = ds.steps.sel(v0=float(v0)).values >= self.n
+        edit = self._stable.get((name, float(v0)))
+        st = st if edit is None else edit(st)
         return st if rows is None else st[list(rows)]
 
 
@@ -354,15 +389,15 @@ def test_a_claim_on_stable_cells_is_judged_only_under_the_papers_protocol(real):
     to its coordinates), its claims on stable cells gave other verdicts; now each is not
     evaluated, naming both protocols. Q1 and Q7-Q9 read no stable cell and are judged."""
     assert real.protocol("slip") == {"max_steps": 50, "y0": 1.0} == REGISTRY["C1"]["protocol"]
-    ten = FewerSteps(real, 10)
     changed = []
     for cid in PROTOCOL_CLAIMS:
+        base, ten = Perturbed(real, SMOKE_BASE.get(cid)), FewerSteps(real, 10, SMOKE_BASE.get(cid))
         e = {**REGISTRY[cid], **SMOKE[cid][0]}
-        m = measure(real, cid, e)
+        m = measure(base, cid, e)
         if "not_evaluated" in m:
             continue
         e["published"], e["rounding"] = m["measured"], 0
-        assert evaluate({cid: e}, real, [])[cid]["verdict"] == "reproduced"
+        assert evaluate({cid: e}, base, [])[cid]["verdict"] == "reproduced"
         c = evaluate({cid: e}, ten, [])[cid]
         assert c["verdict"] == "not evaluated", cid
         name = c["why"].split(":")[0]
@@ -376,7 +411,7 @@ def test_a_claim_on_stable_cells_is_judged_only_under_the_papers_protocol(real):
     assert changed, "no claim judged otherwise on 10 steps"
     for cid in ("Q1", "Q7", "Q9"):
         e = {**REGISTRY[cid], **SMOKE[cid][0]}
-        assert "protocol" not in e and "not_evaluated" not in measure(ten, cid, e)
+        assert "protocol" not in e and "not_evaluated" not in measure(FewerSteps(real, 10), cid, e)
 
 
 def fewer_curves(key, keep):

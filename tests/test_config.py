@@ -102,7 +102,7 @@ def test_default_and_smoke_configs_are_valid():
 
 def test_speeds_and_chunks():
     s = speeds(BASE)
-    assert s[0] == 1.0 and s[-1] == 92.0 and len(s) == 92
+    assert s[0] == 1.0 and s[-1] == 100.0 and len(s) == 100
     ch = chunks(BASE)
     assert sorted(sum(ch, [])) == s and all(len(c) <= BASE["speeds_per_job"] for c in ch)
     assert len({len(c) for c in ch}) == 1  # balanced jobs

@@ -125,7 +125,7 @@ def test_a_study_of_its_own_runs_in_its_own_directory_not_over_the_papers(tmp_pa
         "-n",
         "-q",
         "--config",
-        "speeds_per_job=92",
+        "speeds_per_job=100",
         env=env,
         snakefile=repo / "Snakefile",
     )

@@ -4,7 +4,7 @@
     python tools/compare_tolerances.py --rtol 1e-10 --against 1e-12 --config config/smoke.yaml
 
 Runs every configuration of the config (default config/config.yaml: five configurations,
-1-92 m/s, 64x64) in process with its own grid, speeds, max_steps, y0 and max_compression,
+1-100 m/s, 64x64) in process with its own grid, speeds, max_steps, y0 and max_compression,
 changing only the integrator (about 10 s per tolerance at the default, 20 s at 1e-13, on
 2 cores). Prints the cells whose steps or fall reason differ, per configuration; atol is
 rtol/10 throughout. Exit status 1 if any cell differs.

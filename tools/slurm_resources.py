@@ -8,7 +8,7 @@ largest wall time and resident memory of its jobs in the last run, with headroom
 cluster run of a study like the measured one does not hit its limits.
 
 Measure a run made with the cluster profile's job layout (its ``config:`` line, e.g.
-``--config speeds_per_job=92 configurations_per_job=5``): a sweep job's time and memory are
+``--config speeds_per_job=100 configurations_per_job=5``): a sweep job's time and memory are
 those of the configurations and speeds it computes.
 """
 

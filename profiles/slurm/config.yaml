@@ -28,7 +28,7 @@ seconds-between-status-checks: 2
 # then one job). The job layout changes no result (it is in no hash, and CI compares every
 # store with a local run's). For finer grids or a cluster with many free cores, lower both,
 # so that the work is spread over jobs that each compute for a minute or more.
-config: ["speeds_per_job=92", "configurations_per_job=5"]
+config: ["speeds_per_job=100", "configurations_per_job=5"]
 # Resources measured from the default study's benchmark files with tools/slurm_resources.py
 # (3x the longest job, at least 2 min; 2x the largest memory, at least 500 MB), the study run
 # with this job layout.
