@@ -13,7 +13,8 @@ from springlegs.store import SWEEP_HASH_COVERS, config_hash
 
 from .claims import rendered
 from .providers import ResultsProvider
-from .report import evaluate, markdown_html, write_report
+from .report import markdown_html, write_report
+from .verdicts import evaluate
 
 #: what the report's ``config_hash`` is a digest of
 CONFIG_HASH_COVERS = (

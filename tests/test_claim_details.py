@@ -787,7 +787,7 @@ def test_the_details_name_the_skipped_speeds_where_an_end_may_lie():
 
 
 def test_a_value_the_sweep_leaves_open_is_judged_only_if_every_open_value_agrees():
-    from paper_checks.report import censored
+    from paper_checks.verdicts import censored
 
     # stable up to 3 m/s as swept, 4 and 5 skipped, 6 unstable: 3, 4 or 5
     det = {"top_of_sweep": False, "speeds_swept": [1.0, 6.0], "unswept_above": [4.0, 5.0]}

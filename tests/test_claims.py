@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from paper_checks.claims import KINDS, QUALITATIVE, QUANTITATIVE, measure
-from paper_checks.report import _section, evaluate
+from paper_checks.report import _section
+from paper_checks.verdicts import evaluate
 
 N = 6  # a 6 x 6 (k_tilde x alpha0) grid, alpha0 spacing 1 deg
 K_TILDE = np.linspace(0.0, 50.0, N)

@@ -18,7 +18,7 @@ import pytest
 
 from paper_checks.claims import measure
 from paper_checks.providers import ResultsProvider
-from paper_checks.report import evaluate
+from paper_checks.verdicts import evaluate
 from springlegs.pipeline.config import load_yaml
 
 ROOT = Path(__file__).resolve().parents[1]

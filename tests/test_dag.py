@@ -110,7 +110,8 @@ RUN_BY = {
     "paper_checks/probing.py": {"compute_reading"},
     "paper_checks/stale.py": {"check_claims"},
     # the readings' verdicts are the report's (compute_reading)
-    "paper_checks/report.py": {*CHECKS, "compute_reading"},
+    "paper_checks/verdicts.py": {*CHECKS, "compute_reading"},
+    "paper_checks/report.py": CHECKS,
     "paper_checks/values.py": {*CHECKS, "compute_reading"},
     "paper_checks/run.py": CHECKS,
     "paper_checks/__main__.py": set(),

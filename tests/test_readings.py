@@ -17,7 +17,7 @@ from paper_checks.providers import ComputeProvider, stable_cells
 from paper_checks.readings import design as D
 from paper_checks.readings import measure as M
 from paper_checks.readings import summary as S
-from paper_checks.report import verdict
+from paper_checks.verdicts import verdict
 from springlegs.pipeline.config import sweep_params
 from springlegs.simulate import cells_at_speed, cells_at_speeds
 from springlegs.store import read_store

@@ -15,8 +15,8 @@ from springlegs.simulate import Grid
 from ..claims import QUANTITATIVE, difference, measure
 from ..probing import probes, study_start
 from ..providers import ComputeProvider
-from ..report import censored, rounding_of, verdict
 from ..values import plain
+from ..verdicts import censored, rounding_of, verdict
 from .design import (
     KNOBS,
     as_provider_knobs,

@@ -7,8 +7,8 @@ from __future__ import annotations
 import math
 
 from ..claims import QUANTITATIVE
-from ..report import VERDICT_ORDER
 from ..values import cell
+from ..verdicts import VERDICT_ORDER
 from .design import KNOBS, _key, _label, _values_key, sensitivity
 
 #: matrix.csv columns (the knobs after ``design``)
