@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 import pytest
-from test_claims import COMPARE, K_TILDE, FakeProvider, cells, forces
+from test_claims import COMPARE, GRID, K_TILDE, FakeProvider, cells, forces
 
 from paper_checks.claims import _y_next_at, difference, measure
 from springlegs import metrics
@@ -888,3 +888,153 @@ def test_a_return_map_claim_is_judged_only_on_the_map_of_the_papers_figure():
     assert why(beta0=[115, 140]) == head + "beta0 115 (the paper's 115/140)"  # not its dimension
     assert why() is None and why(alpha0=[46]) is None  # more curves than the paper names
     assert measure(p, "Q9", Q9 | {"published": True, "spec": paper})["measured"] is True
+
+
+def test_the_skipped_speeds_next_to_the_ends_of_the_sweep_are_open_too():
+    """The speeds a sweep skips next to its first and last speed are open like any other:
+    a range or a lowest stable speed may end at 2 m/s when 2 is skipped after 1, a highest
+    or a range at 5 when 5 is skipped before 6; with nothing stable, every skipped speed."""
+
+    def swept(speeds, stable):
+        return FakeProvider({"a": {v: cells(3 if v in stable else 0) for v in speeds}})
+
+    # swept 1, 3-6 (2 skipped), stable at 3-5: the range and the lowest may start at 2
+    p = swept([1.0, 3.0, 4.0, 5.0, 6.0], {3.0, 4.0, 5.0})
+    assert speed_range(p)["details"]["a"] == {
+        "k_index": 5,
+        "k_tilde": 50.0,
+        "contiguous": True,
+        "speeds_swept": [1.0, 6.0],
+        "unswept_below": [2.0],
+    }
+    lo = measure(p, "C5", {"kind": "lowest_speed", "published": {"a": 3.0}})
+    assert lo["details"]["a"] == {
+        "bottom_of_sweep": False,
+        "speeds_swept": [1.0, 6.0],
+        "unswept_below": [2.0],
+    }
+    # swept 1-4, 6 (5 skipped), stable at 2-4: the range and the highest may end at 5
+    p = swept([1.0, 2.0, 3.0, 4.0, 6.0], {2.0, 3.0, 4.0})
+    assert speed_range(p)["details"]["a"]["unswept_above"] == [5.0]
+    hi = measure(p, "C4", {"kind": "highest_speed", "published": {"a": 4.0}})
+    assert hi["details"]["a"]["unswept_above"] == [5.0]
+    # swept 1-4, 6 (5 skipped), stable at 6 alone: the lowest may be 5
+    p = swept([1.0, 2.0, 3.0, 4.0, 6.0], {6.0})
+    lo = measure(p, "C5", {"kind": "lowest_speed", "published": {"a": 6.0}})
+    assert lo["measured"] == {"a": 6.0} and lo["details"]["a"]["unswept_below"] == [5.0]
+    # swept 1, 3, 6, nothing stable: the highest or the lowest may be any of 2, 4, 5
+    p = swept([1.0, 3.0, 6.0], set())
+    for cid, kind, key in (
+        ("C4", "highest_speed", "unswept_above"),
+        ("C5", "lowest_speed", "unswept_below"),
+    ):
+        r = measure(p, cid, {"kind": kind, "published": {"a": 2.0}})
+        assert r == {
+            "measured": {"a": None},
+            "details": {"a": {"speeds_swept": [1.0, 6.0], key: [2.0, 4.0, 5.0]}},
+        }
+
+
+def test_a_claim_counted_in_grid_cells_is_measured_on_its_own_grid_alone():
+    """C6-C10 carry the grid their published value was read on: the fake's own 6 x 6 grid
+    is measured, any other grid is not evaluated naming both, and grid-free units (the
+    readings study's) are measured on any grid."""
+    p = FakeProvider({"a": {3.0: cells(3)}})
+    e = {"kind": "stable_cells", "v0": 3, "published": {"a": 3}, "protocol": PROTOCOL}
+    assert measure(p, "C8", e | {"grid": GRID})["measured"] == {"a": 3}
+    for other, text in (
+        ({"n_k": 64}, "64 k~ rows 0–50 x 6 alpha0 columns 30–35 deg"),
+        ({"alpha_max": 90}, "6 k~ rows 0–50 x 6 alpha0 columns 30–90 deg"),
+    ):
+        r = measure(p, "C8", e | {"grid": GRID | other})
+        assert r["not_evaluated"] == (
+            "counted on this run's grid (6 k~ rows 0–50 x 6 alpha0 columns 30–35 deg), not "
+            f"on the one its published value was read on ({text})"
+        )
+        assert measure(p, "C8", e | {"grid": GRID | other}, grid_free=True)["measured"] == {"a": 3}
+
+
+def test_each_configuration_a_claim_reads_is_counted_under_the_papers_protocol():
+    """The protocol is asked of each configuration a claim reads, by name: one of two
+    counted to 9 steps has the comparison not evaluated, naming it."""
+    q = {"kind": "smallest_region", "speeds": [3, 3], "configurations": ["a", "b"]}
+    q |= {"published": True, "protocol": PROTOCOL}
+    maps = {"a": {3.0: cells(1)}, "b": {3.0: cells(2)}}
+    nine = {"max_steps": 9, "y0": 1.0}
+    assert measure(FakeProvider(maps), "Q2", q)["measured"] is True
+    assert measure(FakeProvider(maps, protocols={"b": nine}), "Q2", q)["not_evaluated"] == (
+        "b: a stable cell here is 9 steps survived from a 1 m apex, not the 50 steps "
+        "survived from a 1 m apex its published value was counted with"
+    )
+
+
+def test_a_map_along_speeds_holds_the_papers_speeds_and_may_hold_more():
+    """Fig. 7b's curves are along v0 (the claim's ``by``): a map at 25-31 m/s holds the
+    paper's 29 and 31 and is judged; one at 29 m/s alone lacks 31; alpha0 is then a
+    coordinate like any other, compared whole."""
+    curves = [
+        curve("v0", v, [1.0, 1.1, 1.2], [1.2, 1.1, 1.0], [fp(1.1 + d)])
+        for v, d in ((25.0, 0.03), (27.0, 0.02), (29.0, 0.01), (31.0, 0.0))
+    ]
+    spec = {"model": "jcurve", "beta0": [115], "k_tilde": 23.8, "alpha0": [47]}
+    e = entry("returnmap_fixed_points", returnmap="m", by="v0", published=True)
+    e["spec"] = spec | {"v0": [29, 31]}
+
+    def why(v0, alpha0=(47,)):
+        rm = {"curves": [c for c in curves if c["v0"] in v0]}
+        rm["spec"] = spec | {"v0": list(v0), "alpha0": list(alpha0)}
+        return measure(FakeProvider({}, returnmaps={"m": rm}), "Q8", e).get("not_evaluated")
+
+    head = "m is computed at other coordinates than the paper's figure: "
+    assert why([25.0, 27.0, 29.0, 31.0]) is None
+    assert why([29.0]) == head + "v0 29, without the paper's 31"
+    assert why([29.0, 31.0], alpha0=(47, 49)) == head + "alpha0 47/49 (the paper's 47)"
+
+
+def test_spans_of_exactly_the_most_runs_are_all_named():
+    from paper_checks.claims import spans
+
+    six = [1.0, 3.0, 5.0, 7.0, 9.0, 11.0]
+    assert spans(six, " m/s") == "1, 3, 5, 7, 9, 11 m/s"
+    assert spans(six, " m/s", most=5) == "1, 3, 5, 7, 9 m/s, … (6 in all)"
+    assert spans([1.0, 2.0, 4.0]) == "1–2, 4"  # no units: nothing after the numbers
+
+
+def test_the_coordinates_a_published_value_was_read_at_are_checked_as_values():
+    """A registry's protocol, grid and spec are the coordinates of its published values:
+    each is refused unless it is one the config could hold (max_steps a whole number >= 1,
+    y0 > 0; a grid springlegs accepts; a return map's model and numbers)."""
+    from paper_checks.claims import RegistryError, check_registry
+
+    def refused(key, value, **fields):
+        e = entry("stable_cells", v0=3, published={"a": 1}, grid=GRID, **fields) | {key: value}
+        try:
+            check_registry({"C8": e}, CONFIG)
+        except RegistryError as ex:
+            return str(ex).startswith(f"claims registry C8.{key}: expected ")
+        return False
+
+    assert not refused("protocol", {"max_steps": 1, "y0": 0.5})
+    assert refused("protocol", {"max_steps": 0, "y0": 1.0})
+    assert refused("protocol", {"max_steps": 50, "y0": 0.0})
+    assert refused("protocol", {"max_steps": True, "y0": 1.0})
+    assert not refused("grid", GRID)
+    assert refused("grid", GRID | {"n_k": "64"})
+    assert refused("grid", GRID | {"k_min": 60})  # above k_max: springlegs refuses it
+    assert refused("grid", {k: v for k, v in GRID.items() if k != "n_k"})
+
+    def spec_refused(spec):
+        e = entry("returnmap_alpha0_order", returnmap="m", published=True) | {"spec": spec}
+        try:
+            check_registry({"Q9": e}, CONFIG)
+        except RegistryError as ex:
+            return str(ex).startswith("claims registry Q9.spec: expected ")
+        return False
+
+    ok = {"model": "jcurve", "beta0": [115], "k_tilde": 40}
+    assert not spec_refused(ok)
+    assert spec_refused({"beta0": [115]})  # no model
+    assert spec_refused(ok | {"model": 1})
+    assert spec_refused(ok | {"beta0": []})
+    assert spec_refused(ok | {"beta0": [115, "x"]})
+    assert spec_refused(["jcurve"])

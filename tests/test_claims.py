@@ -17,25 +17,32 @@ from paper_checks.verdicts import evaluate
 
 N = 6  # a 6 x 6 (k_tilde x alpha0) grid, alpha0 spacing 1 deg
 K_TILDE = np.linspace(0.0, 50.0, N)
+ALPHA0 = np.linspace(30.0, 35.0, N)
+#: that grid as config ``grid`` gives it
+GRID = {"k_min": 0, "k_max": 50, "n_k": N, "alpha_min": 30, "alpha_max": 35, "n_alpha": N}
 
 
 class FakeProvider:
     """The provider interface of paper_checks.claims over hand-made stable maps."""
 
-    def __init__(self, maps, returnmaps=None, forces=None, protocol=None):
+    def __init__(self, maps, returnmaps=None, forces=None, protocol=None, protocols=None):
         self.maps = maps  # name -> {v0: bool (N, N)}
         self._rm = returnmaps or {}
         self._forces = forces
         self._protocol = protocol or {"max_steps": 50, "y0": 1.0}  # the paper's
+        self._protocols = protocols or {}  # name -> its own protocol
 
     def speeds(self, name):
         return sorted(self.maps[name])
 
     def protocol(self, name):
-        return self._protocol
+        return self._protocols.get(name, self._protocol)
 
     def k_tilde(self):
         return K_TILDE
+
+    def alpha0(self):
+        return ALPHA0
 
     def d_alpha(self):
         return 1.0

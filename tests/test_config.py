@@ -167,11 +167,19 @@ def test_a_study_without_the_knee_angles_of_fig4s_claim_is_refused_naming_it():
     [
         ("jcurve-115", {"model": "jcurve", "beta0": 140}, "is jcurve at beta0 = 140 deg"),
         ("slip", {"model": "constant", "beta0": 115}, "is constant at beta0 = 115 deg"),
+        ("constant-115", {"model": "jcurve", "beta0": 115}, "is jcurve at beta0 = 115 deg"),
+        ("slip", {"model": "slip", "beta0": 115}, "is slip at beta0 = 115 deg"),
+        (
+            "slip",
+            {"model": "slip", "spring": {"kind": "pchip", "points": "x"}},
+            "is slip with a spring as data",
+        ),
         (
             "constant-115",
             {"model": "segmented", "beta0": 115, "spring": {"kind": "pchip", "points": "x"}},
             "is segmented at beta0 = 115 deg with a spring as data",
         ),
+        ("jcurve-115", {"beta0": 115}, "is ? at beta0 = 115 deg"),  # no model (schema's job)
     ],
 )
 def test_a_paper_leg_the_claims_read_must_be_the_leg_its_name_says(name, leg, message):
@@ -182,7 +190,12 @@ def test_a_paper_leg_the_claims_read_must_be_the_leg_its_name_says(name, leg, me
     cfg["configurations"][name] = leg
     with pytest.raises(RegistryError) as ex:
         check_registry(REGISTRY, cfg)
-    assert f"configuration {name!r} {message}, not the paper's leg its name says (" in str(ex.value)
+    want = {"slip": "slip", "jcurve-115": "jcurve at beta0 = 115 deg"}.get(
+        name, "constant at beta0 = 115 deg"
+    )
+    assert f"configuration {name!r} {message}, not the paper's leg its name says ({want})" in str(
+        ex.value
+    )
     assert str(ex.value).endswith("(a study of your own adds its legs under names of their own)")
     # the same leg under a name of its own beside the paper's is a study's own
     cfg = copy.deepcopy(BASE)

@@ -7,8 +7,8 @@
 #
 # mutmut mutates paper_checks/claims.py, paper_checks/verdicts.py and
 # src/springlegs/metrics.py in a copy of the tree (mutants/) and reruns the tests that reach
-# each mutant: tests/test_claims.py, tests/test_claim_details.py, tests/test_metrics.py and
-# tests/test_config.py without the tests that run Snakemake in a
+# each mutant: tests/test_claims.py, tests/test_claim_details.py, tests/test_verdicts.py,
+# tests/test_metrics.py and tests/test_config.py without the tests that run Snakemake in a
 # subprocess (a subprocess never sees a mutant). Its own environment: the lock's packages,
 # mutmut, and no installed springlegs (the mutants' copy is the one imported).
 set -euo pipefail
