@@ -363,9 +363,10 @@ def spans(values, units: str = "", most: int = 6) -> str:
     return text if len(runs) <= most else f"{text}, … ({len(values)} in all)"
 
 
-def _unswept(read, lo, hi) -> list[float]:
+def unswept(read, lo, hi) -> list[float]:
     """The whole speeds [m/s] from ``lo`` to ``hi`` not in ``read``: where a stable speed
-    the sweep does not see may lie (the ``unswept_below`` / ``unswept_above`` details)."""
+    the sweep does not see may lie (the ``unswept_below`` / ``unswept_above`` details, and
+    the speeds beyond a sweep's top or bottom, :func:`paper_checks.verdicts.censored`)."""
     have = set(read)
     return [float(x) for x in range(math.ceil(lo), math.floor(hi) + 1) if float(x) not in have]
 
@@ -374,11 +375,11 @@ def _speeds_in(p, names, lo, hi) -> list[float]:
     """Every whole speed [m/s] from ``lo`` to ``hi``, the paper's sweep being whole m/s: a
     claim over an interval is judged at each, so a study that sweeps only some of them
     (or one configuration's sweep that lacks some) has it not evaluated."""
-    want = _unswept([], lo, hi)
+    want = unswept([], lo, hi)
     if not want:
         raise NotEvaluated(f"no whole speed in [{lo:g}, {hi:g}] m/s")
     for n in names:
-        missing = _unswept(p.speeds(n), lo, hi)
+        missing = unswept(p.speeds(n), lo, hi)
         if missing:
             raise NotEvaluated(
                 f"{n} has no sweep at {spans(missing, ' m/s')}, of the whole speeds "
@@ -437,7 +438,7 @@ def m_speed_range(p, e, name):
                 f"over this run's whole sweep ({v[0]:g}-{v[-1]:g} m/s) the range is "
                 f"{full[0]:g}-{full[1]:g} m/s"
             )
-    gaps = _unswept(v, a, b)
+    gaps = unswept(v, a, b)
     if val is None:
         return val, _open_ends(det, gaps, gaps)
     return val, _open_ends(det, [g for g in gaps if g < val[0]], [g for g in gaps if g > val[1]])
@@ -450,7 +451,7 @@ def _stable_speeds(p, name):
 
 def m_highest_speed(p, e, name):
     s, v = _stable_speeds(p, name)
-    gaps = _unswept(v, v[0], v[-1])
+    gaps = unswept(v, v[0], v[-1])
     if not s:
         return None, _open_ends({"speeds_swept": [v[0], v[-1]]}, [], gaps)
     det = {"top_of_sweep": s[-1] == v[-1], "speeds_swept": [v[0], v[-1]]}
@@ -459,7 +460,7 @@ def m_highest_speed(p, e, name):
 
 def m_lowest_speed(p, e, name):
     s, v = _stable_speeds(p, name)
-    gaps = _unswept(v, v[0], v[-1])
+    gaps = unswept(v, v[0], v[-1])
     if not s:
         return None, _open_ends({"speeds_swept": [v[0], v[-1]]}, gaps, [])
     det = {"bottom_of_sweep": s[0] == v[0], "speeds_swept": [v[0], v[-1]]}

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from .claims import QUANTITATIVE, difference, measure, spans
+from .claims import QUANTITATIVE, difference, measure, spans, unswept
 from .values import fmt, fmt_printed
 
 VERDICT_ORDER = ["reproduced", "reproduced within tolerance", "not reproduced", "not evaluated"]
@@ -91,9 +91,9 @@ def _beyond_sweep(measured: float, published, tol: float, det: dict) -> list[flo
     bottom down to :data:`SLOWEST_WHOLE_SPEED`."""
     if det.get("top_of_sweep"):
         last = max(measured, math.floor(published + tol) if published is not None else measured)
-        return [float(x) for x in range(int(measured) + 1, int(last) + 2)]
+        return unswept([], measured + 1, last + 1)
     if det.get("bottom_of_sweep"):
-        return [float(x) for x in range(math.ceil(SLOWEST_WHOLE_SPEED), math.ceil(measured))]
+        return unswept([], SLOWEST_WHOLE_SPEED, measured - 1)
     return []
 
 

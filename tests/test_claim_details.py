@@ -19,9 +19,10 @@ from springlegs import metrics
 SPEEDS = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
 
 
-def stable_at(speeds):
-    """name 'a': the stiffest k row has 3 stable cells at each speed of ``speeds``."""
-    return FakeProvider({"a": {v: cells(3 if v in speeds else 0) for v in SPEEDS}})
+def stable_at(speeds, swept=SPEEDS):
+    """name 'a' swept at ``swept``: the stiffest k row has 3 stable cells at each speed of
+    ``speeds``."""
+    return FakeProvider({"a": {v: cells(3 if v in speeds else 0) for v in swept}})
 
 
 def speed_range(provider, **fields):
@@ -763,7 +764,7 @@ def test_speed_claims_are_read_on_whole_speeds_alone():
 
 def test_the_details_name_the_skipped_speeds_where_an_end_may_lie():
     # swept 1, 2, 4, 6 m/s (3 and 5 skipped); stable at 2 and 4
-    p = FakeProvider({"a": {v: cells(3 if v in (2.0, 4.0) else 0) for v in (1.0, 2.0, 4.0, 6.0)}})
+    p = stable_at({2.0, 4.0}, [1.0, 2.0, 4.0, 6.0])
     hi = measure(p, "C4", {"kind": "highest_speed", "published": {"a": 1.0}})["details"]["a"]
     lo = measure(p, "C5", {"kind": "lowest_speed", "published": {"a": 1.0}})["details"]["a"]
     assert hi == {"top_of_sweep": False, "speeds_swept": [1.0, 6.0], "unswept_above": [5.0]}
@@ -895,11 +896,8 @@ def test_the_skipped_speeds_next_to_the_ends_of_the_sweep_are_open_too():
     a range or a lowest stable speed may end at 2 m/s when 2 is skipped after 1, a highest
     or a range at 5 when 5 is skipped before 6; with nothing stable, every skipped speed."""
 
-    def swept(speeds, stable):
-        return FakeProvider({"a": {v: cells(3 if v in stable else 0) for v in speeds}})
-
     # swept 1, 3-6 (2 skipped), stable at 3-5: the range and the lowest may start at 2
-    p = swept([1.0, 3.0, 4.0, 5.0, 6.0], {3.0, 4.0, 5.0})
+    p = stable_at({3.0, 4.0, 5.0}, [1.0, 3.0, 4.0, 5.0, 6.0])
     assert speed_range(p)["details"]["a"] == {
         "k_index": 5,
         "k_tilde": 50.0,
@@ -914,16 +912,16 @@ def test_the_skipped_speeds_next_to_the_ends_of_the_sweep_are_open_too():
         "unswept_below": [2.0],
     }
     # swept 1-4, 6 (5 skipped), stable at 2-4: the range and the highest may end at 5
-    p = swept([1.0, 2.0, 3.0, 4.0, 6.0], {2.0, 3.0, 4.0})
+    p = stable_at({2.0, 3.0, 4.0}, [1.0, 2.0, 3.0, 4.0, 6.0])
     assert speed_range(p)["details"]["a"]["unswept_above"] == [5.0]
     hi = measure(p, "C4", {"kind": "highest_speed", "published": {"a": 4.0}})
     assert hi["details"]["a"]["unswept_above"] == [5.0]
     # swept 1-4, 6 (5 skipped), stable at 6 alone: the lowest may be 5
-    p = swept([1.0, 2.0, 3.0, 4.0, 6.0], {6.0})
+    p = stable_at({6.0}, [1.0, 2.0, 3.0, 4.0, 6.0])
     lo = measure(p, "C5", {"kind": "lowest_speed", "published": {"a": 6.0}})
     assert lo["measured"] == {"a": 6.0} and lo["details"]["a"]["unswept_below"] == [5.0]
     # swept 1, 3, 6, nothing stable: the highest or the lowest may be any of 2, 4, 5
-    p = swept([1.0, 3.0, 6.0], set())
+    p = stable_at(set(), [1.0, 3.0, 6.0])
     for cid, kind, key in (
         ("C4", "highest_speed", "unswept_above"),
         ("C5", "lowest_speed", "unswept_below"),

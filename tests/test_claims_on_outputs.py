@@ -55,8 +55,12 @@ class Perturbed:
     def d_alpha(self):
         return self.real.d_alpha()
 
+    def _stable_map(self, name, v0):
+        """The real stable map, before the edits (a subclass counts it otherwise)."""
+        return self.real.stable(name, v0).copy()
+
     def stable(self, name, v0, rows=None):
-        st = self.real.stable(name, v0).copy()
+        st = self._stable_map(name, v0)
         edit = self._stable.get((name, float(v0)))
         if edit is not None:
             st = edit(st)
@@ -372,12 +376,8 @@ class FewerSteps(Perturbed):
     def protocol(self, name):
         return {**self.real.protocol(name), "max_steps": self.n}
 
-    def stable(self, name, v0, rows=None):
-        ds = self.real.ds[name]
-        st = ds.steps.sel(v0=float(v0)).values >= self.n
-        edit = self._stable.get((name, float(v0)))
-        st = st if edit is None else edit(st)
-        return st if rows is None else st[list(rows)]
+    def _stable_map(self, name, v0):
+        return self.real.ds[name].steps.sel(v0=float(v0)).values >= self.n
 
 
 PROTOCOL_CLAIMS = [c for c in SMOKE if "protocol" in REGISTRY[c]]
