@@ -165,7 +165,8 @@ def test_whole_default_study_256_in_process(benchmark):
     sweep_cells(study_work(DEFAULT_CONFIG)[0][1], [29.0])
     n = benchmark.pedantic(_study_at, (256,), rounds=1, iterations=1)
     benchmark.extra_info["stance_phases"] = n
-    benchmark.extra_info["cells"] = 256 * 256 * 92 * len(DEFAULT_CONFIG["configurations"])
+    n_speeds = len(study_speeds(DEFAULT_CONFIG))
+    benchmark.extra_info["cells"] = 256 * 256 * n_speeds * len(DEFAULT_CONFIG["configurations"])
 
 
 def _design_map():
@@ -190,7 +191,7 @@ def test_design_map_in_process(benchmark):
 
 
 def test_whole_default_study_in_process(benchmark):
-    """The default config's whole study (five configurations, 1..92 m/s, 64x64), in this
+    """The default config's whole study (five configurations, its speeds, 64x64), in this
     process (JIT excluded)."""
     for model in ("slip", "constant"):  # compile the other model branches' callers too
         cells_at_speeds(
@@ -309,6 +310,8 @@ def test_fresh_clone_snakemake_j2(benchmark, fresh_clone):
     """`snakemake -j2` of the default study from a fresh clone, the kernels' compilation
     included (empty cache): the README's first command less the install (issue 11 §3:
     under 30 s on 2 cores)."""
+    if benchmark.disabled:  # quick mode (CI): .ci/run's replication step is this run
+        pytest.skip("quick mode: CI's replication step is `snakemake -j2` of a fresh clone")
     benchmark.pedantic(_snakemake, (fresh_clone,), rounds=1, iterations=1)
     benchmark.extra_info["jobs"] = _jobs_run(fresh_clone)
     assert (fresh_clone[0] / "results" / "report" / "checks.json").is_file()
@@ -326,13 +329,15 @@ def test_rerun_after_editing_one_figure(benchmark, fresh_clone, edit):
     report's hash leaves them out) or the figures' code (reruns the five plots); time
     `snakemake -j2` (issue 26: under 10 s)."""
     d = fresh_clone[0]
-    if not (d / "results" / "report" / "checks.json").is_file():
+    if not benchmark.disabled and not (d / "results" / "report" / "checks.json").is_file():
         _snakemake(fresh_clone)  # the study first, untimed
     if edit == "config":
         _edit(d / "config" / "config.yaml", "fig6_speeds: [7, 29, 36]", "fig6_speeds: [7, 29]")
     else:
         fig = d / "src" / "springlegs" / "pipeline" / "figures.py"
         fig.write_text(fig.read_text() + "\n# edited\n")
+    if benchmark.disabled:  # quick mode (CI): the edit is made, the rerun only timed here
+        pytest.skip("quick mode: test_dag dry-runs each edit; the rerun is timed only here")
     benchmark.pedantic(_snakemake, (fresh_clone,), rounds=1, iterations=1)
     benchmark.extra_info["jobs"] = _jobs_run(fresh_clone)
 
@@ -358,7 +363,8 @@ def test_one_search_trial(benchmark):
     from springlegs.pipeline import optimize as opt
 
     s = opt.settings(DEFAULT_CONFIG)
-    designs = _search_trials()
+    # quick mode (CI): one draw, to see the trial runs; each draw costs about 2 s
+    designs = _search_trials()[: 1 if benchmark.disabled else None]
     opt.evaluate(DEFAULT_CONFIG, s, {**designs[0], "beta0": 140.0})  # compile
 
     def trials():
