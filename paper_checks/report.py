@@ -10,7 +10,7 @@ import re
 from pathlib import Path
 
 from .claims import spans
-from .values import fmt, fmt_printed
+from .values import fmt, fmt_measured, fmt_printed
 from .verdicts import VERDICT_ORDER, rounding_of
 
 FIGURE_9 = (
@@ -34,7 +34,10 @@ def _claim_row(cid, c) -> str:
         meas = (
             "—"
             if c["measured"] is None
-            else "; ".join(f"{n}: {fmt(v, u)}" for n, v in c["measured"].items())
+            else "; ".join(
+                f"{n}: {fmt_measured(v, u, c.get('bounds', {}).get(n))}"
+                for n, v in c["measured"].items()
+            )
         )
         tol = (
             "—"
@@ -67,7 +70,8 @@ def _section(cid, c) -> list[str]:
         for n in c["published"]:
             det = c["details"].get(n, {})
             extra = f" ({', '.join(_detail(k, v, u) for k, v in det.items())})" if det else ""
-            out.append(f"- Measured, {n}: {fmt(c['measured'][n], u)}{extra}")
+            shown = fmt_measured(c["measured"][n], u, c.get("bounds", {}).get(n))
+            out.append(f"- Measured, {n}: {shown}{extra}")
         for n in c["published"]:
             out.append(
                 f"- Tolerance, {n}: ±{fmt(c['tolerance'][n])} = printed rounding "
@@ -83,8 +87,14 @@ def _section(cid, c) -> list[str]:
             out.append("- Other readings tried (never used for the tolerance):")
             for v, r in c["readings"].items():
                 knobs = ", ".join(f"{k} = {json.dumps(x)}" for k, x in r["knobs"].items())
-                mv = r["measured"]
-                mtxt = "—" if mv is None else "; ".join(f"{n}: {fmt(x, u)}" for n, x in mv.items())
+                mv, bounds = r["measured"], r.get("bounds", {})
+                mtxt = (
+                    "—"
+                    if mv is None
+                    else "; ".join(
+                        f"{n}: {fmt_measured(x, u, bounds.get(n))}" for n, x in mv.items()
+                    )
+                )
                 out.append(f"  - `{v}` ({knobs}): {mtxt}")
     else:
         out.append(f"- Measured: {fmt(c['measured'])}")

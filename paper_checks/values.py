@@ -25,6 +25,17 @@ def fmt(v, units: str = "") -> str:
     return str(v)
 
 
+#: how a bounded measured value is written (:func:`paper_checks.verdicts.bound_of`)
+BOUND_SIGNS = {"at least": "≥ ", "at most": "≤ "}
+
+
+def fmt_measured(v, units: str = "", bound: str | None = None) -> str:
+    """A measured value as :func:`fmt` writes it, "≥ 100" when it is only a lower bound
+    (``bound`` "at least": a highest stable speed at the sweep's top) and "≤ 3" when only an
+    upper one ("at most": a lowest at its bottom)."""
+    return BOUND_SIGNS.get(bound, "") + fmt(v, units)
+
+
 def fmt_printed(v, units: str = "") -> str:
     """A published value as the paper prints it (3.8, not 3.80)."""
     if isinstance(v, float) and not isinstance(v, bool):

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from .claims import QUANTITATIVE, difference, measure, spans, unswept
-from .values import fmt, fmt_printed
+from .values import fmt, fmt_measured, fmt_printed
 
 VERDICT_ORDER = ["reproduced", "reproduced within tolerance", "not reproduced", "not evaluated"]
 
@@ -40,9 +40,12 @@ def evaluate(registry: dict, provider, reading_docs: list[dict]):
             checks[cid] = rec
             continue
         if e["kind"] in QUANTITATIVE:
-            tol, verdicts, sens = {}, {}, {}
+            tol, verdicts, sens, bounds = {}, {}, {}, {}
             for name, pub in e["published"].items():
                 meas = m["measured"][name]
+                bound = bound_of(meas, m["details"].get(name, {}))
+                if bound:
+                    bounds[name] = bound
                 s = 0.0
                 for d in noise:
                     vm = d["claims"].get(cid, {}).get(name, {})
@@ -57,19 +60,25 @@ def evaluate(registry: dict, provider, reading_docs: list[dict]):
                 if why:
                     verdicts[name] = "not evaluated"
                     rec.setdefault("censored", {})[name] = why
+            if bounds:  # a value only bounded by the sweep (none: no key)
+                rec["bounds"] = bounds
             rec["tolerance"] = tol
             rec["noise_sensitivity"] = sens
             rec["verdict_per_configuration"] = verdicts
             rec["verdict"] = max(verdicts.values(), key=VERDICT_ORDER.index)
             if rec.get("censored"):
                 rec["why"] = "; ".join(f"{n}: {w}" for n, w in rec["censored"].items())
-            rec["readings"] = {
-                d["name"]: {
+            rec["readings"] = {}
+            for d in readings:
+                got = d["claims"].get(cid, {})
+                rec["readings"][d["name"]] = {
                     "knobs": d["knobs"],
-                    "measured": {n: x["measured"] for n, x in d["claims"].get(cid, {}).items()},
+                    "measured": {n: x["measured"] for n, x in got.items()},
                 }
-                for d in readings
-            }
+                if any("bound" in x for x in got.values()):
+                    rec["readings"][d["name"]]["bounds"] = {
+                        n: x["bound"] for n, x in got.items() if "bound" in x
+                    }
             rec["noise_readings"] = [d["name"] for d in noise]
         else:
             rec["tolerance"] = None
@@ -82,6 +91,21 @@ def evaluate(registry: dict, provider, reading_docs: list[dict]):
 #: the slowest whole speed a sweep can hold [m/s]: nothing runs at v0 = 0, so a lowest stable
 #: speed of 1 m/s has no whole speed below it
 SLOWEST_WHOLE_SPEED = 1.0
+
+
+def bound_of(measured, det: dict) -> str | None:
+    """What a measured speed is when the sweep bounds it on one side only: a highest stable
+    speed at the sweep's top is "at least" that (the leg may run faster), a lowest at its
+    bottom above :data:`SLOWEST_WHOLE_SPEED` "at most" that (it may run slower), the values
+    :func:`_beyond_sweep` leaves possible. None for a value bounded on both sides, a range
+    or none."""
+    if measured is None or isinstance(measured, list):
+        return None
+    if det.get("top_of_sweep"):
+        return "at least"
+    if det.get("bottom_of_sweep") and measured > SLOWEST_WHOLE_SPEED:
+        return "at most"
+    return None
 
 
 def _beyond_sweep(measured: float, published, tol: float, det: dict) -> list[float]:
@@ -189,7 +213,9 @@ def _off_by(c, name) -> str:
         cols = d / det["d_alpha"]
         return f"off by {d:.2f} deg ({cols:.0f} grid column{'s' if round(cols) != 1 else ''})"
     units = "" if c["units"] == "1" else c["units"]  # "1": dimensionless (k~)
-    return f"off by {d:g} {units}".rstrip()
+    # a bound judged is one whose every possible value is off: by this much or more
+    least = " at least" if c.get("bounds", {}).get(name) else ""
+    return f"off by{least} {d:g} {units}".rstrip()
 
 
 def _misses(measured, published, rounding: float) -> tuple[int, float]:
@@ -250,7 +276,10 @@ def finding(c) -> str | None:
             r: difference((x["measured"] or {}).get(name), pub)
             for r, x in c.get("readings", {}).items()
         }
-        fixes = sorted(r for r, d in tried.items() if d <= rounding + 1e-9)
+        # a reading's bound (a speed at its sweep's edge) leaves other values possible: it
+        # may be the closest, never the reading that reproduces the claim
+        bound = {r: x.get("bounds", {}).get(name) for r, x in c.get("readings", {}).items()}
+        fixes = sorted(r for r, d in tried.items() if d <= rounding + 1e-9 and not bound[r])
         if fixes:
             why = "explained by reading " + ", ".join(f"`{r}`" for r in fixes)
         elif tried:
@@ -261,7 +290,7 @@ def finding(c) -> str | None:
             best = min(tried, key=lambda r: (tried[r], *_misses(got_of[r], pub, rounding), r))
             why = (
                 f"no reading tried reproduces it (closest: `{best}`, "
-                f"{fmt(got_of[best], c['units'])})"
+                f"{fmt_measured(got_of[best], c['units'], bound[best])})"
             )
         else:
             why = "no other reading was tried"

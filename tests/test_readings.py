@@ -476,6 +476,7 @@ def test_a_claim_no_reading_evaluates_is_reported_as_such_not_by_a_closest_value
     c4 = docs[0]["claims"]["C4"]
     assert c4["jcurve-115"]["measured"] == 20.0  # stable at the sweep's top
     assert c4["jcurve-115"]["why"].startswith("stable at the sweep's top, 20 m/s")
+    assert c4["jcurve-115"]["bound"] == "at least"  # the leg may run faster
     summary = S.summarize(docs, reg)
     assert summary["claims"]["C4"]["not_evaluated"] == (
         f"jcurve-115: {c4['jcurve-115']['why']}; jcurve-165: {c4['jcurve-165']['why']}"
@@ -488,13 +489,15 @@ def test_a_claim_no_reading_evaluates_is_reported_as_such_not_by_a_closest_value
     res = S.resolution(docs, reg)
     assert res["C4"]["jcurve-115"]["values"] == {"64": 20.0, "11": 20.0}
     assert res["C4"]["jcurve-115"]["not_judged"] == ["11", "64"]  # in grid order
+    assert res["C4"]["jcurve-115"]["bounds"] == {"11": "at least", "64": "at least"}
+    assert "bounds" not in res["C8"]["jcurve-115"]
     assert res["C8"]["jcurve-115"]["values"] == {"64": None, "11": None}
     md = report_md(summary, res, {**s, "chunks": 0}, reg, [])
     assert (
         f"| C8 | not evaluated | 0 of 3 | nothing | not evaluated under any reading: {why8} |" in md
     )
     assert "reproduces 0 of them (not evaluated: C4, C8)." in md
-    assert "| C4 | jcurve-115 | m/s | 20 † | 20 † | 92 |" in md
+    assert "| C4 | jcurve-115 | m/s | ≥ 20 † | ≥ 20 † | 92 |" in md
     assert "| C8 | jcurve-115 | deg x k~ (area) | not evaluated | not evaluated |" in md
     assert "† not judged: the study's speeds leave the value open or censor it" in md
     # the resolution figure: C8's panels say so, C4's values are hollow, the key says why
@@ -512,8 +515,14 @@ def test_a_claim_no_reading_evaluates_is_reported_as_such_not_by_a_closest_value
     assert len(axes["C4 jcurve-115"].texts) == 0
     hollow = [ln for ln in axes["C4 jcurve-115"].lines if ln.get_markerfacecolor() == "white"]
     assert [list(ln.get_xdata()) for ln in hollow] == [[0, 1]]
+    up = [ln for ln in axes["C4 jcurve-115"].lines if ln.get_marker() == "^"]
+    assert [list(ln.get_xdata()) for ln in up] == [[0], [1]]  # at least this, both grids
+    assert not [ln for ln in axes["C8 jcurve-115"].lines if ln.get_marker() == "^"]
     (key,) = drawn["fig"].legends
-    assert key.get_texts()[-1].get_text() == "not judged (the speeds leave it open or censor it)"
+    assert [t.get_text() for t in key.get_texts()[-2:]] == [
+        "not judged (the speeds leave it open or censor it)",
+        "at least this: the sweep's top",
+    ]
 
 
 def test_verdict_is_the_reports_rule():

@@ -5,7 +5,8 @@ rule, key or word fails (the mutation score of docs/mutation.md)."""
 import pytest
 from test_claims import FakeProvider, cells, entry, noise_reading, reading_file
 
-from paper_checks.verdicts import censored, evaluate, finding, verdict
+from paper_checks import report
+from paper_checks.verdicts import _beyond_sweep, bound_of, censored, evaluate, finding, verdict
 
 SPEEDS = [float(v) for v in range(1, 7)]
 
@@ -127,6 +128,64 @@ def test_a_value_at_an_edge_is_judged_only_where_every_speed_beyond_agrees(
         far = [float(v) for v in range(1, int(measured))]
     agree = len(near | {verdict(v, published, 0, tol) for v in far}) == 1
     assert (why is None) == agree, why
+
+
+@pytest.mark.parametrize(
+    "measured, det, bound",
+    [
+        (6.0, TOP, "at least"),
+        (3.0, BOTTOM, "at most"),
+        (1.0, {"bottom_of_sweep": True, "speeds_swept": [1.0, 6.0]}, None),  # nothing below
+        (2.0, {"bottom_of_sweep": True, "speeds_swept": [2.0, 6.0]}, "at most"),
+        (5.0, {"top_of_sweep": False, "speeds_swept": [1.0, 6.0]}, None),
+        (None, {"speeds_swept": [1.0, 6.0]}, None),
+        ([3.0, 6.0], TOP, None),  # a range: its ends are open, not bounded (``unswept_*``)
+    ],
+)
+def test_a_value_at_an_edge_is_a_bound_exactly_where_speeds_beyond_it_are_possible(
+    measured, det, bound
+):
+    assert bound_of(measured, det) == bound
+    if isinstance(measured, float):
+        assert (bound is not None) == bool(_beyond_sweep(measured, None, 0, det))
+
+
+def test_a_bounded_value_is_written_as_a_bound_wherever_the_report_shows_it():
+    """Stable at every speed of a 1-6 m/s sweep: the highest stable speed is at least 6, and
+    decided against a published 4 m/s; an explain reading stable to its top as well. The
+    claims table, the measured line and the other readings write "≥ 6", not "6"."""
+    e = entry("highest_speed", {"units": "m/s"}, 4.0)
+    p = FakeProvider({"a": {v: cells(3) for v in SPEEDS}})
+    wide = reading_file("explain", "wide", "X", {"a": 6.0})
+    wide["readings"][0]["claims"]["X"]["a"]["bound"] = "at least"
+    narrow = reading_file("explain", "narrow", "X", {"a": 5.0})
+    edge = reading_file("explain", "edge", "X", {"a": 4.0})  # its sweep's top is 4 m/s
+    edge["readings"][0]["claims"]["X"]["a"]["bound"] = "at least"
+    c = evaluate({"X": e}, p, [wide, narrow, edge])["X"]
+    assert c["verdict"] == "not reproduced" and "censored" not in c
+    assert c["bounds"] == {"a": "at least"}
+    assert c["readings"] == {
+        "wide": {"knobs": {}, "measured": {"a": 6.0}, "bounds": {"a": "at least"}},
+        "narrow": {"knobs": {}, "measured": {"a": 5.0}},
+        "edge": {"knobs": {}, "measured": {"a": 4.0}, "bounds": {"a": "at least"}},
+    }
+    # at least 4 is as close as can be, but does not reproduce 4: it is no explanation
+    assert c["finding"] == (
+        "a: off by at least 2 m/s; no reading tried reproduces it (closest: `edge`, ≥ 4)"
+    )
+    edge["readings"][0]["claims"]["X"]["a"].pop("bound")  # its sweep goes on, unstable
+    c = evaluate({"X": e}, p, [wide, narrow, edge])["X"]
+    assert c["finding"] == "a: off by at least 2 m/s; explained by reading `edge`"
+    c = evaluate({"X": e}, p, [wide, narrow])["X"]
+    assert report._claim_row("X", c).split(" | ")[3] == "a: ≥ 6"
+    lines = report._section("X", c)
+    assert "- Measured, a: ≥ 6 (top_of_sweep yes, speeds_swept 1, 6)" in lines
+    assert "  - `wide` (): a: ≥ 6" in lines
+    assert "  - `narrow` (): a: 5" in lines
+    # one speed fewer at the top: a value, not a bound
+    p = FakeProvider({"a": {**{v: cells(3) for v in SPEEDS[:-1]}, 6.0: cells(0)}})
+    c = evaluate({"X": e}, p, [])["X"]
+    assert "bounds" not in c and report._claim_row("X", c).split(" | ")[3] == "a: 5"
 
 
 def test_no_stable_speed_is_censored_only_against_a_published_speed_outside_the_sweep():

@@ -16,7 +16,7 @@ from ..claims import QUANTITATIVE, difference, measure
 from ..probing import probes, study_start
 from ..providers import ComputeProvider
 from ..values import plain
-from ..verdicts import censored, rounding_of, verdict
+from ..verdicts import bound_of, censored, rounding_of, verdict
 from .design import (
     KNOBS,
     as_provider_knobs,
@@ -186,6 +186,9 @@ def measure_reading(
                 }
                 if why:
                     rec[cfg]["why"] = why
+                bound = bound_of(meas, det)
+                if bound:  # a value the sweep bounds on one side only (none: no key)
+                    rec[cfg]["bound"] = bound
             claims[cid] = rec
         elif e["kind"] in QUALITATIVE_KINDS:
             if "v0" in e:  # only speeds the study sweeps, as for the quantitative claims

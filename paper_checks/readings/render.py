@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ..values import fmt
+from ..values import fmt, fmt_measured
 from .design import KNOBS, _label, factorial, knob_values
 from .summary import MATRIX_COLUMNS, _reproduced, combine, matrix_rows, resolution, summarize
 
@@ -62,7 +62,8 @@ def report_md(summary: dict, res: dict, section: dict, registry: dict, knobs_mov
         else:
             cl = c["closest"]
             vals = "; ".join(
-                f"{n} {fmt(v['measured'], u)} (published {fmt(v['published'], u)})"
+                f"{n} {fmt_measured(v['measured'], u, v.get('bound'))} "
+                f"(published {fmt(v['published'], u)})"
                 for n, v in cl["values"].items()
             )
             if cl["reading"] == "every reading alike":
@@ -107,10 +108,11 @@ def report_md(summary: dict, res: dict, section: dict, registry: dict, knobs_mov
             cells = []
             for n in ns:
                 v = x["values"].get(n)
+                shown = fmt_measured(v, x["units"], x.get("bounds", {}).get(n))
                 if n not in x.get("not_judged", []):
-                    cells.append(fmt(v, x["units"]))
+                    cells.append(shown)
                 else:
-                    cells.append("not evaluated" if v is None else f"{fmt(v, x['units'])} †")
+                    cells.append("not evaluated" if v is None else f"{shown} †")
                     open_ = open_ or v is not None
             pub = fmt(x["published"], x["units"])
             L.append(f"| {cid} | {name} | {x['units']} | {' | '.join(cells)} | {pub} |")

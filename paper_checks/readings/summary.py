@@ -15,7 +15,8 @@ from .design import KNOBS, _key, _label, _values_key, sensitivity
 MATRIX_COLUMNS = (
     ("reading", "design")
     + KNOBS
-    + ("claim", "configuration", "measured", "gridfree", "published_gridfree", "verdict")
+    + ("claim", "configuration", "measured", "bound", "gridfree", "published_gridfree")
+    + ("verdict",)
 )
 
 
@@ -151,6 +152,7 @@ def _closest(reading: str, c: dict) -> dict:
         "reading": reading,
         "values": {
             n: {"measured": x["gridfree"], "published": x["published_gridfree"]}
+            | ({"bound": x["bound"]} if "bound" in x else {})
             for n, x in c.items()
         },
     }
@@ -171,6 +173,7 @@ def matrix_rows(readings: list[dict], registry: dict) -> list[dict]:
                         "claim": cid,
                         "configuration": name,
                         "measured": cell(x["measured"]),
+                        "bound": x.get("bound", ""),
                         "gridfree": cell(x["gridfree"]),
                         "published_gridfree": cell(x["published_gridfree"]),
                         "verdict": x["verdict"],
@@ -203,6 +206,9 @@ def resolution(readings: list[dict], registry: dict) -> dict:
                 "published": x["published_gridfree"],
                 "units": GRIDFREE_UNITS[registry[cid]["kind"]],
             }
+            bounds = {n: y["bound"] for n, y in at.items() if "bound" in y}
+            if bounds:  # the grids on which the value is only a bound (none: no key)
+                out[cid][name]["bounds"] = bounds
             unjudged = [n for n, y in at.items() if y["verdict"] == "not evaluated"]
             if unjudged:  # the grids on which the value is not judged (none: no key)
                 out[cid][name]["not_judged"] = unjudged

@@ -431,10 +431,16 @@ def plot_readings(matrix_csv: str, out: str) -> None:
     _save(fig, out)
 
 
+#: the marker of a value only bounded by the sweep (:func:`paper_checks.verdicts.bound_of`)
+BOUND_MARKERS = {"at least": "^", "at most": "v"}
+
+
 def plot_resolution(summary_json: str, out: str) -> None:
     """Each quantitative claim (grid-free units) against the grid resolution at today's
     reading; dashed: the published value; hollow: a value not judged (the summary's
-    ``not_judged``: the study's speeds leave it open or censor it)."""
+    ``not_judged``: the study's speeds leave it open or censor it); a triangle up (down): a
+    value that is only a lower (upper) bound, at the sweep's top (bottom), the summary's
+    ``bounds``."""
     res = json.loads(Path(summary_json).read_text())["resolution"]
     order = sorted(res, key=lambda cid: (cid[0], int(cid[1:])))  # C1 ... C10, as the registry
     panels = [(cid, name, x) for cid in order for name, x in res[cid].items()]
@@ -443,7 +449,7 @@ def plot_resolution(summary_json: str, out: str) -> None:
     fig, axes = plt.subplots(
         nrow, ncol, figsize=(10, 2.2 * nrow), squeeze=False, layout="constrained"
     )
-    any_open = False
+    any_open, any_bound = False, set()
     for ax, (cid, name, x) in zip(axes.flat, panels, strict=False):
         ns = sorted(x["values"], key=int)
         n = list(range(len(ns)))  # evenly spaced: each grid refines the one before
@@ -494,6 +500,12 @@ def plot_resolution(summary_json: str, out: str) -> None:
                 ax.plot(n, ys, "-", color=f"C{i}")
                 ax.plot(shut, [ys[j] for j in shut], "o", color=f"C{i}", ms=3)
                 ax.plot(open_, [ys[j] for j in open_], "o", color=f"C{i}", ms=3, mfc="white")
+            for j, k in enumerate(ns):
+                if k in x.get("bounds", {}):
+                    b = x["bounds"][k]
+                    any_bound.add(b)
+                    mark = BOUND_MARKERS[b]
+                    ax.plot([j], [ys[j]], mark, color=f"C{i}", ms=6, mfc="none")
             if x["published"] is not None:
                 ax.axhline(pick(x["published"]), color=f"C{i}", ls="--", lw=0.8)
         ax.set_xticks(n, [f"{k}²" for k in ns])
@@ -523,6 +535,20 @@ def plot_resolution(summary_json: str, out: str) -> None:
                 mfc="white",
                 ls="none",
                 label="not judged (the speeds leave it open or censor it)",
+            )
+        )
+    for b in sorted(any_bound):
+        edge = "top" if b == "at least" else "bottom"
+        key.append(
+            Line2D(
+                [],
+                [],
+                color="0.3",
+                marker=BOUND_MARKERS[b],
+                ms=6,
+                mfc="none",
+                ls="none",
+                label=f"{b} this: the sweep's {edge}",
             )
         )
     fig.legend(handles=key, loc="outside lower center", ncol=4, frameon=False, fontsize=7)
