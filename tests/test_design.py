@@ -114,7 +114,7 @@ def test_the_section_says_where_a_smaller_beta0_is_not_better():
     assert "- j, stable cells at 29 m/s: of 2 steps of beta0, 2 lose, 0 keep, 0 gain." in text
     assert (
         "- j, highest stable speed: of 2 steps of beta0, 1 lose, 0 keep, 1 gain "
-        "(the first that does not lose: 115 to 140 deg, 40 to 41)."
+        "(the first that does not lose: 115 to 140 deg, 40 to ≥ 41)."
     ) in text
     assert "170 deg: top speed none m/s, 0 cells at 29 m/s" in text
     assert "(41 m/s) for j at 140 deg; there the map is flat" in text
@@ -186,6 +186,36 @@ def test_snakemake_design_gives_the_study_values_at_its_knee_angles(tmp_path):
             assert (r["range_low"], r["range_high"]) == (lo, hi)
         else:
             assert math.isnan(r["range_low"]) and math.isnan(r["range_high"])
+
+
+def test_a_step_between_two_highest_speeds_at_the_sweeps_top_is_open_not_kept():
+    """Stable at the sweep's top (41 m/s) at 125 and 140 deg: which of the two runs faster
+    the sweep cannot tell, so that step of beta0 is open, not "keep"; 115 to 125 deg
+    (40 to ≥ 41) gains and 140 to 165 deg (≥ 41 to 30) loses all the same."""
+    rows = [
+        {"leg": "j", "beta0": b, "stable_cells": 5, "v_highest": v, "v_lowest": 3.0,
+         "range_low": 3.0, "range_high": v, "v_swept_min": 1.0, "v_swept_max": 41.0}
+        for b, v in [(115.0, 40.0), (125.0, 41.0), (140.0, 41.0), (165.0, 30.0)]
+    ]  # fmt: skip
+    every = [float(v) for v in range(1, 42)]
+    text = design_section(rows, [115.0, 165.0], 29.0, 41.27, every)
+    assert (
+        "- j, highest stable speed: of 3 steps of beta0, 1 lose, 0 keep, 1 gain, 1 open (both "
+        "knee angles stable at the sweep's top, 41 m/s: either may run faster) (the first that "
+        "does not lose: 115 to 125 deg, 40 to ≥ 41)."
+    ) in text
+    # the cells are no speed: equal counts keep
+    assert (
+        "- j, stable cells at 29 m/s: of 3 steps of beta0, 0 lose, 3 keep, 0 gain (the first "
+        "that does not lose: 115 to 125 deg, 5 to 5)."
+    ) in text
+    # open steps only: no step is known not to lose
+    top = [r for r in rows if r["v_highest"] == 41.0]
+    text = design_section(top, [115.0, 165.0], 29.0, 41.27, every)
+    assert (
+        "- j, highest stable speed: of 1 steps of beta0, 0 lose, 0 keep, 0 gain, 1 open (both "
+        "knee angles stable at the sweep's top, 41 m/s: either may run faster)."
+    ) in text
 
 
 def test_a_map_with_no_step_of_beta0_between_the_paper_angles_says_so():

@@ -89,22 +89,28 @@ def _by_leg(rows):
     return {k: sorted(v, key=lambda r: r["beta0"]) for k, v in out.items()}
 
 
-def _monotone(rows, key, lo, hi):
+def _monotone(rows, key, lo, hi, top=None):
     """Consecutive knee angles in [lo, hi], compared by ``key`` (NaN: lowest): how many
-    steps to a larger beta0 lose, keep and gain, and the first that does not lose."""
+    steps to a larger beta0 lose, keep and gain, how many are open, and the first that does
+    not lose (its two rows). ``top``: the row key of a bound the value is censored at
+    (``v_swept_max`` for the highest stable speed, "≥ top"): a step with both values there
+    is open, since either leg may be the faster; one with a single value there is decided
+    (≥ top against less)."""
     sel = [r for r in rows if lo <= r["beta0"] <= hi]
-    lose = keep = 0
+    lose = keep = open_ = 0
     first = None
     for a, b in zip(sel[:-1], sel[1:], strict=True):
         va, vb = (np.nan_to_num(float(x), nan=-math.inf) for x in (a[key], b[key]))
-        if va > vb:
+        if top is not None and va == a[top] and vb == b[top]:
+            open_ += 1
+        elif va > vb:
             lose += 1
         else:
             keep += va == vb
             if first is None:
-                first = (a["beta0"], b["beta0"], _nan_none(a[key]), _nan_none(b[key]))
+                first = (a, b)
     n = max(0, len(sel) - 1)
-    return lose, keep, n - lose - keep, first
+    return lose, keep, n - lose - keep - open_, open_, first
 
 
 def _fmt(v) -> str:
@@ -197,19 +203,25 @@ def design_section(rows, paper_beta0s, v0: float, k_tilde: float, speeds) -> str
                 "no step of beta0 to compare."
             )
             continue
-        for key, what in (
-            ("stable_cells", f"stable cells at {v0:g} m/s"),
-            ("v_highest", "highest stable speed"),
+        for key, what, top in (
+            ("stable_cells", f"stable cells at {v0:g} m/s", None),
+            ("v_highest", "highest stable speed", "v_swept_max"),
         ):
-            lose, keep, gain, first = _monotone(rs, key, lo, hi)
+            lose, keep, gain, open_, first = _monotone(rs, key, lo, hi, top)
             text = (
-                f"- {leg}, {what}: of {lose + keep + gain} steps of beta0, "
+                f"- {leg}, {what}: of {lose + keep + gain + open_} steps of beta0, "
                 f"{lose} lose, {keep} keep, {gain} gain"
             )
-            if first is not None:
+            if open_:
                 text += (
-                    f" (the first that does not lose: {first[0]:g} to {first[1]:g} deg, "
-                    f"{_fmt(first[2])} to {_fmt(first[3])})"
+                    f", {open_} open (both knee angles stable at the sweep's top, "
+                    f"{rs[0][top]:g} m/s: either may run faster)"
+                )
+            if first is not None:
+                a, b = (_speed(r, key) if top else _fmt(r[key]) for r in first)
+                text += (
+                    f" (the first that does not lose: {first[0]['beta0']:g} to "
+                    f"{first[1]['beta0']:g} deg, {a} to {b})"
                 )
             lines.append(text + ".")
     coarse = _coarse(speeds)
