@@ -4,7 +4,9 @@ One policy for every reading (those check_claims computes and the readings study
 speed for the per-speed claims; one k~ row at every speed for a speed range; and for the
 highest / lowest stable speed a walk in the study's speed step from the study's value to
 the boundary under the new knobs (outward while stable, inward until stable), so a
-boundary that moves by any number of steps is found, never only one step either side.
+boundary that moves by any number of steps is found, never only one step either side. The
+walks step through whole speeds alone, the only ones those claims read
+(``paper_checks.claims``: the paper swept whole m/s), whatever else the study sweeps.
 """
 
 from __future__ import annotations
@@ -22,10 +24,15 @@ def study_start(registry: dict, per_speed: dict) -> dict:
         if e["kind"] not in ("highest_speed", "lowest_speed"):
             continue
         for name in e["published"]:
-            stable = [r["v0"] for r in metrics.read_csv(per_speed[name]) if r["stable_cells"] > 0]
+            rows = metrics.read_csv(per_speed[name])
+            stable = [r["v0"] for r in rows if r["stable_cells"] > 0 and _whole(r["v0"])]
             if stable:
                 out[cid][name] = stable[-1] if e["kind"] == "highest_speed" else stable[0]
     return out
+
+
+def _whole(v) -> bool:
+    return float(v).is_integer()
 
 
 def walk(p, name, start, allowed, up):
@@ -62,7 +69,11 @@ def probes(entry: dict, p, base: dict, allowed: list[float]) -> dict:
             out[name] = list(allowed)
         else:
             up = entry["kind"] == "highest_speed"
+            whole = [v for v in allowed if _whole(v)]
+            if not whole:  # the claim says so (no whole speed swept)
+                out[name] = []
+                continue
             start = base.get(name)
-            start = (allowed[-1] if up else allowed[0]) if start is None else float(start)
-            out[name] = walk(p, name, start, allowed, up)
+            start = (whole[-1] if up else whole[0]) if start is None else float(start)
+            out[name] = walk(p, name, start, whole, up)
     return out

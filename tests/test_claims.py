@@ -523,6 +523,32 @@ def test_no_claim_text_retypes_a_number():
         assert left <= naming, f"{cid}: {sorted(left - naming)} typed in {e['claim']!r}"
 
 
+@pytest.mark.parametrize("kind", ["highest_speed", "lowest_speed"])
+@pytest.mark.parametrize("edge", [3.0, 3.5, 4.0, 5.5])
+def test_the_probes_of_a_study_in_half_steps_read_the_claim_as_every_speed_does(kind, edge):
+    """A study at 1-8 m/s in steps of 0.5: the highest (lowest) stable speed is read on
+    whole speeds, so the walks step through those alone. Walking in the study's half steps,
+    a lowest speed of 5 had only 4.5 below it probed: no whole speed below 5, so 5 was the
+    probes' bottom and "≤ 5", not judged, where every speed gives 5, judged."""
+    from paper_checks.probing import probes
+
+    allowed = [1.0 + 0.5 * i for i in range(15)]
+    up = kind == "highest_speed"
+    full = FakeProvider(
+        {"a": {v: cells(3) if (v <= edge if up else v >= edge) else cells(0) for v in allowed}}
+    )
+    e = {"kind": kind, "published": {"a": 0}}
+    want = measure(full, "X", e)
+    for start in (None, 2.0, 6.0):
+        got = probes(e, full, {} if start is None else {"a": start}, allowed)
+        assert all(v.is_integer() for v in got["a"]), got
+        sub = FakeProvider({"a": {v: full.maps["a"][v] for v in got["a"]}})
+        m = measure(sub, "X", e)
+        assert m["measured"] == want["measured"], (start, got)
+        flag = "top_of_sweep" if up else "bottom_of_sweep"
+        assert m["details"]["a"][flag] == want["details"]["a"][flag] is False, (start, got)
+
+
 @pytest.mark.parametrize("step", [1.0, 2.0])
 @pytest.mark.parametrize("shift", [-3, 0, 4])
 def test_the_probes_walk_to_a_boundary_moved_by_any_number_of_steps(step, shift):
