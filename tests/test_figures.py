@@ -358,7 +358,7 @@ def test_the_design_map_legend_and_titles_keep_off_the_panels(tmp_path, monkeypa
     for leg in ("jcurve", "constant"):
         for b in (115, 140, 165):
             name = f"{leg}-{b}"
-            ds = store.sweep(leg, b, [5.0, 7.0], GRID, 4, 1.0, INTEG, progress=False)
+            ds = store.sweep(leg, b, [5.0, 7.0, 29.0], GRID, 4, 1.0, INTEG, progress=False)
             points.append({"leg": leg, "beta0": float(b), "name": name})
             per_speed.append(metrics.write_csv(metrics.per_speed(ds), tmp_path / f"{name}_s.csv"))
             per_k.append(metrics.write_csv(metrics.per_k_tilde(ds), tmp_path / f"{name}_k.csv"))
@@ -367,4 +367,26 @@ def test_the_design_map_legend_and_titles_keep_off_the_panels(tmp_path, monkeypa
     monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     figures.plot_design(str(tmp_path / "design.csv"), "d.pdf", [115, 165])
     assert _overlaps(drawn[0]) == []
-    assert [t.get_text() for t in drawn[0].legends[0].get_texts()] == ["J-curve", "constant"]
+    assert [t.get_text() for t in drawn[0].legends[0].get_texts()] == [
+        "J-curve",
+        "constant",
+        "at least this: the sweep's top",
+        "at most this: the sweep's bottom",
+    ]
+    # each speed at the sweep's top (bottom) of the table, and no other, is a triangle
+    rows = metrics.read_csv(tmp_path / "design.csv")
+    for i, (key, edge, mark) in enumerate(
+        [("v_highest", "v_swept_max", "^"), ("v_lowest", "v_swept_min", "v")]
+    ):
+        ax = drawn[0].axes[i]
+        for leg in ("jcurve", "constant"):
+            want = [r["beta0"] for r in rows if r["leg"] == leg and r[key] == r[edge]]
+            color = ax.lines[[ln.get_label() for ln in ax.lines].index(styles.MODEL_LABEL[leg])]
+            got = [
+                x
+                for ln in ax.lines
+                if ln.get_marker() == mark and ln.get_color() == color.get_color()
+                for x in ln.get_xdata()
+            ]
+            assert got == want, (key, leg)
+    assert any(r["v_highest"] < r["v_swept_max"] for r in rows)  # a speed that is no bound

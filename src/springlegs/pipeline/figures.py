@@ -319,9 +319,15 @@ def plot_fig8(rm: str, out: str) -> None:
     _save(fig, out)
 
 
+#: the marker of a value only bounded by the sweep (:func:`paper_checks.verdicts.bound_of`)
+BOUND_MARKERS = {"at least": "^", "at most": "v"}
+
+
 def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
     """The design map: each knee spring's metrics against beta0 [deg], one curve per spring
-    (``jobs.design`` table), the paper's knee angles ``paper_beta0s`` marked."""
+    (``jobs.design`` table), the paper's knee angles ``paper_beta0s`` marked; a speed at the
+    sweep's top (bottom) a triangle up (down), as the table's "≥" ("≤"): the leg may run
+    faster (slower)."""
     plt.rcParams.update(STYLE)
     rows = metrics.read_csv(design_csv)
     legs = list(dict.fromkeys(r["leg"] for r in rows))
@@ -335,9 +341,19 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
         ("k_min", f"minimum {_K} at {r0['v0']:g} m/s [1]"),
     ]
     fig, axs = plt.subplots(2, 3, figsize=(10.5, 6.4), sharex=True, layout="constrained")
+    bounded = set()
+
+    def bounds(ax, b, v, edge, bound, color):
+        """The values of ``v`` at the sweep's edge ``edge`` (per row) marked as a bound."""
+        at = np.asarray(v, dtype=float) == np.asarray(edge, dtype=float)
+        if at.any():
+            bounded.add(bound)
+            ax.plot(b[at], np.asarray(v)[at], BOUND_MARKERS[bound], color=color, ms=6, mfc="none")
+
     for i, leg in enumerate(legs):
         rs = [r for r in rows if r["leg"] == leg]
         b = np.array([r["beta0"] for r in rs])
+        top, bottom = ([r[k] for r in rs] for k in ("v_swept_max", "v_swept_min"))
         st = {
             "color": styles.PALETTE[i % len(styles.PALETTE)],
             "ls": styles.MODEL_LINESTYLE.get(leg, styles.DATA_LINESTYLE),
@@ -352,13 +368,20 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
                 ax.plot(b, hi, **st)
                 ax.plot(b, lo, color=st["color"], ls=st["ls"], lw=0.8)
                 ax.fill_between(b, lo, hi, color=st["color"], alpha=0.08)
+                bounds(ax, b, hi, top, "at least", st["color"])
+                bounds(ax, b, lo, bottom, "at most", st["color"])
             elif key == "alpha":
                 ax.plot(b, [r["alpha1_deg"] for r in rs], **st)
                 ax.plot(
                     b, [r["alpha2_deg"] for r in rs], color=st["color"], ls="", marker="o", ms=2
                 )
             else:
-                ax.plot(b, np.array([r[key] for r in rs], dtype=float), **st)
+                v = np.array([r[key] for r in rs], dtype=float)
+                ax.plot(b, v, **st)
+                if key == "v_highest":
+                    bounds(ax, b, v, top, "at least", st["color"])
+                elif key == "v_lowest":
+                    bounds(ax, b, v, bottom, "at most", st["color"])
     for ax, (_key, title) in zip(axs.ravel(), panels, strict=True):
         ax.set_title(title)
         for pb in paper_beta0s:
@@ -366,6 +389,12 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
     for ax in axs[-1]:
         ax.set_xlabel(r"knee angle $\beta_0$ [deg] (dotted: the paper's)")
     fig.suptitle(r"Design map over the knee angle $\beta_0$", fontsize=9)
+    for bound in sorted(bounded):
+        edge = "top" if bound == "at least" else "bottom"
+        axs[0, 0].plot(
+            [], [], BOUND_MARKERS[bound], color="0.3", ms=6, mfc="none",
+            label=f"{bound} this: the sweep's {edge}",
+        )  # fmt: skip
     _legend_outside(fig, axs[0, 0], "lower center")
     _save(fig, out)
 
@@ -429,10 +458,6 @@ def plot_readings(matrix_csv: str, out: str) -> None:
         frameon=False,
     )
     _save(fig, out)
-
-
-#: the marker of a value only bounded by the sweep (:func:`paper_checks.verdicts.bound_of`)
-BOUND_MARKERS = {"at least": "^", "at most": "v"}
 
 
 def plot_resolution(summary_json: str, out: str) -> None:
