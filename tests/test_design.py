@@ -218,6 +218,20 @@ def test_a_step_between_two_highest_speeds_at_the_sweeps_top_is_open_not_kept():
     ) in text
 
 
+def test_only_an_end_beyond_which_the_leg_may_run_is_censored():
+    """A leg stable only at the sweep's bottom (1 m/s) has a highest stable speed of 1, a
+    value (2 m/s is swept and unstable), and one stable only at its top a lowest of 41: "≤"
+    marks a lower end at the bottom and "≥" an upper end at the top, no other."""
+    rows = [
+        {"leg": "j", "beta0": b, "stable_cells": 1, "v_highest": v, "v_lowest": v,
+         "range_low": v, "range_high": v, "v_swept_min": 1.0, "v_swept_max": 41.0}
+        for b, v in [(115.0, 1.0), (165.0, 41.0)]
+    ]  # fmt: skip
+    text = design_section(rows, [115.0, 165.0], 29.0, 41.27, [float(v) for v in range(1, 42)])
+    assert "| j | 115 | ≤ 1 | 1 | 1 | ≤ 1 to 1 |" in text
+    assert "| j | 165 | 41 | ≥ 41 | 1 | 41 to ≥ 41 |" in text
+
+
 def test_a_map_with_no_step_of_beta0_between_the_paper_angles_says_so():
     """A design map whose knee angles (here 110, 140, 170 deg) hold fewer than two between
     the paper's 115 and 165 deg has no step of beta0 there: its Q6 line says so, rather

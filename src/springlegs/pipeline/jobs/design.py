@@ -119,12 +119,15 @@ def _fmt(v) -> str:
 
 
 def _speed(row: dict, key: str) -> str:
-    """A speed of the design table [m/s], censored where it is the sweep's bottom or top:
-    "≤ 1" (the leg may be stable slower), "≥ 92" (or faster)."""
+    """A speed of the design table [m/s], censored where a lower end (``v_lowest``,
+    ``range_low``) is the sweep's bottom, "≤ 1" (the leg may be stable slower), or an upper
+    end (``v_highest``, ``range_high``) its top, "≥ 92" (or faster). A highest speed at the
+    bottom (stable there alone) or a lowest at the top is a value: the sweep sees past it."""
     v = _nan_none(row[key])
-    if v is not None and v == row["v_swept_min"]:
+    lower = key in ("v_lowest", "range_low")
+    if v is not None and lower and v == row["v_swept_min"]:
         return f"≤ {v:g}"
-    if v is not None and v == row["v_swept_max"]:
+    if v is not None and not lower and v == row["v_swept_max"]:
         return f"≥ {v:g}"
     return _fmt(v)
 
