@@ -389,16 +389,22 @@ def _speeds_in(p, names, lo, hi) -> list[float]:
 
 
 # --------------------------------------------------------------------------- quantitative
+def whole(speeds) -> list[float]:
+    """The whole speeds [m/s] of ``speeds``, sorted: the paper swept whole m/s, and its speed
+    claims (C1–C5) are read on those alone."""
+    return sorted(float(x) for x in speeds if float(x).is_integer())
+
+
 def _whole_speeds(p, name) -> list[float]:
     """The whole speeds [m/s] swept for ``name``, sorted: the paper swept whole m/s, and its
     speed claims (C1–C5) are read on those alone."""
     v = p.speeds(name)
     if not v:
         raise NotEvaluated(f"{name}: no speeds to evaluate")
-    whole = sorted(float(x) for x in v if float(x).is_integer())
-    if not whole:
+    out = whole(v)
+    if not out:
         raise NotEvaluated(f"{name}: no whole speed swept (the paper's speeds are whole m/s)")
-    return whole
+    return out
 
 
 def _open_ends(det: dict, below: list, above: list) -> dict:

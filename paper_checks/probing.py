@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from springlegs import metrics
 
+from .claims import whole
+
 
 def study_start(registry: dict, per_speed: dict) -> dict:
     """Claim -> configuration -> the study's own highest / lowest stable speed, where a
@@ -25,14 +27,10 @@ def study_start(registry: dict, per_speed: dict) -> dict:
             continue
         for name in e["published"]:
             rows = metrics.read_csv(per_speed[name])
-            stable = [r["v0"] for r in rows if r["stable_cells"] > 0 and _whole(r["v0"])]
+            stable = whole(r["v0"] for r in rows if r["stable_cells"] > 0)
             if stable:
                 out[cid][name] = stable[-1] if e["kind"] == "highest_speed" else stable[0]
     return out
-
-
-def _whole(v) -> bool:
-    return float(v).is_integer()
 
 
 def walk(p, name, start, allowed, up):
@@ -69,11 +67,11 @@ def probes(entry: dict, p, base: dict, allowed: list[float]) -> dict:
             out[name] = list(allowed)
         else:
             up = entry["kind"] == "highest_speed"
-            whole = [v for v in allowed if _whole(v)]
-            if not whole:  # the claim says so (no whole speed swept)
+            speeds = whole(allowed)
+            if not speeds:  # the claim says so (no whole speed swept)
                 out[name] = []
                 continue
             start = base.get(name)
-            start = (whole[-1] if up else whole[0]) if start is None else float(start)
-            out[name] = walk(p, name, start, whole, up)
+            start = (speeds[-1] if up else speeds[0]) if start is None else float(start)
+            out[name] = walk(p, name, start, speeds, up)
     return out
