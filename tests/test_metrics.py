@@ -85,3 +85,21 @@ def test_grid_row_is_the_node_at_a_claims_k_tilde_or_an_error(n, row):
     else:
         assert metrics.grid_row(k, 41.2698) == row
         assert metrics.grid_row(k, k[row]) == row
+
+
+@pytest.mark.parametrize(
+    ("v", "lower", "want"),
+    [
+        (1.0, True, "at most"),  # a lowest stable speed at the sweep's bottom: maybe slower
+        (41.0, False, "at least"),  # a highest at its top: maybe faster
+        (1.0, False, None),  # a highest at the bottom: stable there alone, 2 m/s was swept
+        (41.0, True, None),  # a lowest at the top: 40 m/s was swept
+        (7.0, True, None),
+        (7.0, False, None),
+        (math.nan, False, None),  # never stable
+        (None, True, None),
+    ],
+)
+def test_a_speed_is_a_bound_only_at_the_sweeps_edge_that_it_ends(v, lower, want):
+    """The design table's "≤"/"≥" and the design figure's triangles (metrics.swept_bound)."""
+    assert metrics.swept_bound(v, 1.0, 41.0, lower) == want

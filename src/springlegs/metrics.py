@@ -89,6 +89,18 @@ def speed_range(stable_row: np.ndarray, v0: np.ndarray) -> tuple[float, float, b
     return float(v0[idx[0]]), float(v0[idx[-1]]), contiguous, int(idx.size)
 
 
+def swept_bound(v, swept_min: float, swept_max: float, lower: bool) -> str | None:
+    """Whether a speed [m/s] derived from a sweep of ``swept_min``..``swept_max`` m/s is a
+    bound: "at most" for a lower end (``lower``: a lowest stable speed, a range's low end)
+    at the sweep's bottom, since the leg may be stable slower; "at least" for an upper end
+    at its top; else None (a value the sweep sees past, or NaN/None)."""
+    if v is None or math.isnan(v):
+        return None
+    if lower:
+        return "at most" if v == swept_min else None
+    return "at least" if v == swept_max else None
+
+
 def per_speed(ds: xr.Dataset) -> list[dict]:
     """One row per v0: stable cells, alpha1/alpha2 (cells and deg), minimum k_tilde."""
     st = stable_mask(ds).values

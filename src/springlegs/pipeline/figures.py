@@ -343,17 +343,24 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
     fig, axs = plt.subplots(2, 3, figsize=(10.5, 6.4), sharex=True, layout="constrained")
     bounded = set()
 
-    def bounds(ax, b, v, edge, bound, color):
-        """The values of ``v`` at the sweep's edge ``edge`` (per row) marked as a bound."""
-        at = np.asarray(v, dtype=float) == np.asarray(edge, dtype=float)
-        if at.any():
-            bounded.add(bound)
-            ax.plot(b[at], np.asarray(v)[at], BOUND_MARKERS[bound], color=color, ms=6, mfc="none")
+    def bounds(ax, rs, key, lower, color):
+        """The speeds ``key`` of the rows ``rs`` the sweep censors (``metrics.swept_bound``;
+        ``lower``: a lower end), marked as bounds, as the design table writes them."""
+        for bound in ("at least", "at most"):
+            at = [
+                r for r in rs
+                if metrics.swept_bound(r[key], r["v_swept_min"], r["v_swept_max"], lower) == bound
+            ]  # fmt: skip
+            if at:
+                bounded.add(bound)
+                ax.plot(
+                    [r["beta0"] for r in at], [r[key] for r in at], BOUND_MARKERS[bound],
+                    color=color, ms=6, mfc="none",
+                )  # fmt: skip
 
     for i, leg in enumerate(legs):
         rs = [r for r in rows if r["leg"] == leg]
         b = np.array([r["beta0"] for r in rs])
-        top, bottom = ([r[k] for r in rs] for k in ("v_swept_max", "v_swept_min"))
         st = {
             "color": styles.PALETTE[i % len(styles.PALETTE)],
             "ls": styles.MODEL_LINESTYLE.get(leg, styles.DATA_LINESTYLE),
@@ -368,8 +375,8 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
                 ax.plot(b, hi, **st)
                 ax.plot(b, lo, color=st["color"], ls=st["ls"], lw=0.8)
                 ax.fill_between(b, lo, hi, color=st["color"], alpha=0.08)
-                bounds(ax, b, hi, top, "at least", st["color"])
-                bounds(ax, b, lo, bottom, "at most", st["color"])
+                bounds(ax, rs, "range_high", False, st["color"])
+                bounds(ax, rs, "range_low", True, st["color"])
             elif key == "alpha":
                 ax.plot(b, [r["alpha1_deg"] for r in rs], **st)
                 ax.plot(
@@ -378,10 +385,8 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
             else:
                 v = np.array([r[key] for r in rs], dtype=float)
                 ax.plot(b, v, **st)
-                if key == "v_highest":
-                    bounds(ax, b, v, top, "at least", st["color"])
-                elif key == "v_lowest":
-                    bounds(ax, b, v, bottom, "at most", st["color"])
+                if key in ("v_highest", "v_lowest"):
+                    bounds(ax, rs, key, key == "v_lowest", st["color"])
     for ax, (_key, title) in zip(axs.ravel(), panels, strict=True):
         ax.set_title(title)
         for pb in paper_beta0s:

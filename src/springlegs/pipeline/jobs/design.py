@@ -118,18 +118,24 @@ def _fmt(v) -> str:
     return "none" if v is None else f"{v:g}"
 
 
+#: the design table's speeds [m/s] that end a range below (the rest end it above)
+LOWER_ENDS = ("v_lowest", "range_low")
+
+
+def edge_bound(row: dict, key: str) -> str | None:
+    """``metrics.swept_bound`` of the speed ``key`` of a design row: "≤" for a lower end
+    (``LOWER_ENDS``) at the sweep's bottom, "≥" for an upper end (``v_highest``,
+    ``range_high``) at its top. A highest speed at the bottom (stable there alone) or a
+    lowest at the top is a value: the sweep sees past it."""
+    return metrics.swept_bound(
+        _nan_none(row[key]), row["v_swept_min"], row["v_swept_max"], key in LOWER_ENDS
+    )
+
+
 def _speed(row: dict, key: str) -> str:
-    """A speed of the design table [m/s], censored where a lower end (``v_lowest``,
-    ``range_low``) is the sweep's bottom, "≤ 1" (the leg may be stable slower), or an upper
-    end (``v_highest``, ``range_high``) its top, "≥ 92" (or faster). A highest speed at the
-    bottom (stable there alone) or a lowest at the top is a value: the sweep sees past it."""
-    v = _nan_none(row[key])
-    lower = key in ("v_lowest", "range_low")
-    if v is not None and lower and v == row["v_swept_min"]:
-        return f"≤ {v:g}"
-    if v is not None and not lower and v == row["v_swept_max"]:
-        return f"≥ {v:g}"
-    return _fmt(v)
+    """A speed of the design table [m/s], "≤ 1" or "≥ 92" where ``edge_bound`` says so."""
+    sign = {"at most": "≤ ", "at least": "≥ ", None: ""}[edge_bound(row, key)]
+    return f"{sign}{_fmt(row[key])}"
 
 
 def _swept(rows) -> str:
