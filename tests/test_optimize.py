@@ -3,6 +3,7 @@ objectives, a seeded study, workers sharing one storage, a killed worker, bad in
 
 import copy
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -18,7 +19,8 @@ from springlegs import metrics
 from springlegs.objectives import leg_objectives
 from springlegs.pipeline import config as study
 from springlegs.pipeline import optimize as opt
-from springlegs.pipeline.jobs.design import design_row
+from springlegs.pipeline.jobs.design import design_row, edge_bound
+from springlegs.pipeline.jobs.optimize import bounds
 from springlegs.simulate import sweep_cells
 from springlegs.springs import Spring
 from workflow import ROOT, repo_env, snakemake
@@ -30,7 +32,7 @@ def search_config(storage: str = "sqlite:////tmp/unused.db", **optimize) -> dict
     """The smoke study on more speeds (so the three objectives differ between springs)
     with a small search."""
     c = copy.deepcopy(SMOKE)
-    c["speeds"] = {"start": 5, "stop": 29, "step": 4}
+    c["speeds"] = {"start": 1, "stop": 29, "step": 4}  # 1 m/s: a speed range ending at 5 is exact
     c["figures"]["fig6_speeds"] = [5, 9, 13]
     c["optimize"] = {**c["optimize"], "v0": 9, "storage": storage, **optimize}
     return c
@@ -304,10 +306,18 @@ def test_the_search_writes_its_tables_and_figure(searched):
     assert [t["slot"] for t in sorted(trials, key=lambda t: t["slot"])] == list(range(12))
     pareto = metrics.read_csv(res / "optimize" / "pareto.csv")
     objs = opt.settings(search_config("sqlite:///results/optimize/search.db"))["objectives"]
-    front = opt.pareto_front([{"values": t} for t in trials], objs)
+    front = opt.pareto_front([{"values": t, "bounds": bounds(t)} for t in trials], objs)
     assert sorted(p["trial"] for p in pareto) == sorted(t["values"]["trial"] for t in front)
     md = (res / "optimize" / "optimize.md").read_text()
     assert f"holds {len(pareto)} design(s)" in md and "jcurve-115" in md
+    refs = metrics.read_csv(res / "optimize" / "references.csv")
+    censored = [r["name"] for r in refs if r["role"] == "configuration" and bounds(r)]
+    assert "jcurve-115" in censored  # stable at the sweep's top, 29 m/s
+    for name in censored:  # never beaten for sure where it is a bound
+        assert re.search(rf"- {name} \([^)]*\) is on the front: no trial surely", md), name
+    for p in pareto:  # a value the sweep censors is written as a bound
+        cells = [f"{'≥ ' if o in bounds(p) else ''}{p[o]:g}" for o in objs]
+        assert f"| {p['trial']} | {p['beta0']:g} | {' | '.join(cells)} |" in md
     assert "**The study's configurations against the front**" in md  # a study's own legs too
     import statistics
 
@@ -347,6 +357,41 @@ def test_each_pareto_design_through_the_pipeline_gives_the_searchs_values(search
         assert p["speed_range"] == np.nan_to_num(row["range_high"] - row["range_low"])
         assert p["highest_speed"] == np.nan_to_num(row["v_highest"])
         assert p["stable_cells"] == row["stable_cells"]
+        # a value the sweep censors is a bound by the design map's rule too
+        ends = [edge_bound(row, k) for k in ("range_low", "range_high")]
+        assert ("speed_range" in bounds(p)) == any(ends)
+        assert ("highest_speed" in bounds(p)) == bool(edge_bound(row, "v_highest"))
+
+
+def test_a_value_at_the_sweeps_edge_is_a_lower_bound():
+    """SLIP on 1-29 m/s: its highest stable speed (21) and its speed range in the row (5 to
+    17) are values. Cut the sweep at 21 m/s and the same 21 is "at least 21"; start it at 5
+    and the range is "at least 12", since the leg may be stable slower."""
+
+    def slip(**speeds):
+        cfg = search_config()
+        cfg["speeds"] |= speeds
+        return opt.evaluate_bounded(cfg, opt.settings(cfg), {"model": "slip"})
+
+    values, bounded = slip()
+    assert (values["highest_speed"], values["speed_range"], bounded) == (21.0, 12.0, ())
+    assert slip(stop=21) == (values, ("highest_speed",))
+    assert slip(start=5) == (values, ("speed_range",))
+
+
+def test_no_design_surely_dominates_a_value_the_sweep_censors():
+    """Design a is known to beat b only where b's value is exact: b's "at least 29 m/s" may
+    be faster than a's 29, so the front keeps b, and a bound of a's own does not protect a."""
+    objs = ("highest_speed", "stable_cells")
+    a = {"values": {"highest_speed": 29.0, "stable_cells": 16}, "bounds": ("highest_speed",)}
+    b = {"values": {"highest_speed": 29.0, "stable_cells": 13}, "bounds": ("highest_speed",)}
+    c = {"values": {"highest_speed": 25.0, "stable_cells": 12}, "bounds": ()}
+    assert opt.dominates(a["values"], b["values"], objs)  # by the values alone
+    assert not opt.dominates(a["values"], b["values"], objs, b["bounds"])
+    assert opt.dominates(a["values"], c["values"], objs, c["bounds"])
+    assert opt.dominates(c["values"], b["values"], objs[1:], b["bounds"]) is False
+    assert opt.pareto_front([a, b, c], objs) == [a, b]
+    assert opt.pareto_front([a, {**b, "bounds": ()}, c], objs) == [a]
 
 
 def test_the_ci_check_of_a_search_passes_and_fails_on_a_broken_table(searched, tmp_path):

@@ -17,6 +17,7 @@ from pathlib import Path
 from springlegs import metrics
 from springlegs.pipeline import config as study
 from springlegs.pipeline import optimize as opt
+from springlegs.pipeline.jobs.optimize import bounds
 
 
 def problems(workdir: Path, config: dict) -> list[str]:
@@ -31,7 +32,8 @@ def problems(workdir: Path, config: dict) -> list[str]:
     if len({tuple(t[k] for k in params) for t in trials}) != len(trials):
         out.append("trials.csv: two trials drew the same design")
     objs = s["objectives"]
-    front = {r["values"]["trial"] for r in opt.pareto_front([{"values": t} for t in trials], objs)}
+    rows = [{"values": t, "bounds": bounds(t)} for t in trials]
+    front = {r["values"]["trial"] for r in opt.pareto_front(rows, objs)}
     pareto = metrics.read_csv(res / "optimize" / "pareto.csv")
     if {p["trial"] for p in pareto} != front:
         out.append(

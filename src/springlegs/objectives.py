@@ -12,7 +12,10 @@ metrics give (``tests/test_optimize.py`` runs the pipeline on a found design):
 * ``stable_cells``: stable cells of the grid at speed ``v0`` (Fig. 6; C6, Q5).
 
 Every objective is maximised. A cell's steps do not depend on which other cells are
-computed with it (each is its own run), so computing a subset is exact.
+computed with it (each is its own run), so computing a subset is exact. A value the sweep
+censors is a lower bound (``leg_objectives_bounded``): a highest speed at the sweep's top,
+and a speed range whose row is stable at the sweep's top or bottom (the leg may be stable
+faster or slower), as the design map writes them (``metrics.swept_bound``).
 """
 
 from __future__ import annotations
@@ -39,18 +42,20 @@ def check_objectives(which) -> tuple[str, ...]:
     return tuple(o for o in OBJECTIVES if o in which)
 
 
-def leg_objectives(
+def leg_objectives_bounded(
     params: dict,
     speeds,
     k_tilde: float,
     v0: float,
     which=OBJECTIVES,
     threads: int | None = None,
-) -> dict:
+) -> tuple[dict, tuple[str, ...]]:
     """The objectives ``which`` of the leg of sweep parameters ``params`` on the swept
     ``speeds`` [m/s] (ascending): the speed range in the row ``k_tilde`` (a grid node,
     ``metrics.grid_row``), the highest stable speed, the stable cells at ``v0`` (one of
-    ``speeds``). Returns objective -> value (floats; stable cells an int)."""
+    ``speeds``). Returns objective -> value (floats; stable cells an int), and the
+    objectives whose value is a lower bound, since the sweep censors it (in the order of
+    OBJECTIVES)."""
     which = check_objectives(which)
     speeds = np.asarray(sorted(float(v) for v in speeds))
     grid = Grid(**params["grid"])
@@ -73,13 +78,17 @@ def leg_objectives(
         )[0]
         return steps == params["max_steps"]
 
-    out = {}
+    out, bounded = {}, set()
     lower = -1  # index into speeds of a speed known to have a stable cell
     if "speed_range" in which or "highest_speed" in which:
         row = stable(speeds, k[[metrics.grid_row(k, k_tilde)]])[:, 0, :]
         lo, hi, _, n = metrics.speed_range(row, speeds)
         if "speed_range" in which:
             out["speed_range"] = float(hi - lo) if n else 0.0
+            ends = [metrics.swept_bound(lo, speeds[0], speeds[-1], True),
+                    metrics.swept_bound(hi, speeds[0], speeds[-1], False)]  # fmt: skip
+            if n and any(ends):
+                bounded.add("speed_range")
         if n:
             lower = int(np.flatnonzero(speeds == hi)[0])
     if "stable_cells" in which:
@@ -96,4 +105,18 @@ def leg_objectives(
             if stable([speeds[i]], k).any():
                 out["highest_speed"] = float(speeds[i])
                 break
-    return {o: out[o] for o in which}
+        if metrics.swept_bound(out["highest_speed"] or None, speeds[0], speeds[-1], False):
+            bounded.add("highest_speed")
+    return {o: out[o] for o in which}, tuple(o for o in which if o in bounded)
+
+
+def leg_objectives(
+    params: dict,
+    speeds,
+    k_tilde: float,
+    v0: float,
+    which=OBJECTIVES,
+    threads: int | None = None,
+) -> dict:
+    """The values of :func:`leg_objectives_bounded` alone."""
+    return leg_objectives_bounded(params, speeds, k_tilde, v0, which, threads)[0]

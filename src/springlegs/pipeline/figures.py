@@ -49,12 +49,14 @@ def _save(fig, out: str | Path) -> None:
     plt.close(fig)
 
 
-def _legend_outside(fig, ax, where: str = "right upper", max_rows: int = 20) -> None:
+def _legend_outside(
+    fig, ax, where: str = "right upper", max_rows: int = 20, max_cols: int = 6
+) -> None:
     """The axes' legend beside the panels (constrained layout), never over the data: one
-    column per ``max_rows`` entries on the right, up to six columns below."""
+    column per ``max_rows`` entries on the right, up to ``max_cols`` columns below."""
     handles, labels = ax.get_legend_handles_labels()
     if where.startswith("lower"):
-        ncol = min(len(labels), 6)
+        ncol = min(len(labels), max_cols)
     else:
         ncol = max(1, -(-len(labels) // max_rows))
     fig.legend(handles, labels, loc=f"outside {where}", ncol=ncol, frameon=False)
@@ -615,7 +617,8 @@ def plot_optimize(trials_csv, pareto_csv, references_csv, s: dict, out: str) -> 
         layout="constrained",
     )
     colors = {r["trial"]: styles.PALETTE[i % len(styles.PALETTE)] for i, r in enumerate(pareto)}
-    markers = "sD^v<>ph"
+    markers = "sD<>phX*"  # not BOUND_MARKERS
+    bounded = False
     for i, (a, b) in enumerate(pairs):
         p = ax[f"p{i}"]
         p.scatter(
@@ -648,6 +651,20 @@ def plot_optimize(trials_csv, pareto_csv, references_csv, s: dict, out: str) -> 
                 label=r["name"] if i == 0 else None,
                 zorder=4,
             )
+        censored = [r for r in [*trials, *refs] if {a, b} & set(str(r["bounds"]).split())]
+        if censored:
+            p.scatter(
+                [r[a] for r in censored],
+                [r[b] for r in censored],
+                s=70,
+                marker=BOUND_MARKERS["at least"],
+                facecolor="none",
+                edgecolor="0.3",
+                lw=0.6,
+                label="at least this (the sweep's edge)" if not bounded else None,
+                zorder=5,
+            )
+            bounded = True
         p.set_xlabel(label[a])
         p.set_ylabel(label[b])
     c = ax["c"]
@@ -680,6 +697,6 @@ def plot_optimize(trials_csv, pareto_csv, references_csv, s: dict, out: str) -> 
     fig.suptitle(
         f"Spring search: {len(trials)} trials, {len(pareto)} on the Pareto front", fontsize=9
     )
-    if pairs:
-        _legend_outside(fig, ax["p0"], "lower center")
+    if pairs:  # columns of about 1.6 in
+        _legend_outside(fig, ax["p0"], "lower center", max_cols=int(fig.get_figwidth() // 1.6))
     _save(fig, out)

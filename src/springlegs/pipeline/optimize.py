@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..objectives import check_objectives, leg_objectives
+from ..objectives import check_objectives, leg_objectives_bounded
 from ..simulate import Grid
 from .config import ConfigError, leg_sweep_params, speeds
 
@@ -140,6 +140,7 @@ def study_name(config: dict, s: dict) -> str:
         "startup_trials",
     )
     what = {k: s.get(k) for k in keys} | {"sweep": sweep, "speeds": speeds(config)}
+    what["record"] = ["values", "bounds"]  # what a trial records (user attribute "bounds")
     return f"{s['family']}-{_hash(what)}"
 
 
@@ -169,9 +170,12 @@ def design_of(params: dict, s: dict) -> dict:
     return c
 
 
-def evaluate(config: dict, s: dict, configuration: dict, threads: int | None = None) -> dict:
-    """The objectives of a leg (a configuration mapping) in this study."""
-    return leg_objectives(
+def evaluate_bounded(
+    config: dict, s: dict, configuration: dict, threads: int | None = None
+) -> tuple[dict, tuple[str, ...]]:
+    """The objectives of a leg (a configuration mapping) in this study, and those of them
+    whose value is a lower bound (``objectives.leg_objectives_bounded``)."""
+    return leg_objectives_bounded(
         leg_sweep_params(config, configuration),
         speeds(config),
         s["k_tilde"],
@@ -179,6 +183,11 @@ def evaluate(config: dict, s: dict, configuration: dict, threads: int | None = N
         s["objectives"],
         threads,
     )
+
+
+def evaluate(config: dict, s: dict, configuration: dict, threads: int | None = None) -> dict:
+    """The objectives of a leg (a configuration mapping) in this study."""
+    return evaluate_bounded(config, s, configuration, threads)[0]
 
 
 def open_storage(spec: str):
@@ -279,8 +288,9 @@ def run_worker(config: dict, worker: int, threads: int | None = None, progress=T
         ran.append(trial.number)
         suggest(trial, s)
         t0 = time.perf_counter()
-        values = evaluate(config, s, design_of(trial.params, s), threads)
+        values, bounds = evaluate_bounded(config, s, design_of(trial.params, s), threads)
         trial.set_user_attr("seconds", round(time.perf_counter() - t0, 3))
+        trial.set_user_attr("bounds", list(bounds))
         return [values[o] for o in s["objectives"]]
 
     bar = tqdm(todo, f"search worker {worker}", unit="trial", file=sys.stderr, disable=not progress)
@@ -298,8 +308,8 @@ def run_worker(config: dict, worker: int, threads: int | None = None, progress=T
 
 def complete_trials(config: dict, s: dict) -> list[dict]:
     """The search's complete trials of slots 0 .. trials-1, by trial number: ``trial``,
-    ``slot``, ``worker``, ``retry_of``, ``params`` and ``values`` (objective -> value;
-    stable cells as int)."""
+    ``slot``, ``worker``, ``retry_of``, ``params``, ``values`` (objective -> value;
+    stable cells as int) and ``bounds`` (the objectives whose value is a lower bound)."""
     from optuna.trial import TrialState
 
     _quiet_optuna()
@@ -321,6 +331,7 @@ def complete_trials(config: dict, s: dict) -> list[dict]:
                 "retry_of": t.user_attrs.get("retry_of", retried(t)),
                 "params": dict(t.params),
                 "values": values,
+                "bounds": tuple(t.user_attrs["bounds"]),
             }
         )
     return sorted(out, key=lambda r: r["trial"])
@@ -333,15 +344,25 @@ def retried(trial) -> int | None:
     return RetryHeartbeatStaleTrialCallback.retried_trial_number(trial)
 
 
-def dominates(a: dict, b: dict, objectives) -> bool:
-    """Objective values ``a`` are at least ``b``'s in every objective and above in one."""
-    return all(a[o] >= b[o] for o in objectives) and any(a[o] > b[o] for o in objectives)
+def dominates(a: dict, b: dict, objectives, b_bounds=()) -> bool:
+    """Objective values ``a`` are surely at least ``b``'s in every objective and above in
+    one. ``b_bounds``: the objectives where ``b``'s value is a lower bound (the sweep
+    censors it), so that no value is surely at least ``b``'s there; ``a``'s own bounds
+    only make ``a`` larger."""
+    return (
+        not set(b_bounds) & set(objectives)
+        and all(a[o] >= b[o] for o in objectives)
+        and any(a[o] > b[o] for o in objectives)
+    )
 
 
 def pareto_front(rows: list[dict], objectives) -> list[dict]:
-    """The rows (each with ``values``) no other row dominates, in their order."""
+    """The rows (each with ``values`` and ``bounds``) no other row surely dominates, in
+    their order."""
     return [
         r
         for r in rows
-        if not any(dominates(q["values"], r["values"], objectives) for q in rows if q is not r)
+        if not any(
+            dominates(q["values"], r["values"], objectives, r["bounds"]) for q in rows if q is not r
+        )
     ]

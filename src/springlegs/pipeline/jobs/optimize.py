@@ -28,7 +28,23 @@ def _interior_y(c: dict) -> dict:
 def _trial_row(r: dict, s: dict) -> dict:
     row = {k: ("" if r[k] is None else r[k]) for k in opt.TRIAL_COLUMNS}
     row |= {k: float(v) for k, v in r["params"].items()}
-    return row | _interior_y(opt.design_of(r["params"], s)) | r["values"]
+    row |= _interior_y(opt.design_of(r["params"], s)) | r["values"]
+    return row | {"bounds": " ".join(r["bounds"])}
+
+
+def bounds(row: dict) -> tuple[str, ...]:
+    """The objectives whose value is a lower bound in a row of the tables (column
+    ``bounds``: names separated by spaces; the sweep censors those values)."""
+    return tuple(str(row.get("bounds") or "").split())
+
+
+def gain_text(o: str, gain: float, design: dict, ref: dict) -> str:
+    """A design's gain in objective ``o`` over its reference leg: "≥ +7" when the design's
+    value is a lower bound, "≤ -3" when the reference's is, "open" when both are."""
+    d, r = o in bounds(design), o in bounds(ref)
+    if d and r:
+        return "open"
+    return f"{'≥ ' if d else '≤ ' if r else ''}{gain:+g}"
 
 
 def references(config: dict, s: dict, beta0s, threads=None) -> list[dict]:
@@ -44,9 +60,11 @@ def references(config: dict, s: dict, beta0s, threads=None) -> list[dict]:
         legs += [(ref, "same beta0", {"model": ref})]
     out = []
     for name, role, c in legs:
-        values = opt.evaluate(config, s, c, threads)
+        values, bounded = opt.evaluate_bounded(config, s, c, threads)
         out.append(
-            {"name": name, "role": role, "model": c["model"], "beta0": c.get("beta0", "")} | values
+            {"name": name, "role": role, "model": c["model"], "beta0": c.get("beta0", "")}
+            | values
+            | {"bounds": " ".join(bounded)}
         )
     return out
 
@@ -78,6 +96,7 @@ def write_tables(config: dict, out: dict, threads=None) -> dict:
             {"trial": r["trial"], "model": c["model"], "beta0": c.get("beta0", "")}
             | r["values"]
             | {f"gain_{o}": r["values"][o] - ref[o] for o in objs}
+            | {"bounds": " ".join(r["bounds"]), "reference_bounds": ref["bounds"]}
             | _interior_y(c)
             | {
                 "spring_points": spring_points_text(c["spring"]["points"]),
@@ -89,61 +108,76 @@ def write_tables(config: dict, out: dict, threads=None) -> dict:
     return {"trials": trials, "pareto": pareto, "references": refs}
 
 
-def _num(o: str, v, top: float) -> str:
-    """An objective's value; a highest speed at the sweep's top is censored ("≥ top": the
-    leg may be stable faster)."""
-    return f"{'≥ ' if o == 'highest_speed' and v >= top else ''}{v:g}"
+def _num(o: str, row: dict) -> str:
+    """An objective's value in a row of the tables; "≥" where the sweep censors it (a
+    highest speed at its top: the leg may be stable faster)."""
+    return f"{'≥ ' if o in bounds(row) else ''}{row[o]:g}"
 
 
-def _v(o: str, v, top: float) -> str:
+def _v(o: str, row: dict) -> str:
     """:func:`_num` with the objective's unit."""
-    return f"{_num(o, v, top)} {UNITS[o]}"
+    return f"{_num(o, row)} {UNITS[o]}"
+
+
+#: the coordinates of an objective, as the findings name them
+_AT = {
+    "speed_range": "speed range in the row k~ = {k_tilde:g}",
+    "stable_cells": "stable cells at v0 = {v0:g} m/s",
+}
 
 
 def findings(config: dict, s: dict, trials, pareto, refs) -> str:
     """The report's search section (markdown), every statement computed from the tables."""
     objs = s["objectives"]
     xs = s["interior_x"]
-    top = max(opt.speeds(config))
+    knee = s["family"] == "knee"
+    sw = opt.speeds(config)
+    ref = opt.REFERENCE_MODEL[s["family"]]
+    at = [_AT[o].format(**s) for o in objs if o in _AT]
     lines = [
         "## The spring search",
         "",
         f"Study `{opt.study_name(config, s)}`: {len(trials)} trials of the {s['family']} "
         f"family ({opt.FAMILIES[s['family']]} with a pchip spring through (0, 0), points at "
         f"x = {', '.join(f'{x:g}' for x in xs)} and (1, 1)"
-        + (
-            f", beta0 {s['beta0']['low']:g}–{s['beta0']['high']:g} deg"
-            if s["family"] == "knee"
-            else ""
-        )
+        + (f", beta0 {s['beta0']['low']:g}–{s['beta0']['high']:g} deg" if knee else "")
         + f"), seed {s['seed']}, {s['workers']} worker(s). Objectives, each maximised: "
         + ", ".join(objs)
-        + f" (speed range in the row k~ = {s['k_tilde']:g}, stable cells at v0 = "
-        f"{s['v0']:g} m/s), on the study's grid and speeds. `results/optimize/trials.csv`, "
-        "`pareto.csv`, `references.csv`, `results/figures/optimize.pdf`.",
+        + (f" ({', '.join(at)})" if at else "")
+        + f", on the study's grid and speeds ({min(sw):g}–{max(sw):g} m/s). "
+        "`results/optimize/trials.csv`, `pareto.csv`, `references.csv`, "
+        "`results/figures/optimize.pdf`.",
         "",
         f"**The Pareto front** holds {len(pareto)} design(s):",
         "",
-        "| trial | beta0 [deg] | "
+        "| trial | "
+        + ("beta0 [deg] | " if knee else "")
         + " | ".join(f"{o} [{UNITS[o]}]" for o in objs)
         + " | "
-        + " | ".join(f"gain {o} over the reference at its beta0" for o in objs)
+        + " | ".join(f"gain {o} over {ref}" + (" at its beta0" if knee else "") for o in objs)
         + " |",
-        "|" + "---|" * (2 + 2 * len(objs)),
+        "|" + "---|" * (1 + knee + 2 * len(objs)),
     ]
+    ref_at = {r["beta0"]: r for r in refs if r["role"] == "same beta0"}
     for p in pareto:
+        r = ref_at[p["beta0"]]
         lines.append(
-            f"| {p['trial']} | {p['beta0'] if p['beta0'] == '' else format(p['beta0'], 'g')} | "
-            + " | ".join(_num(o, p[o], top) for o in objs)
+            f"| {p['trial']} | "
+            + (f"{p['beta0']:g} | " if knee else "")
+            + " | ".join(_num(o, p) for o in objs)
             + " | "
-            + " | ".join(f"{p['gain_' + o]:+g}" for o in objs)
+            + " | ".join(gain_text(o, p["gain_" + o], p, r) for o in objs)
             + " |"
         )
-    if "highest_speed" in objs and any(p["highest_speed"] >= top for p in pareto):
+    if any(bounds(p) for p in pareto):
         lines += [
             "",
-            f"A highest speed of ≥ {top:g} m/s is the sweep's top: the design may run stable "
-            "faster (widen config key speeds to see how much).",
+            "A value marked ≥ is a lower bound: the sweep censors it (a highest speed at its top, "
+            f"{max(sw):g} m/s; a speed range whose row is stable at its top or bottom), and the "
+            "design may do better (widen config key speeds to see how much). No design surely "
+            "dominates such a value, so the front holds every design that none surely "
+            "dominates; a gain is ≥ (≤) when the design's (the reference's) value is a bound, "
+            "and open when both are.",
         ]
     lines += [
         "",
@@ -154,26 +188,52 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
     for r in refs:
         if r["role"] != "configuration":
             continue
-        beat = [t for t in trials if opt.dominates(t, r, objs)]
-        vals = ", ".join(_v(o, r[o], top) for o in objs)
+        beat = [t for t in trials if opt.dominates(t, r, objs, bounds(r))]
+        vals = ", ".join(_v(o, r) for o in objs)
         if beat:
             best = max(beat, key=lambda t: sum(t[o] - r[o] for o in objs))
             lines.append(
                 f"- {r['name']} ({vals}) is dominated by {len(beat)} of {len(trials)} trials, "
-                f"e.g. trial {best['trial']} ("
-                + ", ".join(_v(o, best[o], top) for o in objs)
-                + ")."
+                f"e.g. trial {best['trial']} (" + ", ".join(_v(o, best) for o in objs) + ")."
             )
-        else:
-            lines.append(f"- {r['name']} ({vals}) is on the front: no trial dominates it.")
-    ref = opt.REFERENCE_MODEL[s["family"]]
-    lines += ["", f"**Gain over the {ref} leg at the same beta0**, over the Pareto designs:", ""]
+            continue
+        line = f"- {r['name']} ({vals}) is on the front: no trial surely dominates it"
+        by_value = sum(opt.dominates(t, r, objs) for t in trials)
+        if by_value:
+            line += (
+                f"; {by_value} trial(s) would by the values, but its "
+                + " and ".join(bounds(r))
+                + " is a lower bound"
+            )
+        lines.append(line + ".")
+    lines += [
+        "",
+        f"**Gain over the {ref} leg" + (" at the same beta0" if knee else "") + "**, over the "
+        "Pareto designs:",
+        "",
+    ]
     for o in objs:
-        g = [p["gain_" + o] for p in pareto]
-        lines.append(
-            f"- {o}: median {statistics.median(g):+g} {UNITS[o]}, best {max(g):+g}, "
-            f"worst {min(g):+g}; {sum(v > 0 for v in g)} of {len(g)} gain."
+        kind = [gain_text(o, p["gain_" + o], p, ref_at[p["beta0"]])[0] for p in pareto]
+        g = [p["gain_" + o] for p, k in zip(pareto, kind, strict=True) if k not in "≥≤o"]
+        sure = sum(
+            p["gain_" + o] > 0 and k != "≤" and k != "o" for p, k in zip(pareto, kind, strict=True)
         )
+        text = (
+            f"- {o}: median {statistics.median(g):+g} {UNITS[o]}, best {max(g):+g}, "
+            f"worst {min(g):+g}"
+            if g
+            else f"- {o}:"
+        )
+        text += f" ({len(g)} exact); " if g and len(g) < len(pareto) else ("; " if g else " ")
+        text += f"{sure} of {len(pareto)} surely gain"
+        n = {k: kind.count(k) for k in "≥≤o"}
+        more = [
+            f"{n['≥']} at least (the design's value a bound)" if n["≥"] else "",
+            f"{n['≤']} at most (the {ref} leg's a bound)" if n["≤"] else "",
+            f"{n['o']} open (both bounds)" if n["o"] else "",
+        ]
+        more = [m for m in more if m]
+        lines.append(text + (f"; {', '.join(more)}" if more else "") + ".")
     lines += ["", "**What the best designs have in common:**", ""]
     lines.append(_in_common("the Pareto designs", pareto, s))
     share = max(3, len(trials) // 10)  # the best tenth by each objective, at least three
