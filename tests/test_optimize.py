@@ -20,7 +20,7 @@ from springlegs.objectives import leg_objectives
 from springlegs.pipeline import config as study
 from springlegs.pipeline import optimize as opt
 from springlegs.pipeline.jobs.design import design_row, edge_bound
-from springlegs.pipeline.jobs.optimize import bounds
+from springlegs.pipeline.jobs.optimize import TABLE_ROWS, bounds
 from springlegs.simulate import sweep_cells
 from springlegs.springs import Spring
 from workflow import ROOT, repo_env, snakemake
@@ -315,7 +315,7 @@ def test_the_search_writes_its_tables_and_figure(searched):
     assert "jcurve-115" in censored  # stable at the sweep's top, 29 m/s
     for name in censored:  # never beaten for sure where it is a bound
         assert re.search(rf"- {name} \([^)]*\) is on the front: no trial surely", md), name
-    for p in pareto:  # a value the sweep censors is written as a bound
+    for p in pareto[:TABLE_ROWS]:  # a value the sweep censors is written as a bound
         cells = [f"{'≥ ' if o in bounds(p) else ''}{p[o]:g}" for o in objs]
         assert f"| {p['trial']} | {p['beta0']:g} | {' | '.join(cells)} |" in md
     assert "**The study's configurations against the front**" in md  # a study's own legs too
@@ -332,6 +332,29 @@ def test_the_search_writes_its_tables_and_figure(searched):
     # a second run has nothing to do
     r = snakemake(searched, searched / "search.yaml", "-n", "optimize", env=repo_env(ROOT))
     assert "Nothing to be done" in r.stdout + r.stderr
+
+
+def test_a_long_front_is_listed_in_part_and_the_front_by_values_named(searched, monkeypatch):
+    """The findings list the first TABLE_ROWS designs of a long front, and where bounds keep
+    designs on the front, the smaller front the values alone would give."""
+    from springlegs.pipeline.jobs import optimize as jobs
+
+    res = searched / "results" / "optimize"
+    cfg = search_config("sqlite:///results/optimize/search.db")
+    s = opt.settings(cfg)
+    tables = [metrics.read_csv(res / f"{t}.csv") for t in ("trials", "pareto", "references")]
+    pareto = tables[1]
+    monkeypatch.setattr(jobs, "TABLE_ROWS", 2)
+    md = jobs.findings(cfg, s, *tables)
+    rows = [ln for ln in md.splitlines() if re.match(r"\| \d+ \|", ln)]
+    assert len(rows) == min(2, len(pareto)) and rows[0].startswith(f"| {pareto[0]['trial']} |")
+    assert (f"(The first 2: all {len(pareto)} are in `pareto.csv`.)" in md) == (len(pareto) > 2)
+    by_value = opt.pareto_front([{"values": p, "bounds": ()} for p in pareto], s["objectives"])
+    named = f"the front would be {len(by_value)} design(s)" in md
+    assert named == (len(by_value) < len(pareto))
+    # the front without bounds is the front by the values: nothing more is named
+    plain = [{**p, "bounds": ""} for p in pareto if p in [q["values"] for q in by_value]]
+    assert "the front would be" not in jobs.findings(cfg, s, tables[0], plain, tables[2])
 
 
 def test_each_pareto_design_through_the_pipeline_gives_the_searchs_values(searched, tmp_path):

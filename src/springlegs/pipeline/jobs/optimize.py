@@ -119,6 +119,9 @@ def _v(o: str, row: dict) -> str:
     return f"{_num(o, row)} {UNITS[o]}"
 
 
+#: the Pareto designs the findings' table lists (pareto.csv has every one)
+TABLE_ROWS = 20
+
 #: the coordinates of an objective, as the findings name them
 _AT = {
     "speed_range": "speed range in the row k~ = {k_tilde:g}",
@@ -159,7 +162,7 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
         "|" + "---|" * (1 + knee + 2 * len(objs)),
     ]
     ref_at = {r["beta0"]: r for r in refs if r["role"] == "same beta0"}
-    for p in pareto:
+    for p in pareto[:TABLE_ROWS]:
         r = ref_at[p["beta0"]]
         lines.append(
             f"| {p['trial']} | "
@@ -169,7 +172,11 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
             + " | ".join(gain_text(o, p["gain_" + o], p, r) for o in objs)
             + " |"
         )
+    if len(pareto) > TABLE_ROWS:
+        lines += ["", f"(The first {TABLE_ROWS}: all {len(pareto)} are in `pareto.csv`.)"]
     if any(bounds(p) for p in pareto):
+        n_top = sum("highest_speed" in bounds(p) for p in pareto)
+        by_value = opt.pareto_front([{"values": p, "bounds": ()} for p in pareto], objs)
         lines += [
             "",
             "A value marked ≥ is a lower bound: the sweep censors it (a highest speed at its top, "
@@ -177,7 +184,20 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
             "design may do better (widen config key speeds to see how much). No design surely "
             "dominates such a value, so the front holds every design that none surely "
             "dominates; a gain is ≥ (≤) when the design's (the reference's) value is a bound, "
-            "and open when both are.",
+            "and open when both are."
+            + (
+                f" {n_top} of the {len(pareto)} designs are stable at the sweep's top."
+                if n_top
+                else ""
+            )
+            + (
+                f" Read as values (each bound as the value the sweep saw), the front would be "
+                f"{len(by_value)} design(s): trial(s) "
+                + ", ".join(str(p["values"]["trial"]) for p in by_value)
+                + "."
+                if len(by_value) < len(pareto)
+                else ""
+            ),
         ]
     lines += [
         "",
