@@ -127,6 +127,11 @@ def test_objectives_are_the_full_sweeps_metrics(leg, tmp_path):
     }
     # and the same on one thread: a trial is a pure function of its parameters
     assert leg_objectives(p, v, s["k_tilde"], s["v0"], threads=1) == got
+    # the highest speed alone reads no row: any k_tilde, on the grid or off, gives it
+    for k in (0.0, 40.0, 50.0):
+        assert leg_objectives(p, v, k, s["v0"], ("highest_speed",)) == {
+            "highest_speed": got["highest_speed"]
+        }
 
 
 # -- the study: seeded, shared, resumable ----------------------------------------------------
@@ -263,6 +268,14 @@ BAD = [
     ({"v0": 11}, "optimize.v0"),
     ({"k_tilde": 40}, "optimize.k_tilde"),
 ]
+
+
+def test_a_search_without_the_speed_range_takes_any_k_tilde():
+    """optimize.k_tilde names the speed range's row; a search of other objectives does not
+    ask it to be a node of the grid (40 is none; the error above is for speed_range)."""
+    cfg = search_config(k_tilde=40, objectives=["highest_speed", "stable_cells"])
+    study.validate(cfg, root=ROOT)
+    assert opt.settings(cfg)["k_tilde"] == 40
 
 
 @pytest.mark.parametrize("change,key", BAD, ids=[k + str(i) for i, (_, k) in enumerate(BAD)])

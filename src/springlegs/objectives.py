@@ -52,7 +52,8 @@ def leg_objectives_bounded(
 ) -> tuple[dict, tuple[str, ...]]:
     """The objectives ``which`` of the leg of sweep parameters ``params`` on the swept
     ``speeds`` [m/s] (ascending): the speed range in the row ``k_tilde`` (a grid node,
-    ``metrics.grid_row``), the highest stable speed, the stable cells at ``v0`` (one of
+    ``metrics.grid_row``; for the highest speed alone, whose search starts from the nearest
+    row's, any k_tilde), the highest stable speed, the stable cells at ``v0`` (one of
     ``speeds``). Returns objective -> value (floats; stable cells an int), and the
     objectives whose value is a lower bound, since the sweep censors it (in the order of
     OBJECTIVES)."""
@@ -81,7 +82,14 @@ def leg_objectives_bounded(
     out, bounded = {}, set()
     lower = -1  # index into speeds of a speed known to have a stable cell
     if "speed_range" in which or "highest_speed" in which:
-        row = stable(speeds, k[[metrics.grid_row(k, k_tilde)]])[:, 0, :]
+        # the speed range's row is a grid node; for the highest speed alone any row's
+        # stable speeds bound it from below, so the nearest row serves
+        j = (
+            metrics.grid_row(k, k_tilde)
+            if "speed_range" in which
+            else int(np.argmin(np.abs(k - float(k_tilde))))
+        )
+        row = stable(speeds, k[[j]])[:, 0, :]
         lo, hi, _, n = metrics.speed_range(row, speeds)
         if "speed_range" in which:
             out["speed_range"] = float(hi - lo) if n else 0.0

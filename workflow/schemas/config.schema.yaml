@@ -216,7 +216,7 @@ properties:
         type: array
         minItems: 1
         items: {type: string}
-      k_tilde: {description: "the stiffness row [1] of the speed range (a node of the grid)", type: number, minimum: 0}
+      k_tilde: {description: "the stiffness row [1] of the speed range (a node of the grid; any value when speed_range is no objective)", type: number, minimum: 0}
       v0: {description: "the speed [m/s] of the stable cells (one of the swept speeds)", type: number, exclusiveMinimum: 0}
       trials: {description: "trials in all (a rerun with more continues the search)", type: integer}
       workers: {description: "Snakemake jobs running trials against the one storage", type: integer}

@@ -84,7 +84,7 @@ def settings(config: dict) -> dict:
             raise ConfigError(f"{key}{k}: must be >= 1, got {s[k]}")
     if "stable_cells" in s["objectives"] and float(s["v0"]) not in speeds(config):
         raise ConfigError(f"{key}v0: {s['v0']:g} m/s is not one of the swept speeds (key speeds)")
-    if {"speed_range", "highest_speed"} & set(s["objectives"]):
+    if "speed_range" in s["objectives"]:
         from .. import metrics
 
         try:
