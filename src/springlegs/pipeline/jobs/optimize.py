@@ -38,13 +38,22 @@ def bounds(row: dict) -> tuple[str, ...]:
     return tuple(str(row.get("bounds") or "").split())
 
 
-def gain_text(o: str, gain: float, design: dict, ref: dict) -> str:
-    """A design's gain in objective ``o`` over its reference leg: "≥ +7" when the design's
-    value is a lower bound, "≤ -3" when the reference's is, "open" when both are."""
+def gain_kind(o: str, design: dict, ref: dict) -> str:
+    """What a design's gain in objective ``o`` over its reference leg is: "exact", "at
+    least" (the design's value is a lower bound), "at most" (the reference's is) or "open"
+    (both are)."""
     d, r = o in bounds(design), o in bounds(ref)
-    if d and r:
-        return "open"
-    return f"{'≥ ' if d else '≤ ' if r else ''}{gain:+g}"
+    return {(False, False): "exact", (True, False): "at least", (False, True): "at most"}.get(
+        (d, r), "open"
+    )
+
+
+def gain_text(o: str, gain: float, design: dict, ref: dict) -> str:
+    """A design's gain in objective ``o`` over its reference leg: "+5", "≥ +7", "≤ -3" or
+    "open" (:func:`gain_kind`)."""
+    kind = gain_kind(o, design, ref)
+    sign = {"at least": "≥ ", "at most": "≤ "}.get(kind, "")
+    return "open" if kind == "open" else f"{sign}{gain:+g}"
 
 
 def references(config: dict, s: dict, beta0s, threads=None) -> list[dict]:
@@ -220,10 +229,11 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
         line = f"- {r['name']} ({vals}) is on the front: no trial surely dominates it"
         by_value = sum(opt.dominates(t, r, objs) for t in trials)
         if by_value:
+            b = bounds(r)
             line += (
                 f"; {by_value} trial(s) would by the values, but its "
-                + " and ".join(bounds(r))
-                + " is a lower bound"
+                + " and ".join(b)
+                + (" are lower bounds" if len(b) > 1 else " is a lower bound")
             )
         lines.append(line + ".")
     lines += [
@@ -233,10 +243,11 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
         "",
     ]
     for o in objs:
-        kind = [gain_text(o, p["gain_" + o], p, ref_at[p["beta0"]])[0] for p in pareto]
-        g = [p["gain_" + o] for p, k in zip(pareto, kind, strict=True) if k not in "≥≤o"]
-        sure = sum(
-            p["gain_" + o] > 0 and k != "≤" and k != "o" for p, k in zip(pareto, kind, strict=True)
+        kind = [gain_kind(o, p, ref_at[p["beta0"]]) for p in pareto]
+        g = [p["gain_" + o] for p, k in zip(pareto, kind, strict=True) if k == "exact"]
+        sure = sum(  # a gain above 0, exact or at least that
+            p["gain_" + o] > 0 and k in ("exact", "at least")
+            for p, k in zip(pareto, kind, strict=True)
         )
         text = (
             f"- {o}: median {statistics.median(g):+g} {UNITS[o]}, best {max(g):+g}, "
@@ -246,11 +257,11 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
         )
         text += f" ({len(g)} exact); " if g and len(g) < len(pareto) else ("; " if g else " ")
         text += f"{sure} of {len(pareto)} surely gain"
-        n = {k: kind.count(k) for k in "≥≤o"}
+        n = {k: kind.count(k) for k in ("at least", "at most", "open")}
         more = [
-            f"{n['≥']} at least (the design's value a bound)" if n["≥"] else "",
-            f"{n['≤']} at most (the {ref} leg's a bound)" if n["≤"] else "",
-            f"{n['o']} open (both bounds)" if n["o"] else "",
+            f"{n['at least']} at least (the design's value a bound)" if n["at least"] else "",
+            f"{n['at most']} at most (the {ref} leg's a bound)" if n["at most"] else "",
+            f"{n['open']} open (both bounds)" if n["open"] else "",
         ]
         more = [m for m in more if m]
         lines.append(text + (f"; {', '.join(more)}" if more else "") + ".")
