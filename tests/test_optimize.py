@@ -119,17 +119,17 @@ def test_objectives_are_the_full_sweeps_metrics(leg, tmp_path):
         s["k_tilde"],
         s["v0"],
     )
-    got = leg_objectives(p, v, s["k_tilde"], s["v0"])
+    got, bounded = leg_objectives(p, v, s["k_tilde"], s["v0"])
     assert got == {
         "speed_range": np.nan_to_num(row["range_high"] - row["range_low"]),
         "highest_speed": np.nan_to_num(row["v_highest"]),
         "stable_cells": row["stable_cells"],
     }
     # and the same on one thread: a trial is a pure function of its parameters
-    assert leg_objectives(p, v, s["k_tilde"], s["v0"], threads=1) == got
+    assert leg_objectives(p, v, s["k_tilde"], s["v0"], threads=1) == (got, bounded)
     # the highest speed alone reads no row: any k_tilde, on the grid or off, gives it
     for k in (0.0, 40.0, 50.0):
-        assert leg_objectives(p, v, k, s["v0"], ("highest_speed",)) == {
+        assert leg_objectives(p, v, k, s["v0"], ("highest_speed",))[0] == {
             "highest_speed": got["highest_speed"]
         }
 
@@ -407,7 +407,7 @@ def test_a_value_at_the_sweeps_edge_is_a_lower_bound():
     def slip(**speeds):
         cfg = search_config()
         cfg["speeds"] |= speeds
-        return opt.evaluate_bounded(cfg, opt.settings(cfg), {"model": "slip"})
+        return opt.evaluate(cfg, opt.settings(cfg), {"model": "slip"})
 
     values, bounded = slip()
     assert (values["highest_speed"], values["speed_range"], bounded) == (21.0, 12.0, ())
@@ -470,7 +470,7 @@ def test_the_leg_family_searches_slips_leg_spring(tmp_path):
     names = [r["name"] for r in got["references"]]
     assert names == [*cfg["configurations"], "slip"]
     assert {r["role"] for r in got["references"]} == {"configuration", "same beta0"}
-    slip = opt.evaluate(cfg, opt.settings(cfg), {"model": "slip"})
+    slip, _ = opt.evaluate(cfg, opt.settings(cfg), {"model": "slip"})
     for p in got["pareto"]:
         assert all(p[f"gain_{o}"] == p[o] - slip[o] for o in slip)
     assert "gain over the slip leg" in out["md"].read_text().lower()

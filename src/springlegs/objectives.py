@@ -13,7 +13,7 @@ metrics give (``tests/test_optimize.py`` runs the pipeline on a found design):
 
 Every objective is maximised. A cell's steps do not depend on which other cells are
 computed with it (each is its own run), so computing a subset is exact. A value the sweep
-censors is a lower bound (``leg_objectives_bounded``): a highest speed at the sweep's top,
+censors is a lower bound (``leg_objectives`` names them): a highest speed at the sweep's top,
 and a speed range whose row is stable at the sweep's top or bottom (the leg may be stable
 faster or slower), as the design map writes them (``metrics.swept_bound``).
 """
@@ -42,7 +42,7 @@ def check_objectives(which) -> tuple[str, ...]:
     return tuple(o for o in OBJECTIVES if o in which)
 
 
-def leg_objectives_bounded(
+def leg_objectives(
     params: dict,
     speeds,
     k_tilde: float,
@@ -116,15 +116,3 @@ def leg_objectives_bounded(
         if metrics.swept_bound(out["highest_speed"] or None, speeds[0], speeds[-1], False):
             bounded.add("highest_speed")
     return {o: out[o] for o in which}, tuple(o for o in which if o in bounded)
-
-
-def leg_objectives(
-    params: dict,
-    speeds,
-    k_tilde: float,
-    v0: float,
-    which=OBJECTIVES,
-    threads: int | None = None,
-) -> dict:
-    """The values of :func:`leg_objectives_bounded` alone."""
-    return leg_objectives_bounded(params, speeds, k_tilde, v0, which, threads)[0]

@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..objectives import check_objectives, leg_objectives_bounded
+from ..objectives import check_objectives, leg_objectives
 from ..simulate import Grid
 from .config import ConfigError, leg_sweep_params, speeds
 
@@ -170,12 +170,12 @@ def design_of(params: dict, s: dict) -> dict:
     return c
 
 
-def evaluate_bounded(
+def evaluate(
     config: dict, s: dict, configuration: dict, threads: int | None = None
 ) -> tuple[dict, tuple[str, ...]]:
     """The objectives of a leg (a configuration mapping) in this study, and those of them
-    whose value is a lower bound (``objectives.leg_objectives_bounded``)."""
-    return leg_objectives_bounded(
+    whose value is a lower bound (``objectives.leg_objectives``)."""
+    return leg_objectives(
         leg_sweep_params(config, configuration),
         speeds(config),
         s["k_tilde"],
@@ -183,11 +183,6 @@ def evaluate_bounded(
         s["objectives"],
         threads,
     )
-
-
-def evaluate(config: dict, s: dict, configuration: dict, threads: int | None = None) -> dict:
-    """The objectives of a leg (a configuration mapping) in this study."""
-    return evaluate_bounded(config, s, configuration, threads)[0]
 
 
 def open_storage(spec: str):
@@ -288,7 +283,7 @@ def run_worker(config: dict, worker: int, threads: int | None = None, progress=T
         ran.append(trial.number)
         suggest(trial, s)
         t0 = time.perf_counter()
-        values, bounds = evaluate_bounded(config, s, design_of(trial.params, s), threads)
+        values, bounds = evaluate(config, s, design_of(trial.params, s), threads)
         trial.set_user_attr("seconds", round(time.perf_counter() - t0, 3))
         trial.set_user_attr("bounds", list(bounds))
         return [values[o] for o in s["objectives"]]

@@ -127,9 +127,7 @@ def edge_bound(row: dict, key: str) -> str | None:
     (``LOWER_ENDS``) at the sweep's bottom, "≥" for an upper end (``v_highest``,
     ``range_high``) at its top. A highest speed at the bottom (stable there alone) or a
     lowest at the top is a value: the sweep sees past it."""
-    return metrics.swept_bound(
-        _nan_none(row[key]), row["v_swept_min"], row["v_swept_max"], key in LOWER_ENDS
-    )
+    return metrics.swept_bound(row[key], row["v_swept_min"], row["v_swept_max"], key in LOWER_ENDS)
 
 
 def _speed(row: dict, key: str) -> str:

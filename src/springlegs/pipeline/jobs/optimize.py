@@ -69,7 +69,7 @@ def references(config: dict, s: dict, beta0s, threads=None) -> list[dict]:
         legs += [(ref, "same beta0", {"model": ref})]
     out = []
     for name, role, c in legs:
-        values, bounded = opt.evaluate_bounded(config, s, c, threads)
+        values, bounded = opt.evaluate(config, s, c, threads)
         out.append(
             {"name": name, "role": role, "model": c["model"], "beta0": c.get("beta0", "")}
             | values
