@@ -62,6 +62,7 @@ optimize:
   interior_x: [0.2, 0.4, 0.6, 0.8]      # x of the searched points (their y are the parameters)
   beta0: {low: 100, high: 175, step: 1} # knee angles [deg]
   objectives: [speed_range, highest_speed, stable_cells]  # each maximised
+  speeds: null                          # the search's sweep [m/s] as key speeds; null: the study's
   k_tilde: 41.2698                      # row of the speed range (as C1-C3)
   v0: 29                                # speed of the stable cells (as C6)
   trials: 200                           # in all: a rerun with more continues the search

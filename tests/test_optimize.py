@@ -267,6 +267,9 @@ BAD = [
     ({"storage": "not a url"}, "optimize.storage"),
     ({"v0": 11}, "optimize.v0"),
     ({"k_tilde": 40}, "optimize.k_tilde"),
+    ({"speeds": {"start": 29, "stop": 1, "step": 4}}, "optimize.speeds.stop"),
+    ({"speeds": {"start": 1, "stop": 29, "step": 0}}, "optimize.speeds"),
+    ({"speeds": {"start": 2, "stop": 30, "step": 4}}, "optimize.v0"),  # 9 is not swept
 ]
 
 
@@ -413,6 +416,31 @@ def test_a_value_at_the_sweeps_edge_is_a_lower_bound():
     assert (values["highest_speed"], values["speed_range"], bounded) == (21.0, 12.0, ())
     assert slip(stop=21) == (values, ("highest_speed",))
     assert slip(start=5) == (values, ("speed_range",))
+
+
+def test_the_searchs_own_speeds_rank_what_the_studys_sweep_censors():
+    """optimize.speeds sweeps the search's legs past the study's top: SLIP's "at least 21"
+    on a study cut at 21 m/s is the exact 21 on the search's 1-29 m/s, as on a study swept
+    that far. The study's own speeds given explicitly are the same study (a storage of the
+    default search continues); other speeds are another."""
+    cut = search_config()
+    cut["speeds"] |= {"stop": 21}
+    s = opt.settings(cut)
+    assert opt.evaluate(cut, s, {"model": "slip"})[1] == ("highest_speed",)
+    own = search_config(speeds={"start": 1, "stop": 29, "step": 4})
+    own["speeds"] |= {"stop": 21}
+    study.validate(own, root=ROOT)
+    s_own = opt.settings(own)
+    assert s_own["speeds"] == study.speeds(search_config())
+    assert opt.evaluate(own, s_own, {"model": "slip"}) == opt.evaluate(
+        search_config(), opt.settings(search_config()), {"model": "slip"}
+    )
+    assert opt.evaluate(own, s_own, {"model": "slip"})[1] == ()
+    same = search_config(speeds=dict(search_config()["speeds"]))
+    assert opt.study_name(same, opt.settings(same)) == opt.study_name(
+        search_config(), opt.settings(search_config())
+    )
+    assert opt.study_name(own, s_own) != opt.study_name(cut, s)
 
 
 def test_no_design_surely_dominates_a_value_the_sweep_censors():

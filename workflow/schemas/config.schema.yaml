@@ -34,6 +34,15 @@ $defs:
     description: horizontal speed at the first apex v0 [m/s], > 0
     type: number
     exclusiveMinimum: 0
+  speeds:
+    description: first-apex speeds v0 [m/s] from start to stop (included) in steps of step
+    type: object
+    additionalProperties: false
+    required: [start, stop, step]
+    properties:
+      start: {$ref: "#/$defs/speed"}
+      stop: {$ref: "#/$defs/speed"}
+      step: {$ref: "#/$defs/speed"}
   integrator:
     description: stance integrator (DOP853) tolerances
     type: object
@@ -98,15 +107,7 @@ properties:
         spring: {$ref: "#/$defs/spring"}
         max_compression: {$ref: "#/$defs/fraction",
                           description: "fall bound on dl/l0 for this configuration [1], in (0, 1)"}
-  speeds:
-    description: first-apex speeds v0 [m/s] from start to stop (included) in steps of step
-    type: object
-    additionalProperties: false
-    required: [start, stop, step]
-    properties:
-      start: {$ref: "#/$defs/speed"}
-      stop: {$ref: "#/$defs/speed"}
-      step: {$ref: "#/$defs/speed"}
+  speeds: {$ref: "#/$defs/speeds"}
   speeds_per_job:
     description: "number of speeds one sweep job of the study's configurations computes [1], >= 1 (a design point's sweep is one job of all its speeds)"
     type: integer
@@ -217,7 +218,10 @@ properties:
         minItems: 1
         items: {type: string}
       k_tilde: {description: "the stiffness row [1] of the speed range (a node of the grid; any value when speed_range is no objective)", type: number, minimum: 0}
-      v0: {description: "the speed [m/s] of the stable cells (one of the swept speeds)", type: number, exclusiveMinimum: 0}
+      speeds:
+        description: "the speeds [m/s] every leg of the search is swept on (as key speeds); null or absent: the study's speeds. A wider top ranks the designs stable at the study's top, at a cost about proportional to the speeds above each design's highest"
+        anyOf: [{$ref: "#/$defs/speeds"}, {type: "null"}]
+      v0: {description: "the speed [m/s] of the stable cells (one of the search's speeds)", type: number, exclusiveMinimum: 0}
       trials: {description: "trials in all (a rerun with more continues the search)", type: integer}
       workers: {description: "Snakemake jobs running trials against the one storage", type: integer}
       seed: {description: "seed of the sampler (TPE)", type: integer}

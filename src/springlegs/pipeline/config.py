@@ -193,7 +193,11 @@ def _library_checks(config: dict) -> None:
 
 def speeds(config: dict) -> list[float]:
     """The sweep speeds v0 [m/s], start..stop inclusive."""
-    s = config["speeds"]
+    return speed_values(config["speeds"])
+
+
+def speed_values(s: dict) -> list[float]:
+    """The speeds v0 [m/s] of a speeds mapping (start, stop, step), start..stop inclusive."""
     n = int(math.floor((s["stop"] - s["start"]) / s["step"] + 1e-9)) + 1
     return [float(v) for v in np.round(s["start"] + s["step"] * np.arange(n), 10)]
 

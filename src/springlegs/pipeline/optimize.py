@@ -10,7 +10,8 @@ A design is a spring curve given as data, ``pchip`` through (0, 0), points at th
 The interior y values are monotone by construction: the trial draws one increment per
 piece, ``dy1 .. dy(n+1)`` in [0, 1], and y_i is their running sum over their total (so the
 curve ends at exactly 1). The objectives are ``springlegs.objectives``, on the study's
-grid, speeds, integrator and fall bound, at ``optimize.k_tilde`` and ``optimize.v0``.
+grid, integrator and fall bound, on the search's speeds (``optimize.speeds``, by default the
+study's), at ``optimize.k_tilde`` and ``optimize.v0``.
 
 Trials are slots 0 .. trials-1; worker w of W runs the slots s with s % W == w that have
 no complete trial (so every run, of any number of workers, ends with exactly ``trials``
@@ -35,7 +36,7 @@ import numpy as np
 
 from ..objectives import check_objectives, leg_objectives
 from ..simulate import Grid
-from .config import ConfigError, leg_sweep_params, speeds
+from .config import ConfigError, leg_sweep_params, speed_values, speeds
 
 #: search family -> the model whose spring it draws
 FAMILIES = {"knee": "segmented", "leg": "slip"}
@@ -59,7 +60,8 @@ def _hash(obj) -> str:
 
 def settings(config: dict) -> dict:
     """The config's ``optimize`` section checked and completed (objectives in their
-    canonical order, the storage's default); ConfigError naming the key otherwise."""
+    canonical order, ``speeds`` the search's speeds [m/s] as a list, the storage's
+    default); ConfigError naming the key otherwise."""
     s = dict(config["optimize"])
     key = "config key optimize."
     # the schema has the family and at least one interior x
@@ -82,8 +84,18 @@ def settings(config: dict) -> dict:
     for k in ("trials", "workers"):
         if s[k] < 1:
             raise ConfigError(f"{key}{k}: must be >= 1, got {s[k]}")
-    if "stable_cells" in s["objectives"] and float(s["v0"]) not in speeds(config):
-        raise ConfigError(f"{key}v0: {s['v0']:g} m/s is not one of the swept speeds (key speeds)")
+    own = s.get("speeds")
+    if own and own["stop"] < own["start"]:
+        raise ConfigError(
+            f"{key}speeds.stop: must be >= optimize.speeds.start ({own['start']}), "
+            f"got {own['stop']}"
+        )
+    s["speeds"] = speed_values(own) if own else speeds(config)
+    if "stable_cells" in s["objectives"] and float(s["v0"]) not in s["speeds"]:
+        raise ConfigError(
+            f"{key}v0: {s['v0']:g} m/s is not one of the search's speeds "
+            f"(key {'optimize.speeds' if own else 'speeds'})"
+        )
     if "speed_range" in s["objectives"]:
         from .. import metrics
 
@@ -139,7 +151,7 @@ def study_name(config: dict, s: dict) -> str:
         "seed",
         "startup_trials",
     )
-    what = {k: s.get(k) for k in keys} | {"sweep": sweep, "speeds": speeds(config)}
+    what = {k: s.get(k) for k in keys} | {"sweep": sweep, "speeds": s["speeds"]}
     what["record"] = ["values", "bounds"]  # what a trial records (user attribute "bounds")
     return f"{s['family']}-{_hash(what)}"
 
@@ -177,7 +189,7 @@ def evaluate(
     whose value is a lower bound (``objectives.leg_objectives``)."""
     return leg_objectives(
         leg_sweep_params(config, configuration),
-        speeds(config),
+        s["speeds"],
         s["k_tilde"],
         s["v0"],
         s["objectives"],

@@ -143,7 +143,8 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
     objs = s["objectives"]
     xs = s["interior_x"]
     knee = s["family"] == "knee"
-    sw = opt.speeds(config)
+    sw = s["speeds"]
+    own = bool(config["optimize"].get("speeds"))
     ref = opt.REFERENCE_MODEL[s["family"]]
     at = [_AT[o].format(**s) for o in objs if o in _AT]
     lines = [
@@ -156,7 +157,8 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
         + f"), seed {s['seed']}, {s['workers']} worker(s). Objectives, each maximised: "
         + ", ".join(objs)
         + (f" ({', '.join(at)})" if at else "")
-        + f", on the study's grid and speeds ({min(sw):g}–{max(sw):g} m/s). "
+        + f", on the study's grid and {'the search' if own else 'the study'}'s speeds "
+        f"({min(sw):g}–{max(sw):g} m/s). "
         "`results/optimize/trials.csv`, `pareto.csv`, `references.csv`, "
         "`results/figures/optimize.pdf`.",
         "",
@@ -190,10 +192,10 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
             "",
             "A value marked ≥ is a lower bound: the sweep censors it (a highest speed at its top, "
             f"{max(sw):g} m/s; a speed range whose row is stable at its top or bottom), and the "
-            "design may do better (widen config key speeds to see how much). No design surely "
-            "dominates such a value, so the front holds every design that none surely "
-            "dominates; a gain is ≥ (≤) when the design's (the reference's) value is a bound, "
-            "and open when both are."
+            "design may do better (widen config key optimize.speeds to see how much). No "
+            "design surely dominates such a value, so the front holds every design that none "
+            "surely dominates; a gain is ≥ (≤) when the design's (the reference's) value is a "
+            "bound, and open when both are."
             + (
                 f" {n_top} of the {len(pareto)} designs are stable at the sweep's top."
                 if n_top
