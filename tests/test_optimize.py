@@ -443,6 +443,22 @@ def test_the_searchs_own_speeds_rank_what_the_studys_sweep_censors():
     assert opt.study_name(own, s_own) != opt.study_name(cut, s)
 
 
+def test_the_study_name_hashes_the_coordinates_only_their_objectives_read():
+    """The highest speed is the same from any row (and the stable cells' v0 only a lower
+    bound of it), so a search without speed_range continues from another k_tilde, and one
+    without stable_cells from another v0; with them, each is another study."""
+
+    def search(**optimize):
+        cfg = search_config(**optimize)
+        s = opt.settings(cfg)
+        return opt.study_name(cfg, s), opt.evaluate(cfg, s, {"model": "slip"})
+
+    fast = ["highest_speed"]
+    assert search(objectives=fast, k_tilde=40, v0=13) == search(objectives=fast, v0=5)
+    assert search(objectives=["speed_range"], k_tilde=0)[0] != search(objectives=["speed_range"])[0]
+    assert search(objectives=["stable_cells"], v0=13)[0] != search(objectives=["stable_cells"])[0]
+
+
 def test_no_design_surely_dominates_a_value_the_sweep_censors():
     """Design a is known to beat b only where b's value is exact: b's "at least 29 m/s" may
     be faster than a's 29, so the front keeps b, and a bound of a's own does not protect a."""

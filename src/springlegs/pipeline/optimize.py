@@ -137,7 +137,8 @@ def check_storage(spec: str) -> None:
 def study_name(config: dict, s: dict) -> str:
     """The Optuna study of a search: its family and a hash of everything a trial's values
     and the sampler's draws depend on (so another space, grid or seed is another study,
-    and ``trials``, ``workers`` or the storage can change and the search continue)."""
+    and ``trials``, ``workers``, the storage, or a coordinate no objective reads, can change
+    and the search continue)."""
     # the study's sweep settings (grid, steps, y0, integrator, fall bound), less the leg
     sweep = leg_sweep_params(config, {"model": "slip"})
     del sweep["model"], sweep["beta0"]
@@ -151,6 +152,10 @@ def study_name(config: dict, s: dict) -> str:
         "seed",
         "startup_trials",
     )
+    # the row and speed of the coordinates only their objective reads (the highest speed
+    # is the same from any row: objectives.leg_objectives)
+    unread = {"k_tilde": "speed_range", "v0": "stable_cells"}
+    keys = [k for k in keys if k not in unread or unread[k] in s["objectives"]]
     what = {k: s.get(k) for k in keys} | {"sweep": sweep, "speeds": s["speeds"]}
     what["record"] = ["values", "bounds"]  # what a trial records (user attribute "bounds")
     return f"{s['family']}-{_hash(what)}"
