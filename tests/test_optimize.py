@@ -340,14 +340,43 @@ def test_the_search_writes_its_tables_and_figure(searched):
     b = statistics.median(p["beta0"] for p in pareto)
     assert f"- the Pareto designs: beta0 {min(p['beta0'] for p in pareto):g}" in md
     assert f"(median {b:g})" in md
-    best = sorted(trials, key=lambda t: (-t["stable_cells"], t["trial"]))[:3]
-    soft = sum(all(t[f"y{i}"] <= x for i, x in ((1, 0.25), (2, 0.5), (3, 0.75))) for t in best)
-    assert "the 3 best trials by stable_cells: " in md
-    assert f"{soft} of 3 on or below the linear spring at every x" in md
+    for o in objs:  # the best tenth (3 of 12) and every trial tied with the third
+        third = sorted((t[o] for t in trials), reverse=True)[2]
+        best = [t for t in trials if t[o] >= third]
+        soft = sum(all(t[f"y{i}"] <= x for i, x in ((1, 0.25), (2, 0.5), (3, 0.75))) for t in best)
+        line = next(ln for ln in md.splitlines() if f"best trials by {o}" in ln)
+        assert line.startswith(f"- the {len(best)} best trials by {o}"), line
+        assert f"{soft} of {len(best)} on or below the linear spring at every x" in line
     assert (res / "figures" / "optimize.pdf").stat().st_size > 10_000
     # a second run has nothing to do
     r = snakemake(searched, searched / "search.yaml", "-n", "optimize", env=repo_env(ROOT))
     assert "Nothing to be done" in r.stdout + r.stderr
+
+
+def test_the_best_tenth_by_an_objective_never_splits_a_tie(searched):
+    """The search's own trials: the best 3 of 12 by each objective, and with the fourth
+    trial's value made equal to the third's (as at the sweep's top, where many trials are
+    "at least" the same speed), the fourth is among them too."""
+    from springlegs.pipeline.jobs import optimize as jobs
+
+    res = searched / "results" / "optimize"
+    cfg = search_config("sqlite:///results/optimize/search.db")
+    trials, pareto, refs = (
+        metrics.read_csv(res / f"{t}.csv") for t in ("trials", "pareto", "references")
+    )
+    perturbed = 0
+    for o in ("speed_range", "highest_speed", "stable_cells"):
+        ranked = sorted(trials, key=lambda t: (-t[o], t["trial"]))
+        best, share = jobs.best_trials(trials, o)
+        assert share == 3 and best == [t for t in ranked if t[o] >= ranked[2][o]]
+        if ranked[3][o] < ranked[2][o]:
+            tied = [*ranked[:3], {**ranked[3], o: ranked[2][o]}, *ranked[4:]]
+            assert len(jobs.best_trials(tied, o)[0]) == len(best) + 1
+            md = jobs.findings(cfg, opt.settings(cfg), tied, pareto, refs)
+            n = len(best) + 1
+            assert f"- the {n} best trials by {o} (the best 3 and every trial tied with them)" in md
+            perturbed += 1
+    assert perturbed  # the search's trials have an objective to tie
 
 
 def test_a_long_front_is_listed_in_part_and_the_front_by_values_named(searched, monkeypatch):

@@ -269,16 +269,27 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
         lines.append(text + (f"; {', '.join(more)}" if more else "") + ".")
     lines += ["", "**What the best designs have in common:**", ""]
     lines.append(_in_common("the Pareto designs", pareto, s))
-    share = max(3, len(trials) // 10)  # the best tenth by each objective, at least three
     for o in objs:
-        best = sorted(trials, key=lambda t: (-t[o], t["trial"]))[:share]
-        lines.append(_in_common(f"the {len(best)} best trials by {o}", best, s))
+        best, share = best_trials(trials, o)
+        tied = f" (the best {share} and every trial tied with them)" if len(best) > share else ""
+        lines.append(_in_common(f"the {len(best)} best trials by {o}{tied}", best, s))
     lines.append(
         "- (A linear spring has y = x; Table 1's J curve has y = "
         + ", ".join(f"{equations.j_curve(x):.3g}" for x in xs)
         + f" at x = {', '.join(f'{x:g}' for x in xs)}.)"
     )
     return "\n".join(lines) + "\n"
+
+
+def best_trials(trials, o: str) -> tuple[list, int]:
+    """The best tenth of ``trials`` by objective ``o`` (at least three), and every trial
+    tied with the last of them (so the same value is never in and out; at the sweep's
+    top, where the values are bounds, the order among them is unknown): the rows, in
+    order (ties by trial number), and the tenth's size."""
+    share = max(3, len(trials) // 10)
+    ranked = sorted(trials, key=lambda t: (-t[o], t["trial"]))
+    last = ranked[min(share, len(ranked)) - 1][o]
+    return [t for t in ranked if t[o] >= last], share
 
 
 def _in_common(what: str, rows, s: dict) -> str:
