@@ -157,8 +157,9 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
         + f"), seed {s['seed']}, {s['workers']} worker(s). Objectives, each maximised: "
         + ", ".join(objs)
         + (f" ({', '.join(at)})" if at else "")
-        + f", on the study's grid and {'the search' if own else 'the study'}'s speeds "
-        f"({min(sw):g}–{max(sw):g} m/s). "
+        + ", on the study's grid and "
+        + ("the search's own speeds" if own else "speeds")
+        + f" ({min(sw):g}–{max(sw):g} m/s{', config key optimize.speeds' if own else ''}). "
         "`results/optimize/trials.csv`, `pareto.csv`, `references.csv`, "
         "`results/figures/optimize.pdf`.",
         "",
