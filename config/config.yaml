@@ -66,7 +66,8 @@ optimize:
   k_tilde: 41.2698                      # row of the speed range (as C1-C3)
   v0: 29                                # speed of the stable cells (as C6)
   trials: 200                           # in all: a rerun with more continues the search
-  workers: 2                            # Snakemake jobs sharing the storage
+  workers: 1                            # Snakemake jobs sharing the storage, 2 threads each;
+                                        # 1: the same trials run to run (docs/methods.md §9)
   seed: 2026
   startup_trials: 20                    # random trials before TPE
   storage: null                         # null: sqlite:///results/optimize/search.db; a URL; journal:PATH

@@ -149,6 +149,34 @@ def test_one_seeded_worker_gives_the_same_study_run_to_run(tmp_path):
     assert len({json.dumps(p) for p, _ in runs[0]}) == 8  # eight different draws
 
 
+def test_the_default_one_worker_search_is_the_same_bytes_run_to_run(tmp_path):
+    """`snakemake -j2 optimize` with one worker (the default config's layout), twice from
+    scratch: the worker runs its maps on both cores, and the tables, findings and figure are
+    byte-identical."""
+    outs = []
+    for i in range(2):
+        wd = tmp_path / f"run{i}"
+        wd.mkdir()
+        cfg = wd / "search.yaml"
+        search = search_config("sqlite:///results/optimize/search.db", trials=6, workers=1)
+        cfg.write_text(yaml.safe_dump(search))
+        snakemake(wd, cfg, "-j2", "optimize", "-q", env=repo_env(ROOT))
+        record = json.loads((wd / "results" / "optimize" / "workers" / "0.json").read_text())
+        assert record["threads"] == 2 and record["slots"] == list(range(6))
+        outs.append(
+            [
+                (wd / "results" / rel).read_bytes()
+                for rel in (
+                    *(f"optimize/{t}.csv" for t in ("trials", "pareto", "references")),
+                    "optimize/optimize.md",
+                    "figures/optimize.pdf",
+                )
+            ]
+        )
+    assert outs[0] == outs[1]
+    assert b"holds" in outs[0][3]  # the findings, written
+
+
 def test_a_rerun_with_more_trials_continues_and_draws_anew(tmp_path):
     cfg = search_config(f"sqlite:///{tmp_path}/s.db", trials=5, workers=1)
     opt.create_study(cfg)

@@ -38,6 +38,7 @@ set-resources:
   readings_one_at_a_time: {runtime: 3, mem_mb: 700, cpus_per_task: 2}
   readings_factorial: {runtime: 3, mem_mb: 500}
   # the spring search (`snakemake --profile profiles/slurm optimize`): each worker is a
-  # cluster job; the default search's worker ran 100 trials in about 5 min on one core
-  optimize_worker: {runtime: 15, mem_mb: 1000}
+  # cluster job of two CPUs (rule threads); the default search's one worker ran its 200
+  # trials in 4-10 min on two cores
+  optimize_worker: {runtime: 30, mem_mb: 1000}
   optimize_tables: {runtime: 3, mem_mb: 700, cpus_per_task: 2}

@@ -26,7 +26,9 @@ rule optimize_worker:
         PATHS["optimize_worker"],
     log:
         "results/logs/optimize_worker/{worker}.log",
-    threads: 1
+    # both cores for one worker's maps (the default, optimize.workers 1: the same trials
+    # run to run); more workers run side by side only where there are cores for each
+    threads: 2
     params:
         # the search as the worker runs it: another total, space or storage reruns it
         search=optimize_search,

@@ -265,7 +265,7 @@ def _quiet_optuna() -> None:
 def run_worker(config: dict, worker: int, threads: int | None = None, progress=True) -> dict:
     """Worker ``worker`` of the search: recovers its slots' dead trials, then runs a trial
     for each of its slots with no complete one. Returns its record (study, storage, the
-    trials it ran)."""
+    trials it ran, the threads its maps ran on: None, all)."""
     import optuna
     from optuna.trial import TrialState
     from tqdm import tqdm
@@ -312,6 +312,7 @@ def run_worker(config: dict, worker: int, threads: int | None = None, progress=T
         "study": study.study_name,
         "storage": s["storage"],
         "worker": worker,
+        "threads": threads,
         "slots": todo,
         "trials": ran,
         "recovered": retried,
