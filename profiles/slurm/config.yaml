@@ -39,6 +39,6 @@ set-resources:
   readings_factorial: {runtime: 3, mem_mb: 500}
   # the spring search (`snakemake --profile profiles/slurm optimize`): each worker is a
   # cluster job of two CPUs (rule threads); the default search's one worker ran its 200
-  # trials in 4-10 min on two cores
+  # trials in 3-10 min on two cores
   optimize_worker: {runtime: 30, mem_mb: 1000}
   optimize_tables: {runtime: 3, mem_mb: 700, cpus_per_task: 2}
