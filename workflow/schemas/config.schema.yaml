@@ -219,7 +219,7 @@ properties:
         items: {type: string}
       k_tilde: {description: "the stiffness row [1] of the speed range (a node of the grid; any value when speed_range is no objective)", type: number, minimum: 0}
       speeds:
-        description: "the speeds [m/s] every leg of the search is swept on (as key speeds); null or absent: the study's speeds. A wider top ranks the designs stable at the study's top, at a cost about proportional to the speeds above each design's highest"
+        description: "the speeds [m/s] every leg of the search is swept on (as key speeds); null or absent: the study's speeds. A wider top sees past the study's (a design stable at the new top is still a lower bound), at a cost about proportional to the speeds above each design's highest"
         anyOf: [{$ref: "#/$defs/speeds"}, {type: "null"}]
       v0: {description: "the speed [m/s] of the stable cells (one of the search's speeds)", type: number, exclusiveMinimum: 0}
       trials: {description: "trials in all (a rerun with more continues the search)", type: integer}
