@@ -489,10 +489,9 @@ def test_the_searchs_own_speeds_rank_what_the_studys_sweep_censors():
     study.validate(own, root=ROOT)
     s_own = opt.settings(own)
     assert s_own["speeds"] == study.speeds(search_config())
-    assert opt.evaluate(own, s_own, {"model": "slip"}) == opt.evaluate(
-        search_config(), opt.settings(search_config()), {"model": "slip"}
-    )
-    assert opt.evaluate(own, s_own, {"model": "slip"})[1] == ()
+    got = opt.evaluate(own, s_own, {"model": "slip"})
+    assert got == opt.evaluate(search_config(), opt.settings(search_config()), {"model": "slip"})
+    assert got[1] == ()
     same = search_config(speeds=dict(search_config()["speeds"]))
     assert opt.study_name(same, opt.settings(same)) == opt.study_name(
         search_config(), opt.settings(search_config())

@@ -101,11 +101,7 @@ def validate(config: dict, root: str | Path = ".", schema: str | Path | None = N
         # the deepest, most specific error first
         best = jsonschema.exceptions.best_match(errors)
         raise ConfigError(_describe(best))
-    if config["speeds"]["stop"] < config["speeds"]["start"]:
-        raise ConfigError(
-            "config key speeds.stop: must be >= speeds.start "
-            f"({config['speeds']['start']}), got {config['speeds']['stop']}"
-        )
+    check_speeds(config["speeds"], "speeds")
     g = config["grid"]
     try:  # the bounds between keys are Grid's own checks, named after their key here
         Grid(**g)
@@ -194,6 +190,15 @@ def _library_checks(config: dict) -> None:
 def speeds(config: dict) -> list[float]:
     """The sweep speeds v0 [m/s], start..stop inclusive."""
     return speed_values(config["speeds"])
+
+
+def check_speeds(s: dict, key: str) -> None:
+    """ConfigError naming config key ``key`` unless its speeds mapping ends at or above its
+    start (the schema checks each value alone)."""
+    if s["stop"] < s["start"]:
+        raise ConfigError(
+            f"config key {key}.stop: must be >= {key}.start ({s['start']}), got {s['stop']}"
+        )
 
 
 def speed_values(s: dict) -> list[float]:

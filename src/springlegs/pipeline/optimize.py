@@ -36,7 +36,7 @@ import numpy as np
 
 from ..objectives import check_objectives, leg_objectives
 from ..simulate import Grid
-from .config import ConfigError, leg_sweep_params, speed_values, speeds
+from .config import ConfigError, check_speeds, leg_sweep_params, speed_values, speeds
 
 #: search family -> the model whose spring it draws
 FAMILIES = {"knee": "segmented", "leg": "slip"}
@@ -85,11 +85,8 @@ def settings(config: dict) -> dict:
         if s[k] < 1:
             raise ConfigError(f"{key}{k}: must be >= 1, got {s[k]}")
     own = s.get("speeds")
-    if own and own["stop"] < own["start"]:
-        raise ConfigError(
-            f"{key}speeds.stop: must be >= optimize.speeds.start ({own['start']}), "
-            f"got {own['stop']}"
-        )
+    if own:
+        check_speeds(own, "optimize.speeds")
     s["speeds"] = speed_values(own) if own else speeds(config)
     if "stable_cells" in s["objectives"] and float(s["v0"]) not in s["speeds"]:
         raise ConfigError(
