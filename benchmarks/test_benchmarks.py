@@ -379,7 +379,8 @@ def test_one_search_trial(benchmark):
 
 def test_default_search_whole_process(benchmark, fresh_clone):
     """`snakemake -j2 optimize` of the default config from a fresh clone: 200 trials, one
-    worker on both cores, the kernels' compilation included (issue 27 §4: at most 10 min)."""
+    worker on both cores in four rounds of 50 (four jobs), the kernels' compilation
+    included (issue 27 §4: at most 10 min)."""
     if benchmark.disabled:  # quick mode (CI): .ci/run runs a small search instead
         pytest.skip("quick mode: CI runs the small search of config/smoke.yaml")
     d, env = fresh_clone

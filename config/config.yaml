@@ -66,8 +66,9 @@ optimize:
   k_tilde: 41.2698                      # row of the speed range (as C1-C3)
   v0: 29                                # speed of the stable cells (as C6)
   trials: 200                           # in all: a rerun with more continues the search
-  workers: 1                            # Snakemake jobs sharing the storage, 2 threads each;
-                                        # 1: the same trials run to run (docs/methods.md §9)
+  workers: 1                            # Snakemake jobs a round, 2 threads each, one storage
+  round_size: 50                        # trials a round: each is drawn from the rounds before
+                                        # and its worker's own (docs/methods.md §9)
   seed: 2026
   startup_trials: 20                    # random trials before TPE
   storage: null                         # null: sqlite:///results/optimize/search.db; a URL; journal:PATH

@@ -38,5 +38,6 @@ readings:
 figures: {fig4_beta0: [115, 140, 165], fig6_speeds: [5, 7, 9]}
 optimize: {family: knee, interior_x: [0.25, 0.5, 0.75], beta0: {low: 100, high: 175, step: 1},
            objectives: [speed_range, highest_speed, stable_cells], k_tilde: 42.8571, v0: 7,
-           trials: 12, workers: 2, seed: 1, startup_trials: 4}
+           trials: 12, workers: 2, round_size: 6, seed: 1,
+           startup_trials: 4}
 claims_registry: paper_checks/claims.yaml

@@ -8,7 +8,7 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from springlegs.pipeline.config import DESIGN_PREFIX, GROUPS, design_points
+from springlegs.pipeline.config import DESIGN_PREFIX, GROUPS, design_points, search_jobs
 
 from .readings.design import group_readings
 
@@ -16,10 +16,11 @@ from .readings.design import group_readings
 def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]:
     """The sweep stores, metrics, return maps and default-run readings under ``results``
     of names that ``config`` does not have, and the readings study's factorial shares and
-    the spring search's worker records beyond its ``readings.chunks`` and
-    ``optimize.workers`` (when the config has them). ``with_design``: the design
-    map's points are the config's too (False: they are left out of the listing, for a
-    caller given the study without its ``design`` section, as the report is)."""
+    the spring search's job records of another layout than its ``readings.chunks`` and
+    ``optimize`` trials, workers and round_size (when the config has them).
+    ``with_design``: the design map's points are the config's too (False: they are left
+    out of the listing, for a caller given the study without its ``design`` section, as
+    the report is)."""
     results = Path(results)
     sweeps = set(config["configurations"])
     if with_design and "design" in config:
@@ -35,12 +36,12 @@ def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]
         "variants": lambda p: False,  # what readings.noise / explain replaced
     }
     # the jobs of an earlier layout (keys absent from the report's view of the study)
-    for folder, n, stem in (
-        ("readings/factorial", config.get("readings", {}).get("chunks"), "f{}"),
-        ("optimize/workers", config.get("optimize", {}).get("workers"), "{}"),
-    ):
-        if n is not None:
-            keep[folder] = lambda p, stems={stem.format(i) for i in range(n)}: p.stem in stems
+    chunks = config.get("readings", {}).get("chunks")
+    if chunks is not None:
+        keep["readings/factorial"] = lambda p, s={f"f{i}" for i in range(chunks)}: p.stem in s
+    if "workers" in config.get("optimize", {}):
+        jobs = {f"{r}-{w}" for r, w, _ in search_jobs(config["optimize"])}
+        keep["optimize/workers"] = lambda p, s=jobs: p.stem in s
     out = []
     for folder, kept in keep.items():
         d = results / folder

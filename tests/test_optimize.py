@@ -1,5 +1,6 @@
 """The spring search (`snakemake optimize`, springlegs.pipeline.optimize): designs, exact
-objectives, a seeded study, workers sharing one storage, a killed worker, bad input."""
+objectives, a seeded study the same for any timing of its workers, a killed worker, bad
+input."""
 
 import copy
 import json
@@ -140,10 +141,10 @@ def test_objectives_are_the_full_sweeps_metrics(leg, tmp_path):
 def test_one_seeded_worker_gives_the_same_study_run_to_run(tmp_path):
     runs = []
     for i in range(2):
-        cfg = search_config(f"sqlite:///{tmp_path}/{i}.db", trials=8, workers=1)
+        cfg = search_config(f"sqlite:///{tmp_path}/{i}.db", trials=8, workers=1, round_size=50)
         opt.create_study(cfg)
-        rec = opt.run_worker(cfg, 0, progress=False)
-        assert rec["trials"] == list(range(8))
+        rec = opt.run_worker(cfg, 0, 0, progress=False)
+        assert rec["ran"] == rec["slots"] == list(range(8))
         runs.append([(r["params"], r["values"]) for r in _complete(cfg)])
     assert runs[0] == runs[1]
     assert len({json.dumps(p) for p, _ in runs[0]}) == 8  # eight different draws
@@ -161,7 +162,7 @@ def test_the_default_one_worker_search_is_the_same_bytes_run_to_run(tmp_path):
         search = search_config("sqlite:///results/optimize/search.db", trials=6, workers=1)
         cfg.write_text(yaml.safe_dump(search))
         snakemake(wd, cfg, "-j2", "optimize", "-q", env=repo_env(ROOT))
-        record = json.loads((wd / "results" / "optimize" / "workers" / "0.json").read_text())
+        record = json.loads((wd / "results" / "optimize" / "workers" / "0-0.json").read_text())
         assert record["threads"] == 2 and record["slots"] == list(range(6))
         outs.append(
             [
@@ -177,38 +178,119 @@ def test_the_default_one_worker_search_is_the_same_bytes_run_to_run(tmp_path):
     assert b"holds" in outs[0][3]  # the findings, written
 
 
-def test_a_rerun_with_more_trials_continues_and_draws_anew(tmp_path):
-    cfg = search_config(f"sqlite:///{tmp_path}/s.db", trials=5, workers=1)
+def _run_all(cfg, order=lambda jobs: jobs):
+    """Every job of the search in process, round by round, each round's jobs in
+    ``order``; returns the trials (slot, params, values)."""
+    s = opt.settings(cfg)
     opt.create_study(cfg)
-    opt.run_worker(cfg, 0, progress=False)
-    first = _complete(cfg)
-    assert opt.run_worker(cfg, 0, progress=False)["trials"] == []  # nothing left to do
+    jobs = study.search_jobs(s)
+    for r in sorted({r for r, _, _ in jobs}):
+        for _, w, _ in order([j for j in jobs if j[0] == r]):
+            opt.run_worker(cfg, r, w, progress=False)
+    return [(r["trial"], r["params"], r["values"]) for r in _complete(cfg)]
+
+
+def test_a_rerun_with_more_trials_continues_as_a_search_never_stopped(tmp_path):
+    """5 trials, then 9 in a rerun (the first five kept, nothing redone), equal a search
+    of 9 from scratch: a draw depends on its slot and history, not on the runs."""
+    cfg = search_config(f"sqlite:///{tmp_path}/s.db", trials=5, workers=1, round_size=50)
+    first = _run_all(cfg)
+    assert opt.run_worker(cfg, 0, 0, progress=False)["ran"] == []  # nothing left to do
     cfg["optimize"]["trials"] = 9
-    assert opt.run_worker(cfg, 0, progress=False)["slots"] == [5, 6, 7, 8]
-    rows = _complete(cfg)
-    assert rows[:5] == first and [r["slot"] for r in rows] == list(range(9))
-    assert len({json.dumps(r["params"]) for r in rows}) == 9  # no draw of the first run repeated
+    assert opt.run_worker(cfg, 0, 0, progress=False)["ran"] == [5, 6, 7, 8]
+    rows = _run_all(cfg)
+    assert rows[:5] == first and [r[0] for r in rows] == list(range(9))
+    assert len({json.dumps(r[1]) for r in rows}) == 9
+    once = search_config(f"sqlite:///{tmp_path}/once.db", trials=9, workers=1, round_size=3)
+    assert _run_all(once) == rows
 
 
-def _worker_process(cfg, worker, tmp_path):
-    path = tmp_path / f"cfg-{worker}.yaml"
+def test_one_worker_draws_the_same_in_any_rounds(tmp_path):
+    """With one worker a slot's history is every slot before it: rounds of 3 (three jobs)
+    give the search of one round, and the study is the same (one name)."""
+    one = search_config(f"sqlite:///{tmp_path}/a.db", trials=7, workers=1, round_size=50)
+    three = search_config(f"sqlite:///{tmp_path}/b.db", trials=7, workers=1, round_size=3)
+    assert len(study.search_jobs(three["optimize"])) == 3
+    assert opt.study_name(one, opt.settings(one)) == opt.study_name(three, opt.settings(three))
+    assert _run_all(one) == _run_all(three)
+
+
+def test_the_history_is_fixed_by_slots():
+    """Round r sees every slot before it and its worker's own earlier slots of the round."""
+    s = {"round_size": 4, "workers": 2}
+    assert study.search_jobs({"trials": 10, "workers": 2, "round_size": 4}) == [
+        (0, 0, [0, 2]), (0, 1, [1, 3]), (1, 0, [4, 6]), (1, 1, [5, 7]), (2, 0, [8]), (2, 1, [9])
+    ]  # fmt: skip
+    assert [opt.history(k, s) for k in (0, 1, 3, 4, 6, 7, 9)] == [
+        [], [], [1], [0, 1, 2, 3], [0, 1, 2, 3, 4], [0, 1, 2, 3, 5], [0, 1, 2, 3, 4, 5, 6, 7]
+    ]  # fmt: skip
+    assert opt.history(5, {"round_size": 4, "workers": 1}) == [0, 1, 2, 3, 4]
+    # without round_size: rounds of 50
+    jobs = study.search_jobs({"trials": 120, "workers": 1})
+    assert [(r, w, len(k)) for r, w, k in jobs] == [(0, 0, 50), (1, 0, 50), (2, 0, 20)]
+
+
+def _worker_process(cfg, round_, worker, tmp_path):
+    path = tmp_path / f"cfg-{round_}-{worker}.yaml"
     path.write_text(yaml.safe_dump(cfg))
     code = (
         "import sys; from springlegs.pipeline import config, optimize as o;"
-        "o.run_worker(config.load_yaml(sys.argv[1]), int(sys.argv[2]), progress=False)"
+        "o.run_worker(config.load_yaml(sys.argv[1]), *map(int, sys.argv[2:]), progress=False)"
     )
     return subprocess.Popen(
-        [sys.executable, "-c", code, str(path), str(worker)],
+        [sys.executable, "-c", code, str(path), str(round_), str(worker)],
         env=repo_env(ROOT),
         stderr=subprocess.PIPE,
         text=True,
     )
 
 
+@pytest.mark.parametrize("storage", ["sqlite", "journal"])
+def test_two_workers_give_the_same_search_however_they_interleave(tmp_path, storage):
+    """Two workers in rounds of 4: side by side as processes on one storage, one after
+    the other, and in the other order, the same trials, exactly those asked for, each run
+    by its round's worker. (Before, each worker was seeded by the trials complete when it
+    started and drew from whatever the storage held: the two orders gave other trials in
+    all 9 slots.)"""
+
+    def spec(i):
+        return f"sqlite:///{tmp_path}/{i}.db" if storage == "sqlite" else f"journal:{tmp_path}/{i}"
+
+    cfg = search_config(spec(0), trials=9, workers=2, round_size=4)
+    opt.create_study(cfg)
+    for r in range(3):
+        procs = [_worker_process(cfg, r, w, tmp_path) for w in (0, 1) if r < 2 or w == 0]
+        for p in procs:
+            assert p.wait(timeout=300) == 0, p.stderr.read()
+    side_by_side = [(r["trial"], r["params"], r["values"]) for r in _complete(cfg)]
+    rows = _complete(cfg)
+    assert [r["trial"] for r in rows] == list(range(9))
+    assert [(r["round"], r["worker"]) for r in rows] == [
+        (0, 0), (0, 1), (0, 0), (0, 1), (1, 0), (1, 1), (1, 0), (1, 1), (2, 0)
+    ]  # fmt: skip
+    assert len({json.dumps(r["params"]) for r in rows}) == 9
+    in_order = _run_all(search_config(spec(1), trials=9, workers=2, round_size=4))
+    reversed_ = _run_all(search_config(spec(2), trials=9, workers=2, round_size=4), reversed)
+    assert side_by_side == in_order == reversed_
+    # another layout is another search, with its own study
+    other = search_config(spec(3), trials=9, workers=2, round_size=3)
+    assert opt.study_name(other, opt.settings(other)) != opt.study_name(cfg, opt.settings(cfg))
+
+
+def test_a_round_before_its_history_is_refused(tmp_path):
+    """A job whose history is not in the storage (its round's jobs not run, or the storage
+    removed under their records) says which slots are missing and runs nothing."""
+    cfg = search_config(f"sqlite:///{tmp_path}/s.db", trials=6, workers=2, round_size=2)
+    opt.create_study(cfg)
+    missing = r"slot 2's history has no complete trial of slot\(s\) \[0, 1\]"
+    with pytest.raises(RuntimeError, match=missing):
+        opt.run_worker(cfg, 1, 0, progress=False)
+    assert _complete(cfg) == []
+
+
 def _slow_search(spec: str, **optimize) -> dict:
     """A search on a finer grid, its study made: a trial lasts 0.6-1.2 s, long enough for
-    the poll of :func:`_kill_mid_trial` to see it running (on 24 x 24 it lasted 50 ms, and
-    under the full suite a poll could miss every trial of the search)."""
+    the poll of :func:`_kill_mid_search` to stop a worker between trials' ends."""
     cfg = search_config(spec, **optimize)
     cfg["grid"] |= {"n_k": 185, "n_alpha": 185}
     cfg["optimize"]["k_tilde"] = 50 * 160 / 184
@@ -216,70 +298,43 @@ def _slow_search(spec: str, **optimize) -> dict:
     return cfg
 
 
-def _kill_mid_trial(cfg, worker: int, tmp_path, first: int = 0):
-    """Start a worker process and SIGKILL it while a trial numbered ``first`` or later has
-    drawn every parameter (beta0 and dy1-dy4) and computes; returns that trial as the
-    storage then holds it (RUNNING). Five attempts, in case a trial ends in between."""
-    import optuna
-    from optuna.trial import TrialState
-
+def _kill_mid_search(cfg, tmp_path, after: int) -> int:
+    """Start worker 0 of round 0 as a process and SIGKILL it once ``after`` trials are
+    complete in the storage (while the next one computes); returns the trials complete
+    then."""
     s = opt.settings(cfg)
-    store, name = opt.open_storage(s["storage"]), opt.study_name(cfg, s)
-    for _attempt in range(5):
-        p = _worker_process(cfg, worker, tmp_path)
-        deadline = time.time() + 120
-        while time.time() < deadline and p.poll() is None:
-            ts = optuna.load_study(study_name=name, storage=store).get_trials(deepcopy=False)
-            running = [
-                t
-                for t in ts
-                if t.state == TrialState.RUNNING and len(t.params) == 5 and t.number >= first
-            ]
-            if running:
-                p.send_signal(signal.SIGKILL)
-                p.wait()
-                t = optuna.load_study(study_name=name, storage=store).trials[running[0].number]
-                if t.state == TrialState.RUNNING:
-                    return t
-            time.sleep(0.02)
-        p.kill()
-        p.wait()
-    raise AssertionError("no worker was killed mid-trial in five attempts")
+    p = _worker_process(cfg, 0, 0, tmp_path)
+    deadline = time.time() + 120
+    while time.time() < deadline and p.poll() is None:
+        if len(_complete(cfg)) >= after:
+            p.send_signal(signal.SIGKILL)
+            break
+        time.sleep(0.02)
+    p.wait()
+    assert p.returncode == -signal.SIGKILL, "the worker ended before it was killed"
+    return len(opt.complete_trials(cfg, s))
 
 
 @pytest.mark.parametrize("storage", ["sqlite", "journal"])
-def test_two_workers_on_one_storage_complete_exactly_the_trials_asked_for(tmp_path, storage):
-    spec = f"sqlite:///{tmp_path}/s.db" if storage == "sqlite" else f"journal:{tmp_path}/s.log"
-    cfg = search_config(spec, trials=9, workers=2)
-    opt.create_study(cfg)
-    procs = [_worker_process(cfg, w, tmp_path) for w in (0, 1)]
-    for p in procs:
-        assert p.wait(timeout=300) == 0, p.stderr.read()
-    rows = _complete(cfg)
-    assert sorted(r["slot"] for r in rows) == list(range(9))
-    assert {r["worker"] for r in rows} == {0, 1}
-    assert len({json.dumps(r["params"]) for r in rows}) == 9
-
-
-@pytest.mark.parametrize("storage", ["sqlite", "journal"])
-def test_a_killed_workers_trial_is_failed_and_run_again(tmp_path, storage):
-    """A worker killed mid-trial leaves a RUNNING trial; its rerun fails it, runs its
-    parameters again, and the search still ends with exactly the trials asked for."""
+def test_a_killed_worker_leaves_complete_trials_only_and_its_rerun_ends_the_same(tmp_path, storage):
+    """A worker killed mid-search leaves its finished trials and nothing else (a trial is
+    stored once complete); its rerun runs the rest, and the search equals one never
+    killed."""
     import optuna
     from optuna.trial import TrialState
 
-    spec = f"sqlite:///{tmp_path}/s.db" if storage == "sqlite" else f"journal:{tmp_path}/s.log"
-    cfg = _slow_search(spec, trials=4, workers=1)
-    store, name = opt.open_storage(spec), opt.study_name(cfg, opt.settings(cfg))
-    killed = _kill_mid_trial(cfg, 0, tmp_path, first=1)  # the second trial
-    rec = opt.run_worker(cfg, 0, progress=False)
-    assert rec["recovered"] == [killed.number]
-    ts = optuna.load_study(study_name=name, storage=store).trials
-    assert ts[killed.number].state == TrialState.FAIL
-    rows = _complete(cfg)
-    assert sorted(r["slot"] for r in rows) == list(range(4))
-    again = [r for r in rows if r["retry_of"] == killed.number]
-    assert len(again) == 1 and again[0]["params"] == killed.params
+    def spec(i):
+        return f"sqlite:///{tmp_path}/{i}.db" if storage == "sqlite" else f"journal:{tmp_path}/{i}"
+
+    cfg = _slow_search(spec(0), trials=4, workers=1)
+    kept = _kill_mid_search(cfg, tmp_path, after=2)
+    assert 2 <= kept < 4
+    name = opt.study_name(cfg, opt.settings(cfg))
+    ts = optuna.load_study(study_name=name, storage=opt.open_storage(spec(0))).trials
+    assert {t.state for t in ts} == {TrialState.COMPLETE} and len(ts) == kept
+    assert opt.run_worker(cfg, 0, 0, progress=False)["ran"] == list(range(kept, 4))
+    whole = _slow_search(spec(1), trials=4, workers=1)
+    assert _run_all(cfg) == _run_all(whole)
 
 
 # -- bad input: one line naming the key, before any work ----------------------------------
@@ -291,6 +346,7 @@ BAD = [
     ({"interior_x": []}, "interior_x"),
     ({"objectives": ["fastest"]}, "optimize.objectives"),
     ({"trials": 0}, "optimize.trials"),
+    ({"round_size": 0}, "optimize.round_size"),
     ({"storage": f"sqlite:///{__file__}/s.db"}, "optimize.storage"),  # under a file
     ({"storage": "not a url"}, "optimize.storage"),
     ({"v0": 11}, "optimize.v0"),
@@ -344,10 +400,26 @@ def searched(tmp_path_factory):
     return wd
 
 
+def test_more_trials_rerun_only_the_jobs_that_gain_trials(searched, tmp_path):
+    """The finished small search (12 trials, two workers in rounds of 6) asked for 15:
+    the dry run has the jobs of the new round 2 (trials 12-14), none of rounds 0 and 1
+    (their trials and params are unchanged), and the tables and figure again."""
+    cfg = tmp_path / "more.yaml"
+    more = search_config("sqlite:///results/optimize/search.db")
+    more["optimize"]["trials"] = 15
+    cfg.write_text(yaml.safe_dump(more))
+    r = snakemake(searched, cfg, "-n", "optimize", env=repo_env(ROOT))
+    jobs = re.findall(r"wildcards: round=(\d+), worker=(\d+)", r.stdout + r.stderr)
+    assert sorted(jobs) == [("2", "0"), ("2", "1")]
+    assert "rule optimize_tables:" in r.stdout + r.stderr
+
+
 def test_the_search_writes_its_tables_and_figure(searched):
     res = searched / "results"
     trials = metrics.read_csv(res / "optimize" / "trials.csv")
-    assert [t["slot"] for t in sorted(trials, key=lambda t: t["slot"])] == list(range(12))
+    assert [t["trial"] for t in trials] == list(range(12))  # by slot, each once
+    # the smoke's two workers in rounds of 6, each trial run by its round's worker
+    assert [(t["round"], t["worker"]) for t in trials] == [(k // 6, k % 2) for k in range(12)]
     pareto = metrics.read_csv(res / "optimize" / "pareto.csv")
     objs = opt.settings(search_config("sqlite:///results/optimize/search.db"))["objectives"]
     front = opt.pareto_front([{"values": t, "bounds": bounds(t)} for t in trials], objs)
@@ -543,7 +615,12 @@ def test_the_ci_check_of_a_search_passes_and_fails_on_a_broken_table(searched, t
     trials = copy_ / "results" / "optimize" / "trials.csv"
     lines = trials.read_text().splitlines(keepends=True)
     trials.write_text("".join(lines[:-1]))  # a trial lost
-    assert any("slots" in p for p in problems(copy_, cfg))
+    assert any("once each" in p for p in problems(copy_, cfg))
+    trials.write_text("".join(lines))
+    rows = metrics.read_csv(trials)
+    rows[7]["worker"] = 0  # a trial of worker 1's slot said to be worker 0's
+    metrics.write_csv(rows, trials)
+    assert any("not run by their round's worker" in p for p in problems(copy_, cfg))
     trials.write_text("".join(lines))
     pareto = copy_ / "results" / "optimize" / "pareto.csv"
     rows = metrics.read_csv(pareto)
@@ -559,7 +636,7 @@ def test_the_leg_family_searches_slips_leg_spring(tmp_path):
 
     cfg = search_config(f"sqlite:///{tmp_path}/s.db", family="leg", trials=3, workers=1)
     opt.create_study(cfg)
-    opt.run_worker(cfg, 0, progress=False)
+    opt.run_worker(cfg, 0, 0, progress=False)
     rows = _complete(cfg)
     assert all(set(r["params"]) == {"dy1", "dy2", "dy3", "dy4"} for r in rows)
     c = opt.design_of(rows[0]["params"], opt.settings(cfg))
@@ -574,27 +651,3 @@ def test_the_leg_family_searches_slips_leg_spring(tmp_path):
     for p in got["pareto"]:
         assert all(p[f"gain_{o}"] == p[o] - slip[o] for o in slip)
     assert "gain over the slip leg" in out["md"].read_text().lower()
-
-
-def test_the_heartbeat_fails_a_dead_workers_trial_while_another_runs(tmp_path, monkeypatch):
-    """On a database storage a worker killed mid-trial is found by the others: once its
-    heartbeat is older than the grace period, the next trial of a live worker fails it and
-    runs its parameters again (Optuna's heartbeat and RetryHeartbeatStaleTrialCallback);
-    the dead worker's rerun then has nothing to recover, and the count is exact."""
-    import optuna
-    from optuna.trial import TrialState
-
-    spec = f"sqlite:///{tmp_path}/s.db"
-    cfg = _slow_search(spec, trials=6, workers=2)
-    store, name = opt.open_storage(spec), opt.study_name(cfg, opt.settings(cfg))
-    killed = _kill_mid_trial(cfg, 0, tmp_path)
-    monkeypatch.setattr(opt, "HEARTBEAT", 1)
-    monkeypatch.setattr(opt, "GRACE", 2)
-    time.sleep(3)  # the dead worker's last heartbeat is older than the grace period
-    opt.run_worker(cfg, 1, progress=False)
-    ts = optuna.load_study(study_name=name, storage=store).trials
-    assert ts[killed.number].state == TrialState.FAIL
-    again = [r for r in _complete(cfg) if r["retry_of"] == killed.number]
-    assert len(again) == 1 and again[0]["params"] == killed.params and again[0]["worker"] == 1
-    assert opt.run_worker(cfg, 0, progress=False)["recovered"] == []
-    assert sorted(r["slot"] for r in _complete(cfg)) == list(range(6))

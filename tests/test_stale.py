@@ -67,24 +67,28 @@ def test_outputs_of_names_no_longer_in_the_config_are_listed(tmp_path):
 
 
 def test_shares_and_workers_of_an_earlier_split_are_listed(tmp_path):
-    """readings.chunks and optimize.workers are job layouts: after 6 shares, a config of 2
-    leaves f2-f5, whose readings f0 and f1 now hold too; after 5 search workers, a config
-    of 2 leaves workers 2-4. The report's view of the study has neither key and lists none
-    of them (the report is not rerun for those targets' layout)."""
+    """readings.chunks and the search's workers and rounds are job layouts: after 6
+    shares, a config of 2 leaves f2-f5, whose readings f0 and f1 now hold too; after 5
+    search workers a round, the smoke's 2 leave workers 2-4 of both rounds, and a record
+    named by worker alone (an older layout) is stale too. The report's view of the study
+    has neither key and lists none of them (the report is not rerun for those targets'
+    layout)."""
     from springlegs.pipeline.config import study_of
 
     cfg = copy.deepcopy(SMOKE)
     r = _results(tmp_path, list(cfg["configurations"]), list(cfg["returnmaps"]), [])
     for folder, stems in (("readings/factorial", [f"f{i}" for i in range(6)]),
-                          ("optimize/workers", [str(w) for w in range(5)])):  # fmt: skip
+                          ("optimize/workers",
+                           ["0", *(f"{r}-{w}" for r in (0, 1) for w in range(5))])):  # fmt: skip
         (r / folder).mkdir(parents=True)
         for n in stems:
             (r / folder / f"{n}.json").write_text("{}")
-    assert cfg["readings"]["chunks"] == 2 and cfg["optimize"]["workers"] == 2
+    search = cfg["optimize"]
+    assert cfg["readings"]["chunks"] == 2 and (search["workers"], search["round_size"]) == (2, 6)
     got = {str(p.relative_to(r)) for p in stale_outputs(r, cfg)}
     assert got == {f"readings/factorial/f{i}.json" for i in range(2, 6)} | {
-        f"optimize/workers/{w}.json" for w in range(2, 5)
-    }
+        f"optimize/workers/{r}-{w}.json" for r in (0, 1) for w in range(2, 5)
+    } | {"optimize/workers/0.json"}
     assert stale_outputs(r, study_of(cfg), with_design=False) == []
 
 

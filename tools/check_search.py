@@ -2,9 +2,9 @@
 
     python tools/check_search.py WORKDIR CONFIG
 
-Exactly the trials asked for, each slot once; every trial's draw a different design; the
-Pareto table the front of the trials; the study's legs evaluated; the
-findings and the figure written. Exits 1 with what is wrong.
+Exactly the trials asked for, each once, each run by its round's worker; every trial's
+draw a different design; the Pareto table the front of the trials; the study's legs
+evaluated; the findings and the figure written. Exits 1 with what is wrong.
 """
 
 from __future__ import annotations
@@ -25,9 +25,13 @@ def problems(workdir: Path, config: dict) -> list[str]:
     res = workdir / "results"
     trials = metrics.read_csv(res / "optimize" / "trials.csv")
     out = []
-    slots = sorted(t["slot"] for t in trials)
+    slots = [t["trial"] for t in trials]
     if slots != list(range(s["trials"])):
-        out.append(f"trials.csv: slots {slots}, not 0..{s['trials'] - 1} once each")
+        out.append(f"trials.csv: trials {slots}, not 0..{s['trials'] - 1} once each, in order")
+    job = {k: (r, w) for r, w, ks in study.search_jobs(s) for k in ks}
+    ran = [t["trial"] for t in trials if (t["round"], t["worker"]) != job.get(t["trial"])]
+    if ran:
+        out.append(f"trials.csv: trials {ran[:5]} not run by their round's worker")
     params = [k for k in trials[0] if k == "beta0" or k.startswith("dy")]
     if len({tuple(t[k] for k in params) for t in trials}) != len(trials):
         out.append("trials.csv: two trials drew the same design")
@@ -73,7 +77,7 @@ def main(argv=None) -> int:
         print(b)
     if not bad:
         n = config["optimize"]["trials"]
-        print(f"the search in {workdir}: {n} trials, each slot once; Pareto table, references ok")
+        print(f"the search in {workdir}: {n} trials, each once; Pareto table, references ok")
     return 1 if bad else 0
 
 

@@ -37,8 +37,8 @@ set-resources:
   # the readings study (`snakemake --profile profiles/slurm readings`)
   readings_one_at_a_time: {runtime: 3, mem_mb: 700, cpus_per_task: 2}
   readings_factorial: {runtime: 3, mem_mb: 500}
-  # the spring search (`snakemake --profile profiles/slurm optimize`): each worker is a
-  # cluster job of two CPUs (rule threads); the default search's one worker ran its 200
-  # trials in 3-10 min on two cores
-  optimize_worker: {runtime: 30, mem_mb: 1000}
+  # the spring search (`snakemake --profile profiles/slurm optimize`): each worker of each
+  # round is a cluster job of two CPUs (rule threads); the default search's one worker ran
+  # its 200 trials in 3-10 min on two cores, so a round of 50 takes a quarter of that
+  optimize_worker: {runtime: 15, mem_mb: 1000}
   optimize_tables: {runtime: 3, mem_mb: 700, cpus_per_task: 2}

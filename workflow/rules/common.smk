@@ -88,7 +88,7 @@ PATHS = {
     "design_csv": "results/design/design.csv",
     "design_md": "results/design/design.md",
     "optimize_study": "results/optimize/study.json",
-    "optimize_worker": "results/optimize/workers/{worker}.json",
+    "optimize_worker": "results/optimize/workers/{round}-{worker}.json",
     "optimize_trials": "results/optimize/trials.csv",
     "optimize_pareto": "results/optimize/pareto.csv",
     "optimize_references": "results/optimize/references.csv",
@@ -255,8 +255,42 @@ def optimize_search(wildcards=None):
         sys.exit(f"invalid configuration: {err}")  # one line, as every config error
 
 
+def optimize_study_of(wildcards=None):
+    """What the search's study is: its name (a hash of what its trials depend on) and
+    storage (so more trials, or another job layout of one worker, keep it)."""
+    from springlegs.pipeline import optimize as search
+
+    s = optimize_search()
+    return {"study": search.study_name(config, s), "storage": s["storage"]}
+
+
+def optimize_jobs():
+    """The search's jobs (round, worker, slots): ``pipeline.config.search_jobs``."""
+    return study.search_jobs(optimize_search())
+
+
 def optimize_workers(wildcards=None):
-    return expand(PATHS["optimize_worker"], worker=range(optimize_search()["workers"]))
+    """The records of every job of the search."""
+    return [PATHS["optimize_worker"].format(round=r, worker=w) for r, w, _ in optimize_jobs()]
+
+
+def optimize_round_before(wildcards):
+    """The records of the jobs of the round before a job's (none for round 0)."""
+    r = int(wildcards.round) - 1
+    return [
+        PATHS["optimize_worker"].format(round=r, worker=w) for q, w, _ in optimize_jobs() if q == r
+    ]
+
+
+def optimize_job(wildcards):
+    """What a search job runs with: the search, less its total, plus the job's slots (so
+    more trials rerun only the jobs that gain slots)."""
+    s = {k: v for k, v in optimize_search().items() if k != "trials"}
+    jobs = {(r, w): slots for r, w, slots in optimize_jobs()}
+    key = (int(wildcards.round), int(wildcards.worker))
+    if key not in jobs:
+        sys.exit(f"the spring search has no job of round {key[0]} and worker {key[1]}")
+    return s | {"slots": jobs[key]}
 
 
 def optimize_targets(wildcards):

@@ -1,6 +1,7 @@
-# The spring search (`snakemake -j2 optimize`; docs/methods.md §9): optimize.workers
-# Snakemake jobs run trials against one Optuna storage; the tables, the findings and the
-# figure are made from the storage once every trial is complete.
+# The spring search (`snakemake -j2 optimize`; docs/methods.md §9): in rounds of
+# optimize.round_size trials, optimize.workers Snakemake jobs a round, each round's jobs
+# after the round before, run trials against one Optuna storage; the tables, the findings
+# and the figure are made from the storage once every trial is complete.
 
 
 rule optimize_study:
@@ -12,26 +13,31 @@ rule optimize_study:
     log:
         "results/logs/optimize_study.log",
     params:
-        search=optimize_search,
+        study=optimize_study_of,
     script:
         "../scripts/optimize_study.py"
 
 
 rule optimize_worker:
-    """One worker of the spring search: the trials of its slots that have none complete (a rerun continues, a dead worker's trial is run again)."""
+    """One worker of one round of the spring search: the trials of its slots that have none complete, each drawn from the trials of the rounds before and its own (a rerun continues)."""
     input:
         code=code_of("optimize_worker.py"),
         study=PATHS["optimize_study"],
+        before=optimize_round_before,
     output:
         PATHS["optimize_worker"],
     log:
-        "results/logs/optimize_worker/{worker}.log",
-    # both cores for one worker's maps (the default, optimize.workers 1: the same trials
-    # run to run); more workers run side by side only where there are cores for each
+        "results/logs/optimize_worker/{round}-{worker}.log",
+    wildcard_constraints:
+        round=r"\d+",
+        worker=r"\d+",
+    # both cores for one worker's maps (the default, optimize.workers 1); more workers
+    # run side by side only where there are cores for each
     threads: 2
     params:
-        # the search as the worker runs it: another total, space or storage reruns it
-        search=optimize_search,
+        # the search as the job runs it, with its own slots: another space or storage, or
+        # slots added to its round, reruns it
+        search=optimize_job,
     script:
         "../scripts/optimize_worker.py"
 

@@ -223,7 +223,8 @@ properties:
         anyOf: [{$ref: "#/$defs/speeds"}, {type: "null"}]
       v0: {description: "the speed [m/s] of the stable cells (one of the search's speeds)", type: number, exclusiveMinimum: 0}
       trials: {description: "trials in all (a rerun with more continues the search)", type: integer}
-      workers: {description: "Snakemake jobs running trials against the one storage", type: integer}
+      workers: {description: "Snakemake jobs a round, running trials against the one storage (2 threads each)", type: integer}
+      round_size: {description: "trials a round (default 50): a trial is drawn from every trial of the rounds before and its worker's own earlier ones, so the search is the same for any timing; with one worker, from every trial before it, whatever the round", type: integer}
       seed: {description: "seed of the sampler (TPE)", type: integer}
       startup_trials: {description: "random trials before TPE models the front", type: integer, minimum: 0}
       storage: {description: "an Optuna storage: null (sqlite:///results/optimize/search.db), a database URL, or journal:PATH (a JournalStorage file, e.g. on a cluster's shared filesystem)", type: [string, "null"]}

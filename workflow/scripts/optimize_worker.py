@@ -9,7 +9,8 @@ from springlegs.pipeline.optimize import run_worker
 sm = snakemake  # noqa: F821
 start(sm, kernels=True)
 
-record = run_worker(sm.config, int(sm.wildcards.worker), threads=sm.threads)
+w = sm.wildcards
+record = run_worker(sm.config, int(w.round), int(w.worker), threads=sm.threads)
 with open(sm.output[0], "w") as fh:
     json.dump(record, fh, indent=1, sort_keys=True)
     fh.write("\n")

@@ -234,6 +234,26 @@ def batches(config: dict, names: list[str]) -> dict[str, list[str]]:
     return out
 
 
+#: trials a round of the spring search when ``optimize.round_size`` is not given
+SEARCH_ROUND_SIZE = 50
+
+
+def search_jobs(search: dict) -> list[tuple[int, int, list[int]]]:
+    """The spring search's jobs (a config's ``optimize`` section): (round, worker, its
+    trials) for every worker with trials in a round. Round r holds trials r * round_size ..
+    (r + 1) * round_size - 1, and its worker w the trials s with s % workers == w."""
+    n, workers = search["trials"], search["workers"]
+    size = search.get("round_size", SEARCH_ROUND_SIZE)
+    out = []
+    for r in range(math.ceil(n / size)):
+        span = range(r * size, min((r + 1) * size, n))
+        for w in range(workers):
+            slots = [k for k in span if k % workers == w]
+            if slots:
+                out.append((r, w, slots))
+    return out
+
+
 #: config keys that change no claim: how the work is split into jobs (never a result),
 #: the design map, the readings study and the spring search (their own targets, which the
 #: claims do not read;

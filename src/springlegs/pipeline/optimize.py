@@ -13,13 +13,14 @@ curve ends at exactly 1). The objectives are ``springlegs.objectives``, on the s
 grid, integrator and fall bound, on the search's speeds (``optimize.speeds``, by default the
 study's), at ``optimize.k_tilde`` and ``optimize.v0``.
 
-Trials are slots 0 .. trials-1; worker w of W runs the slots s with s % W == w that have
-no complete trial (so every run, of any number of workers, ends with exactly ``trials``
-complete trials, and a rerun continues). A slot whose trial is still RUNNING when its
-worker starts belonged to a worker that died (Snakemake never runs one worker twice at a
-time): the trial is told FAIL and its parameters are queued again. A database storage
-also has Optuna's heartbeat, which fails and requeues a dead worker's trial while the
-others run.
+Trials are slots 0 .. trials-1, run in rounds of ``round_size`` slots; worker w of W
+runs the slots s of a round with s % W == w, one Snakemake job per round and worker, and
+a round's jobs start when the round before is complete. The draw of slot s is a function
+of the seed, s and the trials of a history fixed by slots, never by timing: every slot of
+the earlier rounds and the worker's own earlier slots of the round (:func:`history`). So a
+search is the same, trial for trial, run to run, for any number of workers and however
+they interleave, and a rerun (after a killed job, or with more trials) continues exactly
+as a search never interrupted. A trial is recorded in the storage only once complete.
 """
 
 from __future__ import annotations
@@ -36,7 +37,15 @@ import numpy as np
 
 from ..objectives import check_objectives, leg_objectives
 from ..simulate import Grid
-from .config import ConfigError, check_speeds, leg_sweep_params, speed_values, speeds
+from .config import (
+    SEARCH_ROUND_SIZE,
+    ConfigError,
+    check_speeds,
+    leg_sweep_params,
+    search_jobs,
+    speed_values,
+    speeds,
+)
 
 #: search family -> the model whose spring it draws
 FAMILIES = {"knee": "segmented", "leg": "slip"}
@@ -46,12 +55,10 @@ REFERENCE_MODEL = {"knee": "jcurve", "leg": "slip"}
 DEFAULT_STORAGE = "sqlite:///results/optimize/search.db"
 #: a JournalStorage with a file backend: ``journal:PATH`` (a shared filesystem's file)
 JOURNAL_PREFIX = "journal:"
-#: Optuna's heartbeat on a database storage [s]: a trial whose worker has not beaten for
-#: GRACE seconds is failed and queued again by the next trial of any worker
-HEARTBEAT, GRACE = 20, 60
-#: the columns of trials.csv before the parameters (a trial's time stays in the storage:
-#: the table is the same bytes for the same trials)
-TRIAL_COLUMNS = ("trial", "slot", "worker", "retry_of")
+#: the columns of trials.csv before the parameters: ``trial`` is the slot (Optuna's own
+#: trial number follows the order trials end in; it and a trial's time stay in the storage,
+#: so the table is the same bytes for the same search)
+TRIAL_COLUMNS = ("trial", "round", "worker")
 
 
 def _hash(obj) -> str:
@@ -81,7 +88,8 @@ def settings(config: dict) -> dict:
         s["objectives"] = list(check_objectives(s["objectives"]))
     except ValueError as e:
         raise ConfigError(f"{key}objectives: {e}") from None
-    for k in ("trials", "workers"):
+    s.setdefault("round_size", SEARCH_ROUND_SIZE)
+    for k in ("trials", "workers", "round_size"):
         if s[k] < 1:
             raise ConfigError(f"{key}{k}: must be >= 1, got {s[k]}")
     own = s.get("speeds")
@@ -133,9 +141,10 @@ def check_storage(spec: str) -> None:
 
 def study_name(config: dict, s: dict) -> str:
     """The Optuna study of a search: its family and a hash of everything a trial's values
-    and the sampler's draws depend on (so another space, grid or seed is another study,
-    and ``trials``, ``workers``, the storage, or a coordinate no objective reads, can change
-    and the search continue)."""
+    and draws depend on (so another space, grid, seed or job layout is another study, and
+    ``trials``, the storage, or a coordinate no objective reads, can change and the
+    search continue). With one worker a slot's history is every slot before it, whatever
+    the rounds, so ``round_size`` is hashed only with two or more workers."""
     # the study's sweep settings (grid, steps, y0, integrator, fall bound), less the leg
     sweep = leg_sweep_params(config, {"model": "slip"})
     del sweep["model"], sweep["beta0"]
@@ -155,7 +164,20 @@ def study_name(config: dict, s: dict) -> str:
     keys = [k for k in keys if k not in unread or unread[k] in s["objectives"]]
     what = {k: s.get(k) for k in keys} | {"sweep": sweep, "speeds": s["speeds"]}
     what["record"] = ["values", "bounds"]  # what a trial records (user attribute "bounds")
+    # a slot's draw: seeded by (seed, slot), from the history of :func:`history`
+    what["draw"] = "slot"
+    if s["workers"] > 1:
+        what["layout"] = [s["workers"], s["round_size"]]
     return f"{s['family']}-{_hash(what)}"
+
+
+def history(slot: int, s: dict) -> list[int]:
+    """The slots whose trials slot ``slot``'s draw sees: every slot of the rounds before
+    its own, and its worker's own earlier slots of its round (with one worker, every slot
+    before it)."""
+    first = slot // s["round_size"] * s["round_size"]
+    w = s["workers"]
+    return [*range(first), *(k for k in range(first, slot) if k % w == slot % w)]
 
 
 def suggest(trial, s: dict) -> None:
@@ -201,8 +223,7 @@ def evaluate(
 
 def open_storage(spec: str):
     """The Optuna storage of ``spec`` (:func:`settings`): a JournalStorage for
-    ``journal:PATH``, else an RDBStorage with the heartbeat (HEARTBEAT, GRACE), whose
-    stale trials are queued again."""
+    ``journal:PATH``, else an RDBStorage."""
     import optuna
 
     if spec.startswith(JOURNAL_PREFIX):
@@ -215,22 +236,15 @@ def open_storage(spec: str):
     if spec.startswith("sqlite:///"):
         Path(spec[10:]).parent.mkdir(parents=True, exist_ok=True)
         kw["engine_kwargs"] = {"connect_args": {"timeout": 120}}  # workers share one file
-    return optuna.storages.RDBStorage(
-        spec,
-        heartbeat_interval=HEARTBEAT,
-        grace_period=GRACE,
-        heartbeat_stale_trial_callback=optuna.storages.RetryHeartbeatStaleTrialCallback(),
-        **kw,
-    )
+    return optuna.storages.RDBStorage(spec, **kw)
 
 
-def _study(config: dict, s: dict, storage, sampler=None):
+def _study(config: dict, s: dict, storage):
     import optuna
 
     return optuna.create_study(
         study_name=study_name(config, s),
         storage=storage,
-        sampler=sampler,
         directions=["maximize"] * len(s["objectives"]),
         load_if_exists=True,
     )
@@ -240,118 +254,127 @@ def create_study(config: dict) -> dict:
     """Make the search's study in its storage (or load it, on a rerun) before any worker
     starts (two workers making one SQLite schema at once would collide). Returns its
     record: study name, storage, trials complete."""
-    from optuna.trial import TrialState
-
-    _quiet_optuna()
+    optuna_quiet()
     s = settings(config)
     study = _study(config, s, open_storage(s["storage"]))
-    done = study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
-    return {"study": study.study_name, "storage": s["storage"], "complete": len(done)}
+    return {"study": study.study_name, "storage": s["storage"], "complete": len(_by_slot(study))}
 
 
-def _quiet_optuna() -> None:
-    import warnings
-
+def optuna_quiet() -> None:
+    """Optuna's log at warnings only (no line per trial)."""
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    # the heartbeat and its retry callback are marked experimental: said in the docs
-    warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
 
 
-def run_worker(config: dict, worker: int, threads: int | None = None, progress=True) -> dict:
-    """Worker ``worker`` of the search: recovers its slots' dead trials, then runs a trial
-    for each of its slots with no complete one. Returns its record (study, storage, the
-    trials it ran, the threads its maps ran on: None, all)."""
-    import optuna
+def _by_slot(study) -> dict:
+    """slot -> the study's first complete trial of that slot (FrozenTrial)."""
     from optuna.trial import TrialState
+
+    out = {}
+    for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)):
+        out.setdefault(t.user_attrs.get("slot"), t)
+    return out
+
+
+def draw(slot: int, s: dict, seen: list) -> tuple[dict, dict]:
+    """The parameters of slot ``slot`` and their distributions: one ask of Optuna's TPE
+    sampler (multi-objective; random for the first ``startup_trials`` of the history),
+    seeded by (seed, slot), on an in-memory study of ``seen``, the complete trials of
+    :func:`history` in slot order. A pure function of its inputs."""
+    import optuna
+
+    seed = int(np.random.SeedSequence([s["seed"], slot]).generate_state(1)[0])
+    sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=s["startup_trials"])
+    study = optuna.create_study(sampler=sampler, directions=["maximize"] * len(s["objectives"]))
+    study.add_trials(seen)
+    trial = study.ask()
+    suggest(trial, s)
+    return dict(trial.params), dict(trial.distributions)
+
+
+def run_worker(
+    config: dict, round_: int, worker: int, threads: int | None = None, progress=True
+) -> dict:
+    """Worker ``worker`` of round ``round_`` (``config.search_jobs``): a trial for each of its slots
+    with none complete, each drawn (:func:`draw`) from its history, evaluated, and added
+    to the storage complete. The rounds before must be complete. Returns its record
+    (study, storage, round, worker, its slots, the slots it ran, the threads its maps ran
+    on: None, all)."""
+    import optuna
     from tqdm import tqdm
 
-    _quiet_optuna()
+    optuna_quiet()
     s = settings(config)
-    n, w = s["trials"], s["workers"]
-    storage = open_storage(s["storage"])
-    study = _study(config, s, storage)
-    mine = {k for k in range(n) if k % w == worker}
-    done, retried = set(), []
-    for t in study.get_trials(deepcopy=False):
-        slot = t.user_attrs.get("slot")
-        if t.state == TrialState.COMPLETE:
-            done.add(slot)
-        elif t.state == TrialState.RUNNING and slot in mine:  # its worker died
-            study.tell(t.number, state=TrialState.FAIL, skip_if_finished=True)
-            study.enqueue_trial(t.params, user_attrs={"retry_of": t.number})
-            retried.append(t.number)
-    todo = sorted(mine - done)
-    # a worker's draws depend on the seed, its index and the trials already complete, so
-    # that a rerun never repeats the draws of the run it continues
-    seed = int(np.random.SeedSequence([s["seed"], worker, len(done)]).generate_state(1)[0])
-    sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=s["startup_trials"])
-    study = _study(config, s, storage, sampler)
-    who = {"worker": worker, "host": socket.gethostname(), "pid": os.getpid()}
-    ran = []
-
-    def objective(trial, slot):
-        for k, v in {**who, "slot": slot}.items():
-            trial.set_user_attr(k, v)
-        ran.append(trial.number)
-        suggest(trial, s)
-        t0 = time.perf_counter()
-        values, bounds = evaluate(config, s, design_of(trial.params, s), threads)
-        trial.set_user_attr("seconds", round(time.perf_counter() - t0, 3))
-        trial.set_user_attr("bounds", list(bounds))
-        return [values[o] for o in s["objectives"]]
-
-    bar = tqdm(todo, f"search worker {worker}", unit="trial", file=sys.stderr, disable=not progress)
+    mine = next((k for r, w, k in search_jobs(s) if (r, w) == (round_, worker)), [])
+    study = _study(config, s, open_storage(s["storage"]))
+    done = _by_slot(study)
+    todo = [k for k in mine if k not in done]
+    who = {"round": round_, "worker": worker, "host": socket.gethostname(), "pid": os.getpid()}
+    bar = tqdm(
+        todo, f"search round {round_} worker {worker}", unit="trial", file=sys.stderr,
+        disable=not progress,
+    )  # fmt: skip
     for slot in bar:
-        study.optimize(lambda t, slot=slot: objective(t, slot), n_trials=1, gc_after_trial=False)
+        missing = [k for k in history(slot, s) if k not in done]
+        if missing:
+            raise RuntimeError(
+                f"slot {slot}'s history has no complete trial of slot(s) {missing[:5]} in "
+                f"{s['storage']} (study {study.study_name}): their rounds' records say they "
+                "ran. Was the storage removed? Remove results/optimize/ to run the search anew"
+            )
+        params, dists = draw(slot, s, [done[k] for k in history(slot, s)])
+        t0 = time.perf_counter()
+        values, bounds = evaluate(config, s, design_of(params, s), threads)
+        attrs = who | {
+            "slot": slot,
+            "seconds": round(time.perf_counter() - t0, 3),
+            "bounds": list(bounds),
+        }
+        trial = optuna.trial.create_trial(
+            params=params,
+            distributions=dists,
+            # floats, as the storage gives them back: a rerun's history is this one's
+            values=[float(values[o]) for o in s["objectives"]],
+            user_attrs=attrs,
+        )
+        study.add_trial(trial)
+        done[slot] = trial
     return {
         "study": study.study_name,
         "storage": s["storage"],
+        "round": round_,
         "worker": worker,
         "threads": threads,
-        "slots": todo,
-        "trials": ran,
-        "recovered": retried,
+        "slots": mine,
+        "ran": todo,
     }
 
 
 def complete_trials(config: dict, s: dict) -> list[dict]:
-    """The search's complete trials of slots 0 .. trials-1, by trial number: ``trial``,
-    ``slot``, ``worker``, ``retry_of``, ``params``, ``values`` (objective -> value;
-    stable cells as int) and ``bounds`` (the objectives whose value is a lower bound)."""
-    from optuna.trial import TrialState
-
-    _quiet_optuna()
+    """The search's complete trials of slots 0 .. trials-1, by slot: ``trial`` (the slot),
+    ``round``, ``worker``, ``params``, ``values`` (objective -> value; stable cells as int)
+    and ``bounds`` (the objectives whose value is a lower bound)."""
+    optuna_quiet()
     study = _study(config, s, open_storage(s["storage"]))
     out = []
-    for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)):
-        slot = t.user_attrs.get("slot")
-        if slot is None or slot >= s["trials"]:
+    for slot, t in sorted((k, t) for k, t in _by_slot(study).items() if k is not None):
+        if slot >= s["trials"]:
             continue
         values = dict(zip(s["objectives"], t.values, strict=True))
         if "stable_cells" in values:
             values["stable_cells"] = int(values["stable_cells"])
         out.append(
             {
-                "trial": t.number,
-                "slot": slot,
-                "worker": t.user_attrs.get("worker"),
-                # requeued by a worker's recovery, or by the heartbeat's callback
-                "retry_of": t.user_attrs.get("retry_of", retried(t)),
+                "trial": slot,
+                "round": t.user_attrs["round"],
+                "worker": t.user_attrs["worker"],
                 "params": dict(t.params),
                 "values": values,
                 "bounds": tuple(t.user_attrs["bounds"]),
             }
         )
-    return sorted(out, key=lambda r: r["trial"])
-
-
-def retried(trial) -> int | None:
-    """The trial a heartbeat-stale retry runs again (Optuna's record of it), or None."""
-    from optuna.storages import RetryHeartbeatStaleTrialCallback
-
-    return RetryHeartbeatStaleTrialCallback.retried_trial_number(trial)
+    return out
 
 
 def dominates(a: dict, b: dict, objectives, b_bounds=()) -> bool:

@@ -154,7 +154,13 @@ def findings(config: dict, s: dict, trials, pareto, refs) -> str:
         f"family ({opt.FAMILIES[s['family']]} with a pchip spring through (0, 0), points at "
         f"x = {', '.join(f'{x:g}' for x in xs)} and (1, 1)"
         + (f", beta0 {s['beta0']['low']:g}–{s['beta0']['high']:g} deg" if knee else "")
-        + f"), seed {s['seed']}, {s['workers']} worker(s). Objectives, each maximised: "
+        + f"), seed {s['seed']}, "
+        + (
+            f"{s['workers']} workers in rounds of {s['round_size']} trials"
+            if s["workers"] > 1
+            else "one worker"
+        )
+        + ". Objectives, each maximised: "
         + ", ".join(objs)
         + (f" ({', '.join(at)})" if at else "")
         + ", on the study's grid and "
