@@ -282,7 +282,7 @@ def test_a_round_before_its_history_is_refused(tmp_path):
     removed under their records) says which slots are missing and runs nothing."""
     cfg = search_config(f"sqlite:///{tmp_path}/s.db", trials=6, workers=2, round_size=2)
     opt.create_study(cfg)
-    missing = r"slot 2's history has no complete trial of slot\(s\) \[0, 1\]"
+    missing = r"slot 2.s history has no complete trial of slot\(s\) \[0, 1\] .* before round 1"
     with pytest.raises(RuntimeError, match=missing):
         opt.run_worker(cfg, 1, 0, progress=False)
     assert _complete(cfg) == []

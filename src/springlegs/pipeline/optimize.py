@@ -254,13 +254,13 @@ def create_study(config: dict) -> dict:
     """Make the search's study in its storage (or load it, on a rerun) before any worker
     starts (two workers making one SQLite schema at once would collide). Returns its
     record: study name, storage, trials complete."""
-    optuna_quiet()
+    _quiet_optuna()
     s = settings(config)
     study = _study(config, s, open_storage(s["storage"]))
     return {"study": study.study_name, "storage": s["storage"], "complete": len(_by_slot(study))}
 
 
-def optuna_quiet() -> None:
+def _quiet_optuna() -> None:
     """Optuna's log at warnings only (no line per trial)."""
     import optuna
 
@@ -304,7 +304,7 @@ def run_worker(
     import optuna
     from tqdm import tqdm
 
-    optuna_quiet()
+    _quiet_optuna()
     s = settings(config)
     mine = next((k for r, w, k in search_jobs(s) if (r, w) == (round_, worker)), [])
     study = _study(config, s, open_storage(s["storage"]))
@@ -320,8 +320,10 @@ def run_worker(
         if missing:
             raise RuntimeError(
                 f"slot {slot}'s history has no complete trial of slot(s) {missing[:5]} in "
-                f"{s['storage']} (study {study.study_name}): their rounds' records say they "
-                "ran. Was the storage removed? Remove results/optimize/ to run the search anew"
+                f"{s['storage']} (study {study.study_name}): run the rounds before round "
+                f"{round_} first (snakemake optimize does); if their records in "
+                "results/optimize/workers/ say they ran, the storage was removed or replaced "
+                "under them: remove results/optimize/ to run the search anew"
             )
         params, dists = draw(slot, s, [done[k] for k in history(slot, s)])
         t0 = time.perf_counter()
@@ -355,7 +357,7 @@ def complete_trials(config: dict, s: dict) -> list[dict]:
     """The search's complete trials of slots 0 .. trials-1, by slot: ``trial`` (the slot),
     ``round``, ``worker``, ``params``, ``values`` (objective -> value; stable cells as int)
     and ``bounds`` (the objectives whose value is a lower bound)."""
-    optuna_quiet()
+    _quiet_optuna()
     study = _study(config, s, open_storage(s["storage"]))
     out = []
     for slot, t in sorted((k, t) for k, t in _by_slot(study).items() if k is not None):
