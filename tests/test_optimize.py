@@ -217,14 +217,14 @@ def test_one_worker_draws_the_same_in_any_rounds(tmp_path):
 
 def test_the_history_is_fixed_by_slots():
     """Round r sees every slot before it and its worker's own earlier slots of the round."""
-    s = {"round_size": 4, "workers": 2}
+    s = {"trials": 10, "round_size": 4, "workers": 2}
     assert study.search_jobs({"trials": 10, "workers": 2, "round_size": 4}) == [
         (0, 0, [0, 2]), (0, 1, [1, 3]), (1, 0, [4, 6]), (1, 1, [5, 7]), (2, 0, [8]), (2, 1, [9])
     ]  # fmt: skip
     assert [opt.history(k, s) for k in (0, 1, 3, 4, 6, 7, 9)] == [
         [], [], [1], [0, 1, 2, 3], [0, 1, 2, 3, 4], [0, 1, 2, 3, 5], [0, 1, 2, 3, 4, 5, 6, 7]
     ]  # fmt: skip
-    assert opt.history(5, {"round_size": 4, "workers": 1}) == [0, 1, 2, 3, 4]
+    assert opt.history(5, {"trials": 10, "round_size": 4, "workers": 1}) == [0, 1, 2, 3, 4]
     # without round_size: rounds of 50
     jobs = study.search_jobs({"trials": 120, "workers": 1})
     assert [(r, w, len(k)) for r, w, k in jobs] == [(0, 0, 50), (1, 0, 50), (2, 0, 20)]

@@ -172,12 +172,12 @@ def study_name(config: dict, s: dict) -> str:
 
 
 def history(slot: int, s: dict) -> list[int]:
-    """The slots whose trials slot ``slot``'s draw sees: every slot of the rounds before
-    its own, and its worker's own earlier slots of its round (with one worker, every slot
-    before it)."""
-    first = slot // s["round_size"] * s["round_size"]
-    w = s["workers"]
-    return [*range(first), *(k for k in range(first, slot) if k % w == slot % w)]
+    """The slots whose trials slot ``slot``'s draw sees, in order: every slot of the rounds
+    before its own, and its worker's own earlier slots of its round (with one worker,
+    every slot before it); the rounds and workers are ``config.search_jobs``'s."""
+    jobs = search_jobs(s)
+    r, _, own = next(j for j in jobs if slot in j[2])
+    return sorted([*(k for q, _, ks in jobs if q < r for k in ks), *(k for k in own if k < slot)])
 
 
 def suggest(trial, s: dict) -> None:
@@ -316,7 +316,8 @@ def run_worker(
         disable=not progress,
     )  # fmt: skip
     for slot in bar:
-        missing = [k for k in history(slot, s) if k not in done]
+        seen = history(slot, s)
+        missing = [k for k in seen if k not in done]
         if missing:
             raise RuntimeError(
                 f"slot {slot}'s history has no complete trial of slot(s) {missing[:5]} in "
@@ -325,7 +326,7 @@ def run_worker(
                 "results/optimize/workers/ say they ran, the storage was removed or replaced "
                 "under them: remove results/optimize/ to run the search anew"
             )
-        params, dists = draw(slot, s, [done[k] for k in history(slot, s)])
+        params, dists = draw(slot, s, [done[k] for k in seen])
         t0 = time.perf_counter()
         values, bounds = evaluate(config, s, design_of(params, s), threads)
         attrs = who | {
