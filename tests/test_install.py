@@ -32,6 +32,13 @@ pytestmark = pytest.mark.skipif(
 )
 
 
+def _as_nobody(cmd, **kw) -> subprocess.CompletedProcess:
+    """Run cmd as the unprivileged user (captured, as text, from /)."""
+    pw = pwd.getpwnam(NOBODY)
+    setpriv = ["setpriv", f"--reuid={pw.pw_uid}", f"--regid={pw.pw_gid}", "--clear-groups"]
+    return subprocess.run(setpriv + cmd, capture_output=True, text=True, cwd="/", **kw)
+
+
 def _world_readable_tmp() -> Path:
     d = Path(tempfile.mkdtemp(prefix="springlegs-install-"))
     d.chmod(0o755)
@@ -49,6 +56,11 @@ def install():
         shutil.copytree(ROOT / "src", src / "src", ignore=shutil.ignore_patterns("__pycache__"))
         venv = base / "venv"
         subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
+        # the interpreter itself must run for the other user: not so for one installed under
+        # a home only its owner may enter (pyenv's under /root, a shared library beside it)
+        bare = _as_nobody([str(venv / "bin" / "python"), "-c", "pass"])
+        if bare.returncode != 0:
+            pytest.skip(f"{NOBODY} cannot run this Python ({sys.base_prefix}): {bare.stderr}")
         (purelib,) = (venv / "lib").glob("python3*/site-packages")
         # the dependencies (and pip) come from this environment, not the project itself
         deps = [p for p in site.getsitepackages() if Path(p).is_dir()]
@@ -64,14 +76,7 @@ def install():
                 p.chmod(p.stat().st_mode & ~0o222)
         # the dependencies must be readable by the other user (not so under a 0700 parent,
         # e.g. an environment made in `mktemp -d`): said here, not as a missing numpy later
-        pw = pwd.getpwnam(NOBODY)
-        r = subprocess.run(
-            ["setpriv", f"--reuid={pw.pw_uid}", f"--regid={pw.pw_gid}", "--clear-groups"]
-            + [str(py), "-c", "import numpy, numba, scipy"],
-            capture_output=True,
-            text=True,
-            cwd="/",
-        )
+        r = _as_nobody([str(py), "-c", "import numpy, numba, scipy"])
         assert r.returncode == 0, f"{NOBODY} cannot import this environment's {deps}: {r.stderr}"
         yield base, venv
     finally:
@@ -82,17 +87,8 @@ def install():
 
 
 def run_as_nobody(venv: Path, args, **env):
-    pw = pwd.getpwnam(NOBODY)
     environ = {"PATH": f"{venv / 'bin'}:/usr/bin:/bin", "HOME": "/nonexistent", **env}
-    return subprocess.run(
-        ["setpriv", f"--reuid={pw.pw_uid}", f"--regid={pw.pw_gid}", "--clear-groups"]
-        + [str(venv / "bin" / "springlegs"), *args],
-        capture_output=True,
-        text=True,
-        env=environ,
-        cwd="/",
-        timeout=600,
-    )
+    return _as_nobody([str(venv / "bin" / "springlegs"), *args], env=environ, timeout=600)
 
 
 def expected_point() -> dict:
@@ -113,12 +109,8 @@ def test_the_install_is_not_the_checkout(install):
         cwd="/",
     )
     assert r.stdout.startswith(str(venv)), r.stdout + r.stderr
-    touch = subprocess.run(  # as nobody, nothing in it can be written
-        ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups", "touch"]
-        + [str(Path(r.stdout.strip()).with_name("x.py"))],
-        capture_output=True,
-        text=True,
-    )
+    # as nobody, nothing in it can be written
+    touch = _as_nobody(["touch", str(Path(r.stdout.strip()).with_name("x.py"))])
     assert touch.returncode != 0 and "Permission denied" in touch.stderr
 
 

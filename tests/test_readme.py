@@ -5,7 +5,8 @@ with a command (``.venv/bin/...``, ``snakemake ...``, ``python ...``, ``tools/..
 ``a|b`` is read as two commands and ``[--x]`` as one with and one without. Each runs in a
 copy of the repository in one of these forms, chosen by :func:`form`:
 
-* ``run``: as written (the CLI, quick Snakemake commands, ``rm -rf results .snakemake``);
+* ``run``: as written (the CLI, quick Snakemake commands, ``rm -rf results .snakemake``,
+  ``tools/pythons.py``);
 * ``dry``: a Snakemake run as ``-n`` (a dry run parses the config and builds the DAG, so a
   command that cannot parse fails), ``pytest`` as ``--collect-only``, a shell script as
   ``bash -n``, ``apt-get`` as ``-s``;
@@ -104,6 +105,8 @@ def form(cmd: str) -> str:
         return "dry"
     if w[0] == "python" and w[1] in _MEASUREMENTS:  # minutes of measuring: their --help
         return "help"
+    if exe == "python" and w[1] == "tools/pythons.py":  # a quick listing
+        return "run"
     if exe == "python" and w[1].startswith("tools/"):
         return "parse"
     if exe.startswith("tools/") or exe == "apt-get":

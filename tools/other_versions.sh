@@ -3,10 +3,12 @@
 # new environment, with the newest releases pyproject allows (`highest`) or the oldest
 # (`lowest-direct`: each direct dependency at its lower bound), run the default test suite
 # and the smoke study there, and compare the smoke study's results with the lock's. An
-# environment whose every package is the lock's version runs neither: both are the lock's.
+# environment whose every package and Python are the lock's runs neither: both are the lock's.
 #
-#   tools/other_versions.sh highest|lowest-direct REFERENCE_RESULTS [--smoke-only]
+#   tools/other_versions.sh highest|lowest-direct REFERENCE_RESULTS [--python PATH] [--smoke-only]
 #
+# --python PATH: the environment's interpreter (default: the lock's, .venv's);
+#   `tools/pythons.py` lists those of this machine that requires-python admits.
 # --smoke-only: the smoke study alone, not the test suite (a quick check by hand).
 #
 # REFERENCE_RESULTS: the smoke study's results/ (`all readings`) made with the lock (.venv),
@@ -14,28 +16,37 @@
 # checked to exist: two matplotlib versions write the same figure with other bytes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-resolution=$1 reference=$2 smoke_only=${3:-}
+resolution=$1 reference=$2
+shift 2
+python=$(.venv/bin/python -c 'import sys; print(sys.executable)') smoke_only=
+while [ $# -gt 0 ]; do
+  case $1 in
+    --python) python=$2; shift 2 ;;
+    --smoke-only) smoke_only=$1; shift ;;
+    *) echo "other_versions.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+done
 base=$(mktemp -d)
 trap 'rm -rf "$base"' EXIT
 # readable by others: tests/test_install.py runs the installed CLI as another user, who
 # imports this environment's packages
 chmod 755 "$base"
 env="$base/venv"
-.venv/bin/uv venv -q --seed -p "$(.venv/bin/python -c 'import sys; print(sys.executable)')" "$env"
+.venv/bin/uv venv -q --seed -p "$python" "$env"
 # bytecode compiled at install, as pip does: uv leaves it to each first import, which
 # writes nothing under PYTHONDONTWRITEBYTECODE, and then every process of the suite and
 # every job compile the packages' sources again (3.4 s a process)
 VIRTUAL_ENV="$env" .venv/bin/uv pip install -q --compile-bytecode --resolution "$resolution" -e '.[test]'
-echo "-- $resolution: $(VIRTUAL_ENV="$env" .venv/bin/uv pip list 2>/dev/null |
+echo "-- $resolution: Python $("$env/bin/python" -c 'import platform; print(platform.python_version())'), $(VIRTUAL_ENV="$env" .venv/bin/uv pip list 2>/dev/null |
   grep -iE '^(numpy|scipy|numba|xarray|zarr|matplotlib|snakemake|jsonschema|pyyaml|tqdm) ' |
   awk '{printf "%s %s, ", $1, $2}')"
 # the environment's own kernel cache (another numba compiles other machine code)
 export NUMBA_CACHE_DIR="$base/numba-cache"
-# an environment whose every package is the lock's version is the lock's test run, done
+# an environment whose every package and Python are the lock's is the lock's test run, done
 # by the README's test command: said, not run twice
 VIRTUAL_ENV="$env" .venv/bin/uv pip freeze --exclude-editable 2>/dev/null > "$base/freeze"
-beside=$(.venv/bin/python - requirements.lock "$base/freeze" <<'PY'
-import re, sys
+beside=$(.venv/bin/python - requirements.lock "$base/freeze" "$env/bin/python" <<'PY'
+import platform, re, subprocess, sys
 def pins(path):
     out = {}
     for line in open(path):
@@ -46,8 +57,13 @@ def pins(path):
 lock, env = pins(sys.argv[1]), pins(sys.argv[2])
 for seed in ("pip", "setuptools", "wheel"):  # uv venv --seed's
     env.pop(seed, None)
-print(" ".join(f"{n} {lock.get(n, '-')} -> {env.get(n, '-')}"
-               for n in sorted(set(lock) | set(env)) if lock.get(n) != env.get(n)))
+other = [f"{n} {lock.get(n, '-')} -> {env.get(n, '-')}"
+         for n in sorted(set(lock) | set(env)) if lock.get(n) != env.get(n)]
+code = "import platform; print(platform.python_version())"
+python = subprocess.run([sys.argv[3], "-c", code], capture_output=True, text=True, check=True)
+if python.stdout.strip() != platform.python_version():  # the lock's is the one running here
+    other.insert(0, f"Python {platform.python_version()} -> {python.stdout.strip()}")
+print(" ".join(other))
 PY
 )
 if [ "$smoke_only" = "--smoke-only" ]; then
@@ -55,7 +71,7 @@ if [ "$smoke_only" = "--smoke-only" ]; then
 elif [ -z "$beside" ]; then
   # the same packages and the same code: the suite and the smoke study would be the lock's
   # runs again (REFERENCE_RESULTS is that smoke study)
-  echo "-- $resolution: every package is the lock's version: its test suite and smoke study are the lock's runs"
+  echo "-- $resolution: every package and Python are the lock's: its test suite and smoke study are the lock's runs"
   exit 0
 else
   echo "-- $resolution: beside the lock: $beside"

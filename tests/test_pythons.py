@@ -1,0 +1,64 @@
+"""tools/pythons.py finds the Pythons that requires-python admits, for .ci/run to test each
+(the newest releases on the newest, the smoke study on each between)."""
+
+import subprocess
+import sys
+
+import pytest
+from packaging.specifiers import SpecifierSet
+from packaging.version import Version
+
+from workflow import ROOT
+
+sys.path.insert(0, str(ROOT / "tools"))
+import pythons  # noqa: E402
+
+sys.path.remove(str(ROOT / "tools"))
+
+HERE = Version(".".join(map(str, sys.version_info[:3])))
+
+
+def _fake(path, body):
+    path.write_text(f"#!/bin/sh\n{body}\n")
+    path.chmod(0o755)
+
+
+@pytest.fixture
+def fake_path(tmp_path, monkeypatch):
+    """A PATH of fake interpreters only (no pyenv on it)."""
+    minor = sys.version_info[1]
+    _fake(tmp_path / f"python3.{minor + 10}", f"echo 3.{minor + 10}.2")
+    # a pyenv shim of a version that is not selected: it fails
+    _fake(tmp_path / f"python3.{minor + 11}", "echo 'pyenv: command not found' >&2; exit 127")
+    _fake(tmp_path / f"python3.{minor + 12}", "echo 3.9.1")  # misnamed: not what it says
+    monkeypatch.setenv("PATH", str(tmp_path))
+    return tmp_path, minor
+
+
+def test_each_interpreter_is_asked_its_own_version(fake_path):
+    d, minor = fake_path
+    found = pythons.pythons(SpecifierSet(">=3.0"))
+    assert found[Version(f"3.{minor + 10}.2")] == str(d / f"python3.{minor + 10}")
+    assert found[HERE] == sys.executable  # the lock's, the one running
+    # neither the failing shim nor the misnamed one (3.9.1 is admitted, but not 3.{m+12})
+    assert Version("3.9.1") not in found and max(v.release[1] for v in found) == minor + 10
+    assert list(found) == sorted(found)
+
+
+def test_only_what_requires_python_admits(fake_path):
+    _, minor = fake_path
+    found = pythons.pythons(SpecifierSet(f">=3.11,<3.{minor + 10}"))
+    assert Version(f"3.{minor + 10}.2") not in found and HERE in found
+    assert HERE not in pythons.pythons(SpecifierSet(f">3.{minor}.99"))
+
+
+def test_pyprojects_range_and_the_newest_on_this_machine():
+    assert pythons.requires_python() == SpecifierSet(">=3.11")
+    r = subprocess.run(
+        [sys.executable, str(ROOT / "tools" / "pythons.py"), "--newest"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    newest = max(pythons.pythons())
+    assert pythons.version_of(r.stdout.strip()) == newest >= HERE
