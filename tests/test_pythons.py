@@ -52,13 +52,17 @@ def test_only_what_requires_python_admits(fake_path):
     assert HERE not in pythons.pythons(SpecifierSet(f">3.{minor}.99"))
 
 
-def test_pyprojects_range_and_the_newest_on_this_machine():
+def test_pyprojects_range_and_the_listing_oldest_first():
+    """.ci/run takes the listing's last line as the newest Python."""
     assert pythons.requires_python() == SpecifierSet(">=3.11")
     r = subprocess.run(
-        [sys.executable, str(ROOT / "tools" / "pythons.py"), "--newest"],
+        [sys.executable, str(ROOT / "tools" / "pythons.py")],
         capture_output=True,
         text=True,
         check=True,
     )
-    newest = max(pythons.pythons())
-    assert pythons.version_of(r.stdout.strip()) == newest >= HERE
+    listed = [line.split(" ", 1) for line in r.stdout.splitlines()]
+    found = pythons.pythons()
+    assert [Version(v) for v, _ in listed] == sorted(found) and HERE in found
+    newest, path = listed[-1]
+    assert pythons.version_of(path) == Version(newest) == max(found)

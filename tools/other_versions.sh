@@ -37,7 +37,8 @@ env="$base/venv"
 # writes nothing under PYTHONDONTWRITEBYTECODE, and then every process of the suite and
 # every job compile the packages' sources again (3.4 s a process)
 VIRTUAL_ENV="$env" .venv/bin/uv pip install -q --compile-bytecode --resolution "$resolution" -e '.[test]'
-echo "-- $resolution: Python $("$env/bin/python" -c 'import platform; print(platform.python_version())'), $(VIRTUAL_ENV="$env" .venv/bin/uv pip list 2>/dev/null |
+env_python=$("$env/bin/python" -c 'import platform; print(platform.python_version())')
+echo "-- $resolution: Python $env_python, $(VIRTUAL_ENV="$env" .venv/bin/uv pip list 2>/dev/null |
   grep -iE '^(numpy|scipy|numba|xarray|zarr|matplotlib|snakemake|jsonschema|pyyaml|tqdm) ' |
   awk '{printf "%s %s, ", $1, $2}')"
 # the environment's own kernel cache (another numba compiles other machine code)
@@ -45,8 +46,8 @@ export NUMBA_CACHE_DIR="$base/numba-cache"
 # an environment whose every package and Python are the lock's is the lock's test run, done
 # by the README's test command: said, not run twice
 VIRTUAL_ENV="$env" .venv/bin/uv pip freeze --exclude-editable 2>/dev/null > "$base/freeze"
-beside=$(.venv/bin/python - requirements.lock "$base/freeze" "$env/bin/python" <<'PY'
-import platform, re, subprocess, sys
+beside=$(.venv/bin/python - requirements.lock "$base/freeze" "$env_python" <<'PY'
+import platform, re, sys
 def pins(path):
     out = {}
     for line in open(path):
@@ -59,10 +60,8 @@ for seed in ("pip", "setuptools", "wheel"):  # uv venv --seed's
     env.pop(seed, None)
 other = [f"{n} {lock.get(n, '-')} -> {env.get(n, '-')}"
          for n in sorted(set(lock) | set(env)) if lock.get(n) != env.get(n)]
-code = "import platform; print(platform.python_version())"
-python = subprocess.run([sys.argv[3], "-c", code], capture_output=True, text=True, check=True)
-if python.stdout.strip() != platform.python_version():  # the lock's is the one running here
-    other.insert(0, f"Python {platform.python_version()} -> {python.stdout.strip()}")
+if sys.argv[3] != platform.python_version():  # the lock's is the one running here
+    other.insert(0, f"Python {platform.python_version()} -> {sys.argv[3]}")
 print(" ".join(other))
 PY
 )

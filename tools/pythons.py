@@ -1,7 +1,6 @@
 """The CPython interpreters on this machine that pyproject's ``requires-python`` admits.
 
-    python tools/pythons.py             # one line each, oldest first: X.Y.Z PATH
-    python tools/pythons.py --newest    # the newest one's path
+    python tools/pythons.py    # one line each, oldest first (the newest last): X.Y.Z PATH
 
 Looked for: ``pythonX.Y`` on PATH, pyenv's versions (``pyenv root``), /usr/bin and
 /usr/local/bin. Each is run once to read its own version, so a pyenv shim of a version
@@ -39,16 +38,19 @@ def version_of(path: str) -> Version | None:
     return Version(r.stdout.strip()) if r.returncode == 0 else None
 
 
-def candidates(minor: int) -> list[str]:
-    """Paths where a Python 3.<minor> may be."""
+def pyenv_versions() -> Path | None:
+    """pyenv's versions directory, if pyenv is on PATH."""
+    pyenv = shutil.which("pyenv")
+    r = subprocess.run([pyenv, "root"], capture_output=True, text=True) if pyenv else None
+    return Path(r.stdout.strip()) / "versions" if r and r.returncode == 0 else None
+
+
+def candidates(minor: int, versions: Path | None) -> list[str]:
+    """Paths where a Python 3.<minor> may be (``versions``: pyenv's, or None)."""
     name = f"python3.{minor}"
     out = [shutil.which(name)]
-    pyenv = shutil.which("pyenv")
-    if pyenv:
-        r = subprocess.run([pyenv, "root"], capture_output=True, text=True)
-        if r.returncode == 0:
-            versions = Path(r.stdout.strip()) / "versions"
-            out += sorted(str(p) for p in versions.glob(f"3.{minor}.*/bin/{name}"))
+    if versions:
+        out += sorted(str(p) for p in versions.glob(f"3.{minor}.*/bin/{name}"))
     out += [f"/usr/bin/{name}", f"/usr/local/bin/{name}"]
     return [p for p in dict.fromkeys(out) if p and os.access(p, os.X_OK)]
 
@@ -58,11 +60,12 @@ def pythons(spec: SpecifierSet | None = None) -> dict[Version, str]:
     spec = requires_python() if spec is None else spec
     found = {}
     here = Version(".".join(map(str, sys.version_info[:3])))
+    versions = pyenv_versions()
     for minor in MINORS:
         if not spec.contains(f"3.{minor}.0") and not spec.contains(f"3.{minor}.99"):
             continue
         best = (here, sys.executable) if sys.version_info[:2] == (3, minor) else None
-        for path in candidates(minor):
+        for path in candidates(minor, versions):
             v = version_of(path)
             if v is not None and v.release[:2] == (3, minor) and spec.contains(v):
                 if best is None or v > best[0]:
@@ -73,18 +76,13 @@ def pythons(spec: SpecifierSet | None = None) -> dict[Version, str]:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--newest", action="store_true", help="print the newest one's path")
-    a = p.parse_args(argv)
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     found = pythons()
     if not found:
         print(f"no Python here that requires-python {requires_python()} admits", file=sys.stderr)
         return 1
-    if a.newest:
-        print(found[max(found)])
-    else:
-        for v, path in found.items():
-            print(v, path)
+    for v, path in found.items():
+        print(v, path)
     return 0
 
 
