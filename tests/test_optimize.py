@@ -289,11 +289,12 @@ def test_a_round_before_its_history_is_refused(tmp_path):
 
 
 def _slow_search(spec: str, **optimize) -> dict:
-    """A search on a finer grid, its study made: a trial lasts 0.6-1.2 s, long enough for
-    the poll of :func:`_kill_mid_search` to stop a worker between trials' ends."""
+    """A search on a finer grid, its study made: a trial lasts about 0.6 s on an idle
+    2-core machine, ten times a poll of :func:`_kill_mid_search` on sqlite, so the poll
+    stops a worker between trials' ends (with trials of 50 ms it missed every one)."""
     cfg = search_config(spec, **optimize)
-    cfg["grid"] |= {"n_k": 185, "n_alpha": 185}
-    cfg["optimize"]["k_tilde"] = 50 * 160 / 184
+    cfg["grid"] |= {"n_k": 97, "n_alpha": 97}
+    cfg["optimize"]["k_tilde"] = 50 * 84 / 96
     opt.create_study(cfg)
     return cfg
 
@@ -509,6 +510,8 @@ def test_each_pareto_design_through_the_pipeline_gives_the_searchs_values(search
     found = {f"found-{p['trial']}": json.loads(p["configuration"]) for p in pareto}
     cfg["configurations"] |= found
     del cfg["optimize"]
+    # every sweep in one job: the layout is no parameter of a cell (test_robustness)
+    cfg |= {"speeds_per_job": 100, "configurations_per_job": len(cfg["configurations"])}
     path = tmp_path / "found.yaml"
     path.write_text(yaml.safe_dump(cfg))
     targets = [f"results/metrics/{n}_per_{w}.csv" for n in found for w in ("speed", "k")]

@@ -202,8 +202,14 @@ def test_each_readme_command_runs_as_written(cmd, repo, tmp_path):
         pytest.skip("needs the [slurm] extra (.ci/run runs this test again with it)")
     if w[0] == "apt-get" and shutil.which("apt-get") is None:
         pytest.skip("no apt-get here")
-    cwd = tmp_path if w[0] == "springlegs" or w[:3] == ["python", "-m", "springlegs"] else repo
-    env = repo_env(repo) | {"PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}"}
+    # the CLI as a user runs it: the installed package, in a directory of its own (its
+    # kernels are then the install's, compiled once per source, not once per copy);
+    # the rest in the copy of the repository, importing the copy's package
+    cli = w[0] == "springlegs" or w[:3] == ["python", "-m", "springlegs"]
+    cwd = tmp_path if cli else repo
+    env = (dict(os.environ) if cli else repo_env(repo)) | {
+        "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}"
+    }
     r = subprocess.run(
         _argv(cmd, how), capture_output=True, text=True, cwd=cwd, env=env, timeout=600
     )
