@@ -289,9 +289,8 @@ def test_a_round_before_its_history_is_refused(tmp_path):
 
 
 def _slow_search(spec: str, **optimize) -> dict:
-    """A search on a finer grid, its study made: a trial lasts about 0.6 s on an idle
-    2-core machine, ten times a poll of :func:`_kill_mid_search` on sqlite, so the poll
-    stops a worker between trials' ends (with trials of 50 ms it missed every one)."""
+    """A search on a finer grid, its study made: a trial lasts about ten polls of
+    :func:`_kill_mid_search` on sqlite, so the poll stops a worker between trials' ends."""
     cfg = search_config(spec, **optimize)
     cfg["grid"] |= {"n_k": 97, "n_alpha": 97}
     cfg["optimize"]["k_tilde"] = 50 * 84 / 96
