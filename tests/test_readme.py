@@ -3,7 +3,9 @@
 The commands are the README's ``bash`` blocks, line by line, and its inline code that starts
 with a command (``.venv/bin/...``, ``snakemake ...``, ``python ...``, ``tools/...``, ...);
 ``a|b`` is read as two commands and ``[--x]`` as one with and one without. Each runs in a
-copy of the repository in one of these forms, chosen by :func:`form`:
+copy of the repository, importing the copy's packages (the ``springlegs`` CLI: in a
+directory of its own, on the installed package, as a user runs it), in one of these forms,
+chosen by :func:`form`:
 
 * ``run``: as written (the CLI, quick Snakemake commands, ``rm -rf results .snakemake``,
   ``tools/pythons.py``);
@@ -202,9 +204,8 @@ def test_each_readme_command_runs_as_written(cmd, repo, tmp_path):
         pytest.skip("needs the [slurm] extra (.ci/run runs this test again with it)")
     if w[0] == "apt-get" and shutil.which("apt-get") is None:
         pytest.skip("no apt-get here")
-    # the CLI as a user runs it: the installed package, in a directory of its own (its
-    # kernels are then the install's, compiled once per source, not once per copy);
-    # the rest in the copy of the repository, importing the copy's package
+    # the CLI on the installed package: its kernels are compiled once per source, not once
+    # per copy (numba keys its cache on the source's path)
     cli = w[0] == "springlegs" or w[:3] == ["python", "-m", "springlegs"]
     cwd = tmp_path if cli else repo
     env = (dict(os.environ) if cli else repo_env(repo)) | {
