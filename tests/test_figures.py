@@ -1,6 +1,7 @@
 """Issue 12 §3: the figures follow the config. A configuration added to the config gets a
 style and appears in the figures with no code change."""
 
+import matplotlib.pyplot as plt
 import pytest
 from matplotlib.text import Text
 
@@ -11,6 +12,13 @@ from springlegs.pipeline.config import study_beta0s
 
 GRID = sl.Grid(0, 50, 6, 30, 90, 6)
 INTEG = sl.Integrator(1e-10, 1e-12)
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    """A test keeps its figures to measure them (``figures._save`` replaced): closed after."""
+    yield
+    plt.close("all")
 
 
 def test_each_knee_angle_has_one_colour_and_each_model_one_line_style():
@@ -119,6 +127,17 @@ def twelve_configurations() -> dict:
     return c
 
 
+def data_spring_configurations(n: int) -> dict:
+    """``n`` configurations, most of them a leg of the user's own: a data spring's label
+    names it, ``soft-knee-3 (knee spring as data, pchip), β0 = 130°``, so that seven
+    labels in six columns are wider than Fig. 5, and 24 in two columns than Fig. 4."""
+    c = {"slip": {"model": "slip"}, "jcurve-115": {"model": "jcurve", "beta0": 115}}
+    c["soft-slip"] = {"model": "slip", "spring": SOFT}
+    for i in range(n - len(c)):
+        c[f"soft-knee-{i}"] = {"model": "segmented", "beta0": 100 + 3 * i, "spring": SOFT}
+    return c
+
+
 def test_every_configuration_draws_apart_from_every_other():
     """Issue 25 §5: two configurations of one model and knee angle (or knee angles past the
     palette) drew alike; the later ones get markers."""
@@ -167,9 +186,10 @@ def test_fig4_and_its_table_hold_every_configuration_slip_once(tmp_path, monkeyp
 
 
 def _overlaps(fig) -> list[str]:
-    """Pairs of a figure's boxes that overlap on the canvas, by matplotlib's own extents:
-    the panels (a colour bar is one), their titles, axis labels and legends, the figure's
-    legends and title. Panels may touch each other; every other pair must be apart."""
+    """Pairs of a figure's boxes that overlap on the canvas, by matplotlib's own extents,
+    and boxes that leave it: the panels (a colour bar is one), their titles, axis labels and
+    legends, the figure's legends and title. Panels may touch each other; every other pair
+    must be apart, and every box on the canvas."""
     fig.canvas.draw()
     r = fig.canvas.get_renderer()
     boxes = {}
@@ -192,7 +212,17 @@ def _overlaps(fig) -> list[str]:
         ]
         boxes["figure title"] = title.get_window_extent(r)
     names = sorted(boxes)
-    out = []
+    # nothing may leave the canvas: constrained layout never shrinks a legend, so one wider
+    # than the figure is cut off at its edges in the PDF (a point of rounding allowed)
+    canvas = fig.bbox
+    out = [
+        f"{a} leaves the figure"
+        for a in names
+        if boxes[a].x0 < canvas.x0 - 1
+        or boxes[a].x1 > canvas.x1 + 1
+        or boxes[a].y0 < canvas.y0 - 1
+        or boxes[a].y1 > canvas.y1 + 1
+    ]
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
             if a.startswith("panel") and b.startswith("panel"):
@@ -202,19 +232,32 @@ def _overlaps(fig) -> list[str]:
     return out
 
 
-@pytest.mark.parametrize("n", [1, 5, 12])
-def test_fig4_and_fig5_legends_and_titles_never_overlap_the_data(tmp_path, monkeypatch, n):
-    """Issue 25 §5, with matplotlib's own extents: the legends sit beside the panels."""
+@pytest.mark.parametrize(
+    "cfg",
+    [
+        dict(list(twelve_configurations().items())[:1]),
+        dict(list(twelve_configurations().items())[:5]),
+        twelve_configurations(),
+        data_spring_configurations(7),
+        data_spring_configurations(24),
+    ],
+    ids=["1", "5", "12", "7-data-springs", "24-data-springs"],
+)
+def test_fig4_and_fig5_legends_and_titles_never_overlap_the_data(tmp_path, monkeypatch, cfg):
+    """Issue 25 §5, with matplotlib's own extents: the legends sit beside the panels, and
+    on the figure however long their labels (a legend wider than the figure is cut off
+    at its edges)."""
     from springlegs import metrics
     from springlegs.pipeline.config import fig4_extra_legs
     from springlegs.pipeline.jobs.metrics import fig4_forces
 
-    cfg = dict(list(twelve_configurations().items())[:n])
-    colors = styles.beta0_colors([100, 115, 130, 140, 145, 160, 165])
+    n = len(cfg)
+    study = {"configurations": cfg, "returnmaps": {}, "figures": {"fig4_beta0": [115, 165]}}
+    colors = styles.beta0_colors(study_beta0s(study))
     st = styles.styles(cfg, colors)
     drawn = []
     monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
-    extra = fig4_extra_legs({"configurations": cfg, "figures": {"fig4_beta0": [115, 165]}})
+    extra = fig4_extra_legs(study)
     fig4_forces(str(tmp_path / "f.csv"), [115, 165], n=11, extra=extra)
     figures.plot_fig4(str(tmp_path / "f.csv"), "x.pdf", [115, 165], colors, extra)
     per_speed, per_k = {}, {}
@@ -348,6 +391,24 @@ def test_fig7_and_fig8_legends_keep_off_the_maps(tmp_path, monkeypatch):
         assert label.startswith(f"$\\alpha_0$ = {c['alpha0']:g}°")
         lacking = f"(no fixed point up to y = {c['searched_to']:.3g} m)"
         assert label.endswith(lacking) == (not c["fixed_points"])
+
+
+def test_a_return_map_of_many_curves_keeps_its_legend_on_the_figure(tmp_path, monkeypatch):
+    """A study's own Fig. 8 at 16 angles of attack: the legend below the panel (19
+    entries) stays on the figure (past its bottom edge the PDF cuts it off), and the panel
+    as tall as the legend: the figure grows."""
+    from springlegs.pipeline.jobs.returnmap import returnmap_job
+
+    spec = {"model": "jcurve", "beta0": [115], "k_tilde": 40, "alpha0": list(range(40, 56))}
+    returnmap_job("fig8", {**spec, "v0": [29]}, 12, 1.0, tmp_path / "fig8.json")
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
+    figures.plot_fig8(str(tmp_path / "fig8.json"), "8.pdf")
+    (fig,) = drawn
+    assert _overlaps(fig) == []
+    ax = fig.axes[0]
+    assert len(ax.get_legend().get_texts()) == 16 + 3
+    assert ax.get_window_extent().height >= ax.get_legend().get_window_extent().height
 
 
 def test_the_design_map_legend_and_titles_keep_off_the_panels(tmp_path, monkeypatch):

@@ -52,14 +52,41 @@ def _save(fig, out: str | Path) -> None:
 def _legend_outside(
     fig, ax, where: str = "right upper", max_rows: int = 20, max_cols: int = 6
 ) -> None:
-    """The axes' legend beside the panels (constrained layout), never over the data: one
-    column per ``max_rows`` entries on the right, up to ``max_cols`` columns below."""
+    """The axes' legend beside the panels (constrained layout), never over the data and
+    never past the figure's edges: one column per ``max_rows`` entries on the right, the
+    figure wider if the legend leaves the panels less than half of it; below, up to
+    ``max_cols`` columns, fewer if their labels are wider than the figure, and the figure
+    taller by the rows that adds. (Constrained layout shrinks the panels for a legend, never
+    the legend: one wider than the figure would be cut off at its edges.)"""
     handles, labels = ax.get_legend_handles_labels()
-    if where.startswith("lower"):
-        ncol = min(len(labels), max_cols)
-    else:
-        ncol = max(1, -(-len(labels) // max_rows))
-    fig.legend(handles, labels, loc=f"outside {where}", ncol=ncol, frameon=False)
+    below = where.startswith("lower")
+    ncol = min(len(labels), max_cols) if below else max(1, -(-len(labels) // max_rows))
+
+    def place(ncol):
+        return fig.legend(handles, labels, loc=f"outside {where}", ncol=ncol, frameon=False)
+
+    legend = place(ncol)
+    width = fig.get_figwidth() * fig.dpi  # [px], as the legend's extent
+    if not below:
+        need = legend.get_window_extent().width / fig.dpi  # [in]
+        if need > fig.get_figwidth() / 2:
+            fig.set_figwidth(need + fig.get_figwidth() / 2)
+        for _ in range(8):  # and the panel as wide as its title, which is centred on it
+            fig.draw_without_rendering()
+            over = ax.title.get_window_extent().x1 - legend.get_window_extent().x0  # [px]
+            if over < 0:
+                break
+            fig.set_figwidth(fig.get_figwidth() + (2 * over + 4) / fig.dpi)
+        return
+    rows = -(-len(labels) // ncol)
+    while ncol > 1 and legend.get_window_extent().width > width:
+        legend.remove()
+        ncol -= 1
+        legend = place(ncol)
+    added = -(-len(labels) // ncol) - rows
+    if added:
+        row = legend.get_window_extent().height / fig.dpi / (rows + added)  # [in]
+        fig.set_figheight(fig.get_figheight() + added * row)
 
 
 def plot_fig4(
@@ -257,6 +284,22 @@ def _plot_map(ax, doc, label_key, unit, title, colors):
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False)
 
 
+def _legends_below_on_canvas(fig) -> None:
+    """The figure taller until the legend below each panel (:func:`_plot_map`) is on it
+    and no taller than the panel: constrained layout shrinks a panel for its legend, but
+    may leave a long one past the figure's bottom edge, where the PDF cuts it off."""
+    for _ in range(8):
+        fig.draw_without_rendering()
+        short = 0.0  # [px]
+        for a in fig.axes:
+            if a.get_legend() is not None:
+                legend = a.get_legend().get_window_extent()
+                short = max(short, 4 - legend.y0, legend.height - a.get_window_extent().height)
+        if short <= 0:
+            return
+        fig.set_figheight(fig.get_figheight() + (short + 4) / fig.dpi)
+
+
 def plot_fig7(
     rm_a: str, rm_b: str, out: str, colors: dict[float, str], rm_extra: str | None = None
 ) -> None:
@@ -299,6 +342,7 @@ def plot_fig7(
             f"(c) as (b), max compression {c['max_compression']:g} (exploration)",
             colors,
         )
+    _legends_below_on_canvas(fig)
     _save(fig, out)
 
 
@@ -318,6 +362,7 @@ def plot_fig8(rm: str, out: str) -> None:
         f"{_SYMBOL['beta0']} = {c['beta0']:g}°",
         {},
     )
+    _legends_below_on_canvas(fig)
     _save(fig, out)
 
 
