@@ -56,8 +56,9 @@ def _legend_outside(
     never past the figure's edges: one column per ``max_rows`` entries on the right, the
     figure wider if the legend leaves the panels less than half of it; below, up to
     ``max_cols`` columns, fewer if their labels are wider than the figure, and the figure
-    taller by the rows that adds. (Constrained layout shrinks the panels for a legend, never
-    the legend: one wider than the figure would be cut off at its edges.)"""
+    taller by the rows that adds and until the panels' labels fit on it
+    (:func:`_taller_until_on_canvas`). (Constrained layout shrinks the panels for a legend,
+    never the legend: one wider than the figure would be cut off at its edges.)"""
     handles, labels = ax.get_legend_handles_labels()
     below = where.startswith("lower")
     ncol = min(len(labels), max_cols) if below else max(1, -(-len(labels) // max_rows))
@@ -87,6 +88,7 @@ def _legend_outside(
     if added:
         row = legend.get_window_extent().height / fig.dpi / (rows + added)  # [in]
         fig.set_figheight(fig.get_figheight() + added * row)
+        _taller_until_on_canvas(fig)
 
 
 def plot_fig4(
@@ -284,17 +286,22 @@ def _plot_map(ax, doc, label_key, unit, title, colors):
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False)
 
 
-def _legends_below_on_canvas(fig) -> None:
-    """The figure taller until the legend below each panel (:func:`_plot_map`) is on it
-    and no taller than the panel: constrained layout shrinks a panel for its legend, but
-    may leave a long one past the figure's bottom edge, where the PDF cuts it off."""
+def _taller_until_on_canvas(fig) -> None:
+    """The figure taller until each panel's y label and the legend below a panel
+    (:func:`_plot_map`) are on it, and no such legend is taller than its panel:
+    constrained layout shrinks the panels for the legends, but may leave a long legend past
+    the bottom edge, or a panel shorter than its label, where the PDF cuts them off."""
     for _ in range(8):
         fig.draw_without_rendering()
-        short = 0.0  # [px]
+        top, short = fig.bbox.height, 0.0  # [px]
         for a in fig.axes:
+            panel = a.get_window_extent()
+            if a.yaxis.label.get_text():  # centred on its panel: both ends move
+                label = a.yaxis.label.get_window_extent()
+                short = max(short, 2 * (4 - label.y0), 2 * (label.y1 - top + 4))
             if a.get_legend() is not None:
                 legend = a.get_legend().get_window_extent()
-                short = max(short, 4 - legend.y0, legend.height - a.get_window_extent().height)
+                short = max(short, 4 - legend.y0, legend.height - panel.height)
         if short <= 0:
             return
         fig.set_figheight(fig.get_figheight() + (short + 4) / fig.dpi)
@@ -342,7 +349,7 @@ def plot_fig7(
             f"(c) as (b), max compression {c['max_compression']:g} (exploration)",
             colors,
         )
-    _legends_below_on_canvas(fig)
+    _taller_until_on_canvas(fig)
     _save(fig, out)
 
 
@@ -362,7 +369,7 @@ def plot_fig8(rm: str, out: str) -> None:
         f"{_SYMBOL['beta0']} = {c['beta0']:g}°",
         {},
     )
-    _legends_below_on_canvas(fig)
+    _taller_until_on_canvas(fig)
     _save(fig, out)
 
 
