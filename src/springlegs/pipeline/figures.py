@@ -67,7 +67,6 @@ def _legend_outside(
         return fig.legend(handles, labels, loc=f"outside {where}", ncol=ncol, frameon=False)
 
     legend = place(ncol)
-    width = fig.get_figwidth() * fig.dpi  # [px], as the legend's extent
     if not below:
         need = legend.get_window_extent().width / fig.dpi  # [in]
         if need > fig.get_figwidth() / 2:
@@ -80,7 +79,7 @@ def _legend_outside(
             fig.set_figwidth(fig.get_figwidth() + (2 * over + 4) / fig.dpi)
         return
     rows = -(-len(labels) // ncol)
-    while ncol > 1 and legend.get_window_extent().width > width:
+    while ncol > 1 and legend.get_window_extent().width > fig.bbox.width:  # [px]
         legend.remove()
         ncol -= 1
         legend = place(ncol)
