@@ -31,10 +31,15 @@ integrator: {rtol: 1.0e-11, atol: 1.0e-12}
 returnmaps:
   fig7a: {model: jcurve, beta0: [115, 140, 165], k_tilde: 18.75, alpha0: [50], energy: 34424.8}
   fig7b: {model: jcurve, beta0: [115], k_tilde: 23.8, alpha0: [47], v0: [25, 27, 29, 31]}
+  # Fig. 8's angles of attack are the study's: the paper's text names none ("at different alpha0")
   fig8:  {model: jcurve, beta0: [115], k_tilde: 40, alpha0: [44, 46, 48, 50, 52], v0: [29]}
   # exploration of the Q8 deviation: the same map with the compression bound lifted
   fig7b-bound-0.35: {model: jcurve, beta0: [115], k_tilde: 23.8, alpha0: [47],
                      v0: [25, 27, 29, 31], max_compression: 0.35}
+  # exploration of the Q9 deviation: Fig. 8's map at steeper angles of attack, as far as
+  # 2-deg steps from 50 deg hold a fixed point with |s| < 1 (the report gives each)
+  fig8-alpha0-50-58: {model: jcurve, beta0: [115], k_tilde: 40, alpha0: [50, 52, 54, 56, 58],
+                      v0: [29]}
 returnmap_points: 600                   # apex heights on each map
 returnmap_span: 1.5                     # y from y_td to y_td + span*l0 [m]
 

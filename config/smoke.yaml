@@ -21,6 +21,8 @@ returnmaps:
   fig8:  {model: jcurve, beta0: [115], k_tilde: 40, alpha0: [50, 52], v0: [29]}
   fig7b-bound-0.35: {model: jcurve, beta0: [115], k_tilde: 23.8, alpha0: [47],
                      v0: [25, 27, 29, 31], max_compression: 0.35}
+  fig8-alpha0-50-58: {model: jcurve, beta0: [115], k_tilde: 40, alpha0: [50, 52, 54, 56, 58],
+                      v0: [29]}
 returnmap_points: 40
 returnmap_span: 1.0
 design: {beta0: {start: 115, stop: 165, step: 25}, legs: [jcurve], k_tilde: 42.8571, v0: 7}

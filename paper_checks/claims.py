@@ -628,17 +628,33 @@ def q_returnmap_fixed_points(p, e):
     det["all curves have a fixed point"] = exist
     det.update(_without_fixed_point(fps, by, curves))
     det[f"{_ORDER_WORDS[by]}, higher fixed point"] = ordered
+
+    def judge(x, _name):
+        _, _, x_exist, x_ordered = _fixed_points_by(x, by)
+        return "holds" if x_exist and x_ordered else "does not hold"
+
+    det.update(_explorations(p, e, by, judge))
+    return exist and ordered, det
+
+
+def _explorations(p, e, by, judge) -> dict:
+    """The details entries of the entry's ``explorations`` (maps at other readings or
+    coordinates, reported beside the verdict, never in it): each curve's fixed point by
+    ``by``, and what the claim does on the map (``judge``: map, name -> "holds" or "does
+    not hold ...", or :class:`NotEvaluated` for a map the claim cannot be judged on)."""
+    det = {}
     for name in e.get("explorations", []):
         x = p.returnmap(name)
         for c in sorted(x["curves"], key=lambda c: c[by]):
-            det[
-                f"exploration {name} (max_compression {c['max_compression']:g}): {by}={c[by]:g}"
-            ] = _fixed(c)
-        _, _, x_exist, x_ordered = _fixed_points_by(x, by)
-        det[f"the claim under exploration {name}"] = (
-            "holds" if x_exist and x_ordered else "does not hold"
-        )
-    return exist and ordered, det
+            mc = c["max_compression"]  # None: a reading without the bound
+            bound = "none" if mc is None else f"{mc:g}"
+            det[f"exploration {name} (max_compression {bound}): {by}={c[by]:g}"] = _fixed(c)
+        try:
+            verdict = judge(x, name)
+        except NotEvaluated as why:
+            verdict = f"not evaluated ({why})"
+        det[f"the claim under exploration {name}"] = verdict
+    return det
 
 
 def _y_next_at(curve, ys) -> np.ndarray:
@@ -673,10 +689,42 @@ def q_returnmap_alpha0_order(p, e):
     """Fig. 8: every curve has a fixed point, the fixed point falls as alpha0 rises, and at
     every apex height where two curves of neighbouring alpha0 are both defined, y_i+1 is
     lower on the larger alpha0. Curves without a fixed point make the claim fail; no apex
-    height in common makes it not evaluated."""
-    rm = p.returnmap(e["returnmap"])
+    height in common makes it not evaluated. The maps of ``explorations`` (other angles of
+    attack, say: the paper names none) are reported, never the verdict."""
+    name = e["returnmap"]
+    ok, det = _alpha0_order(p.returnmap(name), name)
+    det.update(_explorations(p, e, "alpha0", _alpha0_order_on))
+    return ok, det
+
+
+def _alpha0_order_on(rm, name) -> str:
+    """Fig. 8's claim on an exploration's map: "holds", or "does not hold" and which parts
+    fail (curves without a fixed point, or the fixed points' order; each pair of
+    neighbouring curves where y_i+1 is not lower on the larger alpha0)."""
+    ok, det = _alpha0_order(rm, name)
+    if ok:
+        return "holds"
+    parts = []
+    if not det["all curves have a fixed point"]:
+        parts.append(f"no fixed point at {det['curves without a fixed point']}")
+    elif not det["fixed point falls as alpha0 rises"]:
+        parts.append("the fixed point does not fall as alpha0 rises")
+    curves = sorted(rm["curves"], key=lambda c: c["alpha0"])
+    for c1, c2 in zip(curves[:-1], curves[1:], strict=True):
+        n, bad = _y_next_falls(c1, c2)
+        if bad:
+            parts.append(
+                f"y_i+1 not lower on alpha0 = {c2['alpha0']:g} than on {c1['alpha0']:g} at "
+                f"{bad} of {n} common apex heights"
+            )
+    return f"does not hold ({'; '.join(parts)})"
+
+
+def _alpha0_order(rm, name) -> tuple[bool, dict]:
+    """Whether Fig. 8's claim holds on the return map ``rm`` (named ``name``), and its
+    details (:func:`q_returnmap_alpha0_order`)."""
     if len(rm["curves"]) < 2:
-        raise NotEvaluated(f"{e['returnmap']} has {len(rm['curves'])} curve: no order to compare")
+        raise NotEvaluated(f"{name} has {len(rm['curves'])} curve: no order to compare")
     curves, fps, exist, fp_falls = _fixed_points_by(rm, "alpha0")
     det = {f"alpha0={a:g}": fp for fp, a in fps}
     det["curves with a fixed point"] = f"{sum(fp is not None for fp, _ in fps)} of {len(fps)}"
@@ -718,7 +766,9 @@ KINDS = {
     "returnmap_fixed_points": Kind(
         q_returnmap_fixed_points, False, ("returnmap", "by", "spec"), ("explorations",)
     ),
-    "returnmap_alpha0_order": Kind(q_returnmap_alpha0_order, False, ("returnmap", "spec")),
+    "returnmap_alpha0_order": Kind(
+        q_returnmap_alpha0_order, False, ("returnmap", "spec"), ("explorations",)
+    ),
 }
 QUANTITATIVE = tuple(k for k, v in KINDS.items() if v.quantitative)
 QUALITATIVE = tuple(k for k, v in KINDS.items() if not v.quantitative)

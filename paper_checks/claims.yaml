@@ -212,6 +212,7 @@ Q9:
   kind: returnmap_alpha0_order
   returnmap: fig8
   spec: {model: jcurve, beta0: [115], k_tilde: 40, v0: [29]}  # "several alpha0"
+  explorations: [fig8-alpha0-50-58]
   published: true
   rounding: 0
   reason: "a yes/no statement on fixed points located to 1e-12 m"

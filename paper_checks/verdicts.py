@@ -260,7 +260,7 @@ def finding(c) -> str | None:
         if explored:
             n = sum(v is not None for v in explored)
             line += (
-                f". In the explorations (other readings, never the verdict) {n} of "
+                f". In the explorations (never the verdict) {n} of "
                 f"{len(explored)} curves have a fixed point"
             )
             for k, v in c["details"].items():

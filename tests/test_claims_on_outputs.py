@@ -24,7 +24,7 @@ from springlegs.pipeline.config import load_yaml
 ROOT = Path(__file__).resolve().parents[1]
 REGISTRY = load_yaml(ROOT / "paper_checks" / "claims.yaml")
 NAMES = ["slip", "constant-115", "constant-165", "jcurve-115", "jcurve-165"]
-MAPS = ["fig7a", "fig7b", "fig8", "fig7b-bound-0.35"]
+MAPS = ["fig7a", "fig7b", "fig8", "fig7b-bound-0.35", "fig8-alpha0-50-58"]
 
 
 class Perturbed:
@@ -245,6 +245,23 @@ def test_each_claim_holds_on_real_outputs_and_a_realistic_perturbation_flips_it(
     after = evaluate({cid: e}, perturbed(real, {**base_edits, **edits}), [])[cid]
     assert after["verdict"] == "not reproduced", (m["measured"], after["measured"])
     assert after["finding"]
+
+
+def test_an_exploration_is_judged_on_its_own_real_map_and_never_moves_the_verdict(real):
+    """Q9's exploration (Fig. 8's map at steeper angles of attack): on the real smoke map
+    the claim holds there; one of its curves raised by 5 cm, the exploration's statement
+    flips and the finding says so, while the verdict, read on fig8 alone, stays."""
+    e = {**REGISTRY["Q9"], "published": False}  # the smoke fig8 holds: "not reproduced"
+    key = "the claim under exploration fig8-alpha0-50-58"
+    base = evaluate({"Q9": e}, real, [])["Q9"]
+    assert base["details"][key] == "holds"
+    edited = perturbed(real, {"fig8-alpha0-50-58": raise_map(56.0, 0.05)})
+    after = evaluate({"Q9": e}, edited, [])["Q9"]
+    assert after["details"][key].startswith("does not hold (y_i+1 not lower on alpha0 = 56 ")
+    assert after["verdict"] == base["verdict"] == "not reproduced"
+    assert after["measured"] == base["measured"] is True
+    assert "exploration fig8-alpha0-50-58: the claim does not hold" in after["finding"]
+    assert "exploration fig8-alpha0-50-58: the claim holds" in base["finding"]
 
 
 def test_a_claim_counted_on_the_paper_grid_is_not_judged_on_another(real):

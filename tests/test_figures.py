@@ -364,6 +364,13 @@ def _returnmaps(tmp_path):
             "alpha0": [44, 46, 48, 50, 52],
             "v0": [29],
         },
+        "fig8-x": {
+            "model": "jcurve",
+            "beta0": [115],
+            "k_tilde": 40,
+            "alpha0": [50, 52, 54, 56, 58],
+            "v0": [29],
+        },
     }
     out = {}
     for name, spec in specs.items():
@@ -391,6 +398,29 @@ def test_fig7_and_fig8_legends_keep_off_the_maps(tmp_path, monkeypatch):
         assert label.startswith(f"$\\alpha_0$ = {c['alpha0']:g}°")
         lacking = f"(no fixed point up to y = {c['searched_to']:.3g} m)"
         assert label.endswith(lacking) == (not c["fixed_points"])
+
+
+def test_fig8_with_its_exploration_colours_each_angle_of_attack_alike(tmp_path, monkeypatch):
+    """Fig. 8 with an exploration at other angles of attack: two panels, their legends
+    below them, and an angle of attack both maps hold (50 and 52 deg) in one colour in both,
+    each other angle in its own."""
+    rm = _returnmaps(tmp_path)
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
+    figures.plot_fig8(rm["fig8"], "8.pdf", rm["fig8-x"])
+    (fig,) = drawn
+    assert _overlaps(fig) == []
+    assert [ax.get_title()[:3] for ax in fig.axes] == ["(a)", "(b)"]
+    colour = {}
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            label = line.get_label()
+            if label.startswith("$\\alpha_0$"):
+                alpha0 = label.split(" = ")[1].split("°")[0]
+                colour.setdefault(alpha0, set()).add(line.get_color())
+    assert sorted(colour, key=float) == ["44", "46", "48", "50", "52", "54", "56", "58"]
+    assert all(len(c) == 1 for c in colour.values()), colour
+    assert len({c.pop() for c in colour.values()}) == 8
 
 
 def test_a_return_map_of_many_curves_keeps_its_legend_on_the_figure(tmp_path, monkeypatch):

@@ -336,9 +336,8 @@ def test_a_qualitative_finding_names_each_part_that_fails_and_the_explorations()
     }
     assert finding(qualitative(det)) == (
         "does not hold; false: all curves have a fixed point (none at v0 = 29; searched up "
-        "to y = 43.86, 50 m); lower speed, higher fixed point. In the explorations (other "
-        "readings, never the verdict) 2 of 3 curves have a fixed point; exploration x: the "
-        "claim does not hold"
+        "to y = 43.86, 50 m); lower speed, higher fixed point. In the explorations (never "
+        "the verdict) 2 of 3 curves have a fixed point; exploration x: the claim does not hold"
     )
     assert finding(qualitative({"holds": True})) == "does not hold as a whole"
     assert finding({**qualitative({}), "verdict": "not evaluated"}) is None

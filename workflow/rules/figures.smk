@@ -92,10 +92,11 @@ rule plot_fig7:
 
 
 rule plot_fig8:
-    """Fig. 8: return maps by angle of attack."""
+    """Fig. 8: return maps by angle of attack; (b) an exploration at other angles."""
     input:
         code=code_of("plot_fig8.py"),
         rm=expand(PATHS["returnmap"], rm="fig8"),
+        extra=all_of("returnmap", rm=[r for r in RETURNMAPS if r.startswith("fig8-")]),
     output:
         report(
             PATHS["figure"].format(fig="fig8"),

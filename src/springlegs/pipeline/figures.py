@@ -249,7 +249,9 @@ _K = r"$\tilde{k}_{10\%}$"
 def _plot_map(ax, doc, label_key, unit, title, colors):
     """One return-map panel: each curve of ``doc`` over its first span (labelled by
     ``label_key``, and by the height up to which it was searched when it has no fixed
-    point), its fixed points, the diagonal; the legend below the panel."""
+    point), its fixed points, the diagonal; the legend below the panel. ``colors``: a
+    curve's beta0 or alpha0 -> colour (one colour per value across panels), else the
+    curves' order along viridis."""
     ys_all = []
     cmap = plt.get_cmap("viridis")
     curves = doc["curves"]
@@ -260,11 +262,9 @@ def _plot_map(ax, doc, label_key, unit, title, colors):
         # to the fixed point it found beyond
         end = max([c["y_map_end"]] + [fp["y"] + 0.05 for fp in c["fixed_points"]])
         y, yn = y[y <= end], yn[y <= end]
-        color = (
-            colors.get(float(c["beta0"]), cmap(i / max(1, len(curves) - 1)))
-            if label_key == "beta0"
-            else cmap(i / max(1, len(curves) - 1))
-        )
+        color = cmap(i / max(1, len(curves) - 1))
+        if label_key in ("beta0", "alpha0"):
+            color = colors.get(float(c[label_key]), color)
         label = f"{_SYMBOL[label_key]} = {c[label_key]:g}{unit}"
         if not c["fixed_points"]:
             label += f" (no fixed point up to y = {c['searched_to']:.3g} m)"
@@ -352,22 +352,33 @@ def plot_fig7(
     _save(fig, out)
 
 
-def plot_fig8(rm: str, out: str) -> None:
+def plot_fig8(rm: str, out: str, rm_extra: str | None = None) -> None:
     """Fig. 8: return maps at several angles of attack; a curve without a fixed point is
-    labelled so (Q9 needs each curve's)."""
+    labelled so (Q9 needs each curve's); (b) an exploration at other angles of attack.
+    One colour per angle of attack in both panels."""
     plt.rcParams.update(STYLE)
-    d = json.loads(Path(rm).read_text())
-    c = d["curves"][0]
-    fig, ax = plt.subplots(figsize=(4.6, 5.6), layout="constrained")
-    _plot_map(
-        ax,
-        d,
-        "alpha0",
-        "°",
-        f"Fig. 8  {_SYMBOL['v0']} = {c['v0']:g} m/s, {_K} = {c['k_tilde']:g}, "
-        f"{_SYMBOL['beta0']} = {c['beta0']:g}°",
-        {},
+    docs = [json.loads(Path(p).read_text()) for p in (rm, rm_extra) if p]
+    alpha0s = sorted({float(c["alpha0"]) for d in docs for c in d["curves"]})
+    cmap = plt.get_cmap("viridis")
+    colors = {a: cmap(i / max(1, len(alpha0s) - 1)) for i, a in enumerate(alpha0s)}
+    fig, axs = plt.subplots(1, len(docs), figsize=(4.6 * len(docs), 5.6), layout="constrained")
+    axs = np.atleast_1d(axs)
+    c = docs[0]["curves"][0]
+    title = (
+        f"{_SYMBOL['v0']} = {c['v0']:g} m/s, {_K} = {c['k_tilde']:g}, "
+        f"{_SYMBOL['beta0']} = {c['beta0']:g}°"
     )
+    _plot_map(axs[0], docs[0], "alpha0", "°", ("(a) " if rm_extra else "Fig. 8  ") + title, colors)
+    if rm_extra:
+        x = [a["alpha0"] for a in docs[1]["curves"]]
+        _plot_map(
+            axs[1],
+            docs[1],
+            "alpha0",
+            "°",
+            f"(b) as (a), {_SYMBOL['alpha0']} = {min(x):g}–{max(x):g}° (exploration)",
+            colors,
+        )
     _taller_until_on_canvas(fig)
     _save(fig, out)
 
