@@ -49,8 +49,12 @@ def _save(fig, out: str | Path) -> None:
     plt.close(fig)
 
 
+#: the most entries a row of a legend below the panels holds (:func:`_legend_outside`)
+LEGEND_COLUMNS = 6
+
+
 def _legend_outside(
-    fig, ax, where: str = "right upper", max_rows: int = 20, max_cols: int = 6
+    fig, ax, where: str = "right upper", max_rows: int = 20, max_cols: int = LEGEND_COLUMNS
 ) -> None:
     """The axes' legend beside the panels (constrained layout), never over the data and
     never past the figure's edges: one column per ``max_rows`` entries on the right, the
@@ -136,7 +140,7 @@ def plot_fig5(
     and ``grid_shape`` (n_k, n_alpha) label panel (c), as the config says.
     """
     plt.rcParams.update(STYLE)
-    legend_rows = -(-len(per_k) // 6)  # below the panels, six entries a row
+    legend_rows = -(-len(per_k) // LEGEND_COLUMNS)  # the legend below the panels
     fig, axs = plt.subplots(1, 3, figsize=(10.5, 3.4 + 0.16 * legend_rows), layout="constrained")
     for name, path in per_k.items():
         rows = metrics.read_csv(path)
