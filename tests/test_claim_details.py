@@ -325,23 +325,26 @@ def test_fig8_curves_sharing_no_height_are_not_evaluated():
 def test_fig8_explorations_are_reported_and_judged_apart_from_the_verdict():
     # the map fails (48 has no fixed point); exploration "x" at steeper angles holds (fixed
     # points 1.2 > 1.1, y_i+1 lower on 52 at 1.0 and 1.1); on "y" the fixed point falls but
-    # y_i+1 does not (1.05 on 52 against 1.0 on 50 at y_i = 1.0), and "z" has one curve: no
-    # order to compare, which leaves the verdict on the map as it is
+    # y_i+1 does not between its second and third curves (1.05 on 52 against 1.0 on 50 at
+    # y_i = 1.0), and "z" has one curve: no order to compare, which leaves the verdict on the
+    # map as it is
     base = fig8(
         (46.0, [1.0, 1.1], [1.3, 1.2], [fp(1.2)], {}),
         (48.0, [1.0, 1.1], [1.2, 1.1], [], {"searched_to": 30.0}),
     )
     x = [curve("alpha0", 50.0, [1.0, 1.1], [1.3, 1.2], [fp(1.2)])]
     x.append(curve("alpha0", 52.0, [1.0, 1.1], [1.2, 1.1], [fp(1.1, -0.9)]))
-    y = [curve("alpha0", 50.0, [1.0], [1.0], [fp(1.2)])]
+    y = [curve("alpha0", 48.0, [1.0], [1.1], [fp(1.3)])]
+    y.append(curve("alpha0", 50.0, [1.0], [1.0], [fp(1.2)]))
     y.append(curve("alpha0", 52.0, [1.0], [1.05], [fp(1.1)]))
     z = [curve("alpha0", 54.0, [1.0], [1.0], [fp(1.0)])]
-    # "v": y_i+1 falls but the fixed point rises; "w": 52 has none, on maps computed without
-    # the compression bound (a reading of the readings study)
+    # "v": y_i+1 falls but the fixed point rises; "w": 52 has none and a higher y_i+1 (both
+    # parts named), on maps computed without the compression bound (a reading of the
+    # readings study)
     v = [curve("alpha0", 50.0, [1.0], [1.0], [fp(1.0)])]
     v.append(curve("alpha0", 52.0, [1.0], [0.9], [fp(1.1)]))
     w = [curve("alpha0", 50.0, [1.0], [1.0], [fp(1.0)], max_compression=None)]
-    w.append(curve("alpha0", 52.0, [1.0], [0.9], [], searched_to=9.0, max_compression=None))
+    w.append(curve("alpha0", 52.0, [1.0], [1.1], [], searched_to=9.0, max_compression=None))
     maps = {"m": base._rm["m"], "x": {"curves": x}, "y": {"curves": y}}
     maps |= {"v": {"curves": v}, "w": {"curves": w}}
     p = FakeProvider({}, maps | {"z": {"curves": z}})
@@ -353,6 +356,7 @@ def test_fig8_explorations_are_reported_and_judged_apart_from_the_verdict():
         "exploration x (max_compression 0.3): alpha0=50": fp(1.2),
         "exploration x (max_compression 0.3): alpha0=52": fp(1.1, -0.9),
         "the claim under exploration x": "holds",
+        "exploration y (max_compression 0.3): alpha0=48": fp(1.3),
         "exploration y (max_compression 0.3): alpha0=50": fp(1.2),
         "exploration y (max_compression 0.3): alpha0=52": fp(1.1),
         "the claim under exploration y": "does not hold (y_i+1 not lower on alpha0 = 52 than "
@@ -365,7 +369,8 @@ def test_fig8_explorations_are_reported_and_judged_apart_from_the_verdict():
         "alpha0 rises)",
         "exploration w (max_compression none): alpha0=50": fp(1.0),
         "exploration w (max_compression none): alpha0=52": None,
-        "the claim under exploration w": "does not hold (no fixed point at alpha0 = 52)",
+        "the claim under exploration w": "does not hold (no fixed point at alpha0 = 52; y_i+1 "
+        "not lower on alpha0 = 52 than on 50 at 1 of 1 common apex heights)",
     }
     # the verdict's details are the map's alone
     alone = measure(base, "Q9", Q9)["details"]
