@@ -692,7 +692,7 @@ def q_returnmap_alpha0_order(p, e):
     height in common makes it not evaluated. The maps of ``explorations`` (other angles of
     attack, say: the paper names none) are reported, never the verdict."""
     name = e["returnmap"]
-    ok, det = _alpha0_order(p.returnmap(name), name)
+    ok, det, _ = _alpha0_order(p.returnmap(name), name)
     det.update(_explorations(p, e, "alpha0", _alpha0_order_on))
     return ok, det
 
@@ -701,7 +701,7 @@ def _alpha0_order_on(rm, name) -> str:
     """Fig. 8's claim on an exploration's map: "holds", or "does not hold" and which parts
     fail (curves without a fixed point, or the fixed points' order; each pair of
     neighbouring curves where y_i+1 is not lower on the larger alpha0)."""
-    ok, det = _alpha0_order(rm, name)
+    ok, det, pairs = _alpha0_order(rm, name)
     if ok:
         return "holds"
     parts = []
@@ -709,20 +709,18 @@ def _alpha0_order_on(rm, name) -> str:
         parts.append(f"no fixed point at {det['curves without a fixed point']}")
     elif not det["fixed point falls as alpha0 rises"]:
         parts.append("the fixed point does not fall as alpha0 rises")
-    curves = sorted(rm["curves"], key=lambda c: c["alpha0"])
-    for c1, c2 in zip(curves[:-1], curves[1:], strict=True):
-        n, bad = _y_next_falls(c1, c2)
-        if bad:
-            parts.append(
-                f"y_i+1 not lower on alpha0 = {c2['alpha0']:g} than on {c1['alpha0']:g} at "
-                f"{bad} of {n} common apex heights"
-            )
+    parts += [
+        f"y_i+1 not lower on alpha0 = {a2:g} than on {a1:g} at {bad} of {n} common apex heights"
+        for a1, a2, n, bad in pairs
+        if bad
+    ]
     return f"does not hold ({'; '.join(parts)})"
 
 
-def _alpha0_order(rm, name) -> tuple[bool, dict]:
-    """Whether Fig. 8's claim holds on the return map ``rm`` (named ``name``), and its
-    details (:func:`q_returnmap_alpha0_order`)."""
+def _alpha0_order(rm, name) -> tuple[bool, dict, list]:
+    """Whether Fig. 8's claim holds on the return map ``rm`` (named ``name``), its details
+    (:func:`q_returnmap_alpha0_order`), and per pair of neighbouring curves (alpha0, the
+    next alpha0 [deg], apex heights compared, of which y_i+1 is not lower on the next)."""
     if len(rm["curves"]) < 2:
         raise NotEvaluated(f"{name} has {len(rm['curves'])} curve: no order to compare")
     curves, fps, exist, fp_falls = _fixed_points_by(rm, "alpha0")
@@ -731,16 +729,18 @@ def _alpha0_order(rm, name) -> tuple[bool, dict]:
     det["all curves have a fixed point"] = exist
     det.update(_without_fixed_point(fps, "alpha0", curves))
     det["fixed point falls as alpha0 rises"] = fp_falls
-    compared = not_lower = 0
-    for c1, c2 in zip(curves[:-1], curves[1:], strict=True):
-        n, bad = _y_next_falls(c1, c2)
-        det[f"alpha0={c1['alpha0']:g} vs {c2['alpha0']:g}: apex heights compared"] = n
-        compared, not_lower = compared + n, not_lower + bad
+    pairs = [
+        (c1["alpha0"], c2["alpha0"], *_y_next_falls(c1, c2))
+        for c1, c2 in zip(curves[:-1], curves[1:], strict=True)
+    ]
+    for a1, a2, n, _ in pairs:
+        det[f"alpha0={a1:g} vs {a2:g}: apex heights compared"] = n
+    compared, not_lower = sum(x[2] for x in pairs), sum(x[3] for x in pairs)
     if compared == 0:
         raise NotEvaluated("no apex height where two neighbouring curves are both defined")
     det["y_i+1 falls as alpha0 rises (common y_i)"] = not_lower == 0
     det["apex heights where y_i+1 does not fall"] = f"{not_lower} of {compared}"
-    return exist and fp_falls and not_lower == 0, det
+    return exist and fp_falls and not_lower == 0, det, pairs
 
 
 _COMPARE = ("speeds", "configurations", "protocol")
