@@ -157,6 +157,19 @@ def beta0s_read(registry: dict, configurations: dict) -> list[float]:
     )
 
 
+def explorations_of(registry: dict, returnmap: str) -> list[str]:
+    """The return maps the claims of ``registry`` judged on map ``returnmap`` name as its
+    ``explorations``, in the registry's order, each once: the panels its figure draws
+    beside it (none for a study with no registry)."""
+    names = (
+        m
+        for e in registry.values()
+        if e.get("returnmap") == returnmap
+        for m in e.get("explorations", [])
+    )
+    return list(dict.fromkeys(names))
+
+
 #: a configuration name that names one of the paper's legs: its model and knee angle [deg]
 PAPER_LEG = re.compile(r"^(slip|constant|jcurve)(?:-([0-9]+(?:\.[0-9]+)?))?$")
 

@@ -567,3 +567,26 @@ def test_the_probes_walk_to_a_boundary_moved_by_any_number_of_steps(step, shift)
     sub = FakeProvider({"a": {v: p.maps["a"][v] for v in got["a"]}})
     assert measure(sub, "X", e)["measured"]["a"] == top
     assert len(got["a"]) <= abs(shift) + 2  # the walk, not every speed
+
+
+def test_the_explorations_of_a_map_are_the_registrys_in_order_each_once():
+    """What Fig. 7 and Fig. 8 draw beside a map: the explorations the claims judged on it
+    name, in the registry's order, a map two claims name once; none for another map, or
+    without a registry."""
+    from paper_checks.claims import explorations_of
+
+    registry = {
+        "Q1": {"returnmap": "fig8", "explorations": ["steep", "free"]},
+        "Q2": {"returnmap": "fig7b", "explorations": ["bound"]},
+        "Q3": {"returnmap": "fig8", "explorations": ["shallow", "steep"]},
+        "Q4": {"returnmap": "fig8"},
+        "C1": {"kind": "speed_range"},
+    }
+    assert explorations_of(registry, "fig8") == ["steep", "free", "shallow"]
+    assert explorations_of(registry, "fig7b") == ["bound"]
+    assert explorations_of(registry, "fig7a") == []
+    assert explorations_of({}, "fig8") == []
+    import yaml
+
+    real = yaml.safe_load((Path(__file__).parents[1] / "paper_checks" / "claims.yaml").read_text())
+    assert explorations_of(real, "fig8") == ["fig8-alpha0-50-58"]

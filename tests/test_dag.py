@@ -223,6 +223,40 @@ def _dry_run_with(smoke_workflow, tmp_path, change) -> dict:
     return dry_run_jobs(r.stdout + r.stderr)
 
 
+def _files_of(rule: str, key: str, dry_run: str) -> list[str]:
+    """The ``key`` (input, output) files of the one job of ``rule`` in the text of a
+    ``snakemake -n``."""
+    (job,) = [b for b in dry_run.split("\nrule ")[1:] if b.startswith(f"{rule}:")]
+    line = next(x for x in job.splitlines() if x.strip().startswith(f"{key}:"))
+    return [f.strip() for f in line.split(":", 1)[1].split(",")]
+
+
+def test_the_figures_draw_the_explorations_the_registry_names(tmp_path):
+    """Fig. 7's and Fig. 8's exploration panels are the maps the claims registry names as
+    explorations of theirs, whatever the maps are called: the study's Q9 exploration
+    renamed "steep" is drawn; a map named like one that no claim names is not."""
+    cfg = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())
+    registry = yaml.safe_load((ROOT / "paper_checks" / "claims.yaml").read_text())
+    maps = cfg["returnmaps"]
+    maps["steep"] = maps.pop("fig8-alpha0-50-58")
+    maps["fig8-unclaimed"] = {**maps["fig8"], "alpha0": [60]}
+    q9 = next(e for e in registry.values() if e.get("returnmap") == "fig8")
+    q9["explorations"] = ["steep"]
+    (tmp_path / "claims.yaml").write_text(yaml.safe_dump(registry, sort_keys=False))
+    cfg["claims_registry"] = str(tmp_path / "claims.yaml")
+    (tmp_path / "study.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    (tmp_path / "run").mkdir()
+    r = snakemake(tmp_path / "run", tmp_path / "study.yaml", "-n", "--", "all")
+
+    def maps_of(rule, key="input"):
+        return sorted(Path(f).stem for f in _files_of(rule, key, r.stdout) if "returnmaps/" in f)
+
+    assert maps_of("plot_fig7") == ["fig7a", "fig7b", "fig7b-bound-0.35"]
+    assert maps_of("plot_fig8") == ["fig8", "steep"]
+    # the map no claim names is computed (config returnmaps), only not drawn
+    assert "fig8-unclaimed" in maps_of("compute_returnmaps", "output")
+
+
 def test_editing_one_return_map_reruns_only_the_maps_their_figures_and_the_checks(
     smoke_workflow, tmp_path
 ):

@@ -388,10 +388,12 @@ def test_fig7_and_fig8_legends_keep_off_the_maps(tmp_path, monkeypatch):
     drawn = []
     monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     colors = styles.beta0_colors([115, 140, 165])
-    figures.plot_fig7(rm["a"], rm["b"], "7.pdf", colors, rm["c"])
+    figures.plot_fig7(rm["a"], rm["b"], "7.pdf", colors, explorations_b=[rm["c"]])
     figures.plot_fig8(rm["fig8"], "8.pdf")
     for fig in drawn:
         assert _overlaps(fig) == []
+    titles = [ax.get_title() for ax in drawn[0].axes]
+    assert titles[2] == "(c) as (b), max compression 0.35 (exploration)"
     curves = json.loads(open(rm["fig8"]).read())["curves"]
     labels = [t.get_text() for t in drawn[1].axes[0].get_legend().get_texts()]
     for c, label in zip(curves, labels, strict=False):
@@ -407,10 +409,11 @@ def test_fig8_with_its_exploration_colours_each_angle_of_attack_alike(tmp_path, 
     rm = _returnmaps(tmp_path)
     drawn = []
     monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
-    figures.plot_fig8(rm["fig8"], "8.pdf", rm["fig8-x"])
+    figures.plot_fig8(rm["fig8"], "8.pdf", [rm["fig8-x"]])
     (fig,) = drawn
     assert _overlaps(fig) == []
     assert [ax.get_title()[:3] for ax in fig.axes] == ["(a)", "(b)"]
+    assert fig.axes[1].get_title() == "(b) as (a), $\\alpha_0$ = 50–58° (exploration)"
     colour = {}
     for ax in fig.axes:
         for line in ax.get_lines():
@@ -421,6 +424,54 @@ def test_fig8_with_its_exploration_colours_each_angle_of_attack_alike(tmp_path, 
     assert sorted(colour, key=float) == ["44", "46", "48", "50", "52", "54", "56", "58"]
     assert all(len(c) == 1 for c in colour.values()), colour
     assert len({c.pop() for c in colour.values()}) == 8
+
+
+def test_every_exploration_gets_a_panel_titled_by_what_it_changes(tmp_path, monkeypatch):
+    """Fig. 7 with an exploration of each panel and Fig. 8 with two: a panel each, in the
+    order given, each titled by what its map sets otherwise than the map it explores (the
+    specs' keys, the compression bound among them), read from the maps."""
+    import json
+
+    rm = _returnmaps(tmp_path)
+    from springlegs.pipeline.jobs.returnmap import returnmap_job
+
+    more = {
+        "a-steep": {**_spec(rm["a"]), "alpha0": [53]},
+        "b-free": {**_spec(rm["b"]), "max_compression": None, "k_tilde": 30},
+        "fig8-y": {**_spec(rm["fig8"]), "alpha0": [50, 54]},
+        "fig8-same": _spec(rm["fig8"]),
+    }
+    for name, spec in more.items():
+        rm[name] = str(tmp_path / f"{name}.json")
+        returnmap_job(name, spec, 12, 1.0, rm[name])
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
+    colors = styles.beta0_colors([115, 140, 165])
+    figures.plot_fig7(rm["a"], rm["b"], "7.pdf", colors, [rm["a-steep"]], [rm["b-free"], rm["c"]])
+    figures.plot_fig8(rm["fig8"], "8.pdf", [rm["fig8-x"], rm["fig8-y"], rm["fig8-same"]])
+    k, a0 = "$\\tilde{k}_{10\\%}$", "$\\alpha_0$"
+    assert [ax.get_title() for ax in drawn[0].axes][2:] == [
+        f"(c) as (a), {a0} = 53° (exploration)",
+        f"(d) as (b), {k} = 30, no compression bound (exploration)",
+        "(e) as (b), max compression 0.35 (exploration)",
+    ]
+    assert [ax.get_title() for ax in drawn[1].axes][1:] == [
+        f"(b) as (a), {a0} = 50–58° (exploration)",
+        f"(c) as (a), {a0} = 50, 54° (exploration)",
+        "(d) as (a), fig8-same (exploration)",
+    ]
+    for fig in drawn:
+        assert _overlaps(fig) == []
+    # each panel draws its own map's curves, labelled as the panel it explores
+    labels = [t.get_text() for t in drawn[0].axes[2].get_legend().get_texts()]
+    assert labels[0].startswith("$\\beta_0$ = 115°")
+    assert len(drawn[1].axes[2].get_lines()) >= len(json.loads(open(rm["fig8-y"]).read())["curves"])
+
+
+def _spec(path) -> dict:
+    import json
+
+    return json.loads(open(path).read())["spec"]
 
 
 def test_a_return_map_of_many_curves_keeps_its_legend_on_the_figure(tmp_path, monkeypatch):

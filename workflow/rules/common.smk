@@ -7,7 +7,7 @@ from springlegs.pipeline import config as study
 from springlegs.pipeline.sources import imported_files
 
 import paper_checks
-from paper_checks.claims import beta0s_read, check_registry
+from paper_checks.claims import beta0s_read, check_registry, explorations_of
 from paper_checks.readings import check_readings, group_readings, without_layout
 
 try:
@@ -148,6 +148,12 @@ def run_reading(wildcards):
 
 def all_of(key, **kw):
     return expand(PATHS[key], **kw)
+
+
+def explorations(returnmap):
+    """The return maps the claims registry names as explorations of map ``returnmap``: the
+    panels its figure draws beside the paper's (none without a registry)."""
+    return all_of("returnmap", rm=explorations_of(REGISTRY, returnmap))
 
 
 def benchmark_files():

@@ -71,12 +71,14 @@ rule plot_fig6:
 
 
 rule plot_fig7:
-    """Fig. 7: return maps by beta0 and by speed, with fixed points."""
+    """Fig. 7: return maps by beta0 and by speed, with fixed points; the registry's
+    explorations of either beside them."""
     input:
         code=code_of("plot_fig7.py"),
         a=expand(PATHS["returnmap"], rm="fig7a"),
         b=expand(PATHS["returnmap"], rm="fig7b"),
-        extra=all_of("returnmap", rm=[r for r in RETURNMAPS if r.startswith("fig7b-")]),
+        extra_a=explorations("fig7a"),
+        extra_b=explorations("fig7b"),
     output:
         report(
             PATHS["figure"].format(fig="fig7"),
@@ -92,11 +94,11 @@ rule plot_fig7:
 
 
 rule plot_fig8:
-    """Fig. 8: return maps by angle of attack; (b) an exploration at other angles."""
+    """Fig. 8: return maps by angle of attack; the registry's explorations of it beside."""
     input:
         code=code_of("plot_fig8.py"),
         rm=expand(PATHS["returnmap"], rm="fig8"),
-        extra=all_of("returnmap", rm=[r for r in RETURNMAPS if r.startswith("fig8-")]),
+        extra=explorations("fig8"),
     output:
         report(
             PATHS["figure"].format(fig="fig8"),

@@ -8,5 +8,5 @@ sm = snakemake  # noqa: F821
 start(sm)
 
 colors = styles.beta0_colors(sm.params.beta0s)  # one colour per knee angle of the study
-extra = list(sm.input.extra)
-figures.plot_fig7(sm.input.a[0], sm.input.b[0], sm.output[0], colors, extra[0] if extra else None)
+a, b = sm.input.a[0], sm.input.b[0]
+figures.plot_fig7(a, b, sm.output[0], colors, list(sm.input.extra_a), list(sm.input.extra_b))

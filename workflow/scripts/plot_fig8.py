@@ -7,5 +7,4 @@ from springlegs.pipeline import figures
 sm = snakemake  # noqa: F821
 start(sm)
 
-extra = list(sm.input.extra)
-figures.plot_fig8(sm.input.rm[0], sm.output[0], extra[0] if extra else None)
+figures.plot_fig8(sm.input.rm[0], sm.output[0], list(sm.input.extra))

@@ -311,80 +311,121 @@ def _taller_until_on_canvas(fig) -> None:
 
 
 def plot_fig7(
-    rm_a: str, rm_b: str, out: str, colors: dict[float, str], rm_extra: str | None = None
+    rm_a: str,
+    rm_b: str,
+    out: str,
+    colors: dict[float, str],
+    explorations_a=(),
+    explorations_b=(),
 ) -> None:
-    """Fig. 7: return maps (a) by beta0 at fixed E, (b) by speed; (c) exploration.
+    """Fig. 7: return maps (a) by beta0 at fixed E, (b) by speed; then a panel for each
+    exploration of (a), then of (b) (return maps, as the claims registry names them).
 
     ``colors``: beta0 -> colour, as in every figure (:func:`styles.beta0_colors`).
     """
     plt.rcParams.update(STYLE)
-    docs = [json.loads(Path(p).read_text()) for p in (rm_a, rm_b)]
-    n = 3 if rm_extra else 2
-    fig, axs = plt.subplots(1, n, figsize=(3.8 * n, 5.2), layout="constrained")
-    a = docs[0]["curves"][0]
-    _plot_map(
-        axs[0],
-        docs[0],
-        "beta0",
-        "°",
-        f"(a) E = {a['energy']:.1f} J, {_SYMBOL['alpha0']} = {a['alpha0']:g}°, "
-        f"{_K} = {a['k_tilde']:g}",
-        colors,
-    )
-    b = docs[1]["curves"][0]
-    _plot_map(
-        axs[1],
-        docs[1],
-        "v0",
-        " m/s",
-        f"(b) {_SYMBOL['alpha0']} = {b['alpha0']:g}°, {_K} = {b['k_tilde']:g}, "
-        f"{_SYMBOL['beta0']} = {b['beta0']:g}°",
-        colors,
-    )
-    if rm_extra:
-        d = json.loads(Path(rm_extra).read_text())
-        c = d["curves"][0]
-        _plot_map(
-            axs[2],
-            d,
+    a_doc, b_doc = (json.loads(Path(p).read_text()) for p in (rm_a, rm_b))
+    a, b = a_doc["curves"][0], b_doc["curves"][0]
+    panels = [
+        (
+            a_doc,
+            "beta0",
+            "°",
+            f"(a) E = {a['energy']:.1f} J, {_SYMBOL['alpha0']} = {a['alpha0']:g}°, "
+            f"{_K} = {a['k_tilde']:g}",
+        ),
+        (
+            b_doc,
             "v0",
             " m/s",
-            f"(c) as (b), max compression {c['max_compression']:g} (exploration)",
-            colors,
-        )
+            f"(b) {_SYMBOL['alpha0']} = {b['alpha0']:g}°, {_K} = {b['k_tilde']:g}, "
+            f"{_SYMBOL['beta0']} = {b['beta0']:g}°",
+        ),
+    ]
+    panels += _exploration_panels(panels[0], "a", explorations_a, len(panels))
+    panels += _exploration_panels(panels[1], "b", explorations_b, len(panels))
+    n = len(panels)
+    fig, axs = plt.subplots(1, n, figsize=(3.8 * n, 5.2), layout="constrained")
+    for ax, (doc, key, unit, title) in zip(axs, panels, strict=True):
+        _plot_map(ax, doc, key, unit, title, colors)
     _taller_until_on_canvas(fig)
     _save(fig, out)
 
 
-def plot_fig8(rm: str, out: str, rm_extra: str | None = None) -> None:
+def plot_fig8(rm: str, out: str, explorations=()) -> None:
     """Fig. 8: return maps at several angles of attack; a curve without a fixed point is
-    labelled so (Q9 needs each curve's); (b) an exploration at other angles of attack.
-    One colour per angle of attack in both panels."""
+    labelled so (Q9 needs each curve's); then a panel for each exploration (return maps,
+    as the claims registry names them). One colour per angle of attack in every panel."""
     plt.rcParams.update(STYLE)
-    docs = [json.loads(Path(p).read_text()) for p in (rm, rm_extra) if p]
-    alpha0s = sorted({float(c["alpha0"]) for d in docs for c in d["curves"]})
-    cmap = plt.get_cmap("viridis")
-    colors = {a: cmap(i / max(1, len(alpha0s) - 1)) for i, a in enumerate(alpha0s)}
-    fig, axs = plt.subplots(1, len(docs), figsize=(4.6 * len(docs), 5.6), layout="constrained")
-    axs = np.atleast_1d(axs)
-    c = docs[0]["curves"][0]
+    doc = json.loads(Path(rm).read_text())
+    c = doc["curves"][0]
     title = (
         f"{_SYMBOL['v0']} = {c['v0']:g} m/s, {_K} = {c['k_tilde']:g}, "
         f"{_SYMBOL['beta0']} = {c['beta0']:g}°"
     )
-    _plot_map(axs[0], docs[0], "alpha0", "°", ("(a) " if rm_extra else "Fig. 8  ") + title, colors)
-    if rm_extra:
-        x = [a["alpha0"] for a in docs[1]["curves"]]
-        _plot_map(
-            axs[1],
-            docs[1],
-            "alpha0",
-            "°",
-            f"(b) as (a), {_SYMBOL['alpha0']} = {min(x):g}–{max(x):g}° (exploration)",
-            colors,
-        )
+    panels = [(doc, "alpha0", "°", ("(a) " if explorations else "Fig. 8  ") + title)]
+    panels += _exploration_panels(panels[0], "a", explorations, 1)
+    alpha0s = sorted({float(c["alpha0"]) for p in panels for c in p[0]["curves"]})
+    cmap = plt.get_cmap("viridis")
+    colors = {a: cmap(i / max(1, len(alpha0s) - 1)) for i, a in enumerate(alpha0s)}
+    n = len(panels)
+    fig, axs = plt.subplots(1, n, figsize=(4.6 * n, 5.6), layout="constrained")
+    for ax, (d, key, unit, t) in zip(np.atleast_1d(axs), panels, strict=True):
+        _plot_map(ax, d, key, unit, t, colors)
     _taller_until_on_canvas(fig)
     _save(fig, out)
+
+
+def _exploration_panels(base, letter: str, paths, before: int) -> list[tuple]:
+    """The panels of the return maps at ``paths``, explorations of panel ``base`` (doc,
+    label key, unit, title; lettered ``letter``): each curve labelled as the base's, and
+    titled "(c) as (b), what differs (exploration)"; ``before`` panels precede them."""
+    doc, key, unit, _ = base
+    out = []
+    for i, p in enumerate(paths):
+        d = json.loads(Path(p).read_text())
+        t = f"({chr(ord('a') + before + i)}) as ({letter}), {_what_differs(doc, d)} (exploration)"
+        out.append((d, key, unit, t))
+    return out
+
+
+#: how a panel title names a return map's coordinate: symbol, unit
+_COORDINATES = {
+    "beta0": (_SYMBOL["beta0"], "°"),
+    "alpha0": (_SYMBOL["alpha0"], "°"),
+    "v0": (_SYMBOL["v0"], " m/s"),
+    "k_tilde": (_K, ""),
+    "energy": ("E", " J"),
+}
+
+
+def _what_differs(base: dict, doc: dict) -> str:
+    """What return map ``doc`` sets otherwise than ``base``: its spec's keys (config
+    ``returnmaps``), the compression bound its curves were computed with among them, as a
+    panel title says it ("max compression 0.35", "α0 = 50–58°"); its name if none."""
+
+    def spec(d):
+        bound = {"max_compression": d["curves"][0].get("max_compression")} if d["curves"] else {}
+        return {**d["spec"], **bound}
+
+    a, b = spec(base), spec(doc)
+    parts = [_setting_text(k, v) for k, v in b.items() if k not in a or a[k] != v]
+    return ", ".join(parts) or doc["name"]
+
+
+def _setting_text(key: str, v) -> str:
+    """One setting of a return map's spec as a panel title says it."""
+    if key == "max_compression":
+        return "no compression bound" if v is None else f"max compression {v:g}"
+    if key not in _COORDINATES:
+        return "its own knee spring" if key == "spring" else f"{key} {v}"
+    symbol, unit = _COORDINATES[key]
+    vals = sorted(float(x) for x in (v if isinstance(v, list) else [v]))
+    steps = set(np.round(np.diff(vals), 9))
+    text = ", ".join(f"{x:g}" for x in vals)
+    if len(vals) >= 3 and len(steps) == 1:
+        text = f"{vals[0]:g}–{vals[-1]:g}"
+    return f"{symbol} = {text}{unit}"
 
 
 #: the marker of a value only bounded by the sweep (:func:`paper_checks.verdicts.bound_of`)
