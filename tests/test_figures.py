@@ -492,6 +492,34 @@ def test_a_return_map_of_many_curves_keeps_its_legend_on_the_figure(tmp_path, mo
     assert ax.get_window_extent().height >= ax.get_legend().get_window_extent().height
 
 
+def test_a_design_map_of_many_springs_draws_no_two_alike(tmp_path, monkeypatch):
+    """Eleven springs of a study's own design map (more than the palette's nine colours,
+    all data springs: one line style): no two draw alike in any panel, and each keeps its
+    own legend entry."""
+    from springlegs import metrics
+    from springlegs.pipeline.jobs.design import design_table
+
+    ds = store.sweep("jcurve", 115, [5.0, 29.0], GRID, 4, 1.0, INTEG, progress=False)
+    s = metrics.write_csv(metrics.per_speed(ds), tmp_path / "s.csv")
+    k = metrics.write_csv(metrics.per_k_tilde(ds), tmp_path / "k.csv")
+    legs = [f"spring-{i}" for i in range(11)]
+    points = [{"leg": g, "beta0": b, "name": f"{g}-{b}"} for g in legs for b in (115.0, 140.0)]
+    design_table(points, [s] * len(points), [k] * len(points), 30.0, 29.0, tmp_path / "d.csv")
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
+    figures.plot_design(str(tmp_path / "d.csv"), "d.pdf", [115])
+    (fig,) = drawn
+    for ax in fig.axes:
+        looks = [
+            (ln.get_color(), ln.get_linestyle(), ln.get_marker())
+            for ln in ax.lines
+            if ln.get_label() in legs
+        ]
+        assert len(looks) == len(legs) and len(set(looks)) == len(legs), looks
+    assert [t.get_text() for t in fig.legends[0].get_texts()][: len(legs)] == legs
+    assert _overlaps(fig) == []
+
+
 def test_the_design_map_legend_and_titles_keep_off_the_panels(tmp_path, monkeypatch):
     from springlegs import metrics
     from springlegs.pipeline.jobs.design import design_table

@@ -434,7 +434,8 @@ BOUND_MARKERS = {"at least": "^", "at most": "v"}
 
 def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
     """The design map: each knee spring's metrics against beta0 [deg], one curve per spring
-    (``jobs.design`` table), the paper's knee angles ``paper_beta0s`` marked; a speed at the
+    (``jobs.design`` table; springs beyond the palette that would draw alike get a marker of
+    their own), the paper's knee angles ``paper_beta0s`` marked; a speed at the
     sweep's top (bottom) a triangle up (down), as the table's "≥" ("≤"): the leg may run
     faster (slower)."""
     plt.rcParams.update(STYLE)
@@ -467,6 +468,7 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
                     color=color, ms=6, mfc="none",
                 )  # fmt: skip
 
+    seen = {}  # (colour, line style) -> legs drawn with it: a repeat gets a marker of its own
     for i, leg in enumerate(legs):
         rs = [r for r in rows if r["leg"] == leg]
         b = np.array([r["beta0"] for r in rs])
@@ -477,6 +479,10 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
             "marker": ".",
             "ms": 4,
         }
+        k = seen.get((st["color"], st["ls"]), 0)
+        seen[(st["color"], st["ls"])] = k + 1
+        if k:
+            st["marker"] = styles.MARKERS[(k - 1) % len(styles.MARKERS)]
         for ax, (key, _title) in zip(axs.ravel(), panels, strict=True):
             if key == "range":
                 lo = np.array([r["range_low"] for r in rs], dtype=float)
