@@ -42,6 +42,7 @@ localrules:
     plot_fig6,
     plot_fig7,
     plot_fig8,
+    plot_returnmap,
     check_claims,
     report_walltime,
     design_table,

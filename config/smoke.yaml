@@ -23,6 +23,9 @@ returnmaps:
                      v0: [25, 27, 29, 31], max_compression: 0.35}
   fig8-alpha0-50-58: {model: jcurve, beta0: [115], k_tilde: 40, alpha0: [50, 52, 54, 56, 58],
                       v0: [29]}
+  # a study's own map (a knee spring as data), drawn in a figure of its own
+  knee-data: {model: segmented, beta0: [115], k_tilde: 40, alpha0: [50, 54], v0: [29],
+              spring: {points: [[0, 0], [0.5, 0.25], [1, 1]], interpolation: pchip}}
 returnmap_points: 40
 returnmap_span: 1.0
 design: {beta0: {start: 115, stop: 165, step: 25}, legs: [jcurve], k_tilde: 42.8571, v0: 7}

@@ -14,10 +14,11 @@ from .readings.design import group_readings
 
 
 def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]:
-    """The sweep stores, metrics, return maps and default-run readings under ``results``
-    of names that ``config`` does not have, and the readings study's factorial shares and
-    the spring search's job records of another layout than its ``readings.chunks`` and
-    ``optimize`` trials, workers and round_size (when the config has them).
+    """The sweep stores, metrics, return maps (and their own figures) and default-run
+    readings under ``results`` of names that ``config`` does not have, and the readings
+    study's factorial shares and the spring search's job records of another layout than its
+    ``readings.chunks`` and ``optimize`` trials, workers and round_size (when the config has
+    them).
     ``with_design``: the design map's points are the config's too (False: they are left
     out of the listing, for a caller given the study without its ``design`` section, as
     the report is)."""
@@ -30,6 +31,11 @@ def stale_outputs(results, config: dict, with_design: bool = True) -> list[Path]
         "sweeps": lambda p: p.name.removesuffix(".zarr") in sweeps,
         "metrics": lambda p: p.name == "fig4_forces.csv" or p.name.rsplit("_per_", 1)[0] in sweeps,
         "returnmaps": lambda p: p.stem in config["returnmaps"],
+        # a return map's own figure (rule plot_returnmap); the other figures are the study's
+        "figures": lambda p: (
+            not p.name.startswith("returnmap-")
+            or p.stem.removeprefix("returnmap-") in config["returnmaps"]
+        ),
         **{
             f"readings/{g}": lambda p, slugs=slugs: p.stem in slugs for g, slugs in readings.items()
         },

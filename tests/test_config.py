@@ -4,6 +4,7 @@ import copy
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -294,6 +295,38 @@ def test_study_work_is_what_the_sweep_jobs_compute(tmp_path):
     # the bound is applied: the loose configuration falls in more cells than at 0.3
     p = dict(work[1][1], max_compression=0.3)
     assert (sweep_cells(work[1][1], work[1][2])[0] < sweep_cells(p, work[1][2])[0]).any()
+
+
+def test_a_return_map_of_a_spring_given_as_data():
+    """A return map takes a spring as data as a configuration does, checked as a curve,
+    its errors naming the map's key; the map's curves are that leg's."""
+    from springlegs.models import leg
+    from springlegs.pipeline.jobs.returnmap import returnmap_curves
+    from springlegs.returnmap import energy_of, extended_map
+    from springlegs.simulate import Integrator
+
+    spring = {"points": [[0, 0], [0.5, 0.25], [1, 1]], "interpolation": "pchip"}
+    spec = {"model": "segmented", "beta0": [115], "k_tilde": 40, "alpha0": [50], "v0": [29]}
+    cfg = copy.deepcopy(BASE)
+    cfg["returnmaps"]["knee-data"] = {**spec, "spring": spring}
+    validate(cfg, root=ROOT)
+    (curve,) = returnmap_curves(cfg["returnmaps"]["knee-data"], 12, 1.0)
+    m = leg("segmented", 40, 115, spring=spring)
+    y, y_next, *_ = extended_map(m, 50, energy_of(m, 29), 12, 1.0, Integrator())
+    np.testing.assert_array_equal(np.array(curve["y_next"], dtype=float), y_next)  # None: NaN
+    np.testing.assert_array_equal(curve["y"], y)
+    (jcurve,) = returnmap_curves({**spec, "model": "jcurve"}, 12, 1.0)
+    assert jcurve["y_next"] != curve["y_next"]  # the spring is not dropped
+    bad = copy.deepcopy(cfg)  # rising points, a falling curve between them
+    bad["returnmaps"]["knee-data"]["spring"]["points"] = [[0, 0], [0.1, 0.9], [0.2, 0.9], [1, 1]]
+    bad["returnmaps"]["knee-data"]["spring"]["interpolation"] = "polynomial"
+    with pytest.raises(ConfigError, match=r"^config key returnmaps\.knee-data\.spring\.points: "
+                       r"the polynomial curve through the points falls"):  # fmt: skip
+        validate(bad, root=ROOT)
+    bad = copy.deepcopy(cfg)
+    del bad["returnmaps"]["knee-data"]["spring"]
+    with pytest.raises(ConfigError, match=r"returnmaps\.knee-data\.spring\.points: is required"):
+        validate(bad, root=ROOT)
 
 
 def test_a_configuration_with_a_spring_given_as_data():

@@ -5,6 +5,7 @@ DAG's edges; `snakemake -n` on the smoke study (after a comment line is appended
 file) must list exactly those rules, each with all of its jobs.
 """
 
+import re
 from pathlib import Path
 
 import pytest
@@ -25,6 +26,7 @@ ALL_RULES = {
     "plot_fig6",
     "plot_fig7",
     "plot_fig8",
+    "plot_returnmap",
     "compute_reading",
     "check_claims",
     "report_walltime",
@@ -46,7 +48,7 @@ READINGS_RULES = {
     "plot_readings",
     "readings",
 }
-PLOTS = {"plot_fig4", "plot_fig5", "plot_fig6", "plot_fig7", "plot_fig8"}
+PLOTS = {"plot_fig4", "plot_fig5", "plot_fig6", "plot_fig7", "plot_fig8", "plot_returnmap"}
 CHECKS = {"check_claims", "report_walltime"}
 
 #: rule -> the rules that read its outputs (report_walltime reads the benchmark files)
@@ -55,7 +57,13 @@ CONSUMERS = {
     "merge_sweep": {"compute_metrics", "plot_fig6", "check_claims", "report_walltime"},
     "compute_metrics": {"plot_fig5", "compute_reading", "report_walltime"},
     "compute_forces": {"plot_fig4", "check_claims"},
-    "compute_returnmaps": {"plot_fig7", "plot_fig8", "check_claims", "report_walltime"},
+    "compute_returnmaps": {
+        "plot_fig7",
+        "plot_fig8",
+        "plot_returnmap",
+        "check_claims",
+        "report_walltime",
+    },
     "compute_reading": {"check_claims", "report_walltime"},
     "check_claims": {"report_walltime"},
 }
@@ -234,7 +242,8 @@ def _files_of(rule: str, key: str, dry_run: str) -> list[str]:
 def test_the_figures_draw_the_explorations_the_registry_names(tmp_path):
     """Fig. 7's and Fig. 8's exploration panels are the maps the claims registry names as
     explorations of theirs, whatever the maps are called: the study's Q9 exploration
-    renamed "steep" is drawn; a map named like one that no claim names is not."""
+    renamed "steep" is drawn there; a map named like one that no claim names is not, and
+    gets a figure of its own."""
     cfg = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())
     registry = yaml.safe_load((ROOT / "paper_checks" / "claims.yaml").read_text())
     maps = cfg["returnmaps"]
@@ -253,8 +262,11 @@ def test_the_figures_draw_the_explorations_the_registry_names(tmp_path):
 
     assert maps_of("plot_fig7") == ["fig7a", "fig7b", "fig7b-bound-0.35"]
     assert maps_of("plot_fig8") == ["fig8", "steep"]
-    # the map no claim names is computed (config returnmaps), only not drawn
+    # the maps no figure of the paper draws get a figure of their own: the one no claim
+    # names, and the study's own map (a knee spring as data)
     assert "fig8-unclaimed" in maps_of("compute_returnmaps", "output")
+    own = re.findall(r"results/figures/returnmap-([a-z0-9.-]+)\.pdf", r.stdout)
+    assert sorted(set(own)) == ["fig8-unclaimed", "knee-data"]
 
 
 def test_editing_one_return_map_reruns_only_the_maps_their_figures_and_the_checks(
@@ -271,6 +283,7 @@ def test_editing_one_return_map_reruns_only_the_maps_their_figures_and_the_check
         "compute_returnmaps": 1,
         "plot_fig7": 1,
         "plot_fig8": 1,
+        "plot_returnmap": 1,  # the smoke study's own map, rewritten by the one job
         "check_claims": 1,
         "report_walltime": 1,
         "all": 1,

@@ -468,6 +468,35 @@ def test_every_exploration_gets_a_panel_titled_by_what_it_changes(tmp_path, monk
     assert len(drawn[1].axes[2].get_lines()) >= len(json.loads(open(rm["fig8-y"]).read())["curves"])
 
 
+def test_a_studys_own_return_map_is_drawn_with_its_leg_and_coordinates(tmp_path, monkeypatch):
+    """A return map neither Fig. 7 nor Fig. 8 draws (a knee spring as data, two angles of
+    attack at two speeds): one panel, each curve labelled by both coordinates its curves
+    vary over, the title naming the map, its leg and what its curves share; an energy map
+    of SLIP labels by angle of attack and names its energy."""
+    from springlegs.pipeline.jobs.returnmap import returnmap_job
+
+    spring = {"points": [[0, 0], [0.5, 0.25], [1, 1]], "interpolation": "pchip"}
+    own = {"model": "segmented", "beta0": [115], "k_tilde": 40, "alpha0": [50, 54],
+           "v0": [27, 29], "spring": spring}  # fmt: skip
+    slip = {"model": "slip", "k_tilde": 20, "alpha0": [60], "energy": 30000.0}
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
+    for name, spec in (("knee-data", own), ("slip-e", slip)):
+        returnmap_job(name, spec, 12, 1.0, tmp_path / f"{name}.json")
+        figures.plot_returnmap(str(tmp_path / f"{name}.json"), f"{name}.pdf", {115.0: "tab:red"})
+    k, b0, a0, v0 = "$\\tilde{k}_{10\\%}$", "$\\beta_0$", "$\\alpha_0$", "$v_0$"
+    for fig in drawn:
+        assert _overlaps(fig) == [] and len(fig.axes) == 1
+    own_ax, slip_ax = (fig.axes[0] for fig in drawn)
+    assert own_ax.get_title().replace("\n", " ") == (
+        f"knee-data: segmented, knee spring as data (pchip); {k} = 40, {b0} = 115°"
+    )
+    labels = [t.get_text().split(" (")[0] for t in own_ax.get_legend().get_texts()][:4]
+    assert labels == [f"{a0} = {a:g}°, {v0} = {v:g} m/s" for a in (50, 54) for v in (27, 29)]
+    assert slip_ax.get_title().replace("\n", " ") == f"slip-e: SLIP; {k} = 20, E = 30000 J"
+    assert slip_ax.get_legend().get_texts()[0].get_text().startswith(f"{a0} = 60°")
+
+
 def _spec(path) -> dict:
     import json
 

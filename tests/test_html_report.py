@@ -42,7 +42,8 @@ def test_the_rendered_report_shows_every_figure_and_every_claim(report, smoke_wo
     checks = json.loads((res / "report" / "checks.json").read_text())
     shot = res / "report" / "report.png"
     seen = browse_report.browse(report, checks, screenshot=shot)
-    assert seen["figures"] == [f"results/figures/fig{i}.pdf" for i in range(4, 9)]
+    own = ["results/figures/returnmap-knee-data.pdf"]  # the smoke study's own map
+    assert seen["figures"] == [f"results/figures/fig{i}.pdf" for i in range(4, 9)] + own
     assert set(seen["claims"]) == {f"C{i}" for i in range(1, 11)} | {f"Q{i}" for i in range(1, 10)}
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 10_000
 

@@ -293,3 +293,22 @@ def test_every_reference_to_a_section_of_the_methods_names_that_section():
                         want = next(k for k, t in titles.items() if t.startswith(title))
                         assert int(m[1]) == want, f"{rel}:{n}: §{m[1]} for §{want}, {title}"
     assert seen >= 10
+
+
+def test_each_readme_yaml_block_is_a_valid_part_of_a_study():
+    """The README's YAML (a study's own configurations and return maps) merged into the
+    paper's config validates as written, and the README names each of its return maps'
+    own figure (tests/test_dag.py: the DAG gives such a map that figure)."""
+    import yaml
+
+    from springlegs.pipeline.config import validate
+
+    blocks = re.findall(r"```yaml\n(.*?)```", README, flags=re.S)
+    assert blocks
+    for text in blocks:
+        cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+        for key, part in yaml.safe_load(text).items():
+            cfg[key] = {**cfg[key], **part}
+        validate(cfg, root=ROOT)
+        for name in yaml.safe_load(text).get("returnmaps", {}):
+            assert f"results/figures/returnmap-{name}.pdf" in README

@@ -48,12 +48,17 @@ def test_outputs_of_names_no_longer_in_the_config_are_listed(tmp_path):
         [*_slugs(cfg, "noise"), "integrator-gone"],
         ["rtol-1e-9"],
     )
+    # a return map's own figure is the map's; the study's figures are no map's
+    (r / "figures").mkdir()
+    for f in ("fig8", "design", "returnmap-knee-data", "returnmap-fig9"):
+        (r / "figures" / f"{f}.pdf").write_bytes(b"%PDF")
     got = {str(p.relative_to(r)) for p in stale_outputs(r, cfg)}
     assert got == {
         "sweeps/jcurve-140.zarr",
         "metrics/jcurve-140_per_speed.csv",
         "metrics/jcurve-140_per_k.csv",
         "returnmaps/fig9.json",
+        "figures/returnmap-fig9.pdf",
         "readings/noise/integrator-gone.json",
         "variants/rtol-1e-9.json",
     }

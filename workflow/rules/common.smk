@@ -79,6 +79,7 @@ PATHS = {
     "returnmap": "results/returnmaps/{rm}.json",
     "reading": "results/readings/{group}/{reading}.json",
     "figure": "results/figures/{fig}.pdf",
+    "returnmap_figure": "results/figures/returnmap-{rm}.pdf",
     "checks": "results/report/checks.json",
     "provenance": "results/report/provenance.json",
     "report": "results/report/replication.md",
@@ -99,6 +100,12 @@ PATHS = {
 FIGURES = ["fig4", "fig5", "fig6"]
 FIGURES += ["fig7"] if {"fig7a", "fig7b"} <= set(RETURNMAPS) else []
 FIGURES += ["fig8"] if "fig8" in RETURNMAPS else []
+#: the return maps Fig. 7 and Fig. 8 draw (theirs, and the registry's explorations of them);
+#: every other map of the config gets a figure of its own (rule plot_returnmap)
+DRAWN_MAPS = {"fig7a", "fig7b"} if "fig7" in FIGURES else set()
+DRAWN_MAPS |= {"fig8"} if "fig8" in FIGURES else set()
+DRAWN_MAPS |= {e for m in sorted(DRAWN_MAPS) for e in explorations_of(REGISTRY, m)}
+OWN_MAPS = [m for m in RETURNMAPS if m not in DRAWN_MAPS]
 RUN_READING_FILES = [
     PATHS["reading"].format(group=g, reading=r) for g, slugs in RUN_READINGS.items() for r in slugs
 ]
@@ -190,6 +197,7 @@ def final_targets():
         *all_of("per_speed", name=NAMES),
         *all_of("returnmap", rm=RETURNMAPS),
         *all_of("figure", fig=FIGURES),
+        *all_of("returnmap_figure", rm=OWN_MAPS),
         *(claims if REGISTRY_PATH else []),
         PATHS["walltime"],
         PATHS["walltime_html"],

@@ -111,3 +111,22 @@ rule plot_fig8:
         beta0s=BETA0S,
     script:
         "../scripts/plot_fig8.py"
+
+
+rule plot_returnmap:
+    """A return map neither Fig. 7 nor Fig. 8 draws, in a figure of its own."""
+    input:
+        code=code_of("plot_returnmap.py"),
+        rm=PATHS["returnmap"],
+    output:
+        report(
+            PATHS["returnmap_figure"],
+            caption="../report/returnmap.rst",
+            category="Figures",
+        ),
+    log:
+        "results/logs/plot_returnmap/{rm}.log",
+    params:
+        beta0s=BETA0S,
+    script:
+        "../scripts/plot_returnmap.py"

@@ -164,6 +164,7 @@ properties:
              uniqueItems: true, items: {$ref: "#/$defs/speed"}}
         max_compression: {$ref: "#/$defs/fraction",
                           description: "fall bound on dl/l0 for this map [1], in (0, 1)"}
+        spring: {$ref: "#/$defs/spring"}
   returnmap_points:
     description: number of apex heights on each return map [1], >= 3
     type: integer

@@ -246,16 +246,16 @@ def plot_fig6(
     _save(fig, out)
 
 
-_SYMBOL = {"beta0": r"$\beta_0$", "v0": r"$v_0$", "alpha0": r"$\alpha_0$"}
+_SYMBOL = {"beta0": r"$\beta_0$", "v0": r"$v_0$", "alpha0": r"$\alpha_0$", "energy": "E"}
 _K = r"$\tilde{k}_{10\%}$"
 
 
-def _plot_map(ax, doc, label_key, unit, title, colors):
+def _plot_map(ax, doc, label_key, unit, title, colors, also=()):
     """One return-map panel: each curve of ``doc`` over its first span (labelled by
-    ``label_key``, and by the height up to which it was searched when it has no fixed
-    point), its fixed points, the diagonal; the legend below the panel. ``colors``: a
-    curve's beta0 or alpha0 -> colour (one colour per value across panels), else the
-    curves' order along viridis."""
+    ``label_key``, then by the (key, unit) pairs ``also``, and by the height up to which it
+    was searched when it has no fixed point), its fixed points, the diagonal; the legend
+    below the panel. ``colors``: a curve's beta0 or alpha0 -> colour (one colour per value
+    across panels), else the curves' order along viridis."""
     ys_all = []
     cmap = plt.get_cmap("viridis")
     curves = doc["curves"]
@@ -269,7 +269,7 @@ def _plot_map(ax, doc, label_key, unit, title, colors):
         color = cmap(i / max(1, len(curves) - 1))
         if label_key in ("beta0", "alpha0"):
             color = colors.get(float(c[label_key]), color)
-        label = f"{_SYMBOL[label_key]} = {c[label_key]:g}{unit}"
+        label = ", ".join(f"{_SYMBOL[k]} = {c[k]:g}{u}" for k, u in [(label_key, unit), *also])
         if not c["fixed_points"]:
             label += f" (no fixed point up to y = {c['searched_to']:.3g} m)"
         ax.plot(y, yn, color=color, label=label)
@@ -395,8 +395,40 @@ _COORDINATES = {
     "alpha0": (_SYMBOL["alpha0"], "°"),
     "v0": (_SYMBOL["v0"], " m/s"),
     "k_tilde": (_K, ""),
-    "energy": ("E", " J"),
+    "energy": (_SYMBOL["energy"], " J"),
 }
+
+
+def plot_returnmap(rm: str, out: str, colors: dict[float, str]) -> None:
+    """A return map that neither Fig. 7 nor Fig. 8 draws (a study's own, config
+    ``returnmaps``), as a figure of its own: one panel, each curve labelled by the
+    coordinates its curves vary over (beta0, alpha0, speed or energy), titled by the map's
+    name, its leg and the coordinates its curves share. ``colors``: beta0 -> colour, as in
+    every figure (:func:`styles.beta0_colors`)."""
+    plt.rcParams.update(STYLE)
+    doc = json.loads(Path(rm).read_text())
+    spec = doc["spec"]
+    along = "energy" if "energy" in spec else "v0"
+    keys = [("beta0", "°"), ("alpha0", "°"), (along, _COORDINATES[along][1])]
+    varied = [(k, u) for k, u in keys if len({c[k] for c in doc["curves"]}) > 1] or keys[1:2]
+    leg = styles.MODEL_LABEL.get(spec["model"], spec["model"])
+    if "spring" in spec:
+        where = "leg" if spec["model"] == "slip" else "knee"
+        leg += f", {where} spring as data ({spec['spring'].get('interpolation', 'polynomial')})"
+    shared = [_setting_text("k_tilde", spec["k_tilde"])]
+    shared += [
+        _setting_text(k, spec[k])
+        for k, _ in keys
+        if k in spec and (k, _) not in varied and spec[k] is not None
+    ]
+    if "max_compression" in spec:
+        shared.append(_setting_text("max_compression", spec["max_compression"]))
+    fig, ax = plt.subplots(figsize=(4.8, 5.6), layout="constrained")
+    (key, unit), *also = varied
+    title = "\n".join(textwrap.wrap(f"{doc['name']}: {leg}; {', '.join(shared)}", 60))
+    _plot_map(ax, doc, key, unit, title, colors, also)
+    _taller_until_on_canvas(fig)
+    _save(fig, out)
 
 
 def _what_differs(base: dict, doc: dict) -> str:

@@ -27,8 +27,9 @@ def _clean(a):
 def returnmap_curves(
     spec: dict, n_points: int, span: float, integrator: Integrator | None = None, **leg_kw
 ) -> list[dict]:
-    """Every curve of one return-map figure (each beta0 x alpha0 x speed) with its fixed
-    points, a curve without one continued up to E/(m g) (:func:`springlegs.returnmap.extended_map`).
+    """Every curve of one return-map figure (each beta0 x alpha0 x speed; the leg's spring
+    as data if the spec gives one, as a configuration's) with its fixed points, a curve
+    without one continued up to E/(m g) (:func:`springlegs.returnmap.extended_map`).
     ``integrator`` and ``leg_kw`` (e.g. ``max_compression``, ``g``; the spec's own
     ``max_compression`` wins) are the readings study's knobs; by default the library's."""
     curves = []
@@ -38,7 +39,7 @@ def returnmap_curves(
         kw["max_compression"] = spec["max_compression"]
     integrator = integrator or Integrator()
     for b in spec.get("beta0") or [None]:  # SLIP has no knee angle
-        m = leg(spec["model"], spec["k_tilde"], b, **kw)
+        m = leg(spec["model"], spec["k_tilde"], b, spring=spec.get("spring"), **kw)
         for a in spec["alpha0"]:
             for kind, val in energies:
                 e = val if kind == "energy" else energy_of(m, val)
