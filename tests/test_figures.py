@@ -497,6 +497,53 @@ def test_a_studys_own_return_map_is_drawn_with_its_leg_and_coordinates(tmp_path,
     assert slip_ax.get_legend().get_texts()[0].get_text().startswith(f"{a0} = 60°")
 
 
+def test_fig7_and_fig8_of_a_studys_own_legs_name_them_and_every_coordinate(tmp_path, monkeypatch):
+    """A study's own Fig. 7 and Fig. 8 (config returnmaps fig7a, fig7b, fig8 of its own
+    legs): a SLIP map by knee angle has curves labelled "none" (it has no knee), a map of
+    a spring as data says so in its title, and a map whose curves vary over a second
+    coordinate labels them by both (the title then names neither): no figure fails, no
+    two curves are labelled alike."""
+    from springlegs.pipeline.jobs.returnmap import returnmap_job
+
+    spring = {"points": [[0, 0], [0.5, 0.25], [1, 1]], "interpolation": "pchip"}
+    specs = {
+        "a": {"model": "slip", "k_tilde": 20, "alpha0": [58, 62], "energy": 30000.0},
+        "b": {"model": "segmented", "beta0": [115], "k_tilde": 40, "alpha0": [50],
+              "v0": [27, 29], "spring": spring},
+        "fig8": {"model": "jcurve", "beta0": [115, 140], "k_tilde": 40, "alpha0": [50, 52],
+                 "v0": [29]},
+    }  # fmt: skip
+    rm = {}
+    for name, spec in specs.items():
+        rm[name] = str(tmp_path / f"{name}.json")
+        returnmap_job(name, spec, 12, 1.0, rm[name])
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
+    figures.plot_fig7(rm["a"], rm["b"], "7.pdf", styles.beta0_colors([115, 140]))
+    figures.plot_fig8(rm["fig8"], "8.pdf")
+    k, b0, a0, v0 = "$\\tilde{k}_{10\\%}$", "$\\beta_0$", "$\\alpha_0$", "$v_0$"
+    titles = [ax.get_title() for fig in drawn for ax in fig.axes]
+    assert titles == [
+        f"(a) SLIP;\nE = 30000 J, {k} = 20",
+        f"(b) segmented, knee spring as data (pchip);\n{a0} = 50°, {k} = 40, {b0} = 115°",
+        f"Fig. 8  {v0} = 29 m/s, {k} = 40",
+    ]
+    labels = [
+        [t.get_text().split(" (")[0] for t in ax.get_legend().get_texts()][: len(ax.lines) - 3]
+        for fig in drawn
+        for ax in fig.axes
+    ]
+    assert labels[0][:2] == [f"{b0} = none, {a0} = 58°", f"{b0} = none, {a0} = 62°"]
+    assert labels[1][:2] == [f"{v0} = 27 m/s", f"{v0} = 29 m/s"]
+    assert labels[2][:4] == [f"{a0} = {a}°, {b0} = {b}°" for b in (115, 140) for a in (50, 52)]
+    for ax in (ax for fig in drawn for ax in fig.axes):  # no two curves drawn alike
+        looks = [(ln.get_color(), ln.get_linestyle()) for ln in ax.lines if "=" in ln.get_label()]
+        looks = [x for x in looks if x[1] != "--" or x[0] != "0.4"]  # the diagonal
+        assert len(set(looks)) == len(looks), looks
+    for fig in drawn:
+        assert _overlaps(fig) == []
+
+
 def _spec(path) -> dict:
     import json
 

@@ -250,13 +250,18 @@ _SYMBOL = {"beta0": r"$\beta_0$", "v0": r"$v_0$", "alpha0": r"$\alpha_0$", "ener
 _K = r"$\tilde{k}_{10\%}$"
 
 
+#: line styles of a return map's curves by their coordinates other than the labelled one
+_LINESTYLES = ("-", "--", ":", "-.")
+
+
 def _plot_map(ax, doc, label_key, unit, title, colors, also=()):
     """One return-map panel: each curve of ``doc`` over its first span (labelled by
-    ``label_key``, then by the (key, unit) pairs ``also``, and by the height up to which it
-    was searched when it has no fixed point), its fixed points, the diagonal; the legend
-    below the panel. ``colors``: a curve's beta0 or alpha0 -> colour (one colour per value
-    across panels), else the curves' order along viridis."""
-    ys_all = []
+    ``label_key``, then by the (key, unit) pairs ``also``, which also set its line style,
+    and by the height up to which it was searched when it has no fixed point), its fixed
+    points, the diagonal; the legend below the panel. ``colors``: a curve's beta0 or
+    alpha0 -> colour (one colour per value across panels), else the curves' order along
+    viridis."""
+    ys_all, others = [], {}
     cmap = plt.get_cmap("viridis")
     curves = doc["curves"]
     for i, c in enumerate(curves):
@@ -267,12 +272,19 @@ def _plot_map(ax, doc, label_key, unit, title, colors, also=()):
         end = max([c["y_map_end"]] + [fp["y"] + 0.05 for fp in c["fixed_points"]])
         y, yn = y[y <= end], yn[y <= end]
         color = cmap(i / max(1, len(curves) - 1))
-        if label_key in ("beta0", "alpha0"):
+        if label_key in ("beta0", "alpha0") and c[label_key] is not None:
             color = colors.get(float(c[label_key]), color)
-        label = ", ".join(f"{_SYMBOL[k]} = {c[k]:g}{u}" for k, u in [(label_key, unit), *also])
+        label = ", ".join(
+            f"{_SYMBOL[k]} = " + ("none" if c[k] is None else f"{c[k]:g}{u}")  # SLIP: no beta0
+            for k, u in [(label_key, unit), *also]
+        )
         if not c["fixed_points"]:
             label += f" (no fixed point up to y = {c['searched_to']:.3g} m)"
-        ax.plot(y, yn, color=color, label=label)
+        style = {}
+        if also:  # curves of one colour apart by their other coordinates
+            other = tuple(c[k] for k, _ in also)
+            style["ls"] = _LINESTYLES[others.setdefault(other, len(others)) % len(_LINESTYLES)]
+        ax.plot(y, yn, color=color, label=label, **style)
         for fp in c["fixed_points"]:
             ax.plot(fp["y"], fp["y"], "o", ms=4, mfc=color if fp["stable"] else "white", mec=color)
         ys_all.append(y[np.isfinite(yn)])
@@ -325,29 +337,16 @@ def plot_fig7(
     """
     plt.rcParams.update(STYLE)
     a_doc, b_doc = (json.loads(Path(p).read_text()) for p in (rm_a, rm_b))
-    a, b = a_doc["curves"][0], b_doc["curves"][0]
     panels = [
-        (
-            a_doc,
-            "beta0",
-            "°",
-            f"(a) E = {a['energy']:.1f} J, {_SYMBOL['alpha0']} = {a['alpha0']:g}°, "
-            f"{_K} = {a['k_tilde']:g}",
-        ),
-        (
-            b_doc,
-            "v0",
-            " m/s",
-            f"(b) {_SYMBOL['alpha0']} = {b['alpha0']:g}°, {_K} = {b['k_tilde']:g}, "
-            f"{_SYMBOL['beta0']} = {b['beta0']:g}°",
-        ),
+        _map_panel(a_doc, "(a) ", "beta0", ("energy", "v0", "alpha0", "k_tilde")),
+        _map_panel(b_doc, "(b) ", "v0", ("energy", "alpha0", "k_tilde", "beta0")),
     ]
     panels += _exploration_panels(panels[0], "a", explorations_a, len(panels))
     panels += _exploration_panels(panels[1], "b", explorations_b, len(panels))
     n = len(panels)
     fig, axs = plt.subplots(1, n, figsize=(3.8 * n, 5.2), layout="constrained")
-    for ax, (doc, key, unit, title) in zip(axs, panels, strict=True):
-        _plot_map(ax, doc, key, unit, title, colors)
+    for ax, (doc, key, unit, title, also) in zip(axs, panels, strict=True):
+        _plot_map(ax, doc, key, unit, title, colors, also)
     _taller_until_on_canvas(fig)
     _save(fig, out)
 
@@ -358,35 +357,36 @@ def plot_fig8(rm: str, out: str, explorations=()) -> None:
     as the claims registry names them). One colour per angle of attack in every panel."""
     plt.rcParams.update(STYLE)
     doc = json.loads(Path(rm).read_text())
-    c = doc["curves"][0]
-    title = (
-        f"{_SYMBOL['v0']} = {c['v0']:g} m/s, {_K} = {c['k_tilde']:g}, "
-        f"{_SYMBOL['beta0']} = {c['beta0']:g}°"
-    )
-    panels = [(doc, "alpha0", "°", ("(a) " if explorations else "Fig. 8  ") + title)]
+    order = ("v0", "energy", "k_tilde", "beta0")
+    panels = [_map_panel(doc, "(a) " if explorations else "Fig. 8  ", "alpha0", order)]
     panels += _exploration_panels(panels[0], "a", explorations, 1)
     alpha0s = sorted({float(c["alpha0"]) for p in panels for c in p[0]["curves"]})
     cmap = plt.get_cmap("viridis")
     colors = {a: cmap(i / max(1, len(alpha0s) - 1)) for i, a in enumerate(alpha0s)}
     n = len(panels)
     fig, axs = plt.subplots(1, n, figsize=(4.6 * n, 5.6), layout="constrained")
-    for ax, (d, key, unit, t) in zip(np.atleast_1d(axs), panels, strict=True):
-        _plot_map(ax, d, key, unit, t, colors)
+    for ax, (d, key, unit, t, also) in zip(np.atleast_1d(axs), panels, strict=True):
+        _plot_map(ax, d, key, unit, t, colors, also)
     _taller_until_on_canvas(fig)
     _save(fig, out)
 
 
-def _exploration_panels(base, letter: str, paths, before: int) -> list[tuple]:
-    """The panels of the return maps at ``paths``, explorations of panel ``base`` (doc,
-    label key, unit, title; lettered ``letter``): each curve labelled as the base's, and
-    titled "(c) as (b), what differs (exploration)"; ``before`` panels precede them."""
-    doc, key, unit, _ = base
-    out = []
-    for i, p in enumerate(paths):
-        d = json.loads(Path(p).read_text())
-        t = f"({chr(ord('a') + before + i)}) as ({letter}), {_what_differs(doc, d)} (exploration)"
-        out.append((d, key, unit, t))
-    return out
+def plot_returnmap(rm: str, out: str, colors: dict[float, str]) -> None:
+    """A return map that neither Fig. 7 nor Fig. 8 draws (a study's own, config
+    ``returnmaps``), as a figure of its own: one panel, each curve labelled by the
+    coordinates its curves vary over (beta0, alpha0, speed or energy), titled by the map's
+    name, its leg and the coordinates its curves share. ``colors``: beta0 -> colour, as in
+    every figure (:func:`styles.beta0_colors`)."""
+    plt.rcParams.update(STYLE)
+    doc = json.loads(Path(rm).read_text())
+    varied = _varied(doc) or ["alpha0"]
+    order = ("k_tilde", "beta0", "alpha0", "v0", "energy")
+    _, key, unit, title, also = _map_panel(doc, "", varied[0], order, leg=True)
+    title = "\n".join(textwrap.wrap(f"{doc['name']}: {title}", 60))
+    fig, ax = plt.subplots(figsize=(4.8, 5.6), layout="constrained")
+    _plot_map(ax, doc, key, unit, title, colors, also)
+    _taller_until_on_canvas(fig)
+    _save(fig, out)
 
 
 #: how a panel title names a return map's coordinate: symbol, unit
@@ -399,36 +399,53 @@ _COORDINATES = {
 }
 
 
-def plot_returnmap(rm: str, out: str, colors: dict[float, str]) -> None:
-    """A return map that neither Fig. 7 nor Fig. 8 draws (a study's own, config
-    ``returnmaps``), as a figure of its own: one panel, each curve labelled by the
-    coordinates its curves vary over (beta0, alpha0, speed or energy), titled by the map's
-    name, its leg and the coordinates its curves share. ``colors``: beta0 -> colour, as in
-    every figure (:func:`styles.beta0_colors`)."""
-    plt.rcParams.update(STYLE)
-    doc = json.loads(Path(rm).read_text())
+def _varied(doc: dict) -> list[str]:
+    """The coordinates (config ``returnmaps``: beta0, alpha0, and v0 or energy, whichever
+    fixes the energy; the other is derived) over which the curves of return map ``doc``
+    take more than one value."""
+    keys = ("beta0", "alpha0", "energy" if "energy" in doc["spec"] else "v0")
+    return [k for k in keys if len({c[k] for c in doc["curves"]}) > 1]
+
+
+def _map_panel(doc: dict, prefix: str, key: str, order, leg: bool = False) -> tuple:
+    """A return-map panel (doc, label key, its unit, title, further (key, unit) labels):
+    the curves labelled by ``key`` and by any other coordinate they vary over; titled
+    ``prefix``, then the leg where it is not the paper's J leg (or always, ``leg``), then
+    the coordinates of ``order`` the curves share, as the spec gives them, and the map's own
+    compression bound."""
     spec = doc["spec"]
-    along = "energy" if "energy" in spec else "v0"
-    keys = [("beta0", "°"), ("alpha0", "°"), (along, _COORDINATES[along][1])]
-    varied = [(k, u) for k, u in keys if len({c[k] for c in doc["curves"]}) > 1] or keys[1:2]
-    leg = styles.MODEL_LABEL.get(spec["model"], spec["model"])
+    also = [(k, _COORDINATES[k][1]) for k in _varied(doc) if k != key]
+    varied = {key, *(k for k, _ in also)}
+    parts = [_setting_text(k, spec[k]) for k in order if k in spec and k not in varied]
+    if "max_compression" in spec:
+        parts.append(_setting_text("max_compression", spec["max_compression"]))
+    if leg or spec["model"] != "jcurve" or "spring" in spec:
+        prefix += f"{_leg_text(spec)};\n"  # a line of its own: a panel is narrow
+    return doc, key, _COORDINATES[key][1], prefix + ", ".join(parts), also
+
+
+def _leg_text(spec: dict) -> str:
+    """A return map's leg as a title names it: its model, and its spring as data."""
+    text = styles.MODEL_LABEL.get(spec["model"], spec["model"])
     if "spring" in spec:
         where = "leg" if spec["model"] == "slip" else "knee"
-        leg += f", {where} spring as data ({spec['spring'].get('interpolation', 'polynomial')})"
-    shared = [_setting_text("k_tilde", spec["k_tilde"])]
-    shared += [
-        _setting_text(k, spec[k])
-        for k, _ in keys
-        if k in spec and (k, _) not in varied and spec[k] is not None
-    ]
-    if "max_compression" in spec:
-        shared.append(_setting_text("max_compression", spec["max_compression"]))
-    fig, ax = plt.subplots(figsize=(4.8, 5.6), layout="constrained")
-    (key, unit), *also = varied
-    title = "\n".join(textwrap.wrap(f"{doc['name']}: {leg}; {', '.join(shared)}", 60))
-    _plot_map(ax, doc, key, unit, title, colors, also)
-    _taller_until_on_canvas(fig)
-    _save(fig, out)
+        text += f", {where} spring as data ({spec['spring'].get('interpolation', 'polynomial')})"
+    return text
+
+
+def _exploration_panels(base, letter: str, paths, before: int) -> list[tuple]:
+    """The panels of the return maps at ``paths``, explorations of panel ``base`` (doc,
+    label key, unit, title, further labels; lettered ``letter``): each curve labelled as the
+    base's, and titled "(c) as (b), what differs (exploration)"; ``before`` panels precede
+    them."""
+    doc, key, unit, _, _ = base
+    out = []
+    for i, p in enumerate(paths):
+        d = json.loads(Path(p).read_text())
+        t = f"({chr(ord('a') + before + i)}) as ({letter}), {_what_differs(doc, d)} (exploration)"
+        also = [(k, _COORDINATES[k][1]) for k in _varied(d) if k != key]
+        out.append((d, key, unit, t, also))
+    return out
 
 
 def _what_differs(base: dict, doc: dict) -> str:
