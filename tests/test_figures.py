@@ -435,11 +435,13 @@ def test_every_exploration_gets_a_panel_titled_by_what_it_changes(tmp_path, monk
     rm = _returnmaps(tmp_path)
     from springlegs.pipeline.jobs.returnmap import returnmap_job
 
+    pchip = {"points": [[0, 0], [0.5, 0.25], [1, 1]], "interpolation": "pchip"}
     more = {
         "a-steep": {**_spec(rm["a"]), "alpha0": [53]},
         "b-free": {**_spec(rm["b"]), "max_compression": None, "k_tilde": 30},
         "fig8-y": {**_spec(rm["fig8"]), "alpha0": [50, 54]},
         "fig8-same": _spec(rm["fig8"]),
+        "fig8-data": {**_spec(rm["fig8"]), "model": "segmented", "alpha0": [50], "spring": pchip},
     }
     for name, spec in more.items():
         rm[name] = str(tmp_path / f"{name}.json")
@@ -448,17 +450,20 @@ def test_every_exploration_gets_a_panel_titled_by_what_it_changes(tmp_path, monk
     monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     colors = styles.beta0_colors([115, 140, 165])
     figures.plot_fig7(rm["a"], rm["b"], "7.pdf", colors, [rm["a-steep"]], [rm["b-free"], rm["c"]])
-    figures.plot_fig8(rm["fig8"], "8.pdf", [rm["fig8-x"], rm["fig8-y"], rm["fig8-same"]])
+    figures.plot_fig8(
+        rm["fig8"], "8.pdf", [rm["fig8-x"], rm["fig8-y"], rm["fig8-same"], rm["fig8-data"]]
+    )
     k, a0 = "$\\tilde{k}_{10\\%}$", "$\\alpha_0$"
-    assert [ax.get_title() for ax in drawn[0].axes][2:] == [
+    assert [ax.get_title().replace("\n", " ") for ax in drawn[0].axes][2:] == [
         f"(c) as (a), {a0} = 53° (exploration)",
         f"(d) as (b), {k} = 30, no compression bound (exploration)",
         "(e) as (b), max compression 0.35 (exploration)",
     ]
-    assert [ax.get_title() for ax in drawn[1].axes][1:] == [
+    assert [ax.get_title().replace("\n", " ") for ax in drawn[1].axes][1:] == [
         f"(b) as (a), {a0} = 50–58° (exploration)",
         f"(c) as (a), {a0} = 50, 54° (exploration)",
         "(d) as (a), fig8-same (exploration)",
+        f"(e) as (a), model segmented, {a0} = 50°, knee spring as data (pchip) (exploration)",
     ]
     for fig in drawn:
         assert _overlaps(fig) == []

@@ -407,6 +407,12 @@ def _varied(doc: dict) -> list[str]:
     return [k for k in keys if len({c[k] for c in doc["curves"]}) > 1]
 
 
+def _also(doc: dict, key: str) -> list[tuple[str, str]]:
+    """The (coordinate, unit) pairs besides ``key`` that the curves of return map ``doc``
+    vary over: what their labels add (:func:`_plot_map`)."""
+    return [(k, _COORDINATES[k][1]) for k in _varied(doc) if k != key]
+
+
 def _map_panel(doc: dict, prefix: str, key: str, order, leg: bool = False) -> tuple:
     """A return-map panel (doc, label key, its unit, title, further (key, unit) labels):
     the curves labelled by ``key`` and by any other coordinate they vary over; titled
@@ -414,7 +420,7 @@ def _map_panel(doc: dict, prefix: str, key: str, order, leg: bool = False) -> tu
     the coordinates of ``order`` the curves share, as the spec gives them, and the map's own
     compression bound."""
     spec = doc["spec"]
-    also = [(k, _COORDINATES[k][1]) for k in _varied(doc) if k != key]
+    also = _also(doc, key)
     varied = {key, *(k for k, _ in also)}
     parts = [_setting_text(k, spec[k]) for k in order if k in spec and k not in varied]
     if "max_compression" in spec:
@@ -427,10 +433,13 @@ def _map_panel(doc: dict, prefix: str, key: str, order, leg: bool = False) -> tu
 def _leg_text(spec: dict) -> str:
     """A return map's leg as a title names it: its model, and its spring as data."""
     text = styles.MODEL_LABEL.get(spec["model"], spec["model"])
-    if "spring" in spec:
-        where = "leg" if spec["model"] == "slip" else "knee"
-        text += f", {where} spring as data ({spec['spring'].get('interpolation', 'polynomial')})"
-    return text
+    return text + (f", {_spring_text(spec)}" if "spring" in spec else "")
+
+
+def _spring_text(spec: dict) -> str:
+    """A return map's spring as data as a title names it: which spring, its interpolation."""
+    where = "leg" if spec["model"] == "slip" else "knee"
+    return f"{where} spring as data ({spec['spring'].get('interpolation', 'polynomial')})"
 
 
 def _exploration_panels(base, letter: str, paths, before: int) -> list[tuple]:
@@ -443,8 +452,8 @@ def _exploration_panels(base, letter: str, paths, before: int) -> list[tuple]:
     for i, p in enumerate(paths):
         d = json.loads(Path(p).read_text())
         t = f"({chr(ord('a') + before + i)}) as ({letter}), {_what_differs(doc, d)} (exploration)"
-        also = [(k, _COORDINATES[k][1]) for k in _varied(d) if k != key]
-        out.append((d, key, unit, t, also))
+        t = textwrap.fill(t, 50)  # a panel is narrow
+        out.append((d, key, unit, t, _also(d, key)))
     return out
 
 
@@ -458,7 +467,11 @@ def _what_differs(base: dict, doc: dict) -> str:
         return {**d["spec"], **bound}
 
     a, b = spec(base), spec(doc)
-    parts = [_setting_text(k, v) for k, v in b.items() if k not in a or a[k] != v]
+    parts = [
+        _spring_text(b) if k == "spring" else _setting_text(k, v)
+        for k, v in b.items()
+        if k not in a or a[k] != v
+    ]
     return ", ".join(parts) or doc["name"]
 
 
@@ -467,7 +480,7 @@ def _setting_text(key: str, v) -> str:
     if key == "max_compression":
         return "no compression bound" if v is None else f"max compression {v:g}"
     if key not in _COORDINATES:
-        return "its own knee spring" if key == "spring" else f"{key} {v}"
+        return f"{key} {v}"
     symbol, unit = _COORDINATES[key]
     vals = sorted(float(x) for x in (v if isinstance(v, list) else [v]))
     steps = set(np.round(np.diff(vals), 9))
