@@ -246,22 +246,30 @@ def plot_fig6(
     _save(fig, out)
 
 
-_SYMBOL = {"beta0": r"$\beta_0$", "v0": r"$v_0$", "alpha0": r"$\alpha_0$", "energy": "E"}
 _K = r"$\tilde{k}_{10\%}$"
+#: how a panel's title and labels name a return map's coordinate: symbol, unit
+_COORDINATES = {
+    "beta0": (r"$\beta_0$", "°"),
+    "alpha0": (r"$\alpha_0$", "°"),
+    "v0": (r"$v_0$", " m/s"),
+    "k_tilde": (_K, ""),
+    "energy": ("E", " J"),
+}
 
 
 #: line styles of a return map's curves by their coordinates other than the labelled one
 _LINESTYLES = ("-", "--", ":", "-.")
 
 
-def _plot_map(ax, doc, label_key, unit, title, colors, also=()):
+def _plot_map(ax, doc, label_key, title, colors):
     """One return-map panel: each curve of ``doc`` over its first span (labelled by
-    ``label_key``, then by the (key, unit) pairs ``also``, which also set its line style,
-    and by the height up to which it was searched when it has no fixed point), its fixed
-    points, the diagonal; the legend below the panel. ``colors``: a curve's beta0 or
+    ``label_key``, then by the other coordinates its curves vary over, which also set its
+    line style, and by the height up to which it was searched when it has no fixed point),
+    its fixed points, the diagonal; the legend below the panel. ``colors``: a curve's beta0 or
     alpha0 -> colour (one colour per value across panels), else the curves' order along
     viridis."""
     ys_all, others = [], {}
+    also = _also(doc, label_key)
     cmap = plt.get_cmap("viridis")
     curves = doc["curves"]
     for i, c in enumerate(curves):
@@ -275,14 +283,15 @@ def _plot_map(ax, doc, label_key, unit, title, colors, also=()):
         if label_key in ("beta0", "alpha0") and c[label_key] is not None:
             color = colors.get(float(c[label_key]), color)
         label = ", ".join(
-            f"{_SYMBOL[k]} = " + ("none" if c[k] is None else f"{c[k]:g}{u}")  # SLIP: no beta0
-            for k, u in [(label_key, unit), *also]
+            f"{_COORDINATES[k][0]} = "
+            + ("none" if c[k] is None else f"{c[k]:g}{_COORDINATES[k][1]}")
+            for k in [label_key, *also]  # SLIP: no beta0
         )
         if not c["fixed_points"]:
             label += f" (no fixed point up to y = {c['searched_to']:.3g} m)"
         style = {}
         if also:  # curves of one colour apart by their other coordinates
-            other = tuple(c[k] for k, _ in also)
+            other = tuple(c[k] for k in also)
             style["ls"] = _LINESTYLES[others.setdefault(other, len(others)) % len(_LINESTYLES)]
         ax.plot(y, yn, color=color, label=label, **style)
         for fp in c["fixed_points"]:
@@ -345,8 +354,8 @@ def plot_fig7(
     panels += _exploration_panels(panels[1], "b", explorations_b, len(panels))
     n = len(panels)
     fig, axs = plt.subplots(1, n, figsize=(3.8 * n, 5.2), layout="constrained")
-    for ax, (doc, key, unit, title, also) in zip(axs, panels, strict=True):
-        _plot_map(ax, doc, key, unit, title, colors, also)
+    for ax, (doc, key, title) in zip(axs, panels, strict=True):
+        _plot_map(ax, doc, key, title, colors)
     _taller_until_on_canvas(fig)
     _save(fig, out)
 
@@ -365,8 +374,8 @@ def plot_fig8(rm: str, out: str, explorations=()) -> None:
     colors = {a: cmap(i / max(1, len(alpha0s) - 1)) for i, a in enumerate(alpha0s)}
     n = len(panels)
     fig, axs = plt.subplots(1, n, figsize=(4.6 * n, 5.6), layout="constrained")
-    for ax, (d, key, unit, t, also) in zip(np.atleast_1d(axs), panels, strict=True):
-        _plot_map(ax, d, key, unit, t, colors, also)
+    for ax, (d, key, t) in zip(np.atleast_1d(axs), panels, strict=True):
+        _plot_map(ax, d, key, t, colors)
     _taller_until_on_canvas(fig)
     _save(fig, out)
 
@@ -381,22 +390,12 @@ def plot_returnmap(rm: str, out: str, colors: dict[float, str]) -> None:
     doc = json.loads(Path(rm).read_text())
     varied = _varied(doc) or ["alpha0"]
     order = ("k_tilde", "beta0", "alpha0", "v0", "energy")
-    _, key, unit, title, also = _map_panel(doc, "", varied[0], order, leg=True)
+    _, key, title = _map_panel(doc, "", varied[0], order, leg=True)
     title = "\n".join(textwrap.wrap(f"{doc['name']}: {title}", 60))
     fig, ax = plt.subplots(figsize=(4.8, 5.6), layout="constrained")
-    _plot_map(ax, doc, key, unit, title, colors, also)
+    _plot_map(ax, doc, key, title, colors)
     _taller_until_on_canvas(fig)
     _save(fig, out)
-
-
-#: how a panel title names a return map's coordinate: symbol, unit
-_COORDINATES = {
-    "beta0": (_SYMBOL["beta0"], "°"),
-    "alpha0": (_SYMBOL["alpha0"], "°"),
-    "v0": (_SYMBOL["v0"], " m/s"),
-    "k_tilde": (_K, ""),
-    "energy": (_SYMBOL["energy"], " J"),
-}
 
 
 def _varied(doc: dict) -> list[str]:
@@ -407,27 +406,26 @@ def _varied(doc: dict) -> list[str]:
     return [k for k in keys if len({c[k] for c in doc["curves"]}) > 1]
 
 
-def _also(doc: dict, key: str) -> list[tuple[str, str]]:
-    """The (coordinate, unit) pairs besides ``key`` that the curves of return map ``doc``
-    vary over: what their labels add (:func:`_plot_map`)."""
-    return [(k, _COORDINATES[k][1]) for k in _varied(doc) if k != key]
+def _also(doc: dict, key: str) -> list[str]:
+    """The coordinates besides ``key`` that the curves of return map ``doc`` vary over:
+    what their labels add (:func:`_plot_map`), and what a title leaves out."""
+    return [k for k in _varied(doc) if k != key]
 
 
 def _map_panel(doc: dict, prefix: str, key: str, order, leg: bool = False) -> tuple:
-    """A return-map panel (doc, label key, its unit, title, further (key, unit) labels):
-    the curves labelled by ``key`` and by any other coordinate they vary over; titled
+    """A return-map panel (doc, label key, title): the curves labelled by ``key`` and by
+    any other coordinate they vary over (:func:`_plot_map`); titled
     ``prefix``, then the leg where it is not the paper's J leg (or always, ``leg``), then
     the coordinates of ``order`` the curves share, as the spec gives them, and the map's own
     compression bound."""
     spec = doc["spec"]
-    also = _also(doc, key)
-    varied = {key, *(k for k, _ in also)}
+    varied = {key, *_also(doc, key)}
     parts = [_setting_text(k, spec[k]) for k in order if k in spec and k not in varied]
     if "max_compression" in spec:
         parts.append(_setting_text("max_compression", spec["max_compression"]))
     if leg or spec["model"] != "jcurve" or "spring" in spec:
         prefix += f"{_leg_text(spec)};\n"  # a line of its own: a panel is narrow
-    return doc, key, _COORDINATES[key][1], prefix + ", ".join(parts), also
+    return doc, key, prefix + ", ".join(parts)
 
 
 def _leg_text(spec: dict) -> str:
@@ -444,16 +442,15 @@ def _spring_text(spec: dict) -> str:
 
 def _exploration_panels(base, letter: str, paths, before: int) -> list[tuple]:
     """The panels of the return maps at ``paths``, explorations of panel ``base`` (doc,
-    label key, unit, title, further labels; lettered ``letter``): each curve labelled as the
-    base's, and titled "(c) as (b), what differs (exploration)"; ``before`` panels precede
-    them."""
-    doc, key, unit, _, _ = base
+    label key, title; lettered ``letter``): each curve labelled as the base's, and titled
+    "(c) as (b), what differs (exploration)"; ``before`` panels precede them."""
+    doc, key, _ = base
     out = []
     for i, p in enumerate(paths):
         d = json.loads(Path(p).read_text())
         t = f"({chr(ord('a') + before + i)}) as ({letter}), {_what_differs(doc, d)} (exploration)"
         t = textwrap.fill(t, 50)  # a panel is narrow
-        out.append((d, key, unit, t, _also(d, key)))
+        out.append((d, key, t))
     return out
 
 
@@ -530,7 +527,7 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
                     color=color, ms=6, mfc="none",
                 )  # fmt: skip
 
-    seen = {}  # (colour, line style) -> legs drawn with it: a repeat gets a marker of its own
+    seen = {}  # (colour, line style) -> legs drawn so far: a repeat gets a marker of its own
     for i, leg in enumerate(legs):
         rs = [r for r in rows if r["leg"] == leg]
         b = np.array([r["beta0"] for r in rs])
@@ -541,10 +538,7 @@ def plot_design(design_csv: str, out: str, paper_beta0s) -> None:
             "marker": ".",
             "ms": 4,
         }
-        k = seen.get((st["color"], st["ls"]), 0)
-        seen[(st["color"], st["ls"])] = k + 1
-        if k:
-            st["marker"] = styles.MARKERS[(k - 1) % len(styles.MARKERS)]
+        st["marker"] = styles.repeat_marker(seen, st["color"], st["ls"]) or st["marker"]
         for ax, (key, _title) in zip(axs.ravel(), panels, strict=True):
             if key == "range":
                 lo = np.array([r["range_low"] for r in rs], dtype=float)

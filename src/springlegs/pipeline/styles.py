@@ -76,10 +76,17 @@ def styles(configurations: dict, colors: dict[float, str]) -> dict[str, dict]:
     out, seen = {}, {}
     for n, leg in configurations.items():
         st = configuration_style(n, leg, colors)
-        key = (st["color"], st["ls"])
-        k = seen.get(key, 0)
-        seen[key] = k + 1
-        if k:
-            st.update(marker=MARKERS[(k - 1) % len(MARKERS)], markevery=0.1, ms=3)
+        marker = repeat_marker(seen, st["color"], st["ls"])
+        if marker:
+            st.update(marker=marker, markevery=0.1, ms=3)
         out[n] = st
     return out
+
+
+def repeat_marker(seen: dict, color, ls) -> str | None:
+    """The marker of a curve drawn in ``color`` and line style ``ls``: None for the first
+    such curve, then one of :data:`MARKERS` each; ``seen`` counts the curves drawn so far,
+    (colour, line style) -> number, and is updated."""
+    k = seen.get((color, ls), 0)
+    seen[(color, ls)] = k + 1
+    return MARKERS[(k - 1) % len(MARKERS)] if k else None
