@@ -8,6 +8,7 @@ one JSON object: file -> {rule: jobs}.
 """
 
 import contextlib
+import importlib
 import json
 import multiprocessing
 import os
@@ -57,10 +58,37 @@ def dry_run(workdir, config, snakefile) -> dict:
 
 
 def _answer(queue, workdir, config, snakefile):
+    """A dry run in a forked child: its jobs, and the modules it imported that this
+    process had not (in the order they were imported)."""
+    before = set(sys.modules)
     try:
-        queue.put((True, dry_run(workdir, config, snakefile)))
+        jobs = dry_run(workdir, config, snakefile)
+        queue.put((True, jobs, [m for m in sys.modules if m not in before]))
     except Exception as e:  # noqa: BLE001 - reported by the parent
-        queue.put((False, str(e)))
+        queue.put((False, str(e), []))
+
+
+def _in_child(workdir, config, snakefile):
+    fork = multiprocessing.get_context("fork")
+    answer = fork.SimpleQueue()
+    child = fork.Process(target=_answer, args=(answer, workdir, config, snakefile))
+    child.start()
+    ok, got, imported = answer.get()
+    child.join()
+    if not ok:
+        raise RuntimeError(got)
+    return got, imported
+
+
+def _import_too(names):
+    """Import ``names`` here (the modules a dry run imported), so that each later child
+    finds them loaded; one that cannot be imported by its name (a module an extension
+    creates, say) is left to the children."""
+    for name in names:
+        try:
+            importlib.import_module(name)
+        except Exception:  # noqa: BLE001, S112 - the children import it as a run does
+            continue
 
 
 if __name__ == "__main__":
@@ -90,20 +118,17 @@ if __name__ == "__main__":
     for script in (repo / "workflow" / "scripts").glob("*.py"):
         imported_files(script, roots)  # every module parsed once (an edited one again)
 
-    fork = multiprocessing.get_context("fork")
+    # a first dry run, of the unedited tree: what it imports (numba's typing for a spring's
+    # curve check, Snakemake's lazy imports of its parameter check) is imported here once,
+    # not again in each child (about 1.2 s of a 1.8 s dry run)
+    _, imported = _in_child(workdir, config, snakefile)
+    _import_too(imported)
     for f in files:
         p = Path(f)
         original, st = p.read_bytes(), p.stat()
         try:
             p.write_bytes(original + b"\n# a change\n")
-            answer = fork.SimpleQueue()
-            child = fork.Process(target=_answer, args=(answer, workdir, config, snakefile))
-            child.start()
-            ok, got = answer.get()
-            child.join()
-            if not ok:
-                raise RuntimeError(got)
-            out[f] = got
+            out[f], _ = _in_child(workdir, config, snakefile)
         finally:  # bytes and mtime: Snakemake compares a script's mtime with its outputs
             p.write_bytes(original)
             os.utime(p, ns=(st.st_atime_ns, st.st_mtime_ns))

@@ -430,3 +430,25 @@ def test_an_import_anywhere_in_a_module_counts(tmp_path):
     )
     found = {Path(f).name for f in imported_files(tmp_path / "script.py", {"pkg": pkg})}
     assert found == {"script.py", "__init__.py", *(f"{n}.py" for n in names)}
+
+
+def test_an_edited_module_is_read_again(tmp_path):
+    """A file's imports are resolved once per version of it: an import added to a module
+    already read, two levels down, is found by the next call, and one taken out is gone."""
+    from springlegs.pipeline.sources import imported_files
+
+    pkg = tmp_path / "pkg"
+    pkg.mkdir()
+    for n in ("__init__", "a", "b", "c"):
+        (pkg / f"{n}.py").write_text("X = 1\n")
+    (pkg / "a.py").write_text("from pkg import b\n")
+    (tmp_path / "script.py").write_text("import pkg.a\n")
+
+    def found():
+        return {Path(f).name for f in imported_files(tmp_path / "script.py", {"pkg": pkg})}
+
+    assert found() == {"script.py", "__init__.py", "a.py", "b.py"}
+    (pkg / "b.py").write_text("from pkg import c  # now\n")
+    assert found() == {"script.py", "__init__.py", "a.py", "b.py", "c.py"}
+    (pkg / "a.py").write_text("X = 2\n")
+    assert found() == {"script.py", "__init__.py", "a.py"}

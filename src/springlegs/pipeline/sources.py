@@ -6,6 +6,9 @@ imports of a ``script:``. The rules therefore list, as input ``code``, the files
 it imports, directly or through other modules (a package's ``__init__`` included, as
 Python runs it). Imports are read from the source (``ast``), not executed, and an
 import inside a function counts like one at the top: the job may run it.
+A file's imports are read and resolved to files once per version of it (its mtime and
+size) in a process: a module created while a process runs is found once a file importing
+it changes (a Snakemake process reads its Snakefile once).
 """
 
 from __future__ import annotations
@@ -55,17 +58,20 @@ def _with_parents(name: str) -> list[str]:
     return [".".join(parts[: i + 1]) for i in range(len(parts))]
 
 
-def _imports(path: Path, roots: Mapping[str, Path]) -> set[str]:
-    """Dotted names of the modules that ``path`` may import (and their parents)."""
+def _imported_modules(path: Path, roots: Mapping[str, Path]) -> list[Path]:
+    """The files under ``roots`` of the modules that ``path`` may import, parsed and
+    resolved once per version of ``path`` in a process (a workflow asks for many rules'
+    code, and a Snakemake process reads its Snakefile once)."""
     st = path.stat()
     key = (path, st.st_mtime_ns, st.st_size, tuple(sorted((k, str(v)) for k, v in roots.items())))
-    if key not in _PARSED:
-        _PARSED[key] = _parse_imports(path, roots)
-    return _PARSED[key]
+    if key not in _RESOLVED:
+        found = (module_file(name, roots) for name in _parse_imports(path, roots))
+        _RESOLVED[key] = sorted({m for m in found if m is not None})
+    return _RESOLVED[key]
 
 
-#: parsed imports per (file, mtime, size, roots): a workflow asks for many rules' code
-_PARSED: dict = {}
+#: the imported files per (file, mtime, size, roots)
+_RESOLVED: dict = {}
 
 
 def _statements(body):
@@ -113,8 +119,5 @@ def imported_files(entry: str | Path, roots: Mapping[str, Path]) -> list[str]:
         if f in seen:
             continue
         seen.add(f)
-        for name in _imports(f, roots):
-            m = module_file(name, roots)
-            if m is not None and m not in seen:
-                todo.append(m)
+        todo.extend(m for m in _imported_modules(f, roots) if m not in seen)
     return sorted(str(p) for p in seen)
