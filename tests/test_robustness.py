@@ -209,6 +209,23 @@ def test_j1_and_j2_and_job_size_give_identical_results(smoke_workflow, tmp_path)
     assert_sweeps_match_library(w.workdir, SMOKE)
 
 
+def _interrupt(p, log, presses=3, wait=10.0):
+    """Ctrl-C as a user presses it: again when Snakemake does not say within ``wait``
+    seconds that it is stopping. Once in about 25 runs (Snakemake 9.27.2) a SIGINT went
+    unheard and the run went on to its end; where it was lost is not known (parts of
+    Snakemake's main loop run in asyncio, whose SIGINT handler cancels a task instead of
+    raising)."""
+    for _ in range(presses):
+        p.send_signal(signal.SIGINT)
+        deadline = time.time() + wait
+        while time.time() < deadline and p.poll() is None:
+            if "Terminating processes on user request" in log.read_text():
+                return
+            time.sleep(0.2)
+        if p.poll() is not None:
+            return
+
+
 @pytest.mark.e2e
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
 def test_interrupted_run_resumes_to_identical_results(tmp_path, sig):
@@ -220,7 +237,9 @@ def test_interrupted_run_resumes_to_identical_results(tmp_path, sig):
         speeds_per_job=1,
         max_steps=50,
     )
-    p = snakemake(tmp_path, cfg, "-j2", start_new_session=True)
+    log = tmp_path / "snakemake.log"
+    with open(log, "w") as out:
+        p = snakemake(tmp_path, cfg, "-j2", start_new_session=True, stdout=out, stderr=out)
     chunks = tmp_path / "results" / "sweeps" / "chunks"
     deadline = time.time() + 120
     while time.time() < deadline and not any(chunks.glob("*/*/*.zarr")):
@@ -229,7 +248,7 @@ def test_interrupted_run_resumes_to_identical_results(tmp_path, sig):
     if sig == signal.SIGKILL:
         os.killpg(p.pid, signal.SIGKILL)  # like a crash: snakemake and its jobs die at once
     else:
-        p.send_signal(signal.SIGINT)
+        _interrupt(p, log)
     p.wait(timeout=120)
     assert not (tmp_path / "results" / "report" / "replication.md").exists()
     if sig == signal.SIGKILL:

@@ -50,14 +50,8 @@ def snakemake(workdir, config, *extra, check=True, snakefile=ROOT / "Snakefile",
     # run from the workdir: `python -m` puts the current directory first on sys.path, and
     # from a checkout that would import its paper_checks instead of the copy's
     if popen:
-        return subprocess.Popen(
-            cmd,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-            env=env,
-            cwd=workdir,
-            **popen,
-        )
+        popen = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, **popen}
+        return subprocess.Popen(cmd, env=env, cwd=workdir, **popen)
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=900, env=env, cwd=workdir)
     if check:
         assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
