@@ -71,7 +71,8 @@ def dry_run_jobs(out: str) -> dict:
 def jobs_after_editing(workdir, config, repo: Path, files) -> dict:
     """{file: {rule: jobs}} that ``snakemake -n`` lists after appending a comment line to
     each file of ``repo`` in turn (restored after each). One process runs all the dry
-    runs (tests/dry_runs.py), each in ~0.2 s instead of ~1.7 s for a fresh snakemake."""
+    runs (tests/dry_runs.py), each forked from it: Snakemake and what a run imports are
+    imported once, not in every dry run (BENCHMARKS.md, "The test suite on every core")."""
     r = subprocess.run(
         [
             sys.executable,
