@@ -1,6 +1,7 @@
 """The CPython interpreters on this machine that pyproject's ``requires-python`` admits.
 
     python tools/pythons.py    # one line each, oldest first (the newest last): X.Y.Z PATH
+    python tools/pythons.py --admitted-minors   # M of each 3.M admitted, found or not
 
 Looked for: ``pythonX.Y`` on PATH, pyenv's versions (``pyenv root``), /usr/bin and
 /usr/local/bin. Each is run once to read its own version, so a pyenv shim of a version
@@ -61,9 +62,7 @@ def pythons(spec: SpecifierSet | None = None) -> dict[Version, str]:
     found = {}
     here = Version(".".join(map(str, sys.version_info[:3])))
     versions = pyenv_versions()
-    for minor in MINORS:
-        if not spec.contains(f"3.{minor}.0") and not spec.contains(f"3.{minor}.99"):
-            continue
+    for minor in admitted_minors(spec):
         best = (here, sys.executable) if sys.version_info[:2] == (3, minor) else None
         for path in candidates(minor, versions):
             v = version_of(path)
@@ -75,8 +74,22 @@ def pythons(spec: SpecifierSet | None = None) -> dict[Version, str]:
     return dict(sorted(found.items()))
 
 
+def admitted_minors(spec: SpecifierSet | None = None) -> list[int]:
+    """The minor versions M of 3.M (in MINORS) that ``spec`` admits a release of."""
+    spec = requires_python() if spec is None else spec
+    return [m for m in MINORS if spec.contains(f"3.{m}.0") or spec.contains(f"3.{m}.99")]
+
+
 def main(argv=None) -> int:
-    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--admitted-minors",
+        action="store_true",
+        help="print M of each Python 3.M that requires-python admits (tools/debian_pythons.sh)",
+    )
+    if parser.parse_args(argv).admitted_minors:
+        print(*admitted_minors(), sep="\n")
+        return 0
     found = pythons()
     if not found:
         print(f"no Python here that requires-python {requires_python()} admits", file=sys.stderr)
