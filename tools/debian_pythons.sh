@@ -15,7 +15,7 @@
 #
 # Needs root, and Debian's archive (DEBIAN_MIRROR, default http://deb.debian.org/debian;
 # DEBIAN_SUITE, default testing). Each python3.M comes with its venv module and headers,
-# and gcc, for the packages that have no wheel for it yet. In the chroot, the paths of the
+# and gcc, for the packages that have no wheel for it yet; Chromium for the browser test. In the chroot, the paths of the
 # machine are the same: this checkout, /tmp ($TMPDIR) and the lock's Python (sys.base_prefix, which
 # .venv's interpreter is) are bind-mounted at their own paths, so the lock's tools run there
 # and a result written in the chroot is where the machine expects it. The chroot trusts the
@@ -25,6 +25,8 @@ cd "$(dirname "$0")/.."
 
 MIRROR=${DEBIAN_MIRROR:-http://deb.debian.org/debian}
 SUITE=${DEBIAN_SUITE:-testing}
+# apt in the chroot downloads as root: its user _apt cannot reach the lists there
+APT="-o APT::Sandbox::User=root"
 
 log() { echo "debian_pythons: $*" >&2; }
 die() { log "$*"; exit 1; }
@@ -85,7 +87,7 @@ start() {
   have=$(.venv/bin/python tools/pythons.py | awk '{split($1, v, "."); print v[2]}')
   # the archive is signed, and its signature is checked; a mirror that serves a snapshot
   # of it serves a Release file past its Valid-Until date, which apt then refuses
-  chroot "$root" apt-get -o Acquire::Check-Valid-Until=false update -qq
+  chroot "$root" apt-get $APT -o Acquire::Check-Valid-Until=false update -qq
   for m in $(.venv/bin/python tools/pythons.py --admitted-minors); do
     grep -qx "$m" <<<"$have" && continue
     # by exact name (apt-cache show would take "python3.18" as a pattern)
@@ -94,9 +96,12 @@ start() {
     fi
   done
   if [ ${#want[@]} -gt 0 ]; then
+    # and Chromium with its driver: the suite's browser test of the HTML report, which
+    # must run under CI=true (as on the machine: .ci/run's system packages)
+    want+=(chromium chromium-driver)
     log "installing ${want[*]}"
     chroot "$root" env DEBIAN_FRONTEND=noninteractive \
-      apt-get install -y -qq --no-install-recommends "${want[@]}" >/dev/null
+      apt-get $APT install -y -qq --no-install-recommends "${want[@]}" >/dev/null
   else
     log "Debian $SUITE has no admitted Python that this machine lacks"
   fi
