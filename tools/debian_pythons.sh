@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The Pythons requires-python admits that this machine lacks (its pyenv and Debian have
-# 3.11-3.13; pyproject admits every Python from 3.11 on), from Debian's own archive, in a
-# chroot, so that .ci/run tests them as it tests the machine's (tools/other_versions.sh).
-# The machine's Debian (bookworm) has none of them; Debian testing has 3.14 and 3.15.
+# The Pythons requires-python admits that this machine lacks (pyproject admits every Python
+# from 3.11 on; the machine has Debian bookworm's 3.11 and pyenv's 3.11-3.13), from Debian's
+# own archive (testing has 3.14 and 3.15), in a chroot, so that .ci/run tests them as it
+# tests the machine's own (tools/other_versions.sh).
 #
 #   tools/debian_pythons.sh start ROOT      # debootstrap Debian testing into ROOT (new or
 #                                           # empty), its python3.M for each admitted M the
@@ -14,12 +14,13 @@
 #                                           # it while anything is still mounted there
 #
 # Needs root, and Debian's archive (DEBIAN_MIRROR, default http://deb.debian.org/debian;
-# DEBIAN_SUITE, default testing). Each python3.M comes with its venv module and headers,
-# and gcc, for the packages that have no wheel for it yet; Chromium for the browser test. In the chroot, the paths of the
-# machine are the same: this checkout, /tmp ($TMPDIR) and the lock's Python (sys.base_prefix, which
-# .venv's interpreter is) are bind-mounted at their own paths, so the lock's tools run there
-# and a result written in the chroot is where the machine expects it. The chroot trusts the
-# certificate authorities this machine trusts (the registries' proxy may have its own).
+# DEBIAN_SUITE, default testing). Each python3.M comes with its venv module and headers, and
+# gcc, for the packages that have no wheel for it yet; Chromium for the browser test. In the
+# chroot the machine's paths are the same: this checkout, /tmp ($TMPDIR) and the lock's
+# Python (sys.base_prefix, which .venv's interpreter is) are bind-mounted at their own paths,
+# so the lock's tools run there and a result written in the chroot is where the machine
+# expects it. The chroot trusts the certificate authorities this machine trusts (the
+# registries' proxy may have its own).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -64,8 +65,11 @@ start() {
     [ -z "$(ls -A "$root" 2>/dev/null)" ] || die "$root is neither empty nor a chroot"
     log "debootstrap $SUITE into $root ($MIRROR)"
     debootstrap --variant=minbase --include=ca-certificates,gcc,g++,git \
-      "$SUITE" "$root" "$MIRROR" >"$root.debootstrap.log" 2>&1 ||
-      die "debootstrap failed; its log: $root.debootstrap.log"
+      "$SUITE" "$root" "$MIRROR" >"$root.debootstrap.log" 2>&1 || {
+      tail -n 20 "$root.debootstrap.log" >&2
+      rm -f "$root.debootstrap.log"
+      die "debootstrap $SUITE failed (its log's end above)"
+    }
     rm -f "$root.debootstrap.log"
   fi
   cp /etc/resolv.conf "$root/etc/resolv.conf"
