@@ -72,6 +72,9 @@ start() {
     }
     rm -f "$root.debootstrap.log"
   fi
+  # the chroot's / as a system's: a ROOT made by mktemp -d (0700) would keep every user but
+  # root out of everything in it (tests/test_install.py runs the CLI as nobody)
+  chmod 755 "$root"
   cp /etc/resolv.conf "$root/etc/resolv.conf"
   mountpoint -q "$root/proc" || mount -t proc proc "$root/proc"
   for d in /dev /sys; do  # slaves: an unmount in the chroot never reaches the machine's
