@@ -68,15 +68,17 @@ def test_pyprojects_range_and_the_listing_oldest_first():
     assert pythons.version_of(path) == Version(newest) == max(found)
 
 
-def test_the_admitted_minors_found_or_not():
-    """tools/debian_pythons.sh installs, of these, the ones the machine lacks."""
+def test_the_admitted_minors_and_those_missing_here():
+    """tools/debian_pythons.sh installs the missing ones that Debian has."""
     assert pythons.admitted_minors(SpecifierSet(">=3.11,<3.14")) == [11, 12, 13]
     assert pythons.admitted_minors(SpecifierSet(">=3.12.5,!=3.13.*")) == [12, *range(14, 31)]
     r = subprocess.run(
-        [sys.executable, str(ROOT / "tools" / "pythons.py"), "--admitted-minors"],
+        [sys.executable, str(ROOT / "tools" / "pythons.py"), "--missing-minors"],
         capture_output=True,
         text=True,
         check=True,
     )
-    assert r.stdout.split() == [str(m) for m in pythons.admitted_minors()]
-    assert r.stdout.split()[:4] == ["11", "12", "13", "14"]
+    have = {v.release[1] for v in pythons.pythons()}
+    missing = [int(m) for m in r.stdout.split()]
+    assert missing == [m for m in pythons.admitted_minors() if m not in have]
+    assert sys.version_info[1] not in missing and 14 in missing

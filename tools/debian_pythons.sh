@@ -90,13 +90,11 @@ start() {
   prefix=$(.venv/bin/python -c 'import sys; print(sys.base_prefix)')
   case $prefix/ in "$here"/*|/tmp/*) ;; *) bind "$root" "$prefix" ;; esac
   # the admitted minors the machine lacks that this suite has
-  local have want=() m
-  have=$(.venv/bin/python tools/pythons.py | awk '{split($1, v, "."); print v[2]}')
+  local want=() m
   # the archive is signed, and its signature is checked; a mirror that serves a snapshot
   # of it serves a Release file past its Valid-Until date, which apt then refuses
   chroot "$root" apt-get $APT -o Acquire::Check-Valid-Until=false update -qq
-  for m in $(.venv/bin/python tools/pythons.py --admitted-minors); do
-    grep -qx "$m" <<<"$have" && continue
+  for m in $(.venv/bin/python tools/pythons.py --missing-minors); do
     # by exact name (apt-cache show would take "python3.18" as a pattern)
     if chroot "$root" apt-cache pkgnames "python3.$m-venv" | grep -qx "python3.$m-venv"; then
       want+=("python3.$m" "python3.$m-venv" "python3.$m-dev")

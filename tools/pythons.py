@@ -1,7 +1,7 @@
 """The CPython interpreters on this machine that pyproject's ``requires-python`` admits.
 
     python tools/pythons.py    # one line each, oldest first (the newest last): X.Y.Z PATH
-    python tools/pythons.py --admitted-minors   # M of each 3.M admitted, found or not
+    python tools/pythons.py --missing-minors   # M of each 3.M admitted but not found here
 
 Looked for: ``pythonX.Y`` on PATH, pyenv's versions (``pyenv root``), /usr/bin and
 /usr/local/bin. Each is run once to read its own version, so a pyenv shim of a version
@@ -83,14 +83,17 @@ def admitted_minors(spec: SpecifierSet | None = None) -> list[int]:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
-        "--admitted-minors",
+        "--missing-minors",
         action="store_true",
-        help="print M of each Python 3.M that requires-python admits (tools/debian_pythons.sh)",
+        help="print M of each Python 3.M that requires-python admits and this machine lacks "
+        "(tools/debian_pythons.sh installs those)",
     )
-    if parser.parse_args(argv).admitted_minors:
-        print(*admitted_minors(), sep="\n")
-        return 0
+    missing = parser.parse_args(argv).missing_minors
     found = pythons()
+    if missing:
+        have = {v.release[1] for v in found}
+        print(*(m for m in admitted_minors() if m not in have), sep="\n")
+        return 0
     if not found:
         print(f"no Python here that requires-python {requires_python()} admits", file=sys.stderr)
         return 1
