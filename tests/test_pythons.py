@@ -68,17 +68,30 @@ def test_pyprojects_range_and_the_listing_oldest_first():
     assert pythons.version_of(path) == Version(newest) == max(found)
 
 
-def test_the_admitted_minors_and_those_missing_here():
-    """tools/debian_pythons.sh installs the missing ones that Debian has."""
+def test_the_admitted_minors():
+    """Each 3.M that a specifier admits a release of, in order."""
     assert pythons.admitted_minors(SpecifierSet(">=3.11,<3.14")) == [11, 12, 13]
     assert pythons.admitted_minors(SpecifierSet(">=3.12.5,!=3.13.*")) == [12, *range(14, 31)]
+    assert pythons.admitted_minors(SpecifierSet("~=3.13.2")) == [13]
+
+
+def test_the_minors_missing_here(fake_path):
+    """tools/debian_pythons.sh installs those: only what the PATH (the fakes) lacks.
+
+    Only the fakes are on PATH, and no pyenv, so the result does not depend on the machine
+    (or chroot) the suite runs on, but for /usr/bin and /usr/local/bin, which hold no 3.M
+    this far from the running one.
+    """
+    _, minor = fake_path
     r = subprocess.run(
         [sys.executable, str(ROOT / "tools" / "pythons.py"), "--missing-minors"],
         capture_output=True,
         text=True,
         check=True,
     )
-    have = {v.release[1] for v in pythons.pythons()}
     missing = [int(m) for m in r.stdout.split()]
-    assert missing == [m for m in pythons.admitted_minors() if m not in have]
-    assert sys.version_info[1] not in missing and 14 in missing
+    assert missing == sorted(missing) and set(missing) <= set(pythons.admitted_minors())
+    # the running one and the working fake are found; the failing shim and the misnamed
+    # one (it says 3.9.1) are not
+    assert minor not in missing and minor + 10 not in missing
+    assert minor + 11 in missing and minor + 12 in missing
