@@ -212,9 +212,12 @@ def test_j1_and_j2_and_job_size_give_identical_results(smoke_workflow, tmp_path)
 def _interrupt(p, log, presses=3, wait=10.0):
     """Ctrl-C as a user presses it: again when Snakemake does not say within ``wait``
     seconds that it is stopping. Once in about 25 runs (Snakemake 9.27.2) a SIGINT went
-    unheard and the run went on to its end; where it was lost is not known (parts of
-    Snakemake's main loop run in asyncio, whose SIGINT handler cancels a task instead of
-    raising)."""
+    unheard and the run went on to its end; where it was lost is not known. One place that
+    loses it: Snakemake's console handler (``snakemake.logging.ColorizingTextHandler.emit``)
+    catches a KeyboardInterrupt raised while it writes a line and goes on; but in 60 Ctrl-Cs
+    at random moments of a chatty run (400 jobs, --verbose) none was lost there (session
+    37). Parts of the main loop also run in asyncio, whose SIGINT handler cancels a task
+    instead of raising."""
     for _ in range(presses):
         p.send_signal(signal.SIGINT)
         deadline = time.time() + wait
