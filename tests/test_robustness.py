@@ -214,10 +214,9 @@ def _interrupt(p, log, presses=3, wait=10.0):
     seconds that it is stopping. Once in about 25 runs (Snakemake 9.27.2) a SIGINT went
     unheard and the run went on to its end; where it was lost is not known. One place that
     loses it: Snakemake's console handler (``snakemake.logging.ColorizingTextHandler.emit``)
-    catches a KeyboardInterrupt raised while it writes a line and goes on; but in 60 Ctrl-Cs
-    at random moments of a chatty run (400 jobs, --verbose) none was lost there (session
-    37). Parts of the main loop also run in asyncio, whose SIGINT handler cancels a task
-    instead of raising."""
+    catches a KeyboardInterrupt raised while it writes a line and goes on; that the lost
+    ones went there is not shown. Parts of the main loop also run in asyncio, whose SIGINT
+    handler cancels a task instead of raising."""
     for _ in range(presses):
         p.send_signal(signal.SIGINT)
         deadline = time.time() + wait
