@@ -88,9 +88,9 @@ def main(argv=None) -> int:
         help="print M of each Python 3.M that requires-python admits and this machine lacks "
         "(tools/debian_pythons.sh installs those)",
     )
-    missing = parser.parse_args(argv).missing_minors
+    args = parser.parse_args(argv)
     found = pythons()
-    if missing:
+    if args.missing_minors:
         have = {v.release[1] for v in found}
         print(*(m for m in admitted_minors() if m not in have), sep="\n")
         return 0
