@@ -32,14 +32,14 @@ trap 'rm -rf "$base"' EXIT
 # imports this environment's packages
 chmod 755 "$base"
 env="$base/venv"
-installing=$(date +%s)
+install_start=$(date +%s)
 .venv/bin/uv venv -q --seed -p "$python" "$env"
 # bytecode compiled at install, as pip does: uv leaves it to each first import, which
 # writes nothing under PYTHONDONTWRITEBYTECODE, and then every process of the suite and
 # every job compile the packages' sources again (3.4 s a process)
 VIRTUAL_ENV="$env" .venv/bin/uv pip install -q --compile-bytecode --resolution "$resolution" -e '.[test]'
 env_python=$("$env/bin/python" -c 'import platform; print(platform.python_version())')
-echo "-- $resolution: installed in $(( $(date +%s) - installing )) s: Python $env_python, $(VIRTUAL_ENV="$env" .venv/bin/uv pip list 2>/dev/null |
+echo "-- $resolution: installed in $(( $(date +%s) - install_start )) s: Python $env_python, $(VIRTUAL_ENV="$env" .venv/bin/uv pip list 2>/dev/null |
   grep -iE '^(numpy|scipy|numba|xarray|zarr|matplotlib|snakemake|jsonschema|pyyaml|tqdm) ' |
   awk '{printf "%s %s, ", $1, $2}')"
 # the environment's own kernel cache (another numba compiles other machine code)
@@ -79,12 +79,12 @@ else
 fi
 wd="$base/smoke"
 mkdir "$wd"
-smoke=$(date +%s)
+smoke_start=$(date +%s)
 # the study and its readings, as the reference run has them
 "$env/bin/snakemake" -s Snakefile -d "$wd" --configfile config/smoke.yaml -j2 -q -- all readings
 .venv/bin/python tools/compare_results.py "$reference" "$wd/results" --figures-exist
 cmp "$reference/report/checks.json" "$wd/results/report/checks.json"
-echo "-- $resolution: the smoke study in $(( $(date +%s) - smoke )) s"
+echo "-- $resolution: the smoke study in $(( $(date +%s) - smoke_start )) s"
 if [ "$smoke_only" = "--smoke-only" ]; then
   echo "-- $resolution: the smoke study's results are the lock's (the test suite not run)"
 else
