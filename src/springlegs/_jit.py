@@ -310,7 +310,7 @@ def end_without_final_collection() -> None:
     """Let this process end without the interpreter's final garbage collection.
 
     After numba has loaded the kernels, that collection walks its typing and registry
-    objects for nothing: 0.2-0.3 s of every process that ends after its work (the CLI,
+    objects for nothing, at the end of every process that ends after its work (the CLI,
     each Snakemake job; BENCHMARKS.md). ``gc.freeze`` in an atexit hook, which runs
     before it, leaves them out. For a process's entry point only, not for a library call.
     """

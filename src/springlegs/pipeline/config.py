@@ -49,8 +49,8 @@ def load_yaml(path: str | Path) -> dict:
     """Parse a YAML file; ConfigError naming the file (and line) when it cannot."""
     try:
         with open(path) as fh:
-            # libyaml's loader where PyYAML has it: the same documents, faster
-            # (the schema took 0.04 s of every Snakemake start, a cluster job's two)
+            # libyaml's loader where PyYAML has it: the same documents, read faster at
+            # every Snakemake start (BENCHMARKS.md)
             return yaml.load(fh, Loader=_LOADER)
     except OSError as e:
         raise ConfigError(f"{path}: cannot read ({e.strerror})") from None
