@@ -32,7 +32,7 @@ def study(config: dict, rtol: float, max_steps: int | None = None) -> dict:
     rtol/10), with the configuration's steps counted, or ``max_steps``."""
     out = {}
     for name, params, v in cfg.study_work(config):
-        p = dict(params, max_steps=max_steps or params["max_steps"])
+        p = params if max_steps is None else dict(params, max_steps=max_steps)
         s, f = sweep_cells(p, v, Integrator(rtol, rtol / 10))
         out[name] = (s, f, p["max_steps"], np.asarray(v, dtype=float))
     return out
