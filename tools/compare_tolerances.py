@@ -74,6 +74,8 @@ def main(argv=None) -> int:
         help="the second run's steps counted (default: the config's, as the first run's)",
     )
     a = ap.parse_args(argv)
+    if a.max_steps is not None and a.max_steps < 1:
+        ap.error(f"--max-steps must be at least 1, got {a.max_steps}")
     config = cfg.validate(cfg.load_yaml(a.config))
     one, two = study(config, a.rtol), study(config, a.against, a.max_steps)
     n_within = n_later = n_cells = total = 0
