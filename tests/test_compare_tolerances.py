@@ -1,24 +1,13 @@
 """tools/compare_tolerances.py: the cells of a whole study that differ between two
 integrator tolerances or two step counts (docs/methods.md §6, BENCHMARKS.md)."""
 
-import sys
-
 import numpy as np
 import pytest
 import yaml
 
 from springlegs.pipeline import config as cfg
 from springlegs.simulate import sweep_cells
-from workflow import ROOT
-
-
-def _tool():
-    sys.path.insert(0, str(ROOT / "tools"))
-    try:
-        import compare_tolerances
-    finally:
-        sys.path.remove(str(ROOT / "tools"))
-    return compare_tolerances
+from workflow import ROOT, tool
 
 
 @pytest.fixture(scope="module")
@@ -45,28 +34,28 @@ def _later_falls(c, longer: int) -> int:
 
 def test_a_longer_horizon_counts_the_cells_that_fall_later(slow_slip, capsys):
     path, c = slow_slip
-    tool = _tool()
+    ct = tool("compare_tolerances")
     n = _later_falls(c, 100)
     assert n > 0
-    assert tool.main(["--config", str(path), "--rtol", "1e-11", "--against", "1e-11",
+    assert ct.main(["--config", str(path), "--rtol", "1e-11", "--against", "1e-11",
                       "--max-steps", "100"]) == 1  # fmt: skip
     out = capsys.readouterr().out
     assert f"max_steps 50 against 100: {n} of 16384 cells differ" in out, out
     assert "within the shorter horizon 0," in out and f"  slip: {n} ({n} fall later" in out, out
     # the same horizon: no cell differs
-    assert tool.main(["--config", str(path), "--rtol", "1e-11", "--against", "1e-11"]) == 0
+    assert ct.main(["--config", str(path), "--rtol", "1e-11", "--against", "1e-11"]) == 0
     assert "0 of 16384 cells differ" in capsys.readouterr().out
 
 
 def test_the_count_is_the_same_whichever_run_is_the_longer(slow_slip, capsys):
     path, c = slow_slip
-    tool = _tool()
+    ct = tool("compare_tolerances")
     n = _later_falls(c, 100)
     longer = dict(c, max_steps=100)
-    one = tool.study(cfg.validate(longer), 1e-11)
-    two = tool.study(cfg.validate(c), 1e-11)
-    within, later, d = tool.differences(one["slip"], two["slip"])
+    one = ct.study(cfg.validate(longer), 1e-11)
+    two = ct.study(cfg.validate(c), 1e-11)
+    within, later, d = ct.differences(one["slip"], two["slip"])
     assert not within.any() and int(later.sum()) == n and np.array_equal(d, later)
     # and the reverse order
-    within, later, _ = tool.differences(two["slip"], one["slip"])
+    within, later, _ = ct.differences(two["slip"], one["slip"])
     assert not within.any() and int(later.sum()) == n

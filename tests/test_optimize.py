@@ -24,7 +24,7 @@ from springlegs.pipeline.jobs.design import design_row, edge_bound
 from springlegs.pipeline.jobs.optimize import TABLE_ROWS, bounds
 from springlegs.simulate import sweep_cells
 from springlegs.springs import Spring
-from workflow import ROOT, repo_env, snakemake
+from workflow import ROOT, repo_env, snakemake, tool
 
 SMOKE = study.load_yaml(ROOT / "config" / "smoke.yaml")
 
@@ -607,8 +607,7 @@ def test_no_design_surely_dominates_a_value_the_sweep_censors():
 def test_the_ci_check_of_a_search_passes_and_fails_on_a_broken_table(searched, tmp_path):
     import shutil
 
-    sys.path.insert(0, str(ROOT / "tools"))
-    from check_search import problems
+    problems = tool("check_search").problems
 
     cfg = search_config("sqlite:///results/optimize/search.db")
     assert problems(searched, cfg) == []

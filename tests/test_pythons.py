@@ -8,12 +8,9 @@ import pytest
 from packaging.specifiers import SpecifierSet
 from packaging.version import Version
 
-from workflow import ROOT
+from workflow import ROOT, tool
 
-sys.path.insert(0, str(ROOT / "tools"))
-import pythons  # noqa: E402
-
-sys.path.remove(str(ROOT / "tools"))
+pythons = tool("pythons")
 
 HERE = Version(".".join(map(str, sys.version_info[:3])))
 

@@ -5,7 +5,7 @@ timings compare two different computations."""
 import subprocess
 import sys
 
-from workflow import ROOT
+from workflow import ROOT, tool
 
 
 def test_the_lane_step_is_the_scalar_dop853_step_bit_for_bit():
@@ -18,17 +18,8 @@ def test_the_lane_step_is_the_scalar_dop853_step_bit_for_bit():
     assert len(rows) == 2 and all(r.endswith("| True |") for r in rows), out.stdout
 
 
-def _tool():
-    sys.path.insert(0, str(ROOT / "tools"))
-    try:
-        import speed_bounds
-    finally:
-        sys.path.remove(str(ROOT / "tools"))
-    return speed_bounds
-
-
 def test_the_lane_step_source_is_generated_from_the_scalar_step():
-    src = _tool().lane_step_source()
+    src = tool("speed_bounds").lane_step_source()
     # 12 new stages (FSAL), each two square roots and one division of the force
     assert src.count("math.sqrt(r2)") == 12 and src.count("inv = 1.0 / (ll * c)") == 12
     step = (ROOT / "src/springlegs/_dop853_step.py").read_text()
@@ -39,7 +30,7 @@ def test_the_lane_step_source_is_generated_from_the_scalar_step():
 
 
 def test_a_lane_step_equal_only_in_exact_arithmetic_is_caught(monkeypatch, capsys):
-    speed_bounds = _tool()
+    speed_bounds = tool("speed_bounds")
     src = speed_bounds.lane_step_source()
     assert "/ 25.0)" in src
     monkeypatch.setattr(speed_bounds, "lane_step_source", lambda: src.replace("/ 25.0)", "* 0.04)"))
@@ -60,6 +51,6 @@ def test_the_two_thread_shares_are_the_parallel_calls_cells():
 
 
 def test_a_share_that_misses_a_cell_is_caught(capsys):
-    speed_bounds = _tool()
+    speed_bounds = tool("speed_bounds")
     assert speed_bounds._threads(1, 44, lambda n: ((0, n // 2), (n // 2, n - 1))) is False
     assert "the two shares give the parallel call's cells: False" in capsys.readouterr().out

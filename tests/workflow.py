@@ -1,5 +1,7 @@
-"""Run the project's Snakefile from the tests, as a user would (the real command)."""
+"""Run the project's Snakefile from the tests, as a user would (the real command); import
+the tools."""
 
+import importlib
 import json
 import os
 import shutil
@@ -8,6 +10,16 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def tool(name: str):
+    """The module ``tools/<name>.py``, imported without leaving tools/ on sys.path."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        return importlib.import_module(name)
+    finally:
+        sys.path.remove(str(ROOT / "tools"))
+
 
 #: what a copy of the workflow leaves out (generated or environment files)
 _IGNORE = shutil.ignore_patterns(
