@@ -47,8 +47,8 @@ def test_a_longer_horizon_counts_the_cells_that_fall_later(slow_slip, capsys):
     assert "0 of 16384 cells differ" in capsys.readouterr().out
 
 
-def test_the_count_is_the_same_whichever_run_is_the_longer(slow_slip, capsys):
-    path, c = slow_slip
+def test_the_count_is_the_same_whichever_run_is_the_longer(slow_slip):
+    _path, c = slow_slip
     ct = tool("compare_tolerances")
     n = _later_falls(c, 100)
     longer = dict(c, max_steps=100)
