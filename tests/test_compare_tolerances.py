@@ -13,7 +13,8 @@ from workflow import ROOT, tool
 @pytest.fixture(scope="module")
 def slow_slip(tmp_path_factory):
     """The smoke study's SLIP alone on the paper's 64 x 64 grid at 4-7 m/s, where some
-    cells survive 50 steps and fall before 100 (a slow drift of the apex)."""
+    cells survive 50 steps and fall before 100 (a slow drift of the apex): its file, the
+    config, and how many such cells the 100-step run alone has."""
     c = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())
     c["configurations"] = {"slip": {"model": "slip"}}
     c["speeds"] = {"start": 4, "stop": 7, "step": 1}
@@ -21,7 +22,7 @@ def slow_slip(tmp_path_factory):
     c["integrator"] = {"rtol": 1e-11, "atol": 1e-12}
     path = tmp_path_factory.mktemp("cmp") / "slip.yaml"
     path.write_text(yaml.safe_dump(c))
-    return path, c
+    return path, c, _later_falls(c, 100)
 
 
 def _later_falls(c, longer: int) -> int:
@@ -33,9 +34,8 @@ def _later_falls(c, longer: int) -> int:
 
 
 def test_a_longer_horizon_counts_the_cells_that_fall_later(slow_slip, capsys):
-    path, c = slow_slip
+    path, _c, n = slow_slip
     ct = tool("compare_tolerances")
-    n = _later_falls(c, 100)
     assert n > 0
     assert ct.main(["--config", str(path), "--rtol", "1e-11", "--against", "1e-11",
                       "--max-steps", "100"]) == 1  # fmt: skip
@@ -48,9 +48,8 @@ def test_a_longer_horizon_counts_the_cells_that_fall_later(slow_slip, capsys):
 
 
 def test_the_count_is_the_same_whichever_run_is_the_longer(slow_slip):
-    _path, c = slow_slip
+    _path, c, n = slow_slip
     ct = tool("compare_tolerances")
-    n = _later_falls(c, 100)
     longer = dict(c, max_steps=100)
     one = ct.study(cfg.validate(longer), 1e-11)
     two = ct.study(cfg.validate(c), 1e-11)
