@@ -14,7 +14,7 @@ speeds: {start: 1, stop: 100, step: 1}
 speeds_per_job: 50                      # speeds one sweep job computes (interleaved; a design point: all)
 configurations_per_job: 1               # configurations one sweep job computes (profiles/slurm: 5)
 
-grid:                                   # spec §3: 64 x 64
+grid:                                   # docs/methods.md §3: 64 x 64
   k_min: 0
   k_max: 50
   n_k: 64
@@ -24,7 +24,7 @@ grid:                                   # spec §3: 64 x 64
 
 max_steps: 50                           # steps counted; 50 = stable (§2.3)
 y0: 1.0                                 # first apex height [m]
-max_compression: 0.3                    # fall bound on dl/l0 (spec §2, reading of §2.2.2)
+max_compression: 0.3                    # fall bound on dl/l0 (docs/methods.md §2, reading of §2.2.2)
 integrator: {rtol: 1.0e-11, atol: 1.0e-12}
 
 # Return maps of Fig. 7 and 8 (§3.4, §4): parameters as the paper gives them.
