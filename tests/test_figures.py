@@ -1,6 +1,8 @@
 """Issue 12 §3: the figures follow the config. A configuration added to the config gets a
 style and appears in the figures with no code change."""
 
+import itertools
+
 import matplotlib.pyplot as plt
 import pytest
 from matplotlib.text import Text
@@ -641,3 +643,49 @@ def test_the_design_map_legend_and_titles_keep_off_the_panels(tmp_path, monkeypa
             ]
             assert got == want, (key, leg)
     assert any(r["v_highest"] < r["v_swept_max"] for r in rows)  # a speed that is no bound
+
+
+def _readings_matrix(path, n_readings: int) -> None:
+    """A matrix.csv of ``n_readings`` readings of the five knobs (the columns the readings
+    study writes), each judged on every claim, some verdicts of each kind."""
+    import csv
+
+    knobs = {
+        "max_compression": ["0.29", "0.3", "0.31", "none"],
+        "stability": ["survive", "period1-1mm", "period12-1mm"],
+        "integrator": ["dop853", "ode45", "ode45-rtol1e-6", "rk4-1ms", "rk4-0.1ms"],
+        "g": ["9.81", "9.8"],
+        "grid": ["64", "127", "253"],
+    }
+    claims = [f"C{i}" for i in range(1, 11)] + [f"Q{i}" for i in range(1, 10)]
+    verdicts = ["reproduced", "reproduced within tolerance", "not reproduced", "not evaluated"]
+    cols = ["reading", "design", *knobs, "claim", "configuration", "verdict"]
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(cols)
+        for i, values in enumerate(
+            itertools.islice(itertools.product(*knobs.values()), n_readings)
+        ):
+            name = ",".join(f"{k}={v}" for k, v in zip(knobs, values, strict=True))
+            for j, c in enumerate(claims):
+                w.writerow([name, "factorial", *values, c, "jcurve-115", verdicts[(i + j) % 4]])
+
+
+@pytest.mark.parametrize("n", [17, 163])  # the one-at-a-time set; the full design
+def test_the_readings_figure_labels_every_reading_readably(tmp_path, monkeypatch, n):
+    """Each reading's row label (its knob values) is at least 7 pt, apart from the next
+    one, and on the figure, as are the claims, the title and the key."""
+    _readings_matrix(tmp_path / "matrix.csv", n)
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
+    figures.plot_readings(str(tmp_path / "matrix.csv"), "r.pdf")
+    (fig,) = drawn
+    assert _overlaps(fig) == []
+    ax = fig.axes[0]
+    r = fig.canvas.get_renderer()
+    for ticks, least in ((ax.get_yticklabels(), 7), (ax.get_xticklabels(), 8)):
+        assert all(t.get_fontsize() >= least for t in ticks)
+        boxes = sorted((t.get_window_extent(r) for t in ticks), key=lambda b: (b.y0, b.x0))
+        assert all(fig.bbox.contains(b.x0, b.y0) and fig.bbox.contains(b.x1, b.y1) for b in boxes)
+        assert not any(a.overlaps(b) for a, b in itertools.pairwise(boxes))
+    assert len(ax.get_yticklabels()) == n

@@ -616,21 +616,22 @@ def plot_readings(matrix_csv: str, out: str) -> None:
         + f"  ({sum(v in good for v in readings[n]['v'].values())})"
         for n in names
     ]
-    h = max(3.0, 0.6 + 0.13 * len(names))
-    fig, ax = plt.subplots(figsize=(5.5 + 0.35 * len(claims), h), layout="constrained")
+    # a row of 7-pt labels every 0.15 in (10.8 pt), above them the claims and the title
+    h = max(3.0, 1.2 + 0.15 * len(names))
+    fig, ax = plt.subplots(figsize=(6.5 + 0.35 * len(claims), h), layout="constrained")
     ax.imshow(z, cmap=ListedColormap(list(VERDICT_COLORS.values())), vmin=0, vmax=3, aspect="auto")
-    ax.set_xticks(range(len(claims)), claims)
+    ax.set_xticks(range(len(claims)), claims, fontsize=9)
     ax.xaxis.tick_top()
-    ax.set_yticks(range(len(names)), labels, fontsize=5, family="monospace")
+    ax.set_yticks(range(len(names)), labels, fontsize=7, family="monospace")
     ax.set_title(
-        "Claims x readings (" + ", ".join(knobs) + "; claims reproduced)", fontsize=7, pad=18
+        "Claims x readings (" + ", ".join(knobs) + "; claims reproduced)", fontsize=9, pad=18
     )
     ax.legend(
         handles=[Patch(color=c, label=v) for v, c in VERDICT_COLORS.items()],
         loc="upper center",
         bbox_to_anchor=(0.5, 0.0),
         ncol=2,
-        fontsize=6,
+        fontsize=8,
         frameon=False,
     )
     _save(fig, out)
