@@ -689,3 +689,64 @@ def test_the_readings_figure_labels_every_reading_readably(tmp_path, monkeypatch
         assert all(fig.bbox.contains(b.x0, b.y0) and fig.bbox.contains(b.x1, b.y1) for b in boxes)
         assert not any(a.overlaps(b) for a, b in itertools.pairwise(boxes))
     assert len(ax.get_yticklabels()) == n
+
+
+def _marked(ax) -> list[tuple[float, float]]:
+    """The points a panel draws as markers alone (no line through them)."""
+    return [
+        (float(x), float(y))
+        for ln in ax.lines
+        if ln.get_linestyle() == "None" and ln.get_marker() == "o"
+        for x, y in zip(ln.get_xdata(), ln.get_ydata(), strict=True)
+    ]
+
+
+def test_a_value_with_no_neighbour_is_marked_where_a_line_would_draw_nothing():
+    """A line through one point draws nothing: a value between gaps (a k~ row stable
+    alone among rows that are not) or a study of one speed gets a marker, in the line's
+    colour; a value with a neighbour is left to the line."""
+    fig, ax = plt.subplots()
+    y = [float("nan"), 3.0, float("nan"), 4.0, 5.0, float("nan"), 6.0]
+    figures._lone_points(ax, [0, 1, 2, 3, 4, 5, 6], y, {"color": "C3"})
+    assert _marked(ax) == [(1.0, 3.0), (6.0, 6.0)]
+    assert ax.lines[0].get_color() == "C3"
+    figures._lone_points(ax, [0, 1], [1.0, 2.0], {"color": "C1"})  # a line: nothing to mark
+    assert len(ax.lines) == 1
+
+
+def test_fig5_of_a_study_of_one_speed_shows_each_configurations_values(tmp_path, monkeypatch):
+    """A study of one speed: panels (b) and (c) mark each configuration's alpha1 and stable
+    cells at that speed; in panel (a) every k~ row with a stable speed is marked or on a
+    line to a neighbouring row's (at 11 m/s on this 6 x 6 grid both legs have rows stable
+    alone)."""
+    from springlegs import metrics
+
+    cfg = {"slip": {"model": "slip"}, "jcurve-115": {"model": "jcurve", "beta0": 115}}
+    st = styles.styles(cfg, styles.beta0_colors([115.0]))
+    per_speed, per_k = {}, {}
+    for name, c in cfg.items():
+        ds = store.sweep(c["model"], c.get("beta0"), [11.0], GRID, 4, 1.0, INTEG, progress=False)
+        per_speed[name] = metrics.write_csv(metrics.per_speed(ds), tmp_path / f"{name}_s.csv")
+        per_k[name] = metrics.write_csv(metrics.per_k_tilde(ds), tmp_path / f"{name}_k.csv")
+    drawn = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
+    figures.plot_fig5(per_speed, per_k, "y.pdf", st, 4, (6, 6))
+    a, b, c = drawn[0].axes[:3]
+    want_b, want_c = set(), set()
+    for name in cfg:
+        (row,) = metrics.read_csv(per_speed[name])
+        want_b.add((11.0, float(row["alpha1_deg"])))
+        want_c.add((11.0, float(row["stable_cells"])))
+    assert any(y > 0 for _, y in want_c)  # a configuration with stable cells at 11 m/s
+    assert set(_marked(b)) == want_b and set(_marked(c)) == want_c
+    marked, rows_shown = set(_marked(a)), 0
+    for name in cfg:
+        hi = [r["v_high"] for r in metrics.read_csv(per_k[name])]
+        ks = [r["k_tilde"] for r in metrics.read_csv(per_k[name])]
+        shown = [v == v for v in hi]  # not NaN
+        for i, s in enumerate(shown):
+            if s:
+                rows_shown += 1
+                neighbour = (i > 0 and shown[i - 1]) or (i + 1 < len(shown) and shown[i + 1])
+                assert neighbour or (float(ks[i]), 11.0) in marked, (name, ks[i])
+    assert rows_shown and marked and all(y == 11.0 for _, y in marked)

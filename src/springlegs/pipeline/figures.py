@@ -126,6 +126,17 @@ def plot_fig4(
     _save(fig, out)
 
 
+def _lone_points(ax, x, y, style: dict) -> None:
+    """Mark the points of a line that have no drawn neighbour (a value between gaps, or a
+    study of one speed): a line draws nothing through a single point."""
+    y = np.asarray(y, dtype=float)
+    shown = np.isfinite(y)
+    lone = shown & ~np.r_[False, shown[:-1]] & ~np.r_[shown[1:], False]
+    if lone.any():
+        x = np.asarray(x, dtype=float)
+        ax.plot(x[lone], y[lone], ls="none", marker="o", ms=3, color=style["color"])
+
+
 def plot_fig5(
     per_speed: dict,
     per_k: dict,
@@ -151,6 +162,8 @@ def plot_fig5(
         axs[0].plot(k, hi, **st)
         axs[0].plot(k, lo, color=st["color"], ls=st["ls"], lw=0.8)
         axs[0].fill_between(k, lo, hi, color=st["color"], alpha=0.08)
+        _lone_points(axs[0], k, hi, st)
+        _lone_points(axs[0], k, lo, st)
     axs[0].set_xlabel(r"dimensionless reference stiffness $\tilde{k}_{10\%}$ [1]")
     axs[0].set_ylabel(r"stable speed range $v_0$ [m/s] (upper: thick, lower: thin)")
     axs[0].set_title("(a) speed range of stable running")
@@ -169,6 +182,8 @@ def plot_fig5(
             ms=2,
         )
         axs[2].plot(v, [r["stable_cells"] for r in rows], **st)
+        _lone_points(axs[1], v, [r["alpha1_deg"] for r in rows], st)
+        _lone_points(axs[2], v, [r["stable_cells"] for r in rows], st)
     axs[1].set_xlabel(r"speed $v_0$ [m/s]")
     axs[1].set_ylabel(r"$\alpha_1$ (line), $\alpha_2$ (dots) [deg]")
     axs[1].set_title("(b) tolerated range of the angle of attack")
