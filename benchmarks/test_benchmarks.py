@@ -8,7 +8,6 @@ implementation needs for its work (successful steps + the failing stance), so
 that throughputs and the speed-up over the scipy reference come from one run.
 """
 
-import json
 import math
 import os
 import re
@@ -33,6 +32,7 @@ from springlegs.simulate import cells_at_speeds, sweep_cells
 GRID = sl.Grid()
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_CONFIG = load_yaml(ROOT / "config" / "config.yaml")
+SMOKE_CONFIG = load_yaml(ROOT / "config" / "smoke.yaml")
 APEX = int(sl.Fall.APEX_BELOW_TOUCHDOWN)
 
 
@@ -226,47 +226,51 @@ def test_stance_cost_of_a_data_spring(benchmark, spring):
         benchmark.extra_info["us_per_stance"] = benchmark.stats.stats.min / n * 1e6
 
 
-def _one_at_a_time():
+def _readings_context(cfg: dict, d: Path):
+    """The inputs of the readings jobs for the study ``cfg``, made in ``d`` as its rules
+    make them (each configuration's store and per-speed metrics), and the
+    :class:`~paper_checks.readings.Context` the one-at-a-time job builds of them, with the
+    rounding alone as tolerance (no checks.json)."""
     from paper_checks import readings
-    from paper_checks.claims import rendered
     from springlegs import _jit
+    from springlegs.pipeline.jobs.metrics import sweep_metrics
+    from springlegs.pipeline.jobs.sweep import sweep_chunk
 
     _jit.set_threads(None)  # both cores, as the workflow's job (earlier benchmarks set one)
-
-    base = json.loads((ROOT / "paper_checks" / "baseline.json").read_text())["measured"]
-    checks = {cid: {"measured": m, "tolerance": None} for cid, m in base.items()}
-    sec = readings.check_readings(DEFAULT_CONFIG)
-    reg = rendered(load_yaml(ROOT / "paper_checks" / "claims.yaml"), DEFAULT_CONFIG)
-    params = {n: sweep_params(DEFAULT_CONFIG, n) for n in DEFAULT_CONFIG["configurations"]}
-    with tempfile.TemporaryDirectory() as d:
-        doc = readings.run_readings(
-            sec,
-            readings.one_at_a_time(sec),
-            reg,
-            checks,
-            params,
-            study_speeds(DEFAULT_CONFIG),
-            DEFAULT_CONFIG["grid"],
-            Path(d) / "oat.json",
-            study={
-                "returnmaps": DEFAULT_CONFIG["returnmaps"],
-                "returnmap_points": DEFAULT_CONFIG["returnmap_points"],
-                "returnmap_span": DEFAULT_CONFIG["returnmap_span"],
-                "max_compression": DEFAULT_CONFIG["max_compression"],
-                "fig4_beta0": DEFAULT_CONFIG["figures"]["fig4_beta0"],
-            },
-        )
-    return sum(r["cells"] for r in doc["readings"])
+    speeds = study_speeds(cfg)
+    params = {n: sweep_params(cfg, n) for n in cfg["configurations"]}
+    stores, per_speed = {}, {}
+    for n, p in params.items():
+        stores[n], per_speed[n] = str(d / f"{n}.zarr"), str(d / f"{n}_per_speed.csv")
+        sweep_chunk(stores[n], p, speeds, threads=_jit.max_threads())
+        sweep_metrics(stores[n], p, speeds, per_speed[n], str(d / f"{n}_per_k.csv"))
+    registry = load_yaml(ROOT / cfg["claims_registry"])
+    return readings.Context(
+        registry, params, speeds, dict(cfg["grid"]), per_speed, {}, stores,
+        readings.curve_inputs(cfg),
+    )  # fmt: skip
 
 
-def test_readings_one_at_a_time_in_process(benchmark):
+def test_readings_one_at_a_time_in_process(benchmark, tmp_path):
     """The default config's one-at-a-time readings, every claim (issue 14 §2: under 3
-    minutes on 2 cores; `snakemake -j2 readings` runs it as one job), JIT of the DOP853
-    kernels excluded (the other integrators compile on first use, as in the workflow)."""
-    if benchmark.disabled:  # quick mode (CI): .ci/run runs the same set through snakemake
-        pytest.skip("quick mode: CI times this set as `snakemake -j2 readings` instead")
-    n = benchmark.pedantic(_one_at_a_time, rounds=1, iterations=1)
-    benchmark.extra_info["cells"] = n
+    minutes on 2 cores; `snakemake -j2 readings` runs it as one job), by the job's own
+    calls, JIT of the DOP853 kernels and the study's sweeps excluded (the other
+    integrators compile on first use, as in the workflow). Quick mode (CI, untimed): the
+    smoke study's, so that the job's path runs; CI times the default set through
+    snakemake."""
+    from paper_checks import readings
+
+    cfg = SMOKE_CONFIG if benchmark.disabled else DEFAULT_CONFIG
+    ctx = _readings_context(cfg, tmp_path)
+    section = readings.without_layout(readings.check_readings(cfg))
+    doc = benchmark.pedantic(
+        readings.run_one_at_a_time, (section, ctx, tmp_path / "oat.json"), rounds=1, iterations=1
+    )
+    # each reading of the set, today's among them, with every claim of the registry
+    assert len(doc["readings"]) == len(readings.design.one_at_a_time(section))
+    (today,) = [r for r in doc["readings"] if r["name"] == "today"]
+    assert set(today["claims"]) == set(ctx.registry)
+    benchmark.extra_info["cells"] = sum(r["cells"] for r in doc["readings"])
 
 
 # ------------------------------------------------ the workflow, whole process (issue 11 §3)

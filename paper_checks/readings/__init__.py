@@ -29,6 +29,7 @@ the jobs), :mod:`.summary` (the matrix, the per-claim summary, the resolution st
 from .design import KNOBS, ReadingsError, check_readings, group_readings, without_layout
 from .measure import (
     Context,
+    curve_inputs,
     run_factorial_chunk,
     run_group_reading,
     run_one_at_a_time,
@@ -41,6 +42,7 @@ __all__ = [
     "Context",
     "ReadingsError",
     "check_readings",
+    "curve_inputs",
     "group_readings",
     "run_factorial_chunk",
     "run_group_reading",

@@ -280,6 +280,14 @@ def _progress(what):
     return report
 
 
+def curve_inputs(config: dict) -> dict:
+    """What the curve claims (Q1, Q7-Q9) are recomputed from, of a study ``config``: its
+    return maps and their resolution, its fall bound and Fig. 4's knee angles (the
+    ``curves`` of :class:`Context`)."""
+    keep = ("returnmaps", "returnmap_points", "returnmap_span", "max_compression")
+    return {k: config[k] for k in keep} | {"fig4_beta0": config["figures"]["fig4_beta0"]}
+
+
 def study_context(registry, checks_path, params, speeds, grid, per_speed, stores, curves):
     """The :class:`Context` of the readings study's jobs: today's tolerances from
     checks.json."""

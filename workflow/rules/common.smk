@@ -8,7 +8,12 @@ from springlegs.pipeline.sources import imported_files
 
 import paper_checks
 from paper_checks.claims import beta0s_read, check_registry, explorations_of
-from paper_checks.readings import check_readings, group_readings, without_layout
+from paper_checks.readings import (
+    check_readings,
+    curve_inputs,
+    group_readings,
+    without_layout,
+)
 
 try:
     study.validate(config, root=workflow.basedir)

@@ -5,13 +5,7 @@
 
 READING_CHUNKS = [f"f{i}" for i in range(config.get("readings", {}).get("chunks", 0))]
 #: what the curve claims (Q1, Q7-Q9) are recomputed from
-READING_STUDY = {
-    "returnmaps": config["returnmaps"],
-    "returnmap_points": config["returnmap_points"],
-    "returnmap_span": config["returnmap_span"],
-    "max_compression": config["max_compression"],
-    "fig4_beta0": config["figures"]["fig4_beta0"],
-}
+READING_STUDY = curve_inputs(config)
 
 
 rule readings_one_at_a_time:
