@@ -23,6 +23,14 @@ def _close_figures():
     plt.close("all")
 
 
+@pytest.fixture
+def drawn(monkeypatch):
+    """The figures the plotting functions draw, in order, kept instead of saved."""
+    figs = []
+    monkeypatch.setattr(figures, "_save", lambda fig, out: figs.append(fig))
+    return figs
+
+
 def test_each_knee_angle_has_one_colour_and_each_model_one_line_style():
     configs = {
         "slip": {"model": "slip"},
@@ -50,7 +58,7 @@ def test_the_study_colours_every_knee_angle_it_draws():
     assert study_beta0s(cfg) == [100.0, 150.0, 170.0]
 
 
-def test_fig6_has_a_row_per_configuration_and_a_column_per_speed(tmp_path, monkeypatch):
+def test_fig6_has_a_row_per_configuration_and_a_column_per_speed(tmp_path, drawn):
     configs = {
         "constant-150": {"model": "constant", "beta0": 150},
         "jcurve-150": {"model": "jcurve", "beta0": 150},
@@ -62,18 +70,16 @@ def test_fig6_has_a_row_per_configuration_and_a_column_per_speed(tmp_path, monke
         )
         for n, c in configs.items()
     }
-    drawn = {}
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.setdefault("fig", fig))
     st = styles.styles(configs, styles.beta0_colors([150]))
     figures.plot_fig6(stores, tmp_path / "f.pdf", [7.0, 5.0, 9.0], st)
-    panels = [ax for ax in drawn["fig"].axes if ax.get_title()]  # not the colour bar
+    panels = [ax for ax in drawn[0].axes if ax.get_title()]  # not the colour bar
     titles = [ax.get_title() for ax in panels]
     assert [t.split(":")[0] for t in titles] == [f"$v_0$ = {v} m/s" for v in (7, 5, 9)] * 2
     # each row is named by its configuration, in the config's order
     rows = [ax.get_ylabel().split("\n")[0] for ax in panels[::3]]
     assert rows == ["constant, $\\beta_0$ = 150°", "J-curve, $\\beta_0$ = 150°"]
     # 9 m/s was not swept: those panels say so instead of a map
-    texts = [t.get_text() for ax in drawn["fig"].axes for t in ax.texts]
+    texts = [t.get_text() for ax in drawn[0].axes for t in ax.texts]
     assert texts == ["not swept", "not swept"]
     assert not panels[2].images and panels[1].images
     n_stable = int((store.read_store(stores["jcurve-150"]).steps.sel(v0=5.0) == 4).sum())
@@ -81,14 +87,12 @@ def test_fig6_has_a_row_per_configuration_and_a_column_per_speed(tmp_path, monke
 
 
 @pytest.mark.parametrize("beta0s", [[115, 165], [100, 140, 175]])
-def test_fig4_draws_the_configured_knee_angles(tmp_path, monkeypatch, beta0s):
+def test_fig4_draws_the_configured_knee_angles(tmp_path, beta0s, drawn):
     from springlegs.pipeline.jobs.metrics import fig4_forces
 
     fig4_forces(str(tmp_path / "f.csv"), beta0s, n=11)
-    drawn = {}
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.setdefault("fig", fig))
     figures.plot_fig4(str(tmp_path / "f.csv"), "x.pdf", beta0s, styles.beta0_colors(beta0s))
-    labels = [ln.get_label() for ln in drawn["fig"].axes[0].lines if not ln.get_label()[0] == "_"]
+    labels = [ln.get_label() for ln in drawn[0].axes[0].lines if not ln.get_label()[0] == "_"]
     want = ["SLIP"]
     for b in beta0s:
         want += [f"J-curve, $\\beta_0$ = {b}°", f"constant, $\\beta_0$ = {b}°"]
@@ -156,7 +160,7 @@ def test_every_configuration_draws_apart_from_every_other():
     assert st["jcurve-115-b31"]["marker"] != st["jcurve-115-b32"]["marker"]
 
 
-def test_fig4_and_its_table_hold_every_configuration_slip_once(tmp_path, monkeypatch):
+def test_fig4_and_its_table_hold_every_configuration_slip_once(tmp_path, drawn):
     """A data spring, and a knee leg at a beta0 the paper's curves do not show, are drawn
     (from columns of their own); SLIP and the legs at fig4_beta0 are not drawn twice."""
     from springlegs.pipeline.config import fig4_extra_legs
@@ -178,11 +182,9 @@ def test_fig4_and_its_table_hold_every_configuration_slip_once(tmp_path, monkeyp
     assert [k for k in rows[0] if k.startswith("config:")] == [f"config:{n}" for n in extra]
     f10 = next(r for r in rows if abs(r["compression"] - 0.1) < 1e-12)
     assert all(abs(f10[f"config:{n}"] - 1.0) < 1e-9 for n in extra)  # each is F / F10%
-    drawn = {}
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.setdefault("fig", fig))
     colors = styles.beta0_colors([100, 115, 130, 140, 145, 160, 165])
     figures.plot_fig4(str(tmp_path / "f.csv"), "x.pdf", [115, 165], colors, extra)
-    labels = [t.get_text() for t in drawn["fig"].legends[0].get_texts()]
+    labels = [t.get_text() for t in drawn[0].legends[0].get_texts()]
     assert labels.count("SLIP") == 1 and len(labels) == 1 + 4 + len(extra)
     assert "soft (knee spring as data, pchip), $\\beta_0$ = 140°" in labels
 
@@ -245,7 +247,7 @@ def _overlaps(fig) -> list[str]:
     ],
     ids=["1", "5", "12", "7-data-springs", "24-data-springs"],
 )
-def test_fig4_and_fig5_legends_and_titles_never_overlap_the_data(tmp_path, monkeypatch, cfg):
+def test_fig4_and_fig5_legends_and_titles_never_overlap_the_data(tmp_path, cfg, drawn):
     """Issue 25 §5, with matplotlib's own extents: the legends sit beside the panels, and
     on the figure however long their labels (a legend wider than the figure is cut off
     at its edges)."""
@@ -257,8 +259,6 @@ def test_fig4_and_fig5_legends_and_titles_never_overlap_the_data(tmp_path, monke
     study = {"configurations": cfg, "returnmaps": {}, "figures": {"fig4_beta0": [115, 165]}}
     colors = styles.beta0_colors(study_beta0s(study))
     st = styles.styles(cfg, colors)
-    drawn = []
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     extra = fig4_extra_legs(study)
     fig4_forces(str(tmp_path / "f.csv"), [115, 165], n=11, extra=extra)
     figures.plot_fig4(str(tmp_path / "f.csv"), "x.pdf", [115, 165], colors, extra)
@@ -278,7 +278,7 @@ def test_fig4_and_fig5_legends_and_titles_never_overlap_the_data(tmp_path, monke
     assert len(fig5.legends[0].get_texts()) == n
 
 
-def test_resolution_panels_come_in_claim_order_with_a_key(tmp_path, monkeypatch):
+def test_resolution_panels_come_in_claim_order_with_a_key(tmp_path, drawn):
     import json
 
     def claim(v):
@@ -287,17 +287,15 @@ def test_resolution_panels_come_in_claim_order_with_a_key(tmp_path, monkeypatch)
 
     res = {cid: {"a": claim(0.0)} for cid in ("C10", "C2", "C1", "C9")}
     (tmp_path / "s.json").write_text(json.dumps({"resolution": res}))
-    drawn = {}
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.setdefault("fig", fig))
     figures.plot_resolution(str(tmp_path / "s.json"), "r.pdf")
-    titles = [ax.get_title() for ax in drawn["fig"].axes if ax.get_title()]
+    titles = [ax.get_title() for ax in drawn[0].axes if ax.get_title()]
     assert titles == ["C1 a", "C2 a", "C9 a", "C10 a"]
-    (key,) = drawn["fig"].legends
+    (key,) = drawn[0].legends
     assert [t.get_text() for t in key.get_texts()][:2] == ["measured on each grid", "published"]
-    assert [t.get_text() for t in drawn["fig"].axes[0].get_xticklabels()] == ["64²", "127²", "253²"]
+    assert [t.get_text() for t in drawn[0].axes[0].get_xticklabels()] == ["64²", "127²", "253²"]
     # a value the same on every grid but for 1e-17 is drawn with plain tick labels
-    drawn["fig"].canvas.draw()
-    assert all(ax.yaxis.get_offset_text().get_text() == "" for ax in drawn["fig"].axes)
+    drawn[0].canvas.draw()
+    assert all(ax.yaxis.get_offset_text().get_text() == "" for ax in drawn[0].axes)
 
 
 def _stores(tmp_path, cfg, speeds=(5.0, 7.0)):
@@ -321,12 +319,10 @@ def _stores(tmp_path, cfg, speeds=(5.0, 7.0)):
 
 
 @pytest.mark.parametrize("n", [1, 5, 12])
-def test_fig6_titles_and_labels_never_overlap(tmp_path, monkeypatch, n):
+def test_fig6_titles_and_labels_never_overlap(tmp_path, n, drawn):
     """Issue 25 §5: Fig. 6's titles ran into each other (configuration, speed and count in
     each title); now the row is named once, beside it, wrapped."""
     cfg = dict(list(twelve_configurations().items())[-n:])  # the data springs' long labels
-    drawn = []
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     st = styles.styles(cfg, styles.beta0_colors([100, 115, 130, 140, 145, 160, 165]))
     figures.plot_fig6(_stores(tmp_path, cfg), "f.pdf", [5.0, 7.0, 9.0], st)
     assert _overlaps(drawn[0]) == []
@@ -381,14 +377,12 @@ def _returnmaps(tmp_path):
     return out
 
 
-def test_fig7_and_fig8_legends_keep_off_the_maps(tmp_path, monkeypatch):
+def test_fig7_and_fig8_legends_keep_off_the_maps(tmp_path, drawn):
     """The return maps' legends sit below their panels (Fig. 7's three, Fig. 8's one), and
     a curve with no fixed point says so in its label (what Q9 needs of each curve)."""
     import json
 
     rm = _returnmaps(tmp_path)
-    drawn = []
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     colors = styles.beta0_colors([115, 140, 165])
     figures.plot_fig7(rm["a"], rm["b"], "7.pdf", colors, explorations_b=[rm["c"]])
     figures.plot_fig8(rm["fig8"], "8.pdf")
@@ -404,13 +398,11 @@ def test_fig7_and_fig8_legends_keep_off_the_maps(tmp_path, monkeypatch):
         assert label.endswith(lacking) == (not c["fixed_points"])
 
 
-def test_fig8_with_its_exploration_colours_each_angle_of_attack_alike(tmp_path, monkeypatch):
+def test_fig8_with_its_exploration_colours_each_angle_of_attack_alike(tmp_path, drawn):
     """Fig. 8 with an exploration at other angles of attack: two panels, their legends
     below them, and an angle of attack both maps hold (50 and 52 deg) in one colour in both,
     each other angle in its own."""
     rm = _returnmaps(tmp_path)
-    drawn = []
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     figures.plot_fig8(rm["fig8"], "8.pdf", [rm["fig8-x"]])
     (fig,) = drawn
     assert _overlaps(fig) == []
@@ -428,7 +420,7 @@ def test_fig8_with_its_exploration_colours_each_angle_of_attack_alike(tmp_path, 
     assert len({c.pop() for c in colour.values()}) == 8
 
 
-def test_every_exploration_gets_a_panel_titled_by_what_it_changes(tmp_path, monkeypatch):
+def test_every_exploration_gets_a_panel_titled_by_what_it_changes(tmp_path, drawn):
     """Fig. 7 with an exploration of each panel and Fig. 8 with two: a panel each, in the
     order given, each titled by what its map sets otherwise than the map it explores (the
     specs' keys, the compression bound among them), read from the maps."""
@@ -448,8 +440,6 @@ def test_every_exploration_gets_a_panel_titled_by_what_it_changes(tmp_path, monk
     for name, spec in more.items():
         rm[name] = str(tmp_path / f"{name}.json")
         returnmap_job(name, spec, 12, 1.0, rm[name])
-    drawn = []
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     colors = styles.beta0_colors([115, 140, 165])
     figures.plot_fig7(rm["a"], rm["b"], "7.pdf", colors, [rm["a-steep"]], [rm["b-free"], rm["c"]])
     figures.plot_fig8(
@@ -475,7 +465,7 @@ def test_every_exploration_gets_a_panel_titled_by_what_it_changes(tmp_path, monk
     assert len(drawn[1].axes[2].get_lines()) >= len(json.loads(open(rm["fig8-y"]).read())["curves"])
 
 
-def test_a_studys_own_return_map_is_drawn_with_its_leg_and_coordinates(tmp_path, monkeypatch):
+def test_a_studys_own_return_map_is_drawn_with_its_leg_and_coordinates(tmp_path, drawn):
     """A return map neither Fig. 7 nor Fig. 8 draws (a knee spring as data, two angles of
     attack at two speeds): one panel, each curve labelled by both coordinates its curves
     vary over, the title naming the map, its leg and what its curves share; an energy map
@@ -486,8 +476,6 @@ def test_a_studys_own_return_map_is_drawn_with_its_leg_and_coordinates(tmp_path,
     own = {"model": "segmented", "beta0": [115], "k_tilde": 40, "alpha0": [50, 54],
            "v0": [27, 29], "spring": spring}  # fmt: skip
     slip = {"model": "slip", "k_tilde": 20, "alpha0": [60], "energy": 30000.0}
-    drawn = []
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     for name, spec in (("knee-data", own), ("slip-e", slip)):
         returnmap_job(name, spec, 12, 1.0, tmp_path / f"{name}.json")
         figures.plot_returnmap(str(tmp_path / f"{name}.json"), f"{name}.pdf", {115.0: "tab:red"})
@@ -504,7 +492,7 @@ def test_a_studys_own_return_map_is_drawn_with_its_leg_and_coordinates(tmp_path,
     assert slip_ax.get_legend().get_texts()[0].get_text().startswith(f"{a0} = 60°")
 
 
-def test_fig7_and_fig8_of_a_studys_own_legs_name_them_and_every_coordinate(tmp_path, monkeypatch):
+def test_fig7_and_fig8_of_a_studys_own_legs_name_them_and_every_coordinate(tmp_path, drawn):
     """A study's own Fig. 7 and Fig. 8 (config returnmaps fig7a, fig7b, fig8 of its own
     legs): a SLIP map by knee angle has curves labelled "none" (it has no knee), a map of
     a spring as data says so in its title, and a map whose curves vary over a second
@@ -524,8 +512,6 @@ def test_fig7_and_fig8_of_a_studys_own_legs_name_them_and_every_coordinate(tmp_p
     for name, spec in specs.items():
         rm[name] = str(tmp_path / f"{name}.json")
         returnmap_job(name, spec, 12, 1.0, rm[name])
-    drawn = []
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     figures.plot_fig7(rm["a"], rm["b"], "7.pdf", styles.beta0_colors([115, 140]))
     figures.plot_fig8(rm["fig8"], "8.pdf")
     k, b0, a0, v0 = "$\\tilde{k}_{10\\%}$", "$\\beta_0$", "$\\alpha_0$", "$v_0$"
@@ -557,7 +543,7 @@ def _spec(path) -> dict:
     return json.loads(open(path).read())["spec"]
 
 
-def test_a_return_map_of_many_curves_keeps_its_legend_on_the_figure(tmp_path, monkeypatch):
+def test_a_return_map_of_many_curves_keeps_its_legend_on_the_figure(tmp_path, drawn):
     """A study's own Fig. 8 at 16 angles of attack: the legend below the panel (19
     entries) stays on the figure (past its bottom edge the PDF cuts it off), and the panel
     as tall as the legend: the figure grows."""
@@ -565,8 +551,6 @@ def test_a_return_map_of_many_curves_keeps_its_legend_on_the_figure(tmp_path, mo
 
     spec = {"model": "jcurve", "beta0": [115], "k_tilde": 40, "alpha0": list(range(40, 56))}
     returnmap_job("fig8", {**spec, "v0": [29]}, 12, 1.0, tmp_path / "fig8.json")
-    drawn = []
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     figures.plot_fig8(str(tmp_path / "fig8.json"), "8.pdf")
     (fig,) = drawn
     assert _overlaps(fig) == []
@@ -575,7 +559,7 @@ def test_a_return_map_of_many_curves_keeps_its_legend_on_the_figure(tmp_path, mo
     assert ax.get_window_extent().height >= ax.get_legend().get_window_extent().height
 
 
-def test_a_design_map_of_many_springs_draws_no_two_alike(tmp_path, monkeypatch):
+def test_a_design_map_of_many_springs_draws_no_two_alike(tmp_path, drawn):
     """Eleven springs of a study's own design map (more than the palette's nine colours,
     all data springs: one line style): no two draw alike in any panel, and each keeps its
     own legend entry."""
@@ -588,8 +572,6 @@ def test_a_design_map_of_many_springs_draws_no_two_alike(tmp_path, monkeypatch):
     legs = [f"spring-{i}" for i in range(11)]
     points = [{"leg": g, "beta0": b, "name": f"{g}-{b}"} for g in legs for b in (115.0, 140.0)]
     design_table(points, [s] * len(points), [k] * len(points), 30.0, 29.0, tmp_path / "d.csv")
-    drawn = []
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     figures.plot_design(str(tmp_path / "d.csv"), "d.pdf", [115])
     (fig,) = drawn
     for ax in fig.axes:
@@ -603,7 +585,7 @@ def test_a_design_map_of_many_springs_draws_no_two_alike(tmp_path, monkeypatch):
     assert _overlaps(fig) == []
 
 
-def test_the_design_map_legend_and_titles_keep_off_the_panels(tmp_path, monkeypatch):
+def test_the_design_map_legend_and_titles_keep_off_the_panels(tmp_path, drawn):
     from springlegs import metrics
     from springlegs.pipeline.jobs.design import design_table
 
@@ -616,8 +598,6 @@ def test_the_design_map_legend_and_titles_keep_off_the_panels(tmp_path, monkeypa
             per_speed.append(metrics.write_csv(metrics.per_speed(ds), tmp_path / f"{name}_s.csv"))
             per_k.append(metrics.write_csv(metrics.per_k_tilde(ds), tmp_path / f"{name}_k.csv"))
     design_table(points, per_speed, per_k, 30.0, 7.0, tmp_path / "design.csv")
-    drawn = []
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     figures.plot_design(str(tmp_path / "design.csv"), "d.pdf", [115, 165])
     assert _overlaps(drawn[0]) == []
     assert [t.get_text() for t in drawn[0].legends[0].get_texts()] == [
@@ -672,12 +652,10 @@ def _readings_matrix(path, n_readings: int) -> None:
 
 
 @pytest.mark.parametrize("n", [17, 163])  # the one-at-a-time set; the full design
-def test_the_readings_figure_labels_every_reading_readably(tmp_path, monkeypatch, n):
+def test_the_readings_figure_labels_every_reading_readably(tmp_path, n, drawn):
     """Each reading's row label (its knob values) is at least 7 pt, apart from the next
     one, and on the figure, as are the claims, the title and the key."""
     _readings_matrix(tmp_path / "matrix.csv", n)
-    drawn = []
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     figures.plot_readings(str(tmp_path / "matrix.csv"), "r.pdf")
     (fig,) = drawn
     assert _overlaps(fig) == []
@@ -714,7 +692,7 @@ def test_a_value_with_no_neighbour_is_marked_where_a_line_would_draw_nothing():
     assert len(ax.lines) == 1
 
 
-def test_fig5_of_a_study_of_one_speed_shows_each_configurations_values(tmp_path, monkeypatch):
+def test_fig5_of_a_study_of_one_speed_shows_each_configurations_values(tmp_path, drawn):
     """A study of one speed: panels (b) and (c) mark each configuration's alpha1 and stable
     cells at that speed; in panel (a) every k~ row with a stable speed is marked or on a
     line to a neighbouring row's (at 11 m/s on this 6 x 6 grid both legs have rows stable
@@ -728,8 +706,6 @@ def test_fig5_of_a_study_of_one_speed_shows_each_configurations_values(tmp_path,
         ds = store.sweep(c["model"], c.get("beta0"), [11.0], GRID, 4, 1.0, INTEG, progress=False)
         per_speed[name] = metrics.write_csv(metrics.per_speed(ds), tmp_path / f"{name}_s.csv")
         per_k[name] = metrics.write_csv(metrics.per_k_tilde(ds), tmp_path / f"{name}_k.csv")
-    drawn = []
-    monkeypatch.setattr(figures, "_save", lambda fig, out: drawn.append(fig))
     figures.plot_fig5(per_speed, per_k, "y.pdf", st, 4, (6, 6))
     a, b, c = drawn[0].axes[:3]
     want_b, want_c = set(), set()
