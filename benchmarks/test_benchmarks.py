@@ -245,10 +245,8 @@ def _readings_context(cfg: dict, d: Path):
         sweep_chunk(stores[n], p, speeds, threads=_jit.max_threads())
         sweep_metrics(stores[n], p, speeds, per_speed[n], str(d / f"{n}_per_k.csv"))
     registry = load_yaml(ROOT / cfg["claims_registry"])
-    return readings.Context(
-        registry, params, speeds, dict(cfg["grid"]), per_speed, {}, stores,
-        readings.curve_inputs(cfg),
-    )  # fmt: skip
+    grid, curves = dict(cfg["grid"]), readings.curve_inputs(cfg)
+    return readings.Context(registry, params, speeds, grid, per_speed, {}, stores, curves)
 
 
 def test_readings_one_at_a_time_in_process(benchmark, tmp_path):
