@@ -717,12 +717,12 @@ def test_fig5_of_a_study_of_one_speed_shows_each_configurations_values(tmp_path,
     assert set(_marked(b)) == want_b and set(_marked(c)) == want_c
     marked, rows_shown = set(_marked(a)), 0
     for name in cfg:
-        hi = [r["v_high"] for r in metrics.read_csv(per_k[name])]
-        ks = [r["k_tilde"] for r in metrics.read_csv(per_k[name])]
-        shown = [v == v for v in hi]  # not NaN
+        rows = metrics.read_csv(per_k[name])
+        shown = [r["v_high"] == r["v_high"] for r in rows]  # not NaN
         for i, s in enumerate(shown):
             if s:
                 rows_shown += 1
                 neighbour = (i > 0 and shown[i - 1]) or (i + 1 < len(shown) and shown[i + 1])
-                assert neighbour or (float(ks[i]), 11.0) in marked, (name, ks[i])
+                k = float(rows[i]["k_tilde"])
+                assert neighbour or (k, 11.0) in marked, (name, k)
     assert rows_shown and marked and all(y == 11.0 for _, y in marked)
